@@ -1,0 +1,2 @@
+# Placeholder until the ellipse geometry lands.
+add_library(mushy_shapes INTERFACE)

@@ -1,0 +1,1 @@
+add_library(mushy_results INTERFACE)
