@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(mushy VERSION 0.1.0 LANGUAGES CXX)
+project(mushy VERSION 0.1.0 LANGUAGES C CXX)
 
 # One build for everything; every dependency is a Debian package (scripts/install-deps).
 set(CMAKE_CXX_STANDARD 20)
