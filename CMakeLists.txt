@@ -15,6 +15,11 @@ option(MUSHY_WERROR "Treat warnings as errors" ON)
 option(MUSHY_BENCH "Build the benchmarks in bench/" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O2 (GCC bug
+# 105651); they are not in our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(MUSHY_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -39,6 +44,7 @@ find_package(deal.II 9.4 QUIET HINTS /usr/share/cmake/deal.II)
 message(STATUS "CGAL: ${CGAL_FOUND}, deal.II: ${deal.II_FOUND}")
 
 include_directories(${PROJECT_SOURCE_DIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(GoogleTest)
 enable_testing()
 

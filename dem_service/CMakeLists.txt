@@ -1,1 +1,18 @@
 add_subdirectory(engine/shapes)
+
+# The engine: everything but the shapes' geometry (engine/shapes) and the service wrapper.
+add_library(mushy_dem_engine STATIC
+  engine/contact/law_registry.cc
+  engine/core/engine.cc
+  engine/core/neighbour_list.cc
+  engine/core/time_step.cc
+  engine/metrics/alignment.cc
+  engine/metrics/crop.cc
+  engine/walls/wall_polygon.cc)
+target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes)
+
+add_library(mushy_dem_service STATIC dem_service.cc)
+target_link_libraries(mushy_dem_service PUBLIC mushy_dem_engine mushy_wire mushy_proto)
+
+add_executable(dem_service main.cc)
+target_link_libraries(dem_service PRIVATE mushy_dem_service)

@@ -1,2 +1,10 @@
 add_subdirectory(setup)
 add_subdirectory(results)
+
+add_library(mushy_orchestrator STATIC one_way_run.cc progress_line.cc service_handle.cc)
+target_link_libraries(mushy_orchestrator PUBLIC mushy_setup mushy_results mushy_wire)
+target_compile_definitions(mushy_orchestrator PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")
+
+add_executable(mushy main.cc)
+target_link_libraries(mushy PRIVATE mushy_orchestrator CLI11::CLI11)
+target_compile_definitions(mushy PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")

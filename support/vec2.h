@@ -11,6 +11,7 @@ struct Vec2 {
   constexpr Vec2() = default;
   constexpr Vec2(double x_, double y_) : x(x_), y(y_) {}
 
+  constexpr bool operator==(const Vec2&) const = default;
   constexpr Vec2 operator+(Vec2 o) const { return {x + o.x, y + o.y}; }
   constexpr Vec2 operator-(Vec2 o) const { return {x - o.x, y - o.y}; }
   constexpr Vec2 operator-() const { return {-x, -y}; }

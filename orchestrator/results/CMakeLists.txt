@@ -1,1 +1,14 @@
-add_library(mushy_results INTERFACE)
+# Results of a run: the HDF5 file (written incrementally), its XDMF sidecar, PNG plots, summary.
+# Layout of the file: docs/results_layout.md.
+add_library(mushy_results STATIC
+  results_writer.cc
+  xdmf.cc
+  plots.cc
+  summary.cc
+  colormap.cc
+  impl/h5.cc
+  impl/results_file.cc
+  impl/plot_canvas.cc
+  impl/snapshot.cc)
+target_link_libraries(mushy_results PUBLIC mushy_proto PRIVATE ${HDF5_LIBRARIES} PkgConfig::CAIRO)
+target_include_directories(mushy_results SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

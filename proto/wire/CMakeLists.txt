@@ -1,3 +1,13 @@
-# Placeholder until the wire layer lands.
-add_library(mushy_wire INTERFACE)
-target_link_libraries(mushy_wire INTERFACE mushy_proto)
+# The ZeroMQ transport of the mushy.v1 contract: envelopes, request/reply with heartbeats,
+# retries and dead-peer detection, and the child processes that host the services.
+add_library(mushy_wire STATIC
+  protocol.cc
+  errors.cc
+  progress.cc
+  server.cc
+  client.cc
+  child_process.cc
+  service_args.cc)
+target_link_libraries(mushy_wire PUBLIC mushy_proto PkgConfig::ZMQ Threads::Threads)
+# HelloReply.software_version defaults to the project version.
+target_compile_definitions(mushy_wire PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")

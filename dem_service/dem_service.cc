@@ -1,0 +1,273 @@
+#include "dem_service/dem_service.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "proto/wire/errors.h"
+
+namespace mushy::dem {
+namespace {
+
+using wire::ServiceError;
+
+std::vector<Vec2> polygon_of(const v1::InterfaceState& s) {
+  if (s.coords_size() < 6 || s.coords_size() % 2 != 0)
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                       "interface state needs at least 3 nodes as x,y pairs, got " +
+                           std::to_string(s.coords_size()) + " coordinates");
+  std::vector<Vec2> poly(static_cast<std::size_t>(s.coords_size() / 2));
+  for (std::size_t k = 0; k < poly.size(); ++k)
+    poly[k] = {s.coords(static_cast<int>(2 * k)), s.coords(static_cast<int>(2 * k + 1))};
+  return poly;
+}
+
+double nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+}  // namespace
+
+EngineParams DemService::params_from(const v1::DemSetup& s) {
+  EngineParams p;
+  p.seed = s.seed();
+  const auto& g = s.grains();
+  switch (g.shape()) {
+    case v1::GRAIN_SHAPE_ELLIPSE: p.shape = GrainShape::kEllipse; break;
+    case v1::GRAIN_SHAPE_DISC: p.shape = GrainShape::kDisc; break;
+    default: throw std::invalid_argument("grains.shape must be ellipse or disc");
+  }
+  if (s.dimension() != v1::DIMENSION_PLANE_STRAIN)
+    throw std::invalid_argument("this DEM engine is two-dimensional: geometry.dimension must be "
+                                "plane-strain");
+  p.count = g.count();
+  p.solid_fraction = g.solid_fraction();
+  p.aspect_ratio = g.aspect_ratio();
+  p.density = g.density();
+  p.thickness = g.thickness();
+
+  const auto& c = s.contact();
+  switch (c.method()) {
+    case v1::CONTACT_METHOD_COMMON_NORMAL: p.method = PairMethod::kCommonNormal; break;
+    case v1::CONTACT_METHOD_PERRAM_WERTHEIM: p.method = PairMethod::kPerramWertheim; break;
+    default: throw std::invalid_argument("contact.method must be common-normal or perram-wertheim");
+  }
+  p.geometry.max_iterations = static_cast<int>(c.max_iterations());
+  p.geometry.tolerance = c.tolerance();
+  p.normal_law = c.normal_law();
+  p.tangential_law = c.tangential_law();
+  p.laws = {c.normal_stiffness(), c.tangential_stiffness(), c.normal_damping_ratio(),
+            c.tangential_damping_ratio()};
+  p.friction = c.friction();
+  p.wall_friction = c.wall_friction();
+
+  const auto& l = s.liquid();
+  switch (l.model()) {
+    case v1::LIQUID_MODEL_NONE: p.liquid = LiquidKind::kNone; break;
+    case v1::LIQUID_MODEL_DRAG: p.liquid = LiquidKind::kDrag; break;
+    default: throw std::invalid_argument("liquid.model must be none or drag for 2D ellipses");
+  }
+  p.liquid_density = l.density();
+  p.liquid_viscosity = l.viscosity();
+  p.reynolds_limit = l.reynolds_limit();
+
+  const auto& t = s.time();
+  p.safety = t.safety();
+  if (t.has_time_step()) p.time_step = t.time_step();
+  p.mass_scaling = t.mass_scaling();
+  p.time_scaling = t.time_scaling();
+  p.neighbour_skin = t.neighbour_skin();
+  p.max_overlap = t.max_overlap();
+
+  const auto& k = s.packing();
+  if (k.method() == "grow-relax")
+    p.packing = PackingMethod::kGrowRelax;
+  else if (k.method() == "random-relax")
+    p.packing = PackingMethod::kRandomRelax;
+  else
+    throw std::invalid_argument("packing.method = '" + k.method() +
+                                "': allowed are grow-relax, random-relax");
+  p.packing_max_steps = k.max_steps();
+  p.packing_force_tolerance = k.force_tolerance();
+  p.packing_initial_scale = k.initial_scale();
+  p.packing_stages = k.growth_stages();
+
+  p.grid_nx = s.metrics().grid_nx();
+  p.grid_ny = s.metrics().grid_ny();
+  p.crop_samples = s.metrics().crop_samples();
+  validate(p);
+  return p;
+}
+
+v1::Frame DemService::frame_of(const Particles& p) {
+  v1::Frame f;
+  f.set_count(static_cast<std::uint32_t>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    f.add_position(p.x[i]);
+    f.add_position(p.y[i]);
+    f.add_angle(p.angle[i]);
+    f.add_velocity(p.vx[i]);
+    f.add_velocity(p.vy[i]);
+    f.add_omega(p.omega[i]);
+    f.add_force(p.fx[i]);
+    f.add_force(p.fy[i]);
+    f.add_semi_axes(p.a[i]);
+    f.add_semi_axes(p.b[i]);
+  }
+  return f;
+}
+
+v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& progress) {
+  v1::Envelope reply;
+  switch (request.payload_case()) {
+    case v1::Envelope::kDemSetup: return setup(request.dem_setup(), progress);
+    case v1::Envelope::kDemAdvance: return advance(request.dem_advance(), progress);
+    case v1::Envelope::kSaveState: {
+      if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
+      saved_[request.save_state().tag()] = {engine_->save(), interface_};
+      reply.mutable_state_ack()->set_tag(request.save_state().tag());
+      reply.mutable_state_ack()->set_increment(interface_.increment());
+      return reply;
+    }
+    case v1::Envelope::kRestoreState: {
+      const auto it = saved_.find(request.restore_state().tag());
+      if (it == saved_.end())
+        throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE,
+                           "no saved state '" + request.restore_state().tag() + "'");
+      engine_->restore(it->second.state);
+      interface_ = it->second.interface;
+      reply.mutable_state_ack()->set_tag(it->first);
+      reply.mutable_state_ack()->set_increment(interface_.increment());
+      return reply;
+    }
+    default:
+      throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                         "dem_service does not serve this request; it serves dem_setup, "
+                         "dem_advance, save_state, restore_state");
+  }
+}
+
+v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) {
+  if (engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_setup was already served");
+  EngineParams params;
+  std::vector<Vec2> cavity;
+  try {
+    params = params_from(s);
+    cavity = polygon_of(s.initial_interface());
+    engine_ = std::make_unique<Engine>(params);
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
+  }
+  PackingResult r;
+  try {
+    r = engine_->pack(cavity, [&](const std::string& what, double f) { progress.set(what, f); });
+  } catch (const std::invalid_argument& e) {
+    engine_.reset();
+    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
+  } catch (const NumericalError& e) {
+    engine_.reset();
+    throw ServiceError(v1::ERROR_CODE_NUMERICAL, e.what());
+  }
+  interface_ = s.initial_interface();
+  v1::Envelope reply;
+  auto* out = reply.mutable_setup_reply();
+  auto* k = out->mutable_packing();
+  k->set_steps(r.steps);
+  k->set_wall_time(r.wall_time);
+  k->set_max_overlap(r.max_overlap);
+  k->set_mean_overlap(r.mean_overlap);
+  k->set_residual_force(r.residual_force);
+  k->set_solid_fraction(r.solid_fraction);
+  k->set_alignment(r.alignment);
+  k->set_converged(r.converged);
+  k->set_grain_minor_semi_axis(r.minor_semi_axis);
+  k->set_time_step(r.time_step);
+  k->set_critical_time_step(r.critical_time_step);
+  *out->mutable_frame() = frame_of(engine_->particles());
+  *out->mutable_interface() = interface_;
+  return reply;
+}
+
+v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progress) {
+  if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_advance before dem_setup");
+  if (a.increment() != interface_.increment() + 1)
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                       "dem_advance for increment " + std::to_string(a.increment()) +
+                           ", expected " + std::to_string(interface_.increment() + 1));
+  const double duration = a.target().time() - interface_.time();
+  if (!(duration > 0.0))
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                       "interface time must increase between increments (got a step of " +
+                           std::to_string(duration) + " s)");
+  IncrementStats stats;
+  try {
+    stats = engine_->advance(polygon_of(a.target()), duration,
+                             [&](const std::string& what, double f) { progress.set(what, f); });
+  } catch (const NumericalError& e) {
+    throw ServiceError(v1::ERROR_CODE_NUMERICAL,
+                       "increment " + std::to_string(a.increment()) + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+  }
+  interface_ = a.target();
+  v1::Envelope reply;
+  *reply.mutable_dem_report() = report(stats);
+  if (a.want_frame()) *reply.mutable_dem_report()->mutable_frame() = frame_of(engine_->particles());
+  return reply;
+}
+
+v1::DemReport DemService::report(const IncrementStats& s) const {
+  const Measures m = engine_->measure();
+  const EngineParams& p = engine_->params();
+  v1::DemReport r;
+  r.set_increment(interface_.increment());
+  r.set_time(engine_->time());
+  r.set_reduction(interface_.reduction());
+  r.set_steps(s.steps);
+  r.set_time_step(s.time_step);
+  r.set_alignment(m.alignment);
+  r.set_crop_loss(m.crop_loss);
+  r.set_alignment_cropped(m.alignment_cropped);
+  for (double v : {m.crop.lo.x, m.crop.lo.y, m.crop.hi.x, m.crop.hi.y}) r.add_crop_rectangle(v);
+  auto* d = r.mutable_distribution();
+  d->set_nx(static_cast<std::uint32_t>(m.grid.nx));
+  d->set_ny(static_cast<std::uint32_t>(m.grid.ny));
+  for (double v : m.grid.alignment) d->add_alignment(v);
+  for (unsigned c : m.grid.count) d->add_count(c);
+  d->set_x0(m.grid.lo.x);
+  d->set_y0(m.grid.lo.y);
+  d->set_x1(m.grid.hi.x);
+  d->set_y1(m.grid.hi.y);
+  // Pressure on the interface: the increment's mean normal wall force per unit wall area.
+  const double wall_area = m.perimeter * p.thickness;
+  const double pressure = s.mean_interface_force / wall_area;
+  r.set_mean_interface_pressure(pressure);
+  r.set_interface_force(s.mean_interface_force);
+  r.set_kinetic_energy(m.kinetic_energy);
+  r.set_elastic_energy(m.elastic_energy);
+  r.set_energy_ratio(m.elastic_energy > 0.0 ? m.kinetic_energy / m.elastic_energy : nan());
+  // Inertial number I = γ̇ d √(ρ/P): below ~1e-3 the flow is quasi-static.
+  // Constant die speed: dr/dt = r/t, and the true strain rate is (dr/dt)/(1 − r).
+  const double rate = p.time_scaling *
+                      (interface_.time() > 0.0 ? interface_.reduction() / interface_.time() : 0.0) /
+                      std::max(1e-12, 1.0 - interface_.reduction());
+  const double diameter = 2.0 * engine_->minor_semi_axis() * std::sqrt(p.aspect_ratio);
+  r.set_inertial_number(pressure > 0.0
+                            ? rate * diameter * std::sqrt(p.density * p.mass_scaling / pressure)
+                            : nan());
+  r.set_contacts(m.contacts);
+  r.set_wall_contacts(m.wall_contacts);
+  r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));
+  r.set_mean_overlap(m.mean_overlap);
+  r.set_contact_failures(s.contact_failures);
+  r.set_contact_evaluations(s.contact_evaluations);
+  r.set_drag_guard_hits(s.drag_guard_hits);
+  auto* t = r.mutable_timings();
+  t->set_neighbour(s.timings.neighbour);
+  t->set_contact(s.timings.contact);
+  t->set_liquid(s.timings.liquid);
+  t->set_integrate(s.timings.integrate);
+  t->set_total(s.timings.total);
+  r.set_solid_fraction(m.solid_fraction);
+  return r;
+}
+
+}  // namespace mushy::dem

@@ -1,0 +1,36 @@
+#pragma once
+// The DEM side of the contract: turns DemSetup / DemAdvance / SaveState / RestoreState
+// requests into calls on the engine (see proto/mushy/v1/mushy.proto for the call order).
+#include <map>
+#include <memory>
+#include <string>
+
+#include "dem_service/engine/core/engine.h"
+#include "mushy/v1/mushy.pb.h"
+#include "proto/wire/progress.h"
+
+namespace mushy::dem {
+
+class DemService {
+ public:
+  // The server's handler: one request in, one reply out. Throws wire::ServiceError.
+  v1::Envelope handle(const v1::Envelope& request, wire::Progress& progress);
+
+  static EngineParams params_from(const v1::DemSetup& setup);
+  static v1::Frame frame_of(const Particles& p);
+
+ private:
+  v1::Envelope setup(const v1::DemSetup& s, wire::Progress& progress);
+  v1::Envelope advance(const v1::DemAdvance& a, wire::Progress& progress);
+  v1::DemReport report(const IncrementStats& stats) const;
+
+  struct Saved {
+    Engine::State state;
+    v1::InterfaceState interface;
+  };
+  std::unique_ptr<Engine> engine_;
+  v1::InterfaceState interface_;  // where the engine's wall is now
+  std::map<std::string, Saved> saved_;
+};
+
+}  // namespace mushy::dem

@@ -1,0 +1,60 @@
+#pragma once
+// Everything the 2D DEM engine needs, in SI units (the case file's units are converted by the
+// orchestrator; see cases/README.md for the keys and their defaults).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "dem_service/engine/contact/law_registry.h"
+#include "dem_service/engine/core/shape_kernels.h"
+
+namespace mushy::dem {
+
+enum class GrainShape { kEllipse, kDisc };
+enum class LiquidKind { kNone, kDrag };
+enum class PackingMethod { kGrowRelax, kRandomRelax };
+
+struct EngineParams {
+  std::uint64_t seed = 1;
+
+  GrainShape shape = GrainShape::kEllipse;
+  std::uint32_t count = 0;
+  double solid_fraction = 0.0;  // of the cavity area
+  double aspect_ratio = 1.0;    // α
+  double density = 0.0;         // kg/m³
+  double thickness = 1e-3;      // m, plane-strain slice
+
+  PairMethod method = PairMethod::kCommonNormal;
+  GeometryOptions geometry;
+  std::string normal_law = "thesis-half-spring";
+  std::string tangential_law = "coulomb-spring";
+  LawParams laws;
+  double friction = 0.1;
+  double wall_friction = 0.1;
+
+  LiquidKind liquid = LiquidKind::kDrag;
+  double liquid_density = 0.0;
+  double liquid_viscosity = 0.0;
+  double reynolds_limit = 1.0;
+
+  double safety = 0.5;
+  std::optional<double> time_step;  // s; must not exceed the critical step
+  double mass_scaling = 1.0;
+  double time_scaling = 1.0;
+  double neighbour_skin = 0.5;  // fraction of the minor semi-axis
+  double max_overlap = 0.5;     // fraction of the minor semi-axis
+
+  PackingMethod packing = PackingMethod::kGrowRelax;
+  std::uint64_t packing_max_steps = 2'000'000;
+  double packing_force_tolerance = 1e-3;
+  double packing_initial_scale = 0.5;
+  std::uint32_t packing_stages = 10;
+
+  std::uint32_t grid_nx = 4, grid_ny = 4;
+  std::uint32_t crop_samples = 400;
+};
+
+// Throws std::invalid_argument naming the parameter, its value and what is allowed.
+void validate(const EngineParams& p);
+
+}  // namespace mushy::dem

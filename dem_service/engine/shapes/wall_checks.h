@@ -1,0 +1,37 @@
+#pragma once
+// Input checks shared by the wall contacts (ellipse and disc). Internal to shapes/.
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "support/vec2.h"
+
+namespace mushy::dem::internal {
+
+// Unit version of a wall normal; throws when it has no direction.
+inline Vec2 unit_wall_normal(Vec2 n, const char* where) {
+  const double len = norm(n);
+  if (!(len > 0.0) || !std::isfinite(len)) {
+    std::ostringstream msg;
+    msg << where << ": inward_normal must be a finite non-zero vector (got (" << n.x << ", " << n.y
+        << "))";
+    throw std::invalid_argument(msg.str());
+  }
+  return n / len;
+}
+
+// Parameter t of x projected on p0 + t (p1 − p0); checks that n is perpendicular to the segment.
+inline double segment_parameter(Vec2 p0, Vec2 p1, Vec2 unit_n, Vec2 x, const char* where) {
+  const Vec2 t = p1 - p0;
+  const double len2 = norm2(t);
+  if (!(len2 > 0.0) || std::abs(dot(t, unit_n)) > 1e-6 * std::sqrt(len2)) {
+    std::ostringstream msg;
+    msg << where << ": the segment must have distinct end points and inward_normal must be "
+        << "perpendicular to p1 - p0 (got p0 = (" << p0.x << ", " << p0.y << "), p1 = (" << p1.x
+        << ", " << p1.y << "), normal = (" << unit_n.x << ", " << unit_n.y << "))";
+    throw std::invalid_argument(msg.str());
+  }
+  return dot(x - p0, t) / len2;
+}
+
+}  // namespace mushy::dem::internal

@@ -1,0 +1,37 @@
+#pragma once
+// The light analytic FEM backend: the magnet cavity (width w0, height h0) upset between flat
+// dies at constant volume in plane strain, optionally barrelled. It reports the interface the
+// way a real FEM would: node positions per increment, moving with the material.
+//
+// At reduction r the height is h = h0 (1 − r), q = h0/h; a reference point (X, Y) maps to
+//   y = Y / q,   x = X λ (1 + c (1 − s²)),   s = 2Y/h0 − 1,
+// with the bulge c = β (q − 1) (β = fem.barrelling) and λ = q / (1 + 2c/3), which keeps the
+// cavity's area w0 h0 exactly (∫ width dy = w0 λ h (1 + 2c/3)). β = 0 is homogeneous upsetting.
+// There is no material model: magnet pressure and die load are left unset.
+#include "fem_service/fem_backend.h"
+#include "support/vec2.h"
+
+namespace mushy::fem {
+
+class KinematicBackend final : public FemBackend {
+ public:
+  std::string name() const override { return "kinematic"; }
+  std::vector<std::string> capabilities() const override {
+    return {"plane-strain", "save-restore", "barrelling"};
+  }
+  v1::InterfaceState setup(const v1::FemSetup& setup) override;
+  v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) override;
+  std::unique_ptr<State> save() const override;
+  void restore(const State& state) override;
+
+  // The interface at reduction r (exposed for tests).
+  v1::InterfaceState state_at(std::uint32_t increment, double reduction) const;
+
+ private:
+  struct Saved;
+  v1::FemSetup setup_;
+  std::vector<Vec2> reference_;  // nodes of the undeformed cavity, counter-clockwise
+  std::uint32_t increment_ = 0;
+};
+
+}  // namespace mushy::fem

@@ -1,0 +1,103 @@
+#include "fem_service/fem_service.h"
+
+#include <iostream>
+
+#include "proto/wire/errors.h"
+#include "proto/wire/server.h"
+#include "proto/wire/service_args.h"
+
+namespace mushy::fem {
+
+using wire::ServiceError;
+
+v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& progress) {
+  v1::Envelope reply;
+  switch (request.payload_case()) {
+    case v1::Envelope::kFemSetup: {
+      if (set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "fem_setup was already served");
+      const auto& s = request.fem_setup();
+      if (!s.backend().empty() && s.backend() != backend_->name())
+        throw ServiceError(v1::ERROR_CODE_INVALID_SETUP,
+                           "the case asks for FEM backend '" + s.backend() +
+                               "' but this service runs '" + backend_->name() + "'");
+      try {
+        *reply.mutable_setup_reply()->mutable_interface() = backend_->setup(s);
+      } catch (const std::invalid_argument& e) {
+        throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
+      }
+      set_up_ = true;
+      return reply;
+    }
+    case v1::Envelope::kFemAdvance: {
+      if (!set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "fem_advance before fem_setup");
+      const auto& a = request.fem_advance();
+      if (a.increment() != increment_ + 1)
+        throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                           "fem_advance for increment " + std::to_string(a.increment()) +
+                               ", expected " + std::to_string(increment_ + 1));
+      try {
+        *reply.mutable_interface_state() = backend_->advance(a, progress);
+      } catch (const std::invalid_argument& e) {
+        throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+      } catch (const std::runtime_error& e) {
+        throw ServiceError(v1::ERROR_CODE_NUMERICAL,
+                           "increment " + std::to_string(a.increment()) + ": " + e.what());
+      }
+      increment_ = a.increment();
+      return reply;
+    }
+    case v1::Envelope::kSaveState: {
+      if (!set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before fem_setup");
+      saved_[request.save_state().tag()] = {backend_->save(), increment_};
+      reply.mutable_state_ack()->set_tag(request.save_state().tag());
+      reply.mutable_state_ack()->set_increment(increment_);
+      return reply;
+    }
+    case v1::Envelope::kRestoreState: {
+      const auto it = saved_.find(request.restore_state().tag());
+      if (it == saved_.end())
+        throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE,
+                           "no saved state '" + request.restore_state().tag() + "'");
+      backend_->restore(*it->second.state);
+      increment_ = it->second.increment;
+      reply.mutable_state_ack()->set_tag(it->first);
+      reply.mutable_state_ack()->set_increment(increment_);
+      return reply;
+    }
+    default:
+      throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                         "fem_service does not serve this request; it serves fem_setup, "
+                         "fem_advance, save_state, restore_state");
+  }
+}
+
+int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend) {
+  const std::string program = "fem_" + backend->name();
+  wire::ServiceArgs args;
+  try {
+    args = wire::parse_service_args(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 2;
+  }
+  if (args.help) {
+    std::cout << wire::service_usage(program);
+    return 0;
+  }
+  try {
+    wire::Server server(
+        args.bind, {v1::ROLE_FEM, backend->name(), backend->capabilities(), "fem_service", ""},
+        args.server_options());
+    server.announce();
+    FemService service(std::move(backend));
+    server.serve([&](const v1::Envelope& req, wire::Progress& progress) {
+      return service.handle(req, progress);
+    });
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace mushy::fem

@@ -1,0 +1,32 @@
+#pragma once
+// The FEM side of the contract around any FemBackend: request checks, increment order,
+// save/restore by tag, and the error codes of mushy.v1.
+#include <map>
+#include <memory>
+#include <string>
+
+#include "fem_service/fem_backend.h"
+
+namespace mushy::fem {
+
+class FemService {
+ public:
+  explicit FemService(std::unique_ptr<FemBackend> backend) : backend_(std::move(backend)) {}
+  v1::Envelope handle(const v1::Envelope& request, wire::Progress& progress);
+  const FemBackend& backend() const { return *backend_; }
+
+ private:
+  std::unique_ptr<FemBackend> backend_;
+  bool set_up_ = false;
+  std::uint32_t increment_ = 0;
+  struct Saved {
+    std::unique_ptr<FemBackend::State> state;
+    std::uint32_t increment;
+  };
+  std::map<std::string, Saved> saved_;
+};
+
+// The body of every fem_<backend> executable's main().
+int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend);
+
+}  // namespace mushy::fem

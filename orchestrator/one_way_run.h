@@ -1,0 +1,49 @@
+#pragma once
+// A one-way coupled run (the thesis's method): each FEM increment's interface drives the DEM.
+//
+//   run():  start_services → set_up → for each increment { fem advance → dem advance → record }
+//           → finish (status, XDMF, plots, summary)
+//
+// Everything is flushed to results.h5 after each increment, so a failure (a service dies, a
+// numerical error) ends the run with a message naming the service and the increment, and with
+// every finished increment on disk and plotted.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "orchestrator/progress_line.h"
+#include "orchestrator/results/results.h"
+#include "orchestrator/service_handle.h"
+#include "orchestrator/setup/case_setup.h"
+#include "support/case.h"
+
+namespace mushy::orchestrator {
+
+class OneWayRun {
+ public:
+  OneWayRun(const Case& c, RunSettings settings);
+  // 0 on success; 1 when the run failed (the message has been printed and stored).
+  int run();
+  const std::filesystem::path& directory() const { return dir_; }
+
+ private:
+  void start_services();
+  void set_up();
+  void stroke();
+  void finish(const std::string& status);
+  bool wants_frame(std::uint32_t increment) const;
+
+  const Case& case_;
+  RunSettings settings_;
+  std::filesystem::path dir_;
+  ProgressLine progress_;
+  std::unique_ptr<ServiceHandle> fem_, dem_;
+  std::unique_ptr<results::ResultsWriter> writer_;
+  std::string stage_ = "starting the services";
+  std::uint32_t increment_ = 0;
+  bool set_up_ = false;
+  double transport_ = 0.0, dem_wall_ = 0.0, total_wall_ = 0.0;
+};
+
+}  // namespace mushy::orchestrator

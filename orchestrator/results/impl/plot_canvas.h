@@ -1,0 +1,93 @@
+// A minimal 2D plotting surface over cairo: one axes box with ticks, numbers, labels, a title,
+// line series, markers and a legend. Private to mushy_results.
+#pragma once
+
+#include <cairo.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "orchestrator/results/colormap.h"
+
+namespace mushy::results::internal {
+
+inline constexpr int kPlotWidth = 900;
+inline constexpr int kPlotHeight = 700;
+
+struct Range {
+  double lo = 0, hi = 1;
+};
+
+// Ticks at 1, 2 or 5 × 10^k inside [lo, hi], about `target` of them.
+std::vector<double> nice_ticks(double lo, double hi, int target);
+// The finite values' range widened by pad × span on each side (a unit range if none is finite).
+Range data_range(const std::vector<double>& values, double pad);
+
+class PlotCanvas {
+ public:
+  struct Margins {
+    double left = 90, right = 40, top = 60, bottom = 75;
+  };
+  PlotCanvas(int width, int height, Margins margins);
+  ~PlotCanvas();
+  PlotCanvas(PlotCanvas&& other) noexcept;
+  PlotCanvas& operator=(PlotCanvas&&) = delete;
+  PlotCanvas(const PlotCanvas&) = delete;
+  PlotCanvas& operator=(const PlotCanvas&) = delete;
+
+  cairo_t* cr() const { return cr_; }
+  void set_range(Range x, Range y);
+  // Widens the narrower range so one data unit has the same length on both axes.
+  void set_range_equal_aspect(Range x, Range y);
+  Range x_range() const { return x_; }
+  Range y_range() const { return y_; }
+
+  // Data to pixel coordinates (pixel y grows downwards).
+  double px(double x) const;
+  double py(double y) const;
+  double left() const { return m_.left; }
+  double right() const { return width_ - m_.right; }
+  double top() const { return m_.top; }
+  double bottom() const { return height_ - m_.bottom; }
+
+  // Frame, ticks, numbers, labels and title; with `grid`, light grid lines at the ticks (draw
+  // the axes first then, so the data lies over the grid).
+  void draw_axes(const std::string& title, const std::string& x_label, const std::string& y_label,
+                 bool grid);
+  void clip_to_area();
+  void reset_clip();
+  // NaN values break the line.
+  void polyline(const std::vector<double>& x, const std::vector<double>& y, Rgb colour,
+                double width, bool dashed);
+  void markers(const std::vector<double>& x, const std::vector<double>& y, Rgb colour,
+               double radius);
+  void horizontal_line(double y, Rgb colour, double width, bool dashed);
+
+  struct LegendEntry {
+    std::string label;
+    Rgb colour;
+    bool dashed = false;
+    bool marker = false;
+  };
+  // A boxed legend in the top-left (or bottom-right) corner of the axes.
+  void legend(const std::vector<LegendEntry>& entries, bool bottom_right);
+
+  enum class Align { kLeft, kCenter, kRight };
+  void text(double x, double y, const std::string& s, double size, Align align, bool bold = false);
+  void write_png(const std::filesystem::path& path) const;
+
+ private:
+  int width_, height_;
+  Margins m_;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
+  Range x_, y_;
+};
+
+void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0);
+void set_dashed(cairo_t* cr, bool dashed);
+// Tick label with as many decimals as the tick step needs.
+std::string tick_label(double value, double step);
+
+}  // namespace mushy::results::internal

@@ -1,0 +1,136 @@
+#include "orchestrator/results/impl/results_file.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mushy::results::internal {
+
+ResultsFile::ResultsFile(const std::filesystem::path& h5)
+    : path_(h5), file_(open_file_readonly(h5)) {
+  if (!exists(id(), "metrics/increment")) {
+    throw std::runtime_error(h5.string() +
+                             " is not a mushy results file with a setup (no /metrics/increment)");
+  }
+  rows_ = dataset_dims(id(), "metrics/increment").at(0);
+}
+
+std::string ResultsFile::attribute(const std::string& name) const {
+  if (!has_attribute(id(), name)) return "";
+  Handle attr(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  Handle type(H5Aget_type(attr.get()), H5Tclose, "type of attribute " + name);
+  if (H5Tget_class(type.get()) == H5T_STRING) return read_string_attribute(id(), name);
+  const double v = read_double_attribute(id(), name);
+  char buf[64];
+  if (H5Tget_class(type.get()) == H5T_INTEGER) {
+    std::snprintf(buf, sizeof buf, "%llu", static_cast<unsigned long long>(v));
+  } else {
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+  }
+  return buf;
+}
+
+double ResultsFile::number_attribute(const std::string& object, const std::string& name) const {
+  if (!exists(id(), object)) return std::nan("");
+  Handle obj(H5Oopen(id(), object.c_str(), H5P_DEFAULT), H5Oclose, "open " + object);
+  if (!has_attribute(obj.get(), name)) return std::nan("");
+  return read_double_attribute(obj.get(), name);
+}
+
+std::vector<double> ResultsFile::metric(const std::string& name) const {
+  const std::string path = "metrics/" + name;
+  if (!exists(id(), path)) return {};
+  auto v = read_doubles(id(), path);
+  v.resize(std::min(v.size(), rows_), std::nan(""));
+  return v;
+}
+
+std::vector<std::string> ResultsFile::frame_names() const {
+  std::vector<std::string> names;
+  if (!exists(id(), "frames")) return names;
+  Handle g = open_group(id(), "frames");
+  H5G_info_t info;
+  check(H5Gget_info(g.get(), &info), "list /frames");
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    check(static_cast<herr_t>(len < 0 ? -1 : 0), "name in /frames");
+    std::string name(static_cast<size_t>(len), '\0');
+    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
+    names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+FrameData ResultsFile::frame(const std::string& name) const {
+  FrameData f;
+  f.name = name;
+  Handle g = open_group(id(), "frames/" + name);
+  f.reduction = read_double_attribute(g.get(), "reduction");
+  f.increment = static_cast<uint64_t>(read_double_attribute(g.get(), "increment"));
+  std::vector<hsize_t> dims;
+  f.position = read_doubles(g.get(), "position", &dims);
+  f.count = dims.empty() ? 0 : dims[0];
+  f.angle = read_doubles(g.get(), "angle");
+  f.semi_axes = read_doubles(g.get(), "semi_axes");
+  f.sin_phi = read_doubles(g.get(), "sin_phi");
+  f.interface = read_doubles(g.get(), "interface");
+  if (f.angle.size() != f.count || f.semi_axes.size() != 2 * f.count ||
+      f.sin_phi.size() != f.count) {
+    throw std::runtime_error(path_.string() + ": /frames/" + name +
+                             " has datasets of inconsistent lengths");
+  }
+  return f;
+}
+
+std::optional<Distribution> ResultsFile::final_distribution() const {
+  if (!exists(id(), "distribution/alignment")) return std::nullopt;
+  Distribution d;
+  Handle g = open_group(id(), "distribution");
+  d.nx = static_cast<uint32_t>(read_double_attribute(g.get(), "nx"));
+  d.ny = static_cast<uint32_t>(read_double_attribute(g.get(), "ny"));
+  std::vector<hsize_t> dims;
+  const auto alignment = read_doubles(g.get(), "alignment", &dims);
+  const auto count = read_doubles(g.get(), "count");
+  const auto bounds = read_doubles(g.get(), "bounds");
+  const size_t cells = size_t{d.nx} * d.ny;
+  // Row j belongs to metrics row j + 1; only rows complete in /metrics count.
+  const size_t rows = std::min<size_t>(dims.at(0), rows_ > 0 ? rows_ - 1 : 0);
+  for (size_t j = rows; j-- > 0;) {
+    const auto first = alignment.begin() + static_cast<std::ptrdiff_t>(j * cells);
+    if (std::none_of(first, first + static_cast<std::ptrdiff_t>(cells),
+                     [](double v) { return std::isfinite(v); })) {
+      continue;
+    }
+    d.alignment.assign(first, first + static_cast<std::ptrdiff_t>(cells));
+    d.count.assign(count.begin() + static_cast<std::ptrdiff_t>(j * cells),
+                   count.begin() + static_cast<std::ptrdiff_t>((j + 1) * cells));
+    d.x0 = bounds[4 * j];
+    d.y0 = bounds[4 * j + 1];
+    d.x1 = bounds[4 * j + 2];
+    d.y1 = bounds[4 * j + 3];
+    return d;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::array<double, 4>> ResultsFile::crop_rectangle(uint64_t increment) const {
+  if (!exists(id(), "crop/rectangle")) return std::nullopt;
+  const auto inc = metric("increment");
+  const auto rect = read_doubles(id(), "crop/rectangle");
+  for (size_t i = 1; i < inc.size(); ++i) {
+    if (inc[i] != static_cast<double>(increment)) continue;
+    const size_t j = i - 1;  // crop rows start at the first increment
+    if (4 * j + 3 >= rect.size()) return std::nullopt;
+    std::array<double, 4> r{rect[4 * j], rect[4 * j + 1], rect[4 * j + 2], rect[4 * j + 3]};
+    if (std::all_of(r.begin(), r.end(), [](double v) { return std::isfinite(v); })) return r;
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace mushy::results::internal

@@ -1,0 +1,61 @@
+// Read side of the results file, shared by write_xdmf, write_plots and write_summary.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "orchestrator/results/impl/h5.h"
+
+namespace mushy::results::internal {
+
+struct FrameData {
+  std::string name;  // "frame_0000"
+  double reduction = 0;
+  uint64_t increment = 0;
+  size_t count = 0;
+  std::vector<double> position, angle, semi_axes, sin_phi;  // [n,2], [n], [n,2], [n]
+  std::vector<double> interface;                            // [m,2]
+  size_t interface_nodes() const { return interface.size() / 2; }
+};
+
+struct Distribution {
+  uint32_t nx = 0, ny = 0;
+  std::vector<double> alignment;  // row-major [ny][nx], row 0 at the bottom
+  std::vector<double> count;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+class ResultsFile {
+ public:
+  explicit ResultsFile(const std::filesystem::path& h5);
+
+  const std::filesystem::path& path() const { return path_; }
+  hid_t id() const { return file_.get(); }
+  // Root attribute as text ("" when absent); numbers are formatted.
+  std::string attribute(const std::string& name) const;
+  double number_attribute(const std::string& object, const std::string& name) const;
+
+  // Rows complete in every series (the length of /metrics/increment).
+  size_t rows() const { return rows_; }
+  // A /metrics series cut to rows(); empty if the file has no such series.
+  std::vector<double> metric(const std::string& name) const;
+
+  std::vector<std::string> frame_names() const;  // sorted
+  FrameData frame(const std::string& name) const;
+
+  // The distribution of the last complete increment that has one.
+  std::optional<Distribution> final_distribution() const;
+  // The crop rectangle x0, y0, x1, y1 at an increment, if recorded and finite.
+  std::optional<std::array<double, 4>> crop_rectangle(uint64_t increment) const;
+
+ private:
+  std::filesystem::path path_;
+  Handle file_;
+  size_t rows_ = 0;
+};
+
+}  // namespace mushy::results::internal

@@ -1,0 +1,139 @@
+#include "orchestrator/results/plots.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <set>
+
+#include "orchestrator/results/impl/plot_canvas.h"
+#include "orchestrator/results/impl/results_file.h"
+#include "orchestrator/results/impl/snapshot.h"
+
+namespace mushy::results {
+
+using internal::PlotCanvas;
+using internal::ResultsFile;
+
+namespace {
+
+constexpr Rgb kBlue{0.12, 0.35, 0.70};
+constexpr Rgb kOrange{0.90, 0.45, 0.05};
+constexpr Rgb kGrey{0.45, 0.45, 0.45};
+
+std::vector<double> scaled(std::vector<double> v, double factor) {
+  for (double& x : v) x *= factor;
+  return v;
+}
+
+bool any_finite(const std::vector<double>& v) {
+  for (double x : v) {
+    if (std::isfinite(x)) return true;
+  }
+  return false;
+}
+
+internal::Range reduction_range(const std::vector<double>& percent) {
+  double hi = 0;
+  for (double x : percent) {
+    if (std::isfinite(x)) hi = std::max(hi, x);
+  }
+  // A little room on the right so the last marker is not cut by the frame.
+  return {0, hi > 0 ? 1.02 * hi : 1};
+}
+
+std::string run_label(const ResultsFile& f) {
+  const std::string name = f.attribute("run_name");
+  return name.empty() ? "" : " (" + name + ")";
+}
+
+std::filesystem::path alignment_plot(const ResultsFile& f, const std::filesystem::path& dir) {
+  const auto r = scaled(f.metric("reduction"), 100.0);
+  const auto a = f.metric("alignment");
+  const auto ac = f.metric("alignment_cropped");
+  const double random = 2.0 / std::numbers::pi;  // [4.26]
+  std::vector<double> all = a;
+  all.insert(all.end(), ac.begin(), ac.end());
+  all.push_back(random);
+
+  PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
+  c.set_range(reduction_range(r), internal::data_range(all, 0.08));
+  c.draw_axes("Grain alignment against reduction" + run_label(f), "reduction in height (%)",
+              "degree of alignment A", true);
+  c.clip_to_area();
+  c.horizontal_line(random, kGrey, 1.5, true);
+  c.polyline(r, a, kBlue, 2.2, false);
+  c.markers(r, a, kBlue, 3.5);
+  std::vector<PlotCanvas::LegendEntry> legend{{"A, all grains [2.8]", kBlue, false, true}};
+  if (any_finite(ac)) {
+    c.polyline(r, ac, kOrange, 2.2, false);
+    c.markers(r, ac, kOrange, 3.5);
+    legend.push_back({"A, cropped rectangle [3.3]", kOrange, false, true});
+  }
+  legend.push_back({"2/\u03c0, random orientation", kGrey, true, false});
+  c.reset_clip();
+  c.legend(legend, false);
+  const auto path = dir / "alignment.png";
+  c.write_png(path);
+  return path;
+}
+
+std::optional<std::filesystem::path> pressure_plot(const ResultsFile& f,
+                                                   const std::filesystem::path& dir) {
+  const auto r = scaled(f.metric("reduction"), 100.0);
+  const auto pm = scaled(f.metric("magnet_pressure"), 1e-6);
+  const auto pi = scaled(f.metric("mean_interface_pressure"), 1e-6);
+  if (!any_finite(pm) && !any_finite(pi)) return std::nullopt;
+  std::vector<double> all = pm;
+  all.insert(all.end(), pi.begin(), pi.end());
+  all.push_back(0.0);
+
+  PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
+  c.set_range(reduction_range(r), internal::data_range(all, 0.08));
+  c.draw_axes("Magnet pressure against reduction" + run_label(f), "reduction in height (%)",
+              "pressure (MPa)", true);
+  c.clip_to_area();
+  std::vector<PlotCanvas::LegendEntry> legend;
+  if (any_finite(pm)) {
+    c.polyline(r, pm, kBlue, 2.2, false);
+    c.markers(r, pm, kBlue, 3.5);
+    legend.push_back({"magnet pressure, FEM (-\u03bb of [2.7])", kBlue, false, true});
+  }
+  if (any_finite(pi)) {
+    c.polyline(r, pi, kOrange, 2.2, false);
+    c.markers(r, pi, kOrange, 3.5);
+    legend.push_back({"mean interface pressure, DEM", kOrange, false, true});
+  }
+  c.reset_clip();
+  c.legend(legend, false);
+  const auto path = dir / "pressure.png";
+  c.write_png(path);
+  return path;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
+                                               const std::filesystem::path& out_dir) {
+  const ResultsFile f(h5);
+  std::filesystem::create_directories(out_dir);
+  std::vector<std::filesystem::path> written{alignment_plot(f, out_dir)};
+  if (auto p = pressure_plot(f, out_dir)) written.push_back(*p);
+
+  std::set<std::string> used;
+  for (const auto& name : f.frame_names()) {
+    const auto frame = f.frame(name);
+    char stem[48];
+    std::snprintf(stem, sizeof stem, "snapshot_%03ld", std::lround(100.0 * frame.reduction));
+    std::string file = std::string(stem) + ".png";
+    for (int k = 1; used.count(file) > 0; ++k)
+      file = std::string(stem) + "_" + std::to_string(k) + ".png";
+    used.insert(file);
+    auto canvas = internal::snapshot_canvas(frame);
+    internal::render_snapshot(canvas, frame, f.crop_rectangle(frame.increment));
+    canvas.write_png(out_dir / file);
+    written.push_back(out_dir / file);
+  }
+  return written;
+}
+
+}  // namespace mushy::results

@@ -1,0 +1,454 @@
+#include "orchestrator/results/results_writer.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <exception>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "orchestrator/results/impl/h5.h"
+#include "orchestrator/results/impl/metrics.h"
+
+namespace mushy::results {
+
+using internal::AppendableDataset;
+using internal::Handle;
+using internal::kNaN;
+using internal::MetricRow;
+
+namespace {
+
+constexpr uint32_t kLayoutVersion = 1;
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+double optional_value(bool has, double value) {
+  return has ? value : kNaN;
+}
+
+// Checks the interface's coordinates are 2D and returns the node count.
+size_t interface_nodes(const mushy::v1::InterfaceState& iface, const std::string& where) {
+  if (iface.dimension_nodes() != 0 && iface.dimension_nodes() != 2) {
+    throw std::invalid_argument(where + ": InterfaceState.dimension_nodes is " +
+                                std::to_string(iface.dimension_nodes()) +
+                                "; only 2 coordinates per node are stored");
+  }
+  if (iface.coords_size() % 2 != 0) {
+    throw std::invalid_argument(where + ": InterfaceState.coords has " +
+                                std::to_string(iface.coords_size()) +
+                                " values; expected x, y pairs");
+  }
+  return static_cast<size_t>(iface.coords_size()) / 2;
+}
+
+// A repeated field holding `per` values per grain: its size must be count × per, or 0 (absent,
+// stored as NaN).
+std::vector<double> per_grain(const google::protobuf::RepeatedField<double>& field, size_t count,
+                              size_t per, const char* name) {
+  if (field.empty()) return std::vector<double>(count * per, kNaN);
+  if (static_cast<size_t>(field.size()) != count * per) {
+    throw std::invalid_argument("Frame." + std::string(name) + " has " +
+                                std::to_string(field.size()) + " values; expected " +
+                                std::to_string(count * per) + " (" + std::to_string(per) +
+                                " per grain, count " + std::to_string(count) + ") or none");
+  }
+  return {field.begin(), field.end()};
+}
+
+}  // namespace
+
+struct ResultsWriter::Impl {
+  Handle file;
+  Handle metrics_group;
+  std::vector<AppendableDataset> metrics;  // in the order of kMetricColumns
+  std::optional<AppendableDataset> coords;
+  size_t nodes = 0;
+  std::vector<uint32_t> segments;
+  std::optional<AppendableDataset> dist_alignment, dist_count, dist_bounds;
+  uint32_t grid_nx = 0, grid_ny = 0;
+  std::optional<AppendableDataset> crop;
+  bool setup_done = false;
+  int64_t last_increment = -1;
+  int64_t last_frame_increment = -1;
+  uint32_t frames = 0;
+  uint64_t increments = 0;
+  std::string status;
+  int uncaught_at_construction = 0;
+
+  void append_metrics(const MetricRow& row) {
+    for (size_t i = 0; i < internal::kMetricColumns.size(); ++i) {
+      const double v = row.*(internal::kMetricColumns[i].field);
+      metrics[i].append(&v);
+    }
+  }
+
+  void append_coords(const mushy::v1::InterfaceState& iface) {
+    if (coords) coords->append(iface.coords().data());
+  }
+
+  void write_frame(const mushy::v1::Frame& frame, const mushy::v1::InterfaceState& iface,
+                   double reduction);
+};
+
+ResultsWriter::ResultsWriter(const std::filesystem::path& h5, const RunInfo& info)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.uncaught_at_construction = std::uncaught_exceptions();
+  if (h5.has_parent_path() && !std::filesystem::exists(h5.parent_path())) {
+    throw std::invalid_argument("results: directory " + h5.parent_path().string() +
+                                " does not exist");
+  }
+  m.file = internal::create_file(h5);
+  const hid_t root = m.file.get();
+  internal::write_attribute(root, "format", std::string("mushy-results"));
+  internal::write_attribute(root, "layout_version", kLayoutVersion);
+  internal::write_attribute(root, "run_name", info.run_name);
+  internal::write_attribute(root, "mode", info.mode);
+  internal::write_attribute(root, "fem_backend", info.fem_backend);
+  internal::write_attribute(root, "dem_backend", info.dem_backend);
+  internal::write_attribute(root, "seed", info.seed);
+  internal::write_attribute(root, "software_version", info.software_version);
+  internal::write_attribute(root, "created", utc_now_iso8601());
+  internal::write_attribute(root, "increments", uint64_t{0});
+  m.status = "running";
+  internal::write_attribute(root, "status", m.status);
+  internal::write_string(root, "case", info.case_text);
+  internal::write_string(root, "case_resolved", info.resolved_case);
+  internal::write_strings(root, "overrides", info.overrides);
+  internal::flush(root);
+}
+
+ResultsWriter::~ResultsWriter() {
+  if (!impl_ || !impl_->file.valid()) return;
+  try {
+    if (impl_->status == "running" &&
+        std::uncaught_exceptions() > impl_->uncaught_at_construction) {
+      set_status("failed: results writer destroyed while an exception was propagating");
+    }
+  } catch (...) {
+    // A destructor must not throw; the file keeps "running", which also reads as unfinished.
+  }
+}
+
+ResultsWriter::ResultsWriter(ResultsWriter&&) noexcept = default;
+ResultsWriter& ResultsWriter::operator=(ResultsWriter&&) noexcept = default;
+
+void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
+                                const mushy::v1::SetupReply& dem) {
+  Impl& m = *impl_;
+  if (m.setup_done) throw std::logic_error("ResultsWriter::write_setup called twice");
+  const hid_t root = m.file.get();
+
+  // Interface: row 0 of the history; segments fixed for the run.
+  const auto& iface = fem.interface();
+  m.nodes = interface_nodes(iface, "write_setup (FEM interface)");
+  m.segments.assign(iface.segments().begin(), iface.segments().end());
+  if (m.segments.size() % 2 != 0) {
+    throw std::invalid_argument("write_setup: InterfaceState.segments has an odd count (" +
+                                std::to_string(m.segments.size()) + "); expected index pairs");
+  }
+  for (uint32_t s : m.segments) {
+    if (s >= m.nodes) {
+      throw std::invalid_argument("write_setup: segment node index " + std::to_string(s) +
+                                  " out of range (the interface has " + std::to_string(m.nodes) +
+                                  " nodes)");
+    }
+  }
+  if (m.nodes > 0) {
+    Handle g = internal::create_group(root, "interface");
+    const hsize_t chunk = std::max<hsize_t>(1, 4096 / m.nodes);
+    m.coords.emplace(g.get(), "coords", std::vector<hsize_t>{m.nodes, 2}, H5T_IEEE_F64LE,
+                     H5T_NATIVE_DOUBLE, chunk);
+    internal::write_attribute(m.coords->id(), "unit", std::string("m"));
+    internal::write_uint32(g.get(), "segments", {m.segments.size() / 2, 2}, m.segments.data());
+  }
+
+  // Packing report.
+  const auto& p = dem.packing();
+  Handle setup = internal::create_group(root, "setup");
+  internal::write_attribute(setup.get(), "grain_count", uint64_t{dem.frame().count()});
+  {
+    Handle g = internal::create_group(setup.get(), "packing");
+    const hid_t id = g.get();
+    internal::write_attribute(id, "steps", uint64_t{p.steps()});
+    internal::write_attribute(id, "wall_time", p.wall_time());
+    internal::write_attribute(id, "max_overlap", p.max_overlap());
+    internal::write_attribute(id, "mean_overlap", p.mean_overlap());
+    internal::write_attribute(id, "residual_force", p.residual_force());
+    internal::write_attribute(id, "solid_fraction", p.solid_fraction());
+    internal::write_attribute(id, "alignment", p.alignment());
+    internal::write_attribute(id, "converged", p.converged());
+    internal::write_attribute(id, "grain_minor_semi_axis", p.grain_minor_semi_axis());
+    internal::write_attribute(id, "time_step", p.time_step());
+    internal::write_attribute(id, "critical_time_step", p.critical_time_step());
+  }
+
+  // Metric series, row 0: what the packed state tells; the rest is NaN.
+  m.metrics_group = internal::create_group(root, "metrics");
+  for (const auto& col : internal::kMetricColumns) {
+    m.metrics.emplace_back(m.metrics_group.get(), col.name, std::vector<hsize_t>{}, H5T_IEEE_F64LE,
+                           H5T_NATIVE_DOUBLE, 256);
+    internal::write_attribute(m.metrics.back().id(), "unit", std::string(col.unit));
+  }
+  MetricRow row;
+  row.increment = 0;
+  row.time = iface.time();
+  row.reduction = iface.reduction();
+  row.alignment = p.alignment();  // [2.8] at 0 %
+  row.magnet_pressure = optional_value(iface.has_magnet_pressure(), iface.magnet_pressure());
+  row.die_load = optional_value(iface.has_die_load(), iface.die_load());
+  if (m.nodes > 0) {
+    row.magnet_volume = iface.magnet_volume();
+    row.upper_die = iface.upper_die();
+    row.lower_die = iface.lower_die();
+    row.mesh_quality = iface.mesh_quality();
+  }
+  row.max_overlap = p.max_overlap();
+  row.mean_overlap = p.mean_overlap();
+  row.dem_steps = static_cast<double>(p.steps());
+  row.dem_time_step = p.time_step();
+  row.solid_fraction = p.solid_fraction();
+  m.append_coords(iface);
+  m.append_metrics(row);
+
+  m.setup_done = true;
+  m.last_increment = 0;
+  internal::flush(root);
+
+  if (dem.frame().count() > 0) {
+    mushy::v1::InterfaceState at_zero = iface;
+    at_zero.set_increment(0);
+    m.write_frame(dem.frame(), at_zero, iface.reduction());
+  }
+}
+
+void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
+                                     const mushy::v1::DemReport& report, const IncrementTimes& t) {
+  Impl& m = *impl_;
+  if (!m.setup_done) {
+    throw std::logic_error("ResultsWriter::append_increment called before write_setup");
+  }
+  const int64_t k = iface.increment();
+  if (report.increment() != iface.increment()) {
+    throw std::invalid_argument(
+        "append_increment: the DEM report is for increment " + std::to_string(report.increment()) +
+        " but the interface for increment " + std::to_string(iface.increment()));
+  }
+  if (k <= m.last_increment) {
+    throw std::invalid_argument("append_increment: increment " + std::to_string(k) +
+                                " does not follow increment " + std::to_string(m.last_increment) +
+                                " (must increase)");
+  }
+  const size_t nodes = interface_nodes(iface, "append_increment");
+  if (nodes != m.nodes) {
+    throw std::invalid_argument("append_increment: the interface has " + std::to_string(nodes) +
+                                " nodes at increment " + std::to_string(k) + "; it had " +
+                                std::to_string(m.nodes) +
+                                " at setup (the stored history needs a fixed node count)");
+  }
+  if (!iface.segments().empty() && !std::equal(iface.segments().begin(), iface.segments().end(),
+                                               m.segments.begin(), m.segments.end())) {
+    throw std::invalid_argument("append_increment: the interface segments changed at increment " +
+                                std::to_string(k) + "; they must stay those of the setup");
+  }
+  if (!report.crop_rectangle().empty() && report.crop_rectangle_size() != 4) {
+    throw std::invalid_argument("append_increment: DemReport.crop_rectangle has " +
+                                std::to_string(report.crop_rectangle_size()) +
+                                " values; expected x0, y0, x1, y1 or none");
+  }
+  const auto& d = report.distribution();
+  const size_t cells = size_t{d.nx()} * d.ny();
+  if (cells > 0 && (static_cast<size_t>(d.alignment_size()) != cells ||
+                    static_cast<size_t>(d.count_size()) != cells)) {
+    throw std::invalid_argument("append_increment: Distribution is " + std::to_string(d.nx()) +
+                                " x " + std::to_string(d.ny()) + " but has " +
+                                std::to_string(d.alignment_size()) + " alignment and " +
+                                std::to_string(d.count_size()) + " count values");
+  }
+  if (m.dist_alignment && cells > 0 && (d.nx() != m.grid_nx || d.ny() != m.grid_ny)) {
+    throw std::invalid_argument("append_increment: the distribution grid changed from " +
+                                std::to_string(m.grid_nx) + " x " + std::to_string(m.grid_ny) +
+                                " to " + std::to_string(d.nx()) + " x " + std::to_string(d.ny()));
+  }
+
+  // Distribution: created at the first non-empty grid, back-filling earlier increments.
+  const hid_t root = m.file.get();
+  if (!m.dist_alignment && cells > 0) {
+    m.grid_nx = d.nx();
+    m.grid_ny = d.ny();
+    Handle g = internal::create_group(root, "distribution");
+    internal::write_attribute(g.get(), "nx", m.grid_nx);
+    internal::write_attribute(g.get(), "ny", m.grid_ny);
+    const std::vector<hsize_t> grid{m.grid_ny, m.grid_nx};
+    m.dist_alignment.emplace(g.get(), "alignment", grid, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 16);
+    m.dist_count.emplace(g.get(), "count", grid, H5T_STD_U32LE, H5T_NATIVE_UINT32, 16);
+    m.dist_bounds.emplace(g.get(), "bounds", std::vector<hsize_t>{4}, H5T_IEEE_F64LE,
+                          H5T_NATIVE_DOUBLE, 64);
+    internal::write_attribute(m.dist_bounds->id(), "unit", std::string("m"));
+    const std::vector<double> nan_grid(cells, kNaN), nan_bounds(4, kNaN);
+    const std::vector<uint32_t> zero_grid(cells, 0);
+    for (uint64_t i = 0; i < m.increments; ++i) {
+      m.dist_alignment->append(nan_grid.data());
+      m.dist_count->append(zero_grid.data());
+      m.dist_bounds->append(nan_bounds.data());
+    }
+  }
+  if (m.dist_alignment) {
+    if (cells > 0) {
+      m.dist_alignment->append(d.alignment().data());
+      m.dist_count->append(d.count().data());
+      const double bounds[4] = {d.x0(), d.y0(), d.x1(), d.y1()};
+      m.dist_bounds->append(bounds);
+    } else {
+      const std::vector<double> nan_grid(m.dist_alignment->row_size(), kNaN), nan_bounds(4, kNaN);
+      const std::vector<uint32_t> zero_grid(m.dist_alignment->row_size(), 0);
+      m.dist_alignment->append(nan_grid.data());
+      m.dist_count->append(zero_grid.data());
+      m.dist_bounds->append(nan_bounds.data());
+    }
+  }
+
+  if (!m.crop) {
+    Handle g = internal::create_group(root, "crop");
+    m.crop.emplace(g.get(), "rectangle", std::vector<hsize_t>{4}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                   64);
+    internal::write_attribute(m.crop->id(), "unit", std::string("m"));
+  }
+  const double none[4] = {kNaN, kNaN, kNaN, kNaN};
+  m.crop->append(report.crop_rectangle().empty() ? none : report.crop_rectangle().data());
+
+  MetricRow row;
+  row.increment = static_cast<double>(k);
+  row.time = iface.time();
+  row.reduction = iface.reduction();
+  row.alignment = report.alignment();                  // [2.8]
+  row.alignment_cropped = report.alignment_cropped();  // [3.3]
+  row.crop_loss = report.crop_loss();                  // [3.1]
+  row.magnet_pressure = optional_value(iface.has_magnet_pressure(), iface.magnet_pressure());
+  row.die_load = optional_value(iface.has_die_load(), iface.die_load());
+  row.magnet_volume = iface.magnet_volume();
+  row.upper_die = iface.upper_die();
+  row.lower_die = iface.lower_die();
+  row.mesh_quality = iface.mesh_quality();
+  row.mean_interface_pressure = report.mean_interface_pressure();
+  row.interface_force = report.interface_force();
+  row.kinetic_energy = report.kinetic_energy();
+  row.elastic_energy = report.elastic_energy();
+  row.energy_ratio = report.energy_ratio();
+  row.inertial_number = report.inertial_number();
+  row.contacts = report.contacts();
+  row.wall_contacts = report.wall_contacts();
+  row.max_overlap = report.max_overlap();
+  row.mean_overlap = report.mean_overlap();
+  row.contact_failures = static_cast<double>(report.contact_failures());
+  row.contact_evaluations = static_cast<double>(report.contact_evaluations());
+  row.drag_guard_hits = static_cast<double>(report.drag_guard_hits());
+  row.dem_steps = static_cast<double>(report.steps());
+  row.dem_time_step = report.time_step();
+  row.solid_fraction = report.solid_fraction();
+  row.wall_fem = t.fem;
+  row.wall_dem = t.dem;
+  row.wall_transport = t.transport;
+  row.wall_total = t.total;
+  row.dem_time_neighbour = report.timings().neighbour();
+  row.dem_time_contact = report.timings().contact();
+  row.dem_time_liquid = report.timings().liquid();
+  row.dem_time_integrate = report.timings().integrate();
+  row.dem_time_total = report.timings().total();
+  m.append_coords(iface);
+  m.append_metrics(row);  // /metrics/increment last: it marks the row complete
+
+  m.last_increment = k;
+  ++m.increments;
+  internal::write_attribute(root, "increments", m.increments);
+  internal::flush(root);
+}
+
+void ResultsWriter::write_frame(const mushy::v1::Frame& frame,
+                                const mushy::v1::InterfaceState& iface, double reduction) {
+  if (!impl_->setup_done) {
+    throw std::logic_error("ResultsWriter::write_frame called before write_setup");
+  }
+  impl_->write_frame(frame, iface, reduction);
+}
+
+void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
+                                      const mushy::v1::InterfaceState& iface, double reduction) {
+  const int64_t k = iface.increment();
+  if (k <= last_frame_increment) {
+    throw std::invalid_argument(
+        "write_frame: a frame for increment " + std::to_string(k) +
+        " comes after one for increment " + std::to_string(last_frame_increment) +
+        (k == 0 ? " (write_setup already stores the packed state as frame_0000)"
+                : " (frames must have increasing increments)"));
+  }
+  const size_t n = frame.count();
+  const auto position = per_grain(frame.position(), n, 2, "position");
+  const auto angle = per_grain(frame.angle(), n, 1, "angle");
+  const auto velocity = per_grain(frame.velocity(), n, 2, "velocity");
+  const auto omega = per_grain(frame.omega(), n, 1, "omega");
+  const auto force = per_grain(frame.force(), n, 2, "force");
+  const auto semi_axes = per_grain(frame.semi_axes(), n, 2, "semi_axes");
+  if (n > 0 && (frame.position().empty() || frame.angle().empty() || frame.semi_axes().empty())) {
+    throw std::invalid_argument("write_frame: Frame needs position, angle and semi_axes for its " +
+                                std::to_string(n) +
+                                " grains (velocity, omega and force may be absent)");
+  }
+  const size_t m = interface_nodes(iface, "write_frame");
+
+  // φ is measured from the upsetting direction (y), so |sin φ| = |cos angle| [2.8].
+  std::vector<double> sin_phi(n), major_axis(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    sin_phi[i] = std::abs(std::cos(angle[i]));
+    const double a = semi_axes[2 * i];
+    major_axis[3 * i] = a * std::cos(angle[i]);
+    major_axis[3 * i + 1] = a * std::sin(angle[i]);
+    major_axis[3 * i + 2] = 0.0;
+  }
+
+  const hid_t root = file.get();
+  if (frames == 0) internal::create_group(root, "frames");
+  char name[32];
+  std::snprintf(name, sizeof name, "/frames/frame_%04u", frames);
+  Handle g = internal::create_group(root, name);
+  const hid_t id = g.get();
+  internal::write_attribute(id, "reduction", reduction);
+  internal::write_attribute(id, "increment", static_cast<uint64_t>(k));
+  internal::write_attribute(id, "time", iface.time());
+  internal::write_attribute(id, "count", uint64_t{n});
+  internal::write_doubles(id, "position", {n, 2}, position.data());
+  internal::write_doubles(id, "angle", {n}, angle.data());
+  internal::write_doubles(id, "velocity", {n, 2}, velocity.data());
+  internal::write_doubles(id, "omega", {n}, omega.data());
+  internal::write_doubles(id, "force", {n, 2}, force.data());
+  internal::write_doubles(id, "semi_axes", {n, 2}, semi_axes.data());
+  internal::write_doubles(id, "sin_phi", {n}, sin_phi.data());
+  internal::write_doubles(id, "major_axis", {n, 3}, major_axis.data());
+  internal::write_doubles(id, "interface", {m, 2}, iface.coords().data());
+
+  ++frames;
+  last_frame_increment = k;
+  internal::flush(root);
+}
+
+void ResultsWriter::set_status(const std::string& status) {
+  if (status != "running" && status != "completed" && !status.starts_with("failed: ")) {
+    throw std::invalid_argument("set_status: \"" + status +
+                                "\" is not a status; use \"running\", \"completed\" or "
+                                "\"failed: <message>\"");
+  }
+  internal::write_attribute(impl_->file.get(), "status", status);
+  impl_->status = status;
+  internal::flush(impl_->file.get());
+}
+
+}  // namespace mushy::results

@@ -1,0 +1,64 @@
+// The HDF5 results file of one run, written as the run goes. Layout: docs/results_layout.md.
+//
+// Legal call order:
+//
+//   ResultsWriter(h5, info)          creates/truncates the file; status "running"
+//   write_setup(fem, dem)            exactly once: increment 0 (interface, packed state,
+//   frame_0000) repeat, increments strictly increasing:
+//     append_increment(iface, report, times)
+//     [write_frame(frame, iface, reduction)]   any time after write_setup, increments increasing
+//   set_status("completed" | "failed: <message>")   any time; the last call wins
+//   ~ResultsWriter()                  closes; if destroyed by an exception unwinding while the
+//                                     status is still "running", the status becomes "failed: ..."
+//
+// Every call flushes the file (H5Fflush) before returning, so a crash loses at most the call in
+// progress. The file is exclusively locked by HDF5 while open: read it (write_xdmf, write_plots,
+// write_summary, h5dump) after the writer is destroyed, or with HDF5_USE_FILE_LOCKING=FALSE.
+// Not thread-safe (the HDF5 build is serial): call a writer from one thread at a time.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "mushy/v1/mushy.pb.h"
+#include "orchestrator/results/run_info.h"
+
+namespace mushy::results {
+
+class ResultsWriter {
+ public:
+  // Creates (truncating) the file and stores /case, /case_resolved, /overrides and the root
+  // attributes. Throws std::runtime_error if the file cannot be created.
+  ResultsWriter(const std::filesystem::path& h5, const RunInfo& info);
+  ~ResultsWriter();
+  ResultsWriter(ResultsWriter&&) noexcept;
+  ResultsWriter& operator=(ResultsWriter&&) noexcept;
+  ResultsWriter(const ResultsWriter&) = delete;
+  ResultsWriter& operator=(const ResultsWriter&) = delete;
+
+  // The undeformed interface (FEM) and the packed state (DEM): row 0 of /interface/coords and
+  // /metrics, /setup/packing, and the packed grains as frame_0000 when dem.frame() has grains.
+  // The FEM reply may be empty (mode "none": no capsule); then /interface is not written.
+  void write_setup(const mushy::v1::SetupReply& fem, const mushy::v1::SetupReply& dem);
+
+  // One coupled increment: a row of every /metrics series, of /interface/coords, of
+  // /distribution and /crop. iface.increment and report.increment must agree and exceed the
+  // previous increment; the interface keeps its node count and segments.
+  void append_increment(const mushy::v1::InterfaceState& iface, const mushy::v1::DemReport& report,
+                        const IncrementTimes& t);
+
+  // A grain-state snapshot /frames/frame_NNNN at iface.increment (strictly after the previous
+  // frame's increment), with the interface polygon at that moment.
+  void write_frame(const mushy::v1::Frame& frame, const mushy::v1::InterfaceState& iface,
+                   double reduction);
+
+  // Root attribute "status": "running", "completed" or "failed: <message>".
+  void set_status(const std::string& status);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mushy::results

@@ -1,0 +1,161 @@
+#include "orchestrator/results/summary.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "orchestrator/results/impl/results_file.h"
+
+namespace mushy::results {
+namespace {
+
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+// "-" for NaN, else printf with the given format.
+std::string value(const char* fmt, double v, int width) {
+  const std::string s = std::isfinite(v) ? format(fmt, v) : "-";
+  return format("%*s", width, s.c_str());
+}
+
+// y at x = t by linear interpolation in the first segment of xs that brackets t.
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double t) {
+  const size_t n = std::min(xs.size(), ys.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (xs[i] == t) return ys[i];
+    if (i + 1 < n && xs[i] < t && t < xs[i + 1]) {
+      const double f = (t - xs[i]) / (xs[i + 1] - xs[i]);
+      return (1 - f) * ys[i] + f * ys[i + 1];
+    }
+  }
+  return std::nan("");
+}
+
+double nansum(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) {
+    if (std::isfinite(x)) s += x;
+  }
+  return s;
+}
+
+}  // namespace
+
+void write_summary(const std::filesystem::path& h5, const std::filesystem::path& txt,
+                   double every) {
+  if (!(every > 0 && every <= 1)) {
+    throw std::invalid_argument("write_summary: every = " + std::to_string(every) +
+                                " must be a reduction step in (0, 1], e.g. 0.05 for 5 %");
+  }
+  const internal::ResultsFile f(h5);
+  std::string out;
+  auto line = [&out](const std::string& s) { out += s + "\n"; };
+
+  const std::string title = "mushy results: " + f.attribute("run_name");
+  line(title);
+  line(std::string(title.size(), '='));
+  line("mode             " + f.attribute("mode"));
+  line("backends         FEM " + f.attribute("fem_backend") + ", DEM " +
+       f.attribute("dem_backend"));
+  line("seed             " + f.attribute("seed"));
+  line("version          " + f.attribute("software_version"));
+  line("created          " + f.attribute("created"));
+  line("status           " + f.attribute("status"));
+  const double grains = f.number_attribute("/setup", "grain_count");
+  line("grains           " + value("%.0f", grains, 0));
+  line("increments       " + std::to_string(f.rows() > 0 ? f.rows() - 1 : 0));
+  line("");
+
+  const std::string pk = "/setup/packing";
+  auto pa = [&](const char* name) { return f.number_attribute(pk, name); };
+  line("Packing (0 % reduction)");
+  line("  converged             " + std::string(pa("converged") > 0 ? "yes" : "NO"));
+  line("  relaxation steps      " + value("%.0f", pa("steps"), 0));
+  line("  wall time             " + value("%.3g s", pa("wall_time"), 0));
+  line("  solid fraction        " + value("%.4f", pa("solid_fraction"), 0));
+  line("  alignment A [2.8]     " + value("%.4f", pa("alignment"), 0) +
+       format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi));
+  line("  max / mean overlap    " + value("%.4g", pa("max_overlap"), 0) + " / " +
+       value("%.4g", pa("mean_overlap"), 0) + " of the minor semi-axis");
+  line("  residual force        " + value("%.3g", pa("residual_force"), 0) + " (max |F| / K_n r)");
+  line("  minor semi-axis       " + value("%.4g mm", 1e3 * pa("grain_minor_semi_axis"), 0));
+  line("  time step             " + value("%.3g s", pa("time_step"), 0) + " (critical " +
+       value("%.3g s", pa("critical_time_step"), 0) + ")");
+  line("");
+
+  const auto r = f.metric("reduction");
+  const auto a = f.metric("alignment");
+  const auto ac = f.metric("alignment_cropped");
+  const auto c = f.metric("crop_loss");
+  const auto p = f.metric("mean_interface_pressure");
+  const double final_reduction = r.empty() ? 0.0 : r.back();
+  line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
+              100.0 * every, 100.0 * final_reduction));
+  line("  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
+  for (int k = 0;; ++k) {
+    const double t = k * every;
+    if (t > final_reduction + 1e-9) break;
+    // Snap to the final value so the last step is not lost to rounding.
+    const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
+    line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
+         value("%.4f", interpolate(r, ac, at), 12) + value("%.4f", interpolate(r, c, at), 11) +
+         value("%.4f", 1e-6 * interpolate(r, p, at), 20));
+  }
+  line("");
+
+  if (const auto d = f.final_distribution()) {
+    line(
+        format("Distribution of A at the end (%u x %u cells, top row first; x %.3f..%.3f mm, "
+               "y %.3f..%.3f mm)",
+               d->nx, d->ny, 1e3 * d->x0, 1e3 * d->x1, 1e3 * d->y0, 1e3 * d->y1));
+    for (uint32_t row = d->ny; row-- > 0;) {
+      std::string s = " ";
+      for (uint32_t col = 0; col < d->nx; ++col) {
+        s += value("%.3f", d->alignment[size_t{row} * d->nx + col], 7);
+      }
+      line(s);
+    }
+    line("grains per cell:");
+    for (uint32_t row = d->ny; row-- > 0;) {
+      std::string s = " ";
+      for (uint32_t col = 0; col < d->nx; ++col) {
+        s += value("%.0f", d->count[size_t{row} * d->nx + col], 7);
+      }
+      line(s);
+    }
+  } else {
+    line("Distribution of A: none recorded");
+  }
+  line("");
+
+  const double fem = nansum(f.metric("wall_fem")), dem = nansum(f.metric("wall_dem"));
+  const double transport = nansum(f.metric("wall_transport"));
+  const double total = nansum(f.metric("wall_total"));
+  auto share = [total](double v) {
+    return total > 0 ? format("%5.1f %%", 100.0 * v / total) : std::string("    -");
+  };
+  line("Wall time over the increments (packing excluded)");
+  line(format("  FEM          %10.3f s  ", fem) + share(fem));
+  line(format("  DEM          %10.3f s  ", dem) + share(dem));
+  line(format("  transport    %10.3f s  ", transport) + share(transport));
+  line(format("  total        %10.3f s", total));
+  line("  transport share of the total: " +
+       (total > 0 ? format("%.1f %%", 100.0 * transport / total) : std::string("-")));
+
+  std::ofstream os(txt);
+  os << out;
+  if (!os) throw std::runtime_error("cannot write " + txt.string());
+}
+
+}  // namespace mushy::results

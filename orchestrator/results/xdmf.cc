@@ -1,0 +1,118 @@
+#include "orchestrator/results/xdmf.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "orchestrator/results/impl/results_file.h"
+
+namespace mushy::results {
+namespace {
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string dims_text(const std::vector<hsize_t>& dims) {
+  std::string s;
+  for (size_t i = 0; i < dims.size(); ++i) s += (i ? " " : "") + std::to_string(dims[i]);
+  return s;
+}
+
+// A DataItem pointing into the .h5 by file name (relative), with the dataset's own shape.
+void hdf_item(std::ostream& out, const std::string& indent, const std::string& file,
+              const std::string& path, const std::vector<hsize_t>& dims) {
+  out << indent << "<DataItem Dimensions=\"" << dims_text(dims)
+      << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << xml_escape(file) << ':'
+      << path << "</DataItem>\n";
+}
+
+}  // namespace
+
+void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xdmf) {
+  const internal::ResultsFile f(h5);
+  const std::string file = h5.filename().string();
+  std::ostringstream out;
+  out.precision(12);
+  out << "<?xml version=\"1.0\" ?>\n"
+      << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<Xdmf Version=\"3.0\">\n"
+      << "  <Domain>\n"
+      << "    <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& name : f.frame_names()) {
+    const std::string base = "/frames/" + name;
+    const double reduction = f.number_attribute(base, "reduction");
+    const auto pos = internal::dataset_dims(f.id(), base + "/position");
+    const auto iface = internal::dataset_dims(f.id(), base + "/interface");
+    const hsize_t n = pos.at(0), m = iface.at(0);
+    out << "      <Grid Name=\"" << name << "\" GridType=\"Collection\" "
+        << "CollectionType=\"Spatial\">\n"
+        << "        <Time Value=\"" << reduction << "\"/>\n";
+    if (n > 0) {
+      out << "        <Grid Name=\"grains\" GridType=\"Uniform\">\n"
+          << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+          << "\" NodesPerElement=\"1\"/>\n"
+          << "          <Geometry GeometryType=\"XY\">\n";
+      hdf_item(out, "            ", file, base + "/position", pos);
+      out << "          </Geometry>\n";
+      const struct {
+        const char* name;
+        const char* type;
+      } attributes[] = {{"sin_phi", "Scalar"},   {"angle", "Scalar"}, {"omega", "Scalar"},
+                        {"velocity", "Vector"},  {"force", "Vector"}, {"semi_axes", "Vector"},
+                        {"major_axis", "Vector"}};
+      for (const auto& a : attributes) {
+        const std::string path = base + "/" + a.name;
+        out << "          <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.type
+            << "\" Center=\"Node\">\n";
+        hdf_item(out, "            ", file, path, internal::dataset_dims(f.id(), path));
+        out << "          </Attribute>\n";
+      }
+      out << "        </Grid>\n";
+    }
+    if (m > 1) {
+      // One closed polyline through all nodes: node 0 repeated at the end.
+      out << "        <Grid Name=\"interface\" GridType=\"Uniform\">\n"
+          << "          <Topology TopologyType=\"Polyline\" NumberOfElements=\"1\" "
+          << "NodesPerElement=\"" << m + 1 << "\">\n"
+          << "            <DataItem Dimensions=\"1 " << m + 1
+          << "\" NumberType=\"Int\" Format=\"XML\">";
+      for (hsize_t i = 0; i < m; ++i) out << i << ' ';
+      out << "0</DataItem>\n"
+          << "          </Topology>\n"
+          << "          <Geometry GeometryType=\"XY\">\n";
+      hdf_item(out, "            ", file, base + "/interface", iface);
+      out << "          </Geometry>\n"
+          << "        </Grid>\n";
+    }
+    out << "      </Grid>\n";
+  }
+  out << "    </Grid>\n"
+      << "  </Domain>\n"
+      << "</Xdmf>\n";
+
+  std::ofstream os(xdmf);
+  os << out.str();
+  if (!os) throw std::runtime_error("cannot write " + xdmf.string());
+}
+
+}  // namespace mushy::results

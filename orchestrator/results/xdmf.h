@@ -1,0 +1,13 @@
+// The XDMF sidecar that lets ParaView open a results file: one temporal collection over the
+// frames (time = reduction, fraction), each frame a spatial collection of the grain centres
+// (Polyvertex) and the interface (Polyline). Data paths name the .h5 by file name only, so the
+// pair can be moved together.
+#pragma once
+
+#include <filesystem>
+
+namespace mushy::results {
+
+void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xdmf);
+
+}  // namespace mushy::results

@@ -1,0 +1,73 @@
+#include "orchestrator/service_handle.h"
+
+#include <unistd.h>
+
+#include <array>
+
+namespace mushy::orchestrator {
+
+std::filesystem::path executable_dir() {
+  std::array<char, 4096> buf{};
+  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) return std::filesystem::current_path();
+  return std::filesystem::path(std::string(buf.data(), static_cast<std::size_t>(n))).parent_path();
+}
+
+ServiceHandle::ServiceHandle(std::string name, v1::Role role, const ServiceLocation& where,
+                             const std::string& default_executable,
+                             const std::filesystem::path& log_file,
+                             const TransportSettings& transport)
+    : name_(std::move(name)) {
+  wire::ClientOptions options;
+  options.liveness = transport.liveness;
+  options.retries = static_cast<unsigned>(transport.retries);
+  options.max_message_bytes = transport.max_message_size;
+  std::string endpoint;
+  if (where.endpoint) {
+    endpoint = *where.endpoint;
+  } else {
+    const std::string exe = where.executable ? *where.executable : default_executable;
+    const auto mib = std::max<std::size_t>(1, transport.max_message_size >> 20);
+    child_ = wire::ChildProcess::spawn(
+        exe,
+        {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms", std::to_string(transport.heartbeat.count()),
+         "--max-message-mb", std::to_string(mib)},
+        log_file, transport.startup_timeout);
+    endpoint = child_->endpoint();
+    options.peer_check = child_->peer_check();
+  }
+  client_ = std::make_unique<wire::Client>(name_, endpoint, options);
+  hello_ = client_->hello(role);
+}
+
+ServiceHandle::~ServiceHandle() {
+  try {
+    stop();
+  } catch (...) {
+    // Destruction on an error path: the child is terminated by its own destructor.
+  }
+}
+
+std::string ServiceHandle::describe() const {
+  std::string s = name_ + " (backend " + hello_.backend() + ", pid " +
+                  std::to_string(hello_.pid()) + ")";
+  if (child_)
+    s += " started from " + child_->executable() + ", log " + child_->log_file().string();
+  else
+    s += " at " + client_->endpoint();
+  return s;
+}
+
+void ServiceHandle::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  if (child_ && child_->exit_reason()) return;  // already gone: nothing to ask
+  try {
+    client_->shutdown();
+  } catch (const std::exception&) {
+    // A service that cannot answer Shutdown is terminated below.
+  }
+  if (child_ && !child_->wait(std::chrono::milliseconds{3000})) child_->terminate();
+}
+
+}  // namespace mushy::orchestrator

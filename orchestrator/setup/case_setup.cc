@@ -1,0 +1,159 @@
+#include "orchestrator/setup/case_setup.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mushy::orchestrator {
+namespace {
+
+template <typename E>
+E lookup(std::string_view key, const std::string& value,
+         std::initializer_list<std::pair<std::string_view, E>> table) {
+  for (const auto& [name, e] : table) {
+    if (name == value) return e;
+  }
+  throw std::logic_error("case setup: " + std::string(key) + " = '" + value +
+                         "' has no translation in case_setup.cc (schema and setup disagree)");
+}
+
+std::uint32_t u32(const Case& c, std::string_view key) {
+  // The schema's ranges keep every integer key well inside uint32.
+  return static_cast<std::uint32_t>(c.integer(key));
+}
+
+std::chrono::milliseconds millis(const Case& c, std::string_view key) {
+  // Rounded up so that a positive time never becomes a zero timeout.
+  return std::chrono::milliseconds(static_cast<std::int64_t>(std::ceil(c.quantity(key) * 1e3)));
+}
+
+ServiceLocation location(const Case& c, const std::string& service) {
+  ServiceLocation l;
+  if (c.has(service + ".executable")) l.executable = c.string(service + ".executable");
+  if (c.has(service + ".endpoint")) l.endpoint = c.string(service + ".endpoint");
+  return l;
+}
+
+}  // namespace
+
+v1::Dimension to_proto_dimension(const std::string& value) {
+  return lookup<v1::Dimension>("geometry.dimension", value,
+                               {{"plane-strain", v1::DIMENSION_PLANE_STRAIN}});
+}
+
+v1::GrainShape to_proto_grain_shape(const std::string& value) {
+  return lookup<v1::GrainShape>(
+      "grains.shape", value,
+      {{"ellipse", v1::GRAIN_SHAPE_ELLIPSE}, {"disc", v1::GRAIN_SHAPE_DISC}});
+}
+
+v1::ContactMethod to_proto_contact_method(const std::string& value) {
+  return lookup<v1::ContactMethod>("contact.method", value,
+                                   {{"common-normal", v1::CONTACT_METHOD_COMMON_NORMAL},
+                                    {"perram-wertheim", v1::CONTACT_METHOD_PERRAM_WERTHEIM}});
+}
+
+v1::LiquidModel to_proto_liquid_model(const std::string& value) {
+  return lookup<v1::LiquidModel>(
+      "liquid.model", value, {{"none", v1::LIQUID_MODEL_NONE}, {"drag", v1::LIQUID_MODEL_DRAG}});
+}
+
+CouplingMode to_coupling_mode(const std::string& value) {
+  return lookup<CouplingMode>("run.mode", value, {{"one-way", CouplingMode::kOneWay}});
+}
+
+v1::FemSetup make_fem_setup(const Case& c) {
+  v1::FemSetup s;
+  s.set_backend(c.string("fem.backend"));
+  auto* g = s.mutable_geometry();
+  g->set_dimension(to_proto_dimension(c.string("geometry.dimension")));
+  g->set_magnet_width(c.quantity("geometry.magnet_width"));
+  g->set_magnet_height(c.quantity("geometry.magnet_height"));
+  g->set_thickness(c.quantity("geometry.thickness"));
+  auto* st = s.mutable_stroke();
+  st->set_final_reduction(c.quantity("stroke.final_reduction"));
+  st->set_die_speed(c.quantity("stroke.die_speed"));
+  st->set_increments(u32(c, "stroke.increments"));
+  auto* k = s.mutable_kinematic();
+  k->set_barrelling(c.number("fem.barrelling"));
+  k->set_nodes_per_side(u32(c, "fem.nodes_per_side"));
+  return s;
+}
+
+v1::DemSetup make_dem_setup(const Case& c) {
+  v1::DemSetup s;
+  s.set_seed(static_cast<std::uint64_t>(c.integer("run.seed")));
+  s.set_dimension(to_proto_dimension(c.string("geometry.dimension")));
+
+  auto* g = s.mutable_grains();
+  g->set_shape(to_proto_grain_shape(c.string("grains.shape")));
+  g->set_count(u32(c, "grains.count"));
+  g->set_solid_fraction(c.quantity("grains.solid_fraction"));
+  g->set_aspect_ratio(c.number("grains.aspect_ratio"));
+  g->set_density(c.quantity("grains.density"));
+  g->set_thickness(c.quantity("geometry.thickness"));
+
+  auto* ct = s.mutable_contact();
+  ct->set_method(to_proto_contact_method(c.string("contact.method")));
+  ct->set_normal_law(c.string("contact.normal_law"));
+  ct->set_tangential_law(c.string("contact.tangential_law"));
+  ct->set_normal_stiffness(c.quantity("contact.normal_stiffness"));
+  ct->set_tangential_stiffness(c.quantity("contact.tangential_stiffness"));
+  ct->set_friction(c.number("contact.friction"));
+  ct->set_wall_friction(c.number("contact.wall_friction"));
+  ct->set_normal_damping_ratio(c.number("contact.normal_damping_ratio"));
+  ct->set_tangential_damping_ratio(c.number("contact.tangential_damping_ratio"));
+  ct->set_max_iterations(u32(c, "contact.max_iterations"));
+  ct->set_tolerance(c.number("contact.tolerance"));
+
+  auto* l = s.mutable_liquid();
+  l->set_model(to_proto_liquid_model(c.string("liquid.model")));
+  l->set_density(c.quantity("liquid.density"));
+  l->set_viscosity(c.quantity("liquid.viscosity"));
+  l->set_reynolds_limit(c.number("liquid.reynolds_limit"));
+
+  auto* t = s.mutable_time();
+  t->set_safety(c.number("time.safety"));
+  if (c.has("time.time_step")) t->set_time_step(c.quantity("time.time_step"));
+  t->set_mass_scaling(c.number("time.mass_scaling"));
+  t->set_time_scaling(c.number("time.time_scaling"));
+  t->set_neighbour_skin(c.number("time.neighbour_skin"));
+  t->set_max_overlap(c.number("time.max_overlap"));
+
+  auto* p = s.mutable_packing();
+  p->set_method(c.string("packing.method"));
+  p->set_max_steps(u32(c, "packing.max_steps"));
+  p->set_force_tolerance(c.number("packing.force_tolerance"));
+  p->set_initial_scale(c.number("packing.initial_scale"));
+  p->set_growth_stages(u32(c, "packing.growth_stages"));
+
+  auto* m = s.mutable_metrics();
+  const auto grid = c.integer_list("metrics.grid");
+  m->set_grid_nx(static_cast<std::uint32_t>(grid.at(0)));
+  m->set_grid_ny(static_cast<std::uint32_t>(grid.at(1)));
+  m->set_crop_samples(u32(c, "metrics.crop_samples"));
+  return s;
+}
+
+RunSettings make_run_settings(const Case& c) {
+  RunSettings r;
+  r.name = c.string("run.name");
+  r.seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  r.mode = to_coupling_mode(c.string("run.mode"));
+  r.output_dir = c.string("run.output_dir");
+  r.frames_at = c.quantity_list("output.frames_at");
+  r.plots = c.boolean("output.plots");
+  r.progress = c.boolean("output.progress");
+  r.transport.liveness = millis(c, "transport.liveness");
+  r.transport.heartbeat = millis(c, "transport.heartbeat");
+  r.transport.startup_timeout = millis(c, "transport.startup_timeout");
+  r.transport.retries = static_cast<int>(c.integer("transport.retries"));
+  r.transport.max_message_size = static_cast<std::size_t>(c.integer("transport.max_message_size"))
+                                 << 20;  // MiB
+  r.fem = location(c, "fem");
+  r.dem = location(c, "dem");
+  r.final_reduction = c.quantity("stroke.final_reduction");
+  r.increments = u32(c, "stroke.increments");
+  return r;
+}
+
+}  // namespace mushy::orchestrator

@@ -1,0 +1,62 @@
+#pragma once
+// From a validated Case to what the run needs: the services' setup messages (the contract's
+// FemSetup / DemSetup, SI throughout) and the orchestrator's own settings.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mushy/v1/mushy.pb.h"
+#include "support/case.h"
+
+namespace mushy::orchestrator {
+
+enum class CouplingMode { kOneWay };
+
+// Where a service comes from: an executable to start, or an endpoint to connect to. Both unset:
+// start the service executable that sits next to the orchestrator.
+struct ServiceLocation {
+  std::optional<std::string> executable;
+  std::optional<std::string> endpoint;
+};
+
+struct TransportSettings {
+  std::chrono::milliseconds liveness{};         // silence after which a service is dead
+  std::chrono::milliseconds heartbeat{};        // heartbeat interval asked of the services
+  std::chrono::milliseconds startup_timeout{};  // a started service must answer Hello by then
+  int retries = 0;                              // of a request whose reply timed out
+  std::size_t max_message_size = 0;             // bytes
+};
+
+struct RunSettings {
+  std::string name;
+  std::uint64_t seed = 0;
+  CouplingMode mode = CouplingMode::kOneWay;
+  std::filesystem::path output_dir;
+  std::vector<double> frames_at;  // reductions (fractions), ascending
+  bool plots = true;
+  bool progress = true;
+  TransportSettings transport;
+  ServiceLocation fem;
+  ServiceLocation dem;
+  double final_reduction = 0.0;  // fraction
+  std::uint32_t increments = 0;
+};
+
+v1::FemSetup make_fem_setup(const Case& c);
+// initial_interface is left empty: the orchestrator fills it from the FEM's SetupReply.
+v1::DemSetup make_dem_setup(const Case& c);
+RunSettings make_run_settings(const Case& c);
+
+// Case enum strings onto the contract's enums; std::logic_error for a value the schema allows
+// but this mapping has not learnt (a schema change without its translation).
+v1::Dimension to_proto_dimension(const std::string& value);
+v1::GrainShape to_proto_grain_shape(const std::string& value);
+v1::ContactMethod to_proto_contact_method(const std::string& value);
+v1::LiquidModel to_proto_liquid_model(const std::string& value);
+CouplingMode to_coupling_mode(const std::string& value);
+
+}  // namespace mushy::orchestrator

@@ -1,0 +1,400 @@
+#include "proto/wire/server.h"
+
+#include <unistd.h>
+
+#include <condition_variable>
+#include <cstdint>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <zmq.hpp>
+#include <zmq_addon.hpp>
+
+#include "proto/wire/errors.h"
+
+namespace mushy::wire {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Payloads that only ever travel from a service to its client.
+bool is_reply_kind(v1::Envelope::PayloadCase c) {
+  switch (c) {
+    case v1::Envelope::kHelloReply:
+    case v1::Envelope::kSetupReply:
+    case v1::Envelope::kInterfaceState:
+    case v1::Envelope::kDemReport:
+    case v1::Envelope::kStateAck:
+    case v1::Envelope::kShutdownAck:
+    case v1::Envelope::kHeartbeat:
+    case v1::Envelope::kError:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Runs the handler on its own, persistent thread (a service sees one thread for all its
+// requests) and wakes the serving thread through an inproc PAIR socket when a reply is ready.
+class Worker {
+ public:
+  Worker(zmq::context_t& context, std::string address, Server::Handler handler, Progress& progress)
+      : context_(context),
+        address_(std::move(address)),
+        handler_(std::move(handler)),
+        progress_(progress),
+        thread_([this] { run(); }) {}
+
+  ~Worker() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  void submit(v1::Envelope request) {
+    {
+      std::lock_guard lock(mutex_);
+      job_ = std::move(request);
+    }
+    wake_.notify_all();
+  }
+
+  v1::Envelope take_reply() {
+    std::lock_guard lock(mutex_);
+    v1::Envelope reply = std::move(*reply_);
+    reply_.reset();
+    return reply;
+  }
+
+ private:
+  void run() {
+    zmq::socket_t done(context_, zmq::socket_type::pair);
+    done.set(zmq::sockopt::linger, 0);
+    done.connect(address_);
+    while (true) {
+      v1::Envelope request;
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [this] { return stop_ || job_.has_value(); });
+        if (stop_) return;
+        request = std::move(*job_);
+        job_.reset();
+      }
+      v1::Envelope reply = execute(request);
+      {
+        std::lock_guard lock(mutex_);
+        reply_ = std::move(reply);
+      }
+      done.send(zmq::message_t(), zmq::send_flags::none);
+    }
+  }
+
+  v1::Envelope execute(const v1::Envelope& request) {
+    try {
+      v1::Envelope reply = handler_(request, progress_);
+      if (reply.payload_case() == v1::Envelope::PAYLOAD_NOT_SET) {
+        return make_error(v1::ERROR_CODE_INTERNAL,
+                          "the handler returned no payload for '" + payload_name(request) + "'");
+      }
+      return reply;
+    } catch (const ServiceError& e) {
+      return make_error(e.code(), e.what());
+    } catch (const std::exception& e) {
+      return make_error(v1::ERROR_CODE_INTERNAL, e.what());
+    } catch (...) {
+      return make_error(v1::ERROR_CODE_INTERNAL,
+                        "unknown exception while serving '" + payload_name(request) + "'");
+    }
+  }
+
+  zmq::context_t& context_;
+  std::string address_;
+  Server::Handler handler_;
+  Progress& progress_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<v1::Envelope> job_;
+  std::optional<v1::Envelope> reply_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts after everything it uses exists
+};
+
+using Route = std::vector<std::string>;  // ROUTER envelope frames (peer identity first)
+
+struct Served {
+  uint64_t sequence;
+  std::string request_bytes;
+  std::string reply_bytes;
+};
+
+struct InProgress {
+  uint64_t sequence;
+  std::string request_bytes;
+  std::string kind;
+  Route route;
+};
+
+void poll_retrying(std::vector<zmq::pollitem_t>& items, std::chrono::milliseconds timeout) {
+  while (true) {
+    try {
+      zmq::poll(items, timeout);
+      return;
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;
+    }
+  }
+}
+
+}  // namespace
+
+struct Server::Impl {
+  ServiceIdentity identity;
+  ServerOptions options;
+  zmq::context_t context{1};
+  zmq::socket_t router{context, zmq::socket_type::router};
+  std::string endpoint;
+  Progress progress;
+  std::optional<Served> last_served;
+  bool hello_done = false;
+
+  std::string service_label() const {
+    return identity.name.empty() ? role_name(identity.role) + " service" : identity.name;
+  }
+
+  void send(const Route& route, const std::string& bytes) {
+    for (const auto& frame : route) router.send(zmq::buffer(frame), zmq::send_flags::sndmore);
+    router.send(zmq::buffer(bytes), zmq::send_flags::none);
+  }
+
+  // Stamps and encodes a reply; an oversize reply becomes an Error that says so.
+  std::string stamp(v1::Envelope reply, uint64_t sequence) {
+    reply.set_protocol_version(kProtocolVersion);
+    reply.set_sequence(sequence);
+    reply.set_sender(identity.role);
+    try {
+      return encode(reply, options.max_message_bytes);
+    } catch (const ProtocolError& e) {
+      v1::Envelope error =
+          make_error(v1::ERROR_CODE_INTERNAL, std::string("the reply does not fit: ") + e.what());
+      error.set_protocol_version(kProtocolVersion);
+      error.set_sequence(sequence);
+      error.set_sender(identity.role);
+      return encode(error);
+    }
+  }
+
+  void reply_and_cache(const Route& route, uint64_t sequence, std::string request_bytes,
+                       v1::Envelope reply) {
+    std::string bytes = stamp(std::move(reply), sequence);
+    send(route, bytes);
+    last_served = Served{sequence, std::move(request_bytes), std::move(bytes)};
+  }
+
+  // Errors about the envelope itself are not cached: the request was never served.
+  void reply_uncached(const Route& route, uint64_t sequence, v1::ErrorCode code,
+                      std::string message) {
+    send(route, stamp(make_error(code, std::move(message)), sequence));
+  }
+
+  void send_heartbeat(const InProgress& job) {
+    const Progress::Snapshot snapshot = progress.snapshot();
+    v1::Envelope beat;
+    beat.mutable_heartbeat()->set_activity(snapshot.activity);
+    beat.mutable_heartbeat()->set_progress(snapshot.fraction);
+    send(job.route, stamp(std::move(beat), job.sequence));
+  }
+
+  v1::Envelope hello_reply(const v1::Hello& hello) const {
+    if (hello.expected_role() != v1::ROLE_UNSPECIFIED && hello.expected_role() != identity.role) {
+      return make_error(v1::ERROR_CODE_ROLE_MISMATCH,
+                        "this service is " + role_name(identity.role) + " (" + service_label() +
+                            ", backend '" + identity.backend + "'), not the " +
+                            role_name(hello.expected_role()) + " service the client expects");
+    }
+    v1::Envelope envelope;
+    auto* reply = envelope.mutable_hello_reply();
+    reply->set_role(identity.role);
+    reply->set_backend(identity.backend);
+    for (const auto& capability : identity.capabilities) reply->add_capabilities(capability);
+    reply->set_software_version(identity.software_version.empty() ? MUSHY_SOFTWARE_VERSION
+                                                                  : identity.software_version);
+    reply->set_pid(static_cast<int64_t>(::getpid()));
+    return envelope;
+  }
+};
+
+Server::Server(std::string bind_endpoint, ServiceIdentity identity, ServerOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  if (options.heartbeat_interval <= std::chrono::milliseconds::zero()) {
+    throw WireError("heartbeat interval must be positive, got " +
+                    std::to_string(options.heartbeat_interval.count()) + " ms");
+  }
+  if (options.max_message_bytes == 0) throw WireError("max_message_bytes must be positive");
+  impl_->identity = std::move(identity);
+  impl_->options = options;
+  auto& router = impl_->router;
+  router.set(zmq::sockopt::linger, static_cast<int>(options.linger.count()));
+  router.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(options.max_message_bytes));
+  try {
+    router.bind(bind_endpoint);
+  } catch (const zmq::error_t& e) {
+    throw WireError(impl_->service_label() + " cannot bind '" + bind_endpoint + "': " + e.what());
+  }
+  impl_->endpoint = router.get(zmq::sockopt::last_endpoint);
+}
+
+Server::~Server() = default;
+
+std::string Server::endpoint() const {
+  return impl_->endpoint;
+}
+
+const ServiceIdentity& Server::identity() const {
+  return impl_->identity;
+}
+
+void Server::announce() const {
+  std::cout << "MUSHY_ENDPOINT " << impl_->endpoint << std::endl;  // endl: flushed for the parent
+}
+
+void Server::serve(Handler handler) {
+  Impl& s = *impl_;
+  const std::string done_address =
+      "inproc://mushy-wire-worker-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+  zmq::socket_t done(s.context, zmq::socket_type::pair);
+  done.set(zmq::sockopt::linger, 0);
+  done.bind(done_address);
+  Worker worker(s.context, done_address, std::move(handler), s.progress);
+
+  std::optional<InProgress> busy;
+  Clock::time_point next_heartbeat{};
+
+  // Returns true when the request was Shutdown (answered).
+  auto on_message = [&](std::vector<zmq::message_t>& frames) -> bool {
+    if (frames.size() < 2) return false;  // no routing frame: not from a DEALER / REQ
+    Route route;
+    for (std::size_t i = 0; i + 1 < frames.size(); ++i) route.push_back(frames[i].to_string());
+    std::string bytes = frames.back().to_string();
+
+    v1::Envelope request;
+    try {
+      request = decode(bytes, s.options.max_message_bytes);
+    } catch (const ProtocolError& e) {
+      s.reply_uncached(route, 0, v1::ERROR_CODE_BAD_REQUEST, e.what());
+      return false;
+    }
+    const uint64_t sequence = request.sequence();
+    const std::string kind = payload_name(request);
+    if (request.protocol_version() != kProtocolVersion) {
+      s.reply_uncached(route, sequence, v1::ERROR_CODE_VERSION_MISMATCH,
+                       "'" + kind + "' uses protocol version " +
+                           std::to_string(request.protocol_version()) + " but " +
+                           s.service_label() + " speaks protocol version " +
+                           std::to_string(kProtocolVersion));
+      return false;
+    }
+    if (busy) {
+      if (sequence == busy->sequence && bytes == busy->request_bytes) {
+        busy->route = std::move(route);  // a retry: the client may have reconnected
+        s.send_heartbeat(*busy);
+      } else {
+        s.reply_uncached(route, sequence, v1::ERROR_CODE_BAD_REQUEST,
+                         s.service_label() + " is busy serving '" + busy->kind + "' (sequence " +
+                             std::to_string(busy->sequence) + "); '" + kind + "' (sequence " +
+                             std::to_string(sequence) + ") refused");
+      }
+      return false;
+    }
+    // A retry resends the same bytes; the same sequence with other content is a new request
+    // (a new client counting from 1 again), not a retry.
+    if (s.last_served && s.last_served->sequence == sequence &&
+        bytes == s.last_served->request_bytes) {
+      s.send(route, s.last_served->reply_bytes);
+      return false;
+    }
+
+    switch (request.payload_case()) {
+      case v1::Envelope::kHello: {
+        v1::Envelope reply = s.hello_reply(request.hello());
+        if (reply.has_hello_reply()) s.hello_done = true;
+        s.reply_and_cache(route, sequence, std::move(bytes), std::move(reply));
+        return false;
+      }
+      case v1::Envelope::kShutdown: {
+        v1::Envelope reply;
+        reply.mutable_shutdown_ack();
+        s.reply_and_cache(route, sequence, std::move(bytes), std::move(reply));
+        return true;
+      }
+      case v1::Envelope::PAYLOAD_NOT_SET:
+        s.reply_and_cache(route, sequence, std::move(bytes),
+                          make_error(v1::ERROR_CODE_BAD_REQUEST, "the envelope has no payload"));
+        return false;
+      default:
+        break;
+    }
+    if (is_reply_kind(request.payload_case())) {
+      s.reply_and_cache(
+          route, sequence, std::move(bytes),
+          make_error(v1::ERROR_CODE_BAD_REQUEST, "'" + kind + "' is a reply, not a request"));
+      return false;
+    }
+    if (s.options.require_hello && !s.hello_done) {
+      s.reply_and_cache(route, sequence, std::move(bytes),
+                        make_error(v1::ERROR_CODE_BAD_REQUEST,
+                                   "expected 'hello' first (the handshake), got '" + kind + "'"));
+      return false;
+    }
+    s.progress.reset();
+    busy = InProgress{sequence, std::move(bytes), kind, std::move(route)};
+    worker.submit(std::move(request));
+    next_heartbeat = Clock::now() + s.options.heartbeat_interval;
+    return false;
+  };
+
+  while (true) {
+    std::vector<zmq::pollitem_t> items = {
+        {static_cast<void*>(s.router), 0, ZMQ_POLLIN, 0},
+        {static_cast<void*>(done), 0, ZMQ_POLLIN, 0},
+    };
+    std::chrono::milliseconds timeout{-1};
+    if (busy) {
+      timeout =
+          std::max(std::chrono::milliseconds::zero(),
+                   std::chrono::ceil<std::chrono::milliseconds>(next_heartbeat - Clock::now()));
+    }
+    poll_retrying(items, timeout);
+
+    if (items[1].revents & ZMQ_POLLIN) {
+      zmq::message_t note;
+      (void)done.recv(note, zmq::recv_flags::none);
+      if (busy) {
+        s.reply_and_cache(busy->route, busy->sequence, std::move(busy->request_bytes),
+                          worker.take_reply());
+        busy.reset();
+      }
+    }
+    if (items[0].revents & ZMQ_POLLIN) {
+      while (true) {
+        std::vector<zmq::message_t> frames;
+        if (!zmq::recv_multipart(s.router, std::back_inserter(frames), zmq::recv_flags::dontwait))
+          break;
+        if (on_message(frames)) return;  // Shutdown answered; the worker is idle
+      }
+    }
+    if (busy && Clock::now() >= next_heartbeat) {
+      s.send_heartbeat(*busy);
+      next_heartbeat = Clock::now() + s.options.heartbeat_interval;
+    }
+  }
+}
+
+}  // namespace mushy::wire

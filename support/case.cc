@@ -1,0 +1,881 @@
+#include "support/case.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "support/case_schema.h"
+#include "support/units.h"
+
+namespace mushy {
+namespace {
+
+std::string join(const std::vector<std::string>& parts, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i) out += sep;
+    out += parts[i];
+  }
+  return out;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// A TOML basic string.
+std::string toml_quote(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// A double as a TOML float that reads back exactly.
+std::string toml_float(double v) {
+  std::string s = format_double(v);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+
+// For comments: one line.
+std::string one_line(std::string s) {
+  std::replace_if(
+      s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  return s;
+}
+
+// A TOML example ("\"65 MN/mm\"") as it reads in a message ('65 MN/mm').
+std::string example_for_message(const std::string& toml_text) {
+  if (toml_text.size() >= 2 && toml_text.front() == '"' && toml_text.back() == '"') {
+    return "'" + toml_text.substr(1, toml_text.size() - 2) + "'";
+  }
+  return toml_text;
+}
+
+std::string show(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string:
+      return "'" + n.as_string()->get() + "'";
+    case toml::node_type::integer:
+      return std::to_string(n.as_integer()->get());
+    case toml::node_type::floating_point:
+      return format_short(n.as_floating_point()->get());
+    case toml::node_type::boolean:
+      return n.as_boolean()->get() ? "true" : "false";
+    case toml::node_type::array: {
+      std::vector<std::string> parts;
+      for (const auto& e : *n.as_array()) parts.push_back(show(e));
+      return "[" + join(parts, ", ") + "]";
+    }
+    case toml::node_type::table:
+      return "{...}";
+    default:
+      return "<date/time>";
+  }
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "a list";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
+  }
+}
+
+bool looks_numeric(std::string_view s) {
+  s = trim(s);
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const std::string copy(s);
+  std::strtod(copy.c_str(), &end);
+  return end == copy.c_str() + copy.size();
+}
+
+std::string section_keys(std::string_view section) {
+  std::vector<std::string> names;
+  for (const auto& k : case_schema()) {
+    if (k.section == section) names.push_back(k.name);
+  }
+  return join(names, ", ");
+}
+
+std::vector<std::string> all_full_names() {
+  std::vector<std::string> names;
+  for (const auto& k : case_schema()) names.push_back(k.full_name());
+  return names;
+}
+
+// "unknown key 'grains.cout'; did you mean 'grains.count'?" -- with a look across sections, since
+// a key put in the wrong section is a common slip.
+std::string unknown_key_message(std::string_view section, std::string_view key) {
+  const std::string full = std::string(section) + "." + std::string(key);
+  std::string msg = "unknown key '" + full + "'";
+  std::vector<std::string> same_section;
+  for (const auto& k : case_schema()) {
+    if (k.section == section) same_section.push_back(k.name);
+  }
+  if (const std::string near = closest_name(key, same_section); !near.empty()) {
+    return msg + "; did you mean '" + std::string(section) + "." + near + "'?";
+  }
+  for (const auto& k : case_schema()) {
+    if (k.name == key) return msg + "; did you mean '" + k.full_name() + "'?";
+  }
+  if (const std::string near = closest_name(full, all_full_names()); !near.empty()) {
+    return msg + "; did you mean '" + near + "'?";
+  }
+  return msg + "; keys of [" + std::string(section) + "]: " + section_keys(section);
+}
+
+std::string unknown_section_message(std::string_view section) {
+  std::string msg = "unknown section [" + std::string(section) + "]";
+  if (const std::string near = closest_name(section, schema_sections()); !near.empty()) {
+    return msg + "; did you mean [" + near + "]?";
+  }
+  return msg + "; sections: " + join(schema_sections(), ", ");
+}
+
+}  // namespace
+
+CaseError::CaseError(std::string source, std::vector<std::string> errors)
+    : std::runtime_error([&] {
+        std::string head = "case '" + source + "': " + std::to_string(errors.size()) +
+                           (errors.size() == 1 ? " error" : " errors");
+        for (const auto& e : errors) head += "\n  " + e;
+        return head;
+      }()),
+      source_(std::move(source)),
+      errors_(std::move(errors)) {}
+
+// Builds a Case: collects raw values from the file and the overrides, validates each against
+// its KeySpec, fills defaults, then runs the cross-checks. Problems accumulate in
+// `located_errors`.
+struct CaseBuilder {
+  using Entry = Case::Entry;
+
+  // Errors are listed in file order (by line), then those of the file as a whole, then the
+  // overrides' in the order given.
+  struct Located {
+    std::string where;
+    std::uint64_t order = 0;
+  };
+  struct Raw {
+    const toml::node* node = nullptr;
+    Located where;  // "file.toml:12" or "override 'k=v'"
+    Case::Origin origin = Case::Origin::kFile;
+  };
+
+  std::string source;
+  std::map<std::string, Raw, std::less<>> raw;
+  std::map<std::string, Entry, std::less<>> entries;
+  std::set<std::string, std::less<>> failed;          // keys whose value did not validate
+  std::vector<std::unique_ptr<toml::table>> holders;  // keep parsed values alive
+
+  static constexpr std::uint64_t kWholeFile = std::uint64_t{1} << 40;
+  static constexpr std::uint64_t kOverrides = std::uint64_t{1} << 41;
+  std::vector<std::pair<std::uint64_t, std::string>> located_errors;
+
+  void error(const Located& at, const std::string& what) {
+    located_errors.emplace_back(at.order, at.where + ": " + what);
+  }
+
+  Located where_of(const toml::node& n) const {
+    const auto line = n.source().begin.line;
+    if (!line) return whole_file();
+    return {source + ":" + std::to_string(line), line};
+  }
+  Located whole_file() const { return {source, kWholeFile}; }
+
+  std::vector<std::string> sorted_errors() {
+    std::stable_sort(located_errors.begin(), located_errors.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::string> out;
+    for (auto& [order, text] : located_errors) out.push_back(std::move(text));
+    return out;
+  }
+
+  // ------------------------------------------------------------------ collecting
+  void collect_file(const toml::table& root) {
+    for (const auto& [k, node] : root) {
+      const std::string section(k.str());
+      const bool declared = std::find(schema_sections().begin(), schema_sections().end(),
+                                      section) != schema_sections().end();
+      if (!node.is_table()) {
+        if (declared) {
+          error(where_of(node), "'" + section + "' is a section: write it as [" + section +
+                                    "] followed by its keys");
+          continue;
+        }
+        std::string msg = "key '" + section + "' is outside any section";
+        for (const auto& spec : case_schema()) {
+          if (spec.name == section) {
+            msg += "; did you mean '" + spec.full_name() + "' (under [" + spec.section + "])?";
+            break;
+          }
+        }
+        if (msg.back() != '?')
+          msg += "; every key belongs to a section: " + join(schema_sections(), ", ");
+        error(where_of(node), msg);
+        continue;
+      }
+      if (!declared) {
+        error(where_of(node), unknown_section_message(section));
+        continue;
+      }
+      for (const auto& [key, value] : *node.as_table()) {
+        const std::string full = section + "." + std::string(key.str());
+        if (!find_key_spec(full)) {
+          error(where_of(value), unknown_key_message(section, key.str()));
+          continue;
+        }
+        raw[full] = Raw{&value, where_of(value), Case::Origin::kFile};
+      }
+    }
+  }
+
+  // Turns the text of an override into the TOML value the file would hold, by the key's kind.
+  const toml::node* override_node(const KeySpec& spec, std::string_view text) {
+    auto holder = std::make_unique<toml::table>();
+    const auto unquote = [](std::string_view s) {
+      s = trim(s);
+      if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front()) {
+        s = s.substr(1, s.size() - 2);
+      }
+      return std::string(s);
+    };
+    switch (spec.kind) {
+      case KeyKind::kQuantity:
+      case KeyKind::kPercent:
+      case KeyKind::kEnum:
+      case KeyKind::kString:
+        holder->insert_or_assign("v", unquote(text));
+        break;
+      case KeyKind::kPercentList: {
+        const std::string_view t = trim(text);
+        if (t.size() >= 2 && t.front() == '[' && t.back() == ']') {
+          toml::array arr;
+          std::string_view body = t.substr(1, t.size() - 2);
+          while (!trim(body).empty()) {
+            const auto comma = body.find(',');
+            arr.push_back(unquote(body.substr(0, comma)));
+            if (comma == std::string_view::npos) break;
+            body.remove_prefix(comma + 1);
+          }
+          holder->insert_or_assign("v", std::move(arr));
+        } else {
+          holder->insert_or_assign("v", std::string(t));
+        }
+        break;
+      }
+      case KeyKind::kNumber:
+      case KeyKind::kInteger:
+      case KeyKind::kBool:
+      case KeyKind::kIntegerList:
+        try {
+          toml::table parsed = toml::parse("v = " + std::string(trim(text)));
+          if (parsed.contains("v") && parsed.size() == 1) {
+            *holder = std::move(parsed);
+            break;
+          }
+        } catch (const toml::parse_error&) {
+          // Not a TOML value of any type: validation reports it as the wrong type.
+        }
+        holder->insert_or_assign("v", std::string(trim(text)));
+        break;
+    }
+    const toml::node* n = holder->get("v");
+    holders.push_back(std::move(holder));
+    return n;
+  }
+
+  void collect_overrides(const std::vector<std::string>& overrides) {
+    for (std::size_t i = 0; i < overrides.size(); ++i) {
+      const std::string& o = overrides[i];
+      const Located where{"override '" + o + "'", kOverrides + i};
+      const auto eq = o.find('=');
+      if (eq == std::string::npos) {
+        error(where, "expected section.key=value, e.g. grains.solid_fraction=85%");
+        continue;
+      }
+      const std::string key(trim(std::string_view(o).substr(0, eq)));
+      const std::string_view value = std::string_view(o).substr(eq + 1);
+      const KeySpec* spec = find_key_spec(key);
+      if (!spec) {
+        const auto dot = key.find('.');
+        if (dot == std::string::npos) {
+          std::string msg = "'" + key + "' is not section.key";
+          if (const auto near = closest_name(key, all_full_names()); !near.empty()) {
+            msg += "; did you mean '" + near + "'?";
+          }
+          error(where, msg);
+        } else {
+          const std::string section = key.substr(0, dot);
+          if (std::find(schema_sections().begin(), schema_sections().end(), section) ==
+              schema_sections().end()) {
+            error(where, unknown_section_message(section));
+          } else {
+            error(where, unknown_key_message(section, key.substr(dot + 1)));
+          }
+        }
+        continue;
+      }
+      raw[key] = Raw{override_node(*spec, value), where, Case::Origin::kOverride};
+    }
+  }
+
+  // ------------------------------------------------------------------ validating one value
+  // Each check returns nullopt after adding its problem (without location) to `problems`.
+  std::optional<double> check_quantity(const KeySpec& spec, const toml::node& n,
+                                       const std::string& label, const std::string& example,
+                                       std::vector<std::string>& problems) {
+    const std::string noun = dimension_noun(spec.dim);
+    if (!n.is_string()) {
+      if (n.is_number()) {
+        problems.push_back(label + " = " + show(n) + ": missing unit; write " + noun +
+                           " as a string with its unit, such as " + example);
+      } else {
+        problems.push_back(label + " = " + show(n) + ": wrong type (" + type_name(n) +
+                           "); expected " + noun + " as a string with its unit, such as " +
+                           example);
+      }
+      return std::nullopt;
+    }
+    const std::string& text = n.as_string()->get();
+    Quantity q;
+    try {
+      q = parse_quantity(text);
+    } catch (const UnitError& e) {
+      problems.push_back(label + " = '" + text + "': " + e.what() + "; expected " + noun +
+                         " such as " + example);
+      return std::nullopt;
+    }
+    if (q.dim != spec.dim) {
+      if (q.dim.dimensionless()) {
+        problems.push_back(label + " = '" + text + "': missing unit; expected " + noun +
+                           " such as " + example);
+      } else {
+        problems.push_back(label + " = '" + text + "': unit has the dimension of " +
+                           dimension_name(q.dim) + "; expected " + noun + " such as " + example);
+      }
+      return std::nullopt;
+    }
+    if (!spec.range.contains(q.si)) {
+      problems.push_back(label + " = " + format_short(q.si / spec.unit_factor) + " " + spec.unit +
+                         ": must be " + spec.range.describe(spec.unit_factor, spec.unit));
+      return std::nullopt;
+    }
+    return q.si;
+  }
+
+  std::string wrong_type(const KeySpec& spec, const toml::node& n, const std::string& expected) {
+    std::string msg = spec.full_name() + " = " + show(n) + ": wrong type (" + type_name(n) +
+                      "); expected " + expected;
+    if (n.is_string() && (spec.kind == KeyKind::kNumber || spec.kind == KeyKind::kInteger) &&
+        looks_numeric(n.as_string()->get())) {
+      msg += " (write it without quotes)";
+    }
+    if (n.is_string() && spec.kind == KeyKind::kBool) msg += " (without quotes)";
+    return msg;
+  }
+
+  std::optional<Entry> validate(const KeySpec& spec, const toml::node& n,
+                                std::vector<std::string>& problems) {
+    const std::string key = spec.full_name();
+    const std::string example = example_for_message(spec.example);
+    Entry e;
+    switch (spec.kind) {
+      case KeyKind::kQuantity:
+      case KeyKind::kPercent: {
+        const auto si = check_quantity(spec, n, key, example, problems);
+        if (!si) return std::nullopt;
+        e.value = *si;
+        e.toml = toml_quote(n.as_string()->get());
+        return e;
+      }
+      case KeyKind::kNumber: {
+        if (!n.is_number()) {
+          problems.push_back(wrong_type(spec, n, "a number such as " + example));
+          return std::nullopt;
+        }
+        const double v = n.is_integer() ? static_cast<double>(n.as_integer()->get())
+                                        : n.as_floating_point()->get();
+        if (!std::isfinite(v)) {
+          problems.push_back(key + " = " + show(n) + ": must be a finite number " +
+                             spec.range.describe(1.0, ""));
+          return std::nullopt;
+        }
+        if (!spec.range.contains(v)) {
+          problems.push_back(key + " = " + format_short(v) + ": must be " +
+                             spec.range.describe(1.0, ""));
+          return std::nullopt;
+        }
+        e.value = v;
+        e.toml = toml_float(v);
+        return e;
+      }
+      case KeyKind::kInteger: {
+        if (!n.is_integer()) {
+          problems.push_back(wrong_type(spec, n, "an integer such as " + example));
+          return std::nullopt;
+        }
+        const std::int64_t v = n.as_integer()->get();
+        if (!spec.range.contains(static_cast<double>(v))) {
+          problems.push_back(key + " = " + std::to_string(v) + ": must be " +
+                             spec.range.describe(1.0, ""));
+          return std::nullopt;
+        }
+        e.value = v;
+        e.toml = std::to_string(v);
+        return e;
+      }
+      case KeyKind::kEnum: {
+        const std::string allowed = "one of " + join(spec.allowed, ", ");
+        if (!n.is_string()) {
+          problems.push_back(wrong_type(spec, n, allowed + " (a string)"));
+          return std::nullopt;
+        }
+        const std::string& s = n.as_string()->get();
+        if (std::find(spec.allowed.begin(), spec.allowed.end(), s) == spec.allowed.end()) {
+          std::string msg = key + " = '" + s + "': must be " + allowed;
+          if (const auto near = closest_name(s, spec.allowed); !near.empty()) {
+            msg += "; did you mean '" + near + "'?";
+          }
+          problems.push_back(msg);
+          return std::nullopt;
+        }
+        e.value = s;
+        e.toml = toml_quote(s);
+        return e;
+      }
+      case KeyKind::kBool: {
+        if (!n.is_boolean()) {
+          problems.push_back(wrong_type(spec, n, "true or false"));
+          return std::nullopt;
+        }
+        e.value = n.as_boolean()->get();
+        e.toml = n.as_boolean()->get() ? "true" : "false";
+        return e;
+      }
+      case KeyKind::kString: {
+        if (!n.is_string()) {
+          problems.push_back(wrong_type(spec, n, "a string such as " + example));
+          return std::nullopt;
+        }
+        const std::string& s = n.as_string()->get();
+        if (spec.check) {
+          if (const std::string why = spec.check(s); !why.empty()) {
+            problems.push_back(key + " = '" + s + "': " + why);
+            return std::nullopt;
+          }
+        }
+        e.value = s;
+        e.toml = toml_quote(s);
+        return e;
+      }
+      case KeyKind::kPercentList:
+      case KeyKind::kIntegerList: {
+        const bool percents = spec.kind == KeyKind::kPercentList;
+        const std::string what = percents ? "a list of percentages such as " + spec.example
+                                          : "a list of integers such as " + spec.example;
+        if (!n.is_array()) {
+          problems.push_back(wrong_type(spec, n, what));
+          return std::nullopt;
+        }
+        const toml::array& arr = *n.as_array();
+        if (spec.list_length && arr.size() != spec.list_length) {
+          problems.push_back(key + " = " + show(n) + ": must have " +
+                             std::to_string(spec.list_length) + " elements, such as " +
+                             spec.example);
+          return std::nullopt;
+        }
+        std::vector<double> doubles;
+        std::vector<std::int64_t> ints;
+        std::vector<std::string> texts;
+        bool ok = true;
+        for (std::size_t i = 0; i < arr.size(); ++i) {
+          const toml::node& el = *arr.get(i);
+          const std::string label = key + "[" + std::to_string(i) + "]";
+          if (percents) {
+            const auto si = check_quantity(spec, el, label, "'25 %'", problems);
+            if (!si) {
+              ok = false;
+              continue;
+            }
+            doubles.push_back(*si);
+            texts.push_back(toml_quote(el.as_string()->get()));
+          } else if (!el.is_integer()) {
+            problems.push_back(label + " = " + show(el) + ": wrong type (" + type_name(el) +
+                               "); expected an integer");
+            ok = false;
+          } else if (const auto v = el.as_integer()->get();
+                     !spec.range.contains(static_cast<double>(v))) {
+            problems.push_back(label + " = " + std::to_string(v) + ": must be " +
+                               spec.range.describe(1.0, ""));
+            ok = false;
+          } else {
+            ints.push_back(v);
+            texts.push_back(std::to_string(v));
+          }
+        }
+        if (!ok) return std::nullopt;
+        if (percents) {
+          e.value = std::move(doubles);
+        } else {
+          e.value = std::move(ints);
+        }
+        e.toml = "[" + join(texts, ", ") + "]";
+        return e;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // ------------------------------------------------------------------ all keys
+  void resolve_all() {
+    for (const auto& spec : case_schema()) {
+      const std::string key = spec.full_name();
+      if (auto it = raw.find(key); it != raw.end()) {
+        std::vector<std::string> problems;
+        if (auto e = validate(spec, *it->second.node, problems)) {
+          e->origin = it->second.origin;
+          entries[key] = std::move(*e);
+        } else {
+          failed.insert(key);
+          for (const auto& p : problems) error(it->second.where, p);
+        }
+        continue;
+      }
+      switch (spec.default_kind) {
+        case DefaultKind::kValue: {
+          // Defaults go through the same validation as the file: a bad default is our bug.
+          const toml::table t = toml::parse("v = " + spec.default_text);
+          std::vector<std::string> problems;
+          auto e = validate(spec, *t.get("v"), problems);
+          if (!e) throw std::logic_error("case schema: bad default: " + join(problems, "; "));
+          entries[key] = std::move(*e);
+          break;
+        }
+        case DefaultKind::kUnset:
+          entries[key] = Entry{};
+          break;
+        case DefaultKind::kRequired:
+          failed.insert(key);
+          error(whole_file(), "missing required key " + key + " (under [" + spec.section +
+                                  "]), e.g. " + spec.name + " = " + spec.example);
+          break;
+        case DefaultKind::kFileStem: {
+          const std::string stem = std::filesystem::path(source).stem().string();
+          if (spec.check) {
+            if (const std::string why = spec.check(stem); !why.empty()) {
+              failed.insert(key);
+              error(whole_file(), key + " defaults to the file's stem '" + stem + "', which " +
+                                      why + "; set " + key + " in [" + spec.section + "]");
+              break;
+            }
+          }
+          entries[key] = Entry{stem, toml_quote(stem), Case::Origin::kDefault};
+          break;
+        }
+      }
+    }
+  }
+
+  // ------------------------------------------------------------------ cross-checks
+  bool ok(std::initializer_list<std::string_view> keys) const {
+    for (const auto k : keys) {
+      if (failed.count(k)) return false;
+    }
+    return true;
+  }
+  Located where_key(std::string_view key) const {
+    const auto it = raw.find(key);
+    return it == raw.end() ? whole_file() : it->second.where;
+  }
+  const Case::Value& value(std::string_view key) const { return entries.find(key)->second.value; }
+  std::string shown(std::string_view key) const {
+    const auto& e = entries.find(key)->second;
+    return e.toml + (e.origin == Case::Origin::kDefault ? " (default)" : "");
+  }
+
+  void cross_checks() {
+    if (ok({"grains.shape", "grains.aspect_ratio"}) &&
+        std::get<std::string>(value("grains.shape")) == "disc" &&
+        std::get<double>(value("grains.aspect_ratio")) != 1.0) {
+      error(where_key("grains.shape"),
+            "grains.shape = 'disc' requires grains.aspect_ratio = 1; "
+            "got grains.aspect_ratio = " +
+                shown("grains.aspect_ratio") + "; set grains.aspect_ratio = 1");
+    }
+    if (ok({"output.frames_at", "stroke.final_reduction"})) {
+      const auto& frames = std::get<std::vector<double>>(value("output.frames_at"));
+      const double final_reduction = std::get<double>(value("stroke.final_reduction"));
+      // Reductions are compared as written in %, so "50 %" is not beyond "50 %" by rounding.
+      const double tol = 1e-12;
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        if (frames[i] > final_reduction + tol) {
+          error(where_key("output.frames_at"),
+                "output.frames_at[" + std::to_string(i) + "] = " + format_short(frames[i] * 100) +
+                    " % is beyond stroke.final_reduction = " + shown("stroke.final_reduction") +
+                    "; each frame must be in [0 %, " + format_short(final_reduction * 100) + " %]");
+        }
+        if (i > 0 && !(frames[i] > frames[i - 1])) {
+          error(where_key("output.frames_at"),
+                "output.frames_at = " + entries.find("output.frames_at")->second.toml +
+                    ": must be ascending without repeats");
+          break;
+        }
+      }
+    }
+    if (ok({"transport.heartbeat", "transport.liveness"})) {
+      const double hb = std::get<double>(value("transport.heartbeat"));
+      const double live = std::get<double>(value("transport.liveness"));
+      if (!(hb < live / 4)) {
+        error(where_key("transport.heartbeat"),
+              "transport.heartbeat = " + shown("transport.heartbeat") +
+                  " must be below transport.liveness / 4 = " + format_short(live / 4) +
+                  " s, so that a few lost heartbeats are not taken for a dead service; "
+                  "lower transport.heartbeat or raise transport.liveness");
+      }
+    }
+    for (const std::string service : {"fem", "dem"}) {
+      const std::string exe = service + ".executable";
+      const std::string ep = service + ".endpoint";
+      if (ok({exe, ep}) && !std::holds_alternative<std::monostate>(value(exe)) &&
+          !std::holds_alternative<std::monostate>(value(ep))) {
+        error(where_key(ep), ep + " = " + shown(ep) + " and " + exe + " = " + shown(exe) +
+                                 " are both set; set one: an endpoint to connect to a running "
+                                 "service, or an executable to start");
+      }
+    }
+  }
+};
+
+Case Case::from_string(std::string_view text, std::string_view source_name,
+                       const std::vector<std::string>& overrides) {
+  CaseBuilder b;
+  b.source = std::string(source_name);
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& s = e.source();
+    throw CaseError(b.source, {b.source + ":" + std::to_string(s.begin.line) + ":" +
+                               std::to_string(s.begin.column) +
+                               ": not valid TOML: " + std::string(e.description())});
+  }
+  b.collect_file(root);
+  b.collect_overrides(overrides);
+  b.resolve_all();
+  b.cross_checks();
+  if (!b.located_errors.empty()) throw CaseError(b.source, b.sorted_errors());
+  Case c;
+  c.source_ = b.source;
+  c.text_ = std::string(text);
+  c.overrides_ = overrides;
+  c.entries_ = std::move(b.entries);
+  return c;
+}
+
+Case Case::load(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw CaseError(path.string(),
+                    {"cannot open case file '" + path.string() + "': check the path (relative to " +
+                     std::filesystem::current_path().string() + ")"});
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return from_string(buf.str(), path.string(), overrides);
+}
+
+const Case::Entry& Case::entry(std::string_view key, const char* accessor) const {
+  const KeySpec* spec = find_key_spec(key);
+  if (!spec) {
+    throw std::logic_error(std::string("Case::") + accessor + "('" + std::string(key) +
+                           "'): not a declared key (see case_schema.cc)");
+  }
+  const std::string_view a = accessor;
+  bool fits = false;
+  switch (spec->kind) {
+    case KeyKind::kQuantity:
+    case KeyKind::kPercent:
+      fits = a == "quantity";
+      break;
+    case KeyKind::kNumber:
+      fits = a == "number";
+      break;
+    case KeyKind::kInteger:
+      fits = a == "integer";
+      break;
+    case KeyKind::kEnum:
+    case KeyKind::kString:
+      fits = a == "string";
+      break;
+    case KeyKind::kBool:
+      fits = a == "boolean";
+      break;
+    case KeyKind::kPercentList:
+      fits = a == "quantity_list";
+      break;
+    case KeyKind::kIntegerList:
+      fits = a == "integer_list";
+      break;
+  }
+  if (!fits && a != "has" && a != "origin") {
+    throw std::logic_error(std::string("Case::") + accessor + "('" + std::string(key) +
+                           "'): the key is " + spec->kind_name());
+  }
+  const Entry& e = entries_.find(key)->second;
+  if (std::holds_alternative<std::monostate>(e.value) && a != "has" && a != "origin") {
+    throw std::logic_error(std::string("Case::") + accessor + "('" + std::string(key) +
+                           "'): the key is unset; check has() first");
+  }
+  return e;
+}
+
+double Case::quantity(std::string_view key) const {
+  return std::get<double>(entry(key, "quantity").value);
+}
+double Case::number(std::string_view key) const {
+  return std::get<double>(entry(key, "number").value);
+}
+std::int64_t Case::integer(std::string_view key) const {
+  return std::get<std::int64_t>(entry(key, "integer").value);
+}
+std::string Case::string(std::string_view key) const {
+  return std::get<std::string>(entry(key, "string").value);
+}
+bool Case::boolean(std::string_view key) const {
+  return std::get<bool>(entry(key, "boolean").value);
+}
+bool Case::has(std::string_view key) const {
+  return !std::holds_alternative<std::monostate>(entry(key, "has").value);
+}
+std::vector<double> Case::quantity_list(std::string_view key) const {
+  return std::get<std::vector<double>>(entry(key, "quantity_list").value);
+}
+std::vector<std::int64_t> Case::integer_list(std::string_view key) const {
+  return std::get<std::vector<std::int64_t>>(entry(key, "integer_list").value);
+}
+Case::Origin Case::origin(std::string_view key) const {
+  return entry(key, "origin").origin;
+}
+
+namespace {
+
+const char* origin_tag(Case::Origin o) {
+  switch (o) {
+    case Case::Origin::kDefault:
+      return "default";
+    case Case::Origin::kFile:
+      return "file";
+    case Case::Origin::kOverride:
+      return "override";
+  }
+  return "";
+}
+
+// "7860 kg/m^3" for a density, "0.8" for a percent; empty when SI adds nothing.
+std::string si_note(const KeySpec& spec, double si) {
+  if (spec.kind == KeyKind::kPercent) return format_short(si);
+  const std::string u = si_unit(spec.dim);
+  return format_short(si) + (u.empty() ? "" : " " + u);
+}
+
+}  // namespace
+
+std::string Case::resolved_toml() const {
+  std::ostringstream out;
+  out << "# Resolved case: every key with the value the run used (SI in the comments).\n";
+  out << "# source: " << one_line(source_) << "\n";
+  for (const auto& o : overrides_) out << "# override: " << one_line(o) << "\n";
+  std::string section;
+  for (const auto& spec : case_schema()) {
+    if (spec.section != section) {
+      section = spec.section;
+      out << "\n[" << section << "]\n";
+    }
+    const Entry& e = entries_.find(spec.full_name())->second;
+    if (std::holds_alternative<std::monostate>(e.value)) {
+      out << "# " << spec.name << ": unset (default)\n";
+      continue;
+    }
+    out << spec.name << " = " << e.toml;
+    std::vector<std::string> notes;
+    if (spec.kind == KeyKind::kQuantity || spec.kind == KeyKind::kPercent) {
+      notes.push_back(si_note(spec, std::get<double>(e.value)));
+    }
+    if (!spec.unit_note.empty()) notes.push_back(spec.unit_note);
+    if (e.origin != Origin::kFile) notes.push_back(origin_tag(e.origin));
+    if (!notes.empty()) out << "  # " << join(notes, "; ");
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string Case::describe() const {
+  std::ostringstream out;
+  out << "case '" << std::get<std::string>(entries_.find("run.name")->second.value) << "' from "
+      << source_;
+  if (!overrides_.empty()) out << " with overrides: " << join(overrides_, ", ");
+  out << "\n";
+  std::size_t width = 0;
+  for (const auto& spec : case_schema()) width = std::max(width, spec.name.size());
+  std::string section;
+  for (const auto& spec : case_schema()) {
+    if (spec.section != section) {
+      section = spec.section;
+      out << "[" << section << "]\n";
+    }
+    const Entry& e = entries_.find(spec.full_name())->second;
+    std::string line = "  " + spec.name + std::string(width - spec.name.size(), ' ') + " = ";
+    if (std::holds_alternative<std::monostate>(e.value)) {
+      line += "(unset)";
+    } else {
+      line += e.toml;
+      if (spec.kind == KeyKind::kQuantity || spec.kind == KeyKind::kPercent) {
+        line += "  = " + si_note(spec, std::get<double>(e.value));
+      } else if (!spec.unit_note.empty()) {
+        line += " " + spec.unit_note;
+      }
+    }
+    if (e.origin == Origin::kDefault) line += "   [default]";
+    if (e.origin == Origin::kOverride) line += "   [override]";
+    out << line << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace mushy

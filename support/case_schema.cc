@@ -1,0 +1,549 @@
+#include "support/case_schema.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace mushy {
+namespace internal {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  return s;
+}
+
+double parse_bound(std::string_view t) {
+  t = trim(t);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || ptr != t.data() + t.size()) {
+    throw std::logic_error("case schema: bad range bound '" + std::string(t) + "'");
+  }
+  return v;
+}
+
+// Ranges are declared as they are read: "(0, 95]", "[1, 100000]", "> 0", ">= 0", "" (any),
+// with bounds in the key's display unit; `factor` converts them to SI.
+Range interval(std::string_view text, double factor) {
+  Range r;
+  text = trim(text);
+  if (text.empty()) return r;
+  if (text.starts_with(">=")) {
+    r.lo = parse_bound(text.substr(2)) * factor;
+  } else if (text.starts_with(">")) {
+    r.lo = parse_bound(text.substr(1)) * factor;
+    r.lo_open = true;
+  } else if (text.starts_with("<=")) {
+    r.hi = parse_bound(text.substr(2)) * factor;
+  } else if (text.starts_with("<")) {
+    r.hi = parse_bound(text.substr(1)) * factor;
+    r.hi_open = true;
+  } else {
+    const auto comma = text.find(',');
+    if (comma == std::string_view::npos || text.size() < 5 ||
+        (text.front() != '(' && text.front() != '[') ||
+        (text.back() != ')' && text.back() != ']')) {
+      throw std::logic_error("case schema: bad range '" + std::string(text) + "'");
+    }
+    r.lo_open = text.front() == '(';
+    r.hi_open = text.back() == ')';
+    r.lo = parse_bound(text.substr(1, comma - 1)) * factor;
+    r.hi = parse_bound(text.substr(comma + 1, text.size() - comma - 2)) * factor;
+  }
+  return r;
+}
+
+std::string quoted(std::string_view s) {
+  std::string q = "\"";  // built by appending: GCC 12 warns falsely (-Wrestrict) on "x" + str
+  q += s;
+  q += '"';
+  return q;
+}
+
+KeySpec base(std::string section, std::string name, KeyKind kind, std::string help) {
+  KeySpec k;
+  k.section = std::move(section);
+  k.name = std::move(name);
+  k.kind = kind;
+  k.help = std::move(help);
+  return k;
+}
+
+KeySpec quantity(std::string section, std::string name, Dimension dim, std::string unit,
+                 std::string dflt, std::string_view range, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kQuantity, std::move(help));
+  k.dim = dim;
+  k.unit_factor = parse_unit(unit).factor;
+  k.unit = std::move(unit);
+  k.default_text = quoted(dflt);
+  k.example = k.default_text;
+  k.range = interval(range, k.unit_factor);
+  return k;
+}
+
+KeySpec optional_quantity(std::string section, std::string name, Dimension dim, std::string unit,
+                          std::string example, std::string_view range, std::string help) {
+  KeySpec k = quantity(std::move(section), std::move(name), dim, std::move(unit),
+                       std::move(example), range, std::move(help));
+  k.default_kind = DefaultKind::kUnset;
+  k.default_text.clear();
+  return k;
+}
+
+KeySpec percent(std::string section, std::string name, std::string dflt, std::string_view range,
+                std::string help) {
+  KeySpec k = quantity(std::move(section), std::move(name), dims::kPercent, "%", std::move(dflt),
+                       range, std::move(help));
+  k.kind = KeyKind::kPercent;
+  return k;
+}
+
+KeySpec number(std::string section, std::string name, std::string dflt, std::string_view range,
+               std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kNumber, std::move(help));
+  k.default_text = std::move(dflt);
+  k.example = k.default_text;
+  k.range = interval(range, 1.0);
+  return k;
+}
+
+KeySpec integer(std::string section, std::string name, std::string dflt, std::string_view range,
+                std::string help, std::string unit_note = "") {
+  KeySpec k = number(std::move(section), std::move(name), std::move(dflt), range, std::move(help));
+  k.kind = KeyKind::kInteger;
+  k.unit_note = std::move(unit_note);
+  return k;
+}
+
+KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
+                    std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kEnum, std::move(help));
+  k.default_text = quoted(allowed.front());  // the first allowed value is the default
+  k.example = k.default_text;
+  k.allowed = std::move(allowed);
+  return k;
+}
+
+KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
+                    std::string dflt, std::string help) {
+  KeySpec k = enumeration(std::move(section), std::move(name), std::move(allowed), std::move(help));
+  k.default_text = quoted(dflt);
+  k.example = k.default_text;
+  return k;
+}
+
+KeySpec boolean(std::string section, std::string name, bool dflt, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kBool, std::move(help));
+  k.default_text = dflt ? "true" : "false";
+  k.example = k.default_text;
+  return k;
+}
+
+KeySpec string(std::string section, std::string name, std::string dflt, std::string help,
+               std::function<std::string(const std::string&)> check) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kString, std::move(help));
+  k.default_text = quoted(dflt);
+  k.example = k.default_text;
+  k.check = std::move(check);
+  return k;
+}
+
+KeySpec optional_string(std::string section, std::string name, std::string example,
+                        std::string help, std::function<std::string(const std::string&)> check) {
+  KeySpec k = string(std::move(section), std::move(name), std::move(example), std::move(help),
+                     std::move(check));
+  k.default_kind = DefaultKind::kUnset;
+  k.default_text.clear();
+  return k;
+}
+
+KeySpec percent_list(std::string section, std::string name, std::string dflt,
+                     std::string_view range, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kPercentList, std::move(help));
+  k.dim = dims::kPercent;
+  k.unit = "%";
+  k.unit_factor = 0.01;
+  k.default_text = std::move(dflt);
+  k.example = k.default_text;
+  k.range = interval(range, k.unit_factor);
+  return k;
+}
+
+KeySpec integer_list(std::string section, std::string name, std::string dflt, std::size_t length,
+                     std::string_view range, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kIntegerList, std::move(help));
+  k.default_text = std::move(dflt);
+  k.example = k.default_text;
+  k.list_length = length;
+  k.range = interval(range, 1.0);
+  return k;
+}
+
+std::string check_not_empty(const std::string& s) {
+  return s.empty() ? "must not be empty" : "";
+}
+
+// A run name becomes a folder name: keep it portable.
+std::string check_run_name(const std::string& s) {
+  if (s.empty()) return "must not be empty";
+  for (const char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_' || c == '.';
+    if (!ok) {
+      return std::string("contains '") + c +
+             "'; use letters, digits, '-', '_' and '.' (it names the results folder)";
+    }
+  }
+  if (s == "." || s == "..") return "must not be '.' or '..'";
+  return "";
+}
+
+std::string check_endpoint(const std::string& s) {
+  for (std::string_view scheme : {"tcp://", "ipc://", "inproc://"}) {
+    if (s.starts_with(scheme) && s.size() > scheme.size()) return "";
+  }
+  return "must be a ZeroMQ endpoint such as 'tcp://127.0.0.1:5555' or 'ipc:///tmp/fem'";
+}
+
+std::vector<KeySpec> build_schema() {
+  using namespace dims;
+  std::vector<KeySpec> k;
+  // ---------------------------------------------------------------- run
+  {
+    KeySpec name = string("run", "name", "",
+                          "Name of the run; its results go to <output_dir>/<name>/. "
+                          "Default: the case file's name without its extension.",
+                          check_run_name);
+    name.default_kind = DefaultKind::kFileStem;
+    name.default_text.clear();
+    name.example = "\"upsetting-80\"";
+    k.push_back(std::move(name));
+  }
+  k.push_back(integer("run", "seed", "1", ">= 0",
+                      "Seed of the random grain packing; the same seed gives the same grains."));
+  k.push_back(enumeration("run", "mode", {"one-way"},
+                          "Coupling mode. one-way: the FEM drives and the DEM follows the "
+                          "recorded interface (the thesis's method)."));
+  k.push_back(
+      string("run", "output_dir", "results",
+             "Folder in which the run's folder is made (relative to the working directory).",
+             check_not_empty));
+  // ---------------------------------------------------------------- geometry
+  k.push_back(enumeration("geometry", "dimension", {"plane-strain"},
+                          "Dimension of the scene. plane-strain: a 2D slice of given thickness."));
+  k.push_back(quantity("geometry", "magnet_width", kLength, "mm", "10 mm", "> 0",
+                       "Initial width w of the magnet (the capsule's cavity), written in mm. "
+                       "Unstated in the thesis (models.md section 9); h/w = 1 there."));
+  k.push_back(quantity("geometry", "magnet_height", kLength, "mm", "10 mm", "> 0",
+                       "Initial height h of the magnet, written in mm."));
+  k.push_back(quantity("geometry", "thickness", kLength, "mm", "1 mm", "> 0",
+                       "Out-of-plane thickness of the plane-strain slice, written in mm."));
+  // ---------------------------------------------------------------- stroke
+  k.push_back(percent("stroke", "final_reduction", "50 %", "(0, 90]",
+                      "Final height reduction of the magnet, dh/h, written in %. Thesis: 50 % "
+                      "(ch. 2), 35 % (ch. 3)."));
+  k.push_back(quantity("stroke", "die_speed", kSpeed, "mm/s", "1 mm/s", "> 0",
+                       "Speed of the upper die (the lower die is fixed), written in mm/s. "
+                       "Unstated in the thesis; the flow stress's strain-rate term needs it."));
+  k.push_back(
+      integer("stroke", "increments", "50", "[1, 100000]",
+              "FEM increments over the stroke; the DEM follows the interface between them."));
+  // ---------------------------------------------------------------- fem
+  k.push_back(enumeration("fem", "backend", {"kinematic"},
+                          "FEM backend. kinematic: prescribed cavity motion (volume-preserving "
+                          "upsetting with optional barrelling), for tests and quick looks."));
+  k.push_back(optional_string("fem", "executable", "/usr/local/bin/fem_service",
+                              "Path of the FEM service to start. Unset: the fem_service next to "
+                              "the orchestrator.",
+                              check_not_empty));
+  k.push_back(optional_string("fem", "endpoint", "tcp://127.0.0.1:5555",
+                              "ZeroMQ endpoint of an FEM service already running; the orchestrator "
+                              "connects instead of starting a process. Excludes fem.executable.",
+                              check_endpoint));
+  k.push_back(number("fem", "barrelling", "0", "[0, 1]",
+                     "kinematic backend: bulge of the side walls as a fraction of the lateral "
+                     "spread (0 = straight walls)."));
+  k.push_back(integer("fem", "nodes_per_side", "16", "[2, 10000]",
+                      "kinematic backend: interface nodes on each side of the cavity."));
+  // ---------------------------------------------------------------- dem
+  k.push_back(optional_string("dem", "executable", "/usr/local/bin/dem_service",
+                              "Path of the DEM service to start. Unset: the dem_service next to "
+                              "the orchestrator.",
+                              check_not_empty));
+  k.push_back(optional_string("dem", "endpoint", "tcp://127.0.0.1:5556",
+                              "ZeroMQ endpoint of a DEM service already running; the orchestrator "
+                              "connects instead of starting a process. Excludes dem.executable.",
+                              check_endpoint));
+  // ---------------------------------------------------------------- grains
+  k.push_back(enumeration("grains", "shape", {"ellipse", "disc"},
+                          "Grain shape. ellipse: the thesis's elliptical grains [2.1]; disc: "
+                          "circles (requires grains.aspect_ratio = 1)."));
+  k.push_back(integer("grains", "count", "500", "[1, 10000000]",
+                      "Number of grains n. Thesis: 500 (ch. 2, 3)."));
+  k.push_back(percent("grains", "solid_fraction", "80 %", "(0, 95]",
+                      "Solid fraction psi: grain area / cavity area, written in %. Thesis: "
+                      "65-87 %."));
+  k.push_back(number("grains", "aspect_ratio", "2", "[1, 20]",
+                     "Aspect ratio alpha = a/b of the grains (major / minor semi-axis). "
+                     "Thesis: 2, 2.5, 2.9."));
+  k.push_back(quantity("grains", "density", kDensity, "g/mm^3", "0.00786 g/mm^3", "> 0",
+                       "Density of the solid grains, written in g/mm^3. Thesis: 0.00786 g/mm^3."));
+  // ---------------------------------------------------------------- contact
+  k.push_back(enumeration("contact", "method", {"common-normal", "perram-wertheim"},
+                          "Contact detection between ellipses. common-normal: the thesis's "
+                          "alternating-normal iteration [2.3]; perram-wertheim: the PW contact "
+                          "function with a bracketed Newton (robust)."));
+  k.push_back(enumeration("contact", "normal_law", {"thesis-half-spring"},
+                          "Normal contact law (registered name). thesis-half-spring: [2.4]."));
+  k.push_back(enumeration("contact", "tangential_law", {"coulomb-spring"},
+                          "Tangential contact law (registered name). coulomb-spring: a spring "
+                          "capped by Coulomb friction [2.5]."));
+  k.push_back(quantity("contact", "normal_stiffness", kStiffness, "MN/mm", "65 MN/mm", "> 0",
+                       "Normal contact stiffness K_n, written in MN/mm. Thesis: 65 MN/mm."));
+  k.push_back(quantity("contact", "tangential_stiffness", kStiffness, "MN/mm", "15 MN/mm", ">= 0",
+                       "Tangential contact stiffness K_t, written in MN/mm. Thesis: 15 MN/mm."));
+  k.push_back(number("contact", "friction", "0.1", "[0, 10]",
+                     "Coulomb friction coefficient mu between grains. Thesis: 0.1."));
+  k.push_back(number("contact", "wall_friction", "0.1", "[0, 10]",
+                     "Coulomb friction coefficient between a grain and the capsule interface."));
+  k.push_back(number("contact", "normal_damping_ratio", "0.3", "[0, 1]",
+                     "Normal contact damping C_n as a fraction of critical. Unstated in the "
+                     "thesis (models.md section 9)."));
+  k.push_back(number("contact", "tangential_damping_ratio", "0.3", "[0, 1]",
+                     "Tangential contact damping C_t as a fraction of critical. Unstated in the "
+                     "thesis."));
+  k.push_back(integer("contact", "max_iterations", "50", "[1, 1000]",
+                      "Iteration limit of the contact-geometry iteration."));
+  k.push_back(number("contact", "tolerance", "1e-10", "(0, 0.01]",
+                     "Convergence tolerance of the contact-geometry iteration (radians / "
+                     "relative)."));
+  // ---------------------------------------------------------------- liquid
+  k.push_back(enumeration("liquid", "model", {"none", "drag"}, "drag",
+                          "Liquid model. none: dry grains; drag: Oseen drag of the liquid on "
+                          "each grain [2.6]."));
+  k.push_back(quantity("liquid", "density", kDensity, "g/mm^3", "0.0069 g/mm^3", "> 0",
+                       "Density of the liquid phase, written in g/mm^3. Thesis: 0.0069 g/mm^3."));
+  k.push_back(quantity("liquid", "viscosity", kViscosity, "mPa*s", "8 mPa*s", "> 0",
+                       "Dynamic viscosity of the liquid, written in mPa*s. Thesis: 8 mPa*s."));
+  k.push_back(number("liquid", "reynolds_limit", "1.0", "(0, 3.5]",
+                     "Grain Reynolds number above which the Oseen log term is frozen (the "
+                     "guard of [2.6])."));
+  // ---------------------------------------------------------------- time
+  k.push_back(number("time", "safety", "0.5", "(0, 1]",
+                     "Time step as a fraction of the critical one, when time.time_step is unset."));
+  k.push_back(optional_quantity("time", "time_step", kTime, "s", "1e-7 s", "> 0",
+                                "Fixed DEM time step, written in s. Unset: time.safety x the "
+                                "critical time step. Rejected if above the critical one."));
+  k.push_back(number("time", "mass_scaling", "1e8", "[1, 1e20]",
+                     "Factor on grain mass and inertia, for quasi-static runs."));
+  k.push_back(number("time", "time_scaling", "1", "[1, 1e9]",
+                     "The DEM clock runs this much faster than the FEM's (quasi-static runs)."));
+  k.push_back(number("time", "neighbour_skin", "0.5", "(0, 10]",
+                     "Verlet skin of the neighbour lists, as a fraction of the minor semi-axis."));
+  k.push_back(number("time", "max_overlap", "0.5", "(0, 1]",
+                     "Largest overlap allowed, as a fraction of the minor semi-axis; beyond it "
+                     "the run stops."));
+  // ---------------------------------------------------------------- packing
+  k.push_back(enumeration("packing", "method", {"grow-relax", "random-relax"},
+                          "Initial packing. grow-relax: grains grow in stages with relaxation "
+                          "(robust at high psi and alpha); random-relax: the thesis's random "
+                          "placement and relaxation."));
+  k.push_back(integer("packing", "max_steps", "2000000", "[1, 1e9]",
+                      "Bound on the relaxation steps of the packing."));
+  k.push_back(number("packing", "force_tolerance", "1e-3", "(0, 1]",
+                     "The packing is stable when max |F| / (K_n r) is below this."));
+  k.push_back(number("packing", "initial_scale", "0.5", "(0, 1]",
+                     "grow-relax: grains start at this fraction of their size."));
+  k.push_back(integer("packing", "growth_stages", "10", "[1, 1000]",
+                      "grow-relax: stages from packing.initial_scale to full size."));
+  // ---------------------------------------------------------------- metrics
+  k.push_back(integer_list("metrics", "grid", "[4, 4]", 2, "[1, 1000]",
+                           "Cells [nx, ny] of the alignment distribution over the magnet."));
+  k.push_back(integer("metrics", "crop_samples", "400", "[16, 100000]",
+                      "Horizontal lines sampled by the largest-rectangle search of the crop "
+                      "loss C [3.1]."));
+  // ---------------------------------------------------------------- output
+  k.push_back(percent_list("output", "frames_at", "[\"0 %\", \"25 %\", \"50 %\"]", "[0, 90]",
+                           "Reductions at which the full grain state is stored, written in %, "
+                           "ascending, each at most stroke.final_reduction."));
+  k.push_back(
+      boolean("output", "plots", true, "Write PNG plots of the curves and grain snapshots."));
+  k.push_back(boolean("output", "progress", true, "Show progress on the terminal."));
+  // ---------------------------------------------------------------- transport
+  k.push_back(quantity("transport", "liveness", kTime, "s", "10 s", "> 0",
+                       "A service silent for this long (no reply, no heartbeat) is taken for "
+                       "dead; written in s."));
+  k.push_back(quantity("transport", "heartbeat", kTime, "s", "0.5 s", "> 0",
+                       "Interval of a service's heartbeats during a long request; must be below "
+                       "transport.liveness / 4. Written in s."));
+  k.push_back(integer("transport", "retries", "2", "[0, 10]",
+                      "Retries of a request whose reply timed out (safe: replies are cached)."));
+  k.push_back(integer("transport", "max_message_size", "256", "[1, 4096]",
+                      "Largest message accepted, in MiB.", "MiB"));
+  k.push_back(quantity("transport", "startup_timeout", kTime, "s", "20 s", "> 0",
+                       "Time a started service has to answer the handshake; written in s."));
+  return k;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + cost});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+}  // namespace internal
+
+bool Range::contains(double v) const {
+  if (lo && (lo_open ? !(v > *lo) : !(v >= *lo))) return false;
+  if (hi && (hi_open ? !(v < *hi) : !(v <= *hi))) return false;
+  return true;
+}
+
+std::string Range::describe(double unit_factor, std::string_view unit) const {
+  const auto show = [&](double si) {
+    std::string s = format_short(si / unit_factor);
+    if (!unit.empty()) s += " " + std::string(unit);
+    return s;
+  };
+  if (lo && hi) {
+    return std::string("in ") + (lo_open ? "(" : "[") + show(*lo) + ", " + show(*hi) +
+           (hi_open ? ")" : "]");
+  }
+  if (lo) return (lo_open ? "> " : ">= ") + show(*lo);
+  if (hi) return (hi_open ? "< " : "<= ") + show(*hi);
+  return "any value";
+}
+
+std::string KeySpec::kind_name() const {
+  switch (kind) {
+    case KeyKind::kQuantity:
+      return dimension_name(dim) + " (" + unit + ")";
+    case KeyKind::kPercent:
+      return "percent";
+    case KeyKind::kNumber:
+      return "number";
+    case KeyKind::kInteger:
+      return unit_note.empty() ? "integer" : "integer (" + unit_note + ")";
+    case KeyKind::kEnum: {
+      std::string s = "one of";
+      for (std::size_t i = 0; i < allowed.size(); ++i) s += (i ? ", " : " ") + allowed[i];
+      return s;
+    }
+    case KeyKind::kBool:
+      return "true or false";
+    case KeyKind::kString:
+      return "string";
+    case KeyKind::kPercentList:
+      return "list of percents";
+    case KeyKind::kIntegerList:
+      return list_length ? "list of " + std::to_string(list_length) + " integers"
+                         : "list of integers";
+  }
+  return "?";
+}
+
+const std::vector<KeySpec>& case_schema() {
+  static const std::vector<KeySpec> schema = internal::build_schema();
+  return schema;
+}
+
+const KeySpec* find_key_spec(std::string_view full) {
+  for (const auto& k : case_schema()) {
+    if (full.size() == k.section.size() + 1 + k.name.size() && full.starts_with(k.section) &&
+        full[k.section.size()] == '.' && full.substr(k.section.size() + 1) == k.name) {
+      return &k;
+    }
+  }
+  return nullptr;
+}
+
+const std::vector<std::string>& schema_sections() {
+  static const std::vector<std::string> sections = [] {
+    std::vector<std::string> s;
+    for (const auto& k : case_schema()) {
+      if (std::find(s.begin(), s.end(), k.section) == s.end()) s.push_back(k.section);
+    }
+    return s;
+  }();
+  return sections;
+}
+
+std::string schema_help() {
+  std::ostringstream out;
+  out << "Case file keys (TOML). Quantities are strings with a unit, e.g. \"65 MN/mm\"; known "
+         "units: "
+      << known_units() << ".\n";
+  std::string section;
+  for (const auto& k : case_schema()) {
+    if (k.section != section) {
+      section = k.section;
+      out << "\n[" << section << "]\n";
+    }
+    out << "  " << k.full_name() << "  (" << k.kind_name() << ")\n";
+    out << "      default: ";
+    switch (k.default_kind) {
+      case DefaultKind::kValue:
+        out << k.default_text;
+        break;
+      case DefaultKind::kRequired:
+        out << "none, required";
+        break;
+      case DefaultKind::kUnset:
+        out << "unset (e.g. " << k.example << ")";
+        break;
+      case DefaultKind::kFileStem:
+        out << "the case file's stem";
+        break;
+    }
+    if (k.range.bounded()) {
+      out << "; allowed: " << k.range.describe(k.unit_factor, k.unit);
+      if (k.kind == KeyKind::kPercentList || k.kind == KeyKind::kIntegerList) out << " each";
+    }
+    out << "\n      " << k.help << "\n";
+  }
+  return out.str();
+}
+
+std::string closest_name(std::string_view name, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    const std::size_t d = internal::edit_distance(name, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  // Close means a typo, not a different word: at most a third of the letters changed.
+  const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
+  return best_d <= limit ? best : std::string();
+}
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+}
+
+std::string format_short(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+}  // namespace mushy

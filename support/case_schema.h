@@ -1,0 +1,90 @@
+#pragma once
+// The declared keys of a case file: every key, its kind, default, allowed range or values and
+// help text live in one table (case_schema.cc). Loading (case.h), the CLI's --help-keys and the
+// docs all read this table, so a key cannot exist in one place and not in another.
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "support/units.h"
+
+namespace mushy {
+
+enum class KeyKind {
+  kQuantity,     // a string "number unit" of a given dimension, stored in SI
+  kPercent,      // a string "80 %", stored as a fraction
+  kNumber,       // a TOML float or integer, dimensionless
+  kInteger,      // a TOML integer
+  kEnum,         // a string out of `allowed`
+  kBool,         // true / false
+  kString,       // free text, optionally checked
+  kPercentList,  // an array of percent strings, each stored as a fraction
+  kIntegerList,  // an array of integers
+};
+
+// How a key gets its value when the case does not set it.
+enum class DefaultKind {
+  kValue,     // `default_text` (TOML text of the value)
+  kRequired,  // the case must set it
+  kUnset,     // optional: left unset, has() is false
+  kFileStem,  // run.name: the stem of the case file's name
+};
+
+// An allowed interval, in SI (for percentages: fractions). Unbounded ends are nullopt.
+struct Range {
+  std::optional<double> lo;
+  std::optional<double> hi;
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool contains(double v) const;
+  // "in (0 %, 95 %]", "> 0 MN/mm", ">= 1": bounds shown in the key's unit (factor: SI per unit).
+  std::string describe(double unit_factor, std::string_view unit) const;
+  bool bounded() const { return lo || hi; }
+};
+
+struct KeySpec {
+  std::string section;
+  std::string name;
+  KeyKind kind = KeyKind::kNumber;
+  // kQuantity / kPercent / kPercentList: the expected dimension and the unit values are shown in.
+  Dimension dim;
+  std::string unit;
+  double unit_factor = 1.0;  // SI per `unit`
+  DefaultKind default_kind = DefaultKind::kValue;
+  std::string default_text;          // TOML text, e.g. "\"65 MN/mm\"", "500", "[4, 4]"
+  Range range;                       // numeric kinds and each element of a list
+  std::vector<std::string> allowed;  // kEnum
+  std::size_t list_length = 0;       // lists: required length, 0 = any
+  std::string example;               // a valid value as TOML text, for messages
+  std::string help;                  // what it is, in which unit it is written
+  std::string unit_note;             // non-quantity units, e.g. "MiB" for an integer size
+  // kString: returns an empty string when the value is fine, else what is wrong and allowed.
+  std::function<std::string(const std::string&)> check;
+
+  std::string full_name() const { return section + "." + name; }
+  std::string kind_name() const;  // "density", "percent", "integer", "one of ...", ...
+};
+
+// Every key, in declaration order (grouped by section).
+const std::vector<KeySpec>& case_schema();
+// nullptr when the key is not declared. `full` is "section.key".
+const KeySpec* find_key_spec(std::string_view full);
+// Section names in declaration order.
+const std::vector<std::string>& schema_sections();
+// Every key with its kind, default, allowed values and help, grouped by section
+// (for the docs and the CLI's --help-keys).
+std::string schema_help();
+
+// The declared name closest to `name` (edit distance), or "" when nothing is close.
+// `candidates` are compared as given.
+std::string closest_name(std::string_view name, const std::vector<std::string>& candidates);
+
+// Shortest text that reads back to the same double ("0.5", "1e-10", "65").
+std::string format_double(double v);
+// %.12g: for messages, where float noise would distract (120 % not 119.99999999999999 %).
+std::string format_short(double v);
+
+}  // namespace mushy

@@ -1,0 +1,72 @@
+// Oseen drag [2.6] and its guard past the Reynolds limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "dem_service/engine/liquid/oseen_drag.h"
+
+namespace mushy::dem {
+namespace {
+
+const OseenDrag kDrag{8e-3, 6900.0, 1.0, 1e-3};  // thesis liquid, 1 mm slice
+constexpr double kMajor = 3.2e-4, kWidth = 6.4e-4;  // a disc-like width: L3 = 2αr
+
+TEST(OseenDrag, MatchesLambsFormulaAtSmallReynoldsNumber) {
+  const double v = 1e-3;  // Re = αr ρ v / η ≈ 2.8e-4
+  std::uint64_t hits = 0;
+  const Vec2 f = kDrag.force({v, 0}, kMajor, kWidth, &hits);
+  const double re = kMajor * 6900.0 * v / 8e-3;
+  const double expected = 4 * std::numbers::pi * 8e-3 * v /
+                          (std::log(4 / re) - OseenDrag::kEuler + 0.5) * 1e-3;
+  EXPECT_NEAR(f.x, -expected, 1e-12 * expected);
+  EXPECT_DOUBLE_EQ(f.y, 0.0);
+  EXPECT_EQ(hits, 0u);
+}
+
+TEST(OseenDrag, ScalesWithTheProjectedLength) {
+  std::uint64_t hits = 0;
+  const Vec2 full = kDrag.force({0, 1e-3}, kMajor, kWidth, &hits);
+  const Vec2 half = kDrag.force({0, 1e-3}, kMajor, kWidth / 2, &hits);
+  EXPECT_NEAR(half.y, full.y / 2, 1e-15);
+}
+
+TEST(OseenDrag, GuardKeepsTheForceFiniteOpposedAndContinuousAtHighSpeed) {
+  const double v_limit = 1.0 * 8e-3 / (kMajor * 6900.0);  // Re = limit
+  std::uint64_t hits = 0;
+  double last = 0.0;
+  // Up through the limit and far beyond the singular Re ≈ 3.70 (v = 10 m/s: Re ≈ 2760).
+  for (double v = 1e-6; v < 1e2; v *= 1.05) {
+    const Vec2 f = kDrag.force({v, -v}, kMajor, kWidth, &hits);
+    ASSERT_TRUE(std::isfinite(f.x) && std::isfinite(f.y)) << "v = " << v;
+    ASSERT_LT(f.x, 0.0) << "drag must oppose the motion at v = " << v;
+    ASSERT_GT(f.y, 0.0);
+    const double mag = norm(f);
+    ASSERT_GT(mag, last) << "drag must grow with speed at v = " << v;
+    last = mag;
+  }
+  EXPECT_GT(hits, 0u);
+  // Continuous across the limit.
+  const double below = norm(kDrag.force({v_limit * (1 - 1e-9), 0}, kMajor, kWidth, nullptr));
+  const double above = norm(kDrag.force({v_limit * (1 + 1e-9), 0}, kMajor, kWidth, nullptr));
+  EXPECT_NEAR(above / below, 1.0, 1e-6);
+}
+
+TEST(OseenDrag, ZeroOrVanishingSpeedGivesNoForceAndNoNaN) {
+  const Vec2 zero = kDrag.force({0, 0}, kMajor, kWidth, nullptr);
+  EXPECT_EQ(zero.x, 0.0);
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const Vec2 f = kDrag.force({tiny, 0}, kMajor, kWidth, nullptr);
+  EXPECT_TRUE(std::isfinite(f.x));
+  EXPECT_LE(f.x, 0.0);
+}
+
+TEST(OseenDrag, SingularReynoldsNumberIsWhereTheDenominatorVanishes) {
+  const double re = OseenDrag::singular_reynolds();
+  EXPECT_NEAR(std::log(4 / re) - OseenDrag::kEuler + 0.5, 0.0, 1e-14);
+  EXPECT_NEAR(re, 3.7, 0.01);
+}
+
+}  // namespace
+}  // namespace mushy::dem

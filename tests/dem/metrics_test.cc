@@ -1,0 +1,77 @@
+// Alignment [2.8], its grid, and the largest inscribed rectangle of crop loss [3.1].
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "dem_service/engine/metrics/alignment.h"
+#include "dem_service/engine/metrics/crop.h"
+#include "support/random.h"
+
+namespace mushy::dem {
+namespace {
+
+TEST(Alignment, IsOneForGrainsAcrossTheStrokeAndZeroAlongIt) {
+  Particles p;
+  p.resize(3);
+  EXPECT_DOUBLE_EQ(alignment(p), 1.0);  // angle 0: major axis along x, perpendicular to y
+  for (auto& t : p.angle) t = std::numbers::pi / 2;
+  EXPECT_NEAR(alignment(p), 0.0, 1e-15);
+}
+
+TEST(Alignment, RandomOrientationGivesTwoOverPi) {
+  Particles p;
+  p.resize(200000);
+  Random rng(7);
+  for (auto& t : p.angle) t = rng.uniform(0.0, std::numbers::pi);
+  // σ of |cos θ| is √(1/2 − 4/π²) ≈ 0.31; 4σ of the mean over 2e5 grains ≈ 0.0028.
+  EXPECT_NEAR(alignment(p), 2 / std::numbers::pi, 0.0028);
+}
+
+TEST(Alignment, GridBinsByCentre) {
+  Particles p;
+  p.resize(4);
+  p.x = {0.1, 0.9, 0.1, 0.9};
+  p.y = {0.1, 0.1, 0.9, 0.9};
+  p.angle = {0.0, std::numbers::pi / 2, 0.0, 0.0};
+  const Grid g = alignment_grid(p, 2, 2, {0, 0}, {1, 1});
+  EXPECT_DOUBLE_EQ(g.alignment[0], 1.0);
+  EXPECT_NEAR(g.alignment[1], 0.0, 1e-15);
+  EXPECT_EQ(g.count[2], 1u);
+  EXPECT_DOUBLE_EQ(g.alignment[3], 1.0);
+  const Grid coarse = alignment_grid(p, 3, 1, {0, 0}, {1, 1});
+  EXPECT_TRUE(std::isnan(coarse.alignment[1]));  // empty middle column
+}
+
+TEST(Crop, RectangleIsItsOwnLargestRectangle) {
+  const std::vector<Vec2> box{{-2, 0}, {2, 0}, {2, 3}, {-2, 3}};
+  const Rectangle r = largest_inscribed_rectangle(box, 400);
+  EXPECT_NEAR(r.area(), 12.0, 12.0 * 1e-6);
+  EXPECT_NEAR(crop_loss(12.0, r), 0.0, 1e-6);
+}
+
+TEST(Crop, EllipseGivesTheAnalyticInscribedRectangle) {
+  // For x²/A² + y²/B² ≤ 1 the largest axis-aligned rectangle is 2AB (corners at A/√2, B/√2);
+  // crop loss 1 − 2/π.
+  const double A = 3.0, B = 1.5;
+  std::vector<Vec2> poly;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = 2 * std::numbers::pi * k / 4000;
+    poly.push_back({A * std::cos(t), B * std::sin(t)});
+  }
+  const Rectangle r = largest_inscribed_rectangle(poly, 2000);
+  EXPECT_NEAR(r.area() / (2 * A * B), 1.0, 1e-3);
+  EXPECT_NEAR(r.hi.x, A / std::sqrt(2.0), 0.01);
+  EXPECT_NEAR(crop_loss(std::numbers::pi * A * B, r), 1 - 2 / std::numbers::pi, 1e-3);
+}
+
+TEST(Crop, BarrelledCavityLosesItsBulges) {
+  // A hexagon: the bulge beyond the top and bottom widths is cropped.
+  const std::vector<Vec2> hex{{-1, 0}, {1, 0}, {1.5, 1}, {1, 2}, {-1, 2}, {-1.5, 1}};
+  const Rectangle r = largest_inscribed_rectangle(hex, 1000);
+  EXPECT_NEAR(r.area(), 4.0, 0.02);  // the 2 × 2 core (wider bands are shorter)
+  EXPECT_NEAR(crop_loss(5.0, r), 0.2, 0.01);
+}
+
+}  // namespace
+}  // namespace mushy::dem

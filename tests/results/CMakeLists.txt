@@ -1,0 +1,12 @@
+# Results file, XDMF sidecar, plots and summary of a synthetic run.
+add_executable(results_test
+  synthetic_run.cc
+  results_writer_test.cc
+  xdmf_test.cc
+  plots_test.cc
+  summary_test.cc
+  lsan_suppressions.cc)
+target_link_libraries(results_test PRIVATE mushy_results ${HDF5_LIBRARIES} PkgConfig::CAIRO
+  GTest::gtest_main)
+target_include_directories(results_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+gtest_discover_tests(results_test)

@@ -1,0 +1,118 @@
+// The text summary: A interpolated at every 5 % of reduction for a known linear series, only up
+// to the final reduction; the 4 × 4 distribution, top row first; the wall-time split.
+#include "orchestrator/results/summary.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/results/synthetic_run.h"
+
+namespace mushy::results::testing {
+namespace {
+
+std::vector<std::string> lines_of(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+std::vector<double> numbers_in(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<double> v;
+  for (std::string tok; in >> tok;) {
+    try {
+      size_t used = 0;
+      const double d = std::stod(tok, &used);
+      if (used == tok.size()) v.push_back(d);
+    } catch (const std::exception&) {
+    }
+  }
+  return v;
+}
+
+size_t find_line(const std::vector<std::string>& lines, const std::string& start) {
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].find(start) != std::string::npos) return i;
+  }
+  ADD_FAILURE() << "no line containing \"" << start << "\"";
+  return lines.size();
+}
+
+class SummaryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir("summary");
+    write_run(dir_ / "run.h5", run_);  // reduction 0.07 k, k = 0..6; A = 0.6 + 0.5 r
+    write_summary(dir_ / "run.h5", dir_ / "summary.txt");
+    lines_ = lines_of(dir_ / "summary.txt");
+  }
+  std::filesystem::path dir_;
+  SyntheticRun run_;
+  std::vector<std::string> lines_;
+};
+
+TEST_F(SummaryTest, HeaderNamesTheRun) {
+  ASSERT_FALSE(lines_.empty());
+  EXPECT_NE(lines_[0].find("synthetic"), std::string::npos);
+  EXPECT_NE(lines_[find_line(lines_, "backends")].find("kinematic"), std::string::npos);
+  EXPECT_NE(lines_[find_line(lines_, "seed")].find("42"), std::string::npos);
+  EXPECT_EQ(numbers_in(lines_[find_line(lines_, "grains")]), std::vector<double>{kGrains});
+  EXPECT_EQ(numbers_in(lines_[find_line(lines_, "relaxation steps")]), std::vector<double>{12345});
+}
+
+TEST_F(SummaryTest, AlignmentIsInterpolatedAtEveryFivePercentUpToTheFinalReduction) {
+  const size_t head = find_line(lines_, "reduction %");
+  // Final reduction 42 %: rows at 0, 5, ..., 40, none at 45.
+  for (int step = 0; step <= 8; ++step) {
+    const auto v = numbers_in(lines_.at(head + 1 + step));
+    ASSERT_GE(v.size(), 2u) << lines_[head + 1 + step];
+    const double t = 0.05 * step;
+    EXPECT_NEAR(v[0], 100 * t, 1e-9);
+    EXPECT_NEAR(v[1], 0.6 + 0.5 * t, 1e-4) << "A at " << 100 * t << " %";
+    if (step > 0 && t >= 0.07) {
+      // C = 0.02 k = (0.02 / 0.07) r; cropped A = A + 0.01 (both start at increment 1).
+      ASSERT_EQ(v.size(), 5u) << lines_[head + 1 + step];
+      EXPECT_NEAR(v[2], 0.61 + 0.5 * t, 1e-4);
+      EXPECT_NEAR(v[3], 0.02 / 0.07 * t, 1e-4);
+      EXPECT_NEAR(v[4], 1 + t / 0.07, 1e-4);  // MPa
+    }
+  }
+  EXPECT_TRUE(lines_.at(head + 10).empty())
+      << "a row past the final reduction: " << lines_[head + 10];
+}
+
+TEST_F(SummaryTest, FinalDistributionIsPrintedTopRowFirst) {
+  const size_t head = find_line(lines_, "Distribution of A at the end");
+  EXPECT_NE(lines_[head].find("4 x 4"), std::string::npos);
+  for (int printed = 0; printed < kGrid; ++printed) {
+    const int row = kGrid - 1 - printed;  // the magnet's top first
+    const auto v = numbers_in(lines_.at(head + 1 + printed));
+    ASSERT_EQ(v.size(), size_t{kGrid}) << lines_[head + 1 + printed];
+    for (int col = 0; col < kGrid; ++col) {
+      EXPECT_NEAR(v[col], grid_alignment(run_.increments, row, col), 5e-4);
+    }
+  }
+  const size_t counts = find_line(lines_, "grains per cell");
+  EXPECT_EQ(numbers_in(lines_.at(counts + 1)),
+            (std::vector<double>{18, 19, 20, 21}));  // row 3: 12..15 + k = 6
+}
+
+TEST_F(SummaryTest, WallTimeSplitAndTransportShare) {
+  // Sums over k = 1..6 (21): FEM 2.1 s, DEM 4.2 s, transport 1.05 s, total 7.56 s.
+  EXPECT_NEAR(numbers_in(lines_[find_line(lines_, "  FEM   ")])[0], 2.1, 1e-3);
+  EXPECT_NEAR(numbers_in(lines_[find_line(lines_, "  DEM   ")])[0], 4.2, 1e-3);
+  EXPECT_NEAR(numbers_in(lines_[find_line(lines_, "  transport   ")])[0], 1.05, 1e-3);
+  EXPECT_NEAR(numbers_in(lines_[find_line(lines_, "  total ")])[0], 7.56, 1e-3);
+  EXPECT_NEAR(numbers_in(lines_[find_line(lines_, "transport share")])[0], 100 * 1.05 / 7.56, 0.05);
+}
+
+TEST_F(SummaryTest, RejectsAStepOutsideZeroToOne) {
+  EXPECT_THROW(write_summary(dir_ / "run.h5", dir_ / "x.txt", 0.0), std::invalid_argument);
+  EXPECT_THROW(write_summary(dir_ / "run.h5", dir_ / "x.txt", 1.5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mushy::results::testing

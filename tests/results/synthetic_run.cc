@@ -1,0 +1,212 @@
+#include "tests/results/synthetic_run.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "orchestrator/results/results_writer.h"
+
+namespace mushy::results::testing {
+namespace {
+
+struct Grain {
+  double x, y, a, b, angle;
+};
+// At 0 % reduction; positions scale with the cavity.
+constexpr Grain kGrainsAtZero[kGrains] = {{0.0, 4e-3, 2.5e-3, 1.2e-3, 0.3},
+                                          {-3e-3, 1.5e-3, 0.8e-3, 0.4e-3, 1.2},
+                                          {3e-3, 1.5e-3, 0.8e-3, 0.4e-3, -0.7},
+                                          {-3e-3, 6.5e-3, 0.8e-3, 0.4e-3, 2.0},
+                                          {3e-3, 6.5e-3, 0.8e-3, 0.4e-3, 0.0}};
+
+}  // namespace
+
+double grain_angle(int grain, int k) {
+  return kGrainsAtZero[grain].angle - 0.03 * k;
+}
+
+RunInfo run_info() {
+  RunInfo info;
+  info.run_name = "synthetic";
+  info.mode = "one-way";
+  info.fem_backend = "kinematic";
+  info.dem_backend = "ellipse-2d";
+  info.case_text = "[run]\nname = \"synthetic\"\n";
+  info.resolved_case = "[run]\nname = \"synthetic\"\nseed = 42\n";
+  info.overrides = {"dem.grains.count=5", "run.seed=42"};
+  info.seed = 42;
+  info.software_version = "0.1.0-test";
+  return info;
+}
+
+mushy::v1::InterfaceState interface(const SyntheticRun& s, int k) {
+  const double r = reduction(s, k);
+  const double h = kHeight0 * (1 - r), w = kWidth0 / (1 - r);  // constant area
+  mushy::v1::InterfaceState st;
+  st.set_increment(k);
+  st.set_time(0.1 * k);
+  st.set_reduction(r);
+  const double xs[kNodes] = {-w / 2, 0, w / 2, w / 2, w / 2, 0, -w / 2, -w / 2};
+  const double ys[kNodes] = {0, 0, 0, h / 2, h, h, h, h / 2};
+  for (int i = 0; i < kNodes; ++i) {
+    st.add_coords(xs[i]);
+    st.add_coords(ys[i]);
+    st.add_segments(i);
+    st.add_segments((i + 1) % kNodes);
+  }
+  st.set_magnet_volume(w * h * 1e-3);
+  if (s.magnet_pressure && k > 0) st.set_magnet_pressure(2e6 * k);
+  st.set_mesh_quality(1.0);
+  st.set_upper_die(h);
+  st.set_lower_die(0.0);
+  st.set_dimension_nodes(2);
+  return st;
+}
+
+mushy::v1::DemReport report(const SyntheticRun& s, int k) {
+  const double r = reduction(s, k);
+  const double h = kHeight0 * (1 - r), w = kWidth0 / (1 - r);
+  mushy::v1::DemReport rep;
+  rep.set_increment(k);
+  rep.set_time(0.1 * k);
+  rep.set_reduction(r);
+  rep.set_steps(1000 * k);
+  rep.set_time_step(1e-7);
+  rep.set_alignment(alignment(s, k));
+  rep.set_crop_loss(0.02 * k);
+  rep.set_alignment_cropped(alignment(s, k) + 0.01);
+  for (double v : {-w / 2 + 1e-4, 1e-4, w / 2 - 1e-4, h - 1e-4}) rep.add_crop_rectangle(v);
+  if (s.distribution_from_start || k > 1) {
+    auto* d = rep.mutable_distribution();
+    d->set_nx(kGrid);
+    d->set_ny(kGrid);
+    for (int row = 0; row < kGrid; ++row) {
+      for (int col = 0; col < kGrid; ++col) {
+        d->add_alignment(grid_alignment(k, row, col));
+        d->add_count(static_cast<uint32_t>(grid_count(k, row, col)));
+      }
+    }
+    d->set_x0(-w / 2);
+    d->set_y0(0);
+    d->set_x1(w / 2);
+    d->set_y1(h);
+  }
+  rep.set_mean_interface_pressure(s.interface_pressure ? 1e6 * (1 + k)
+                                                       : std::numeric_limits<double>::quiet_NaN());
+  rep.set_interface_force(10.0 * k);
+  rep.set_kinetic_energy(1e-6 * k);
+  rep.set_elastic_energy(1e-3 * k);
+  rep.set_energy_ratio(1e-3);
+  rep.set_inertial_number(1e-4 * k);
+  rep.set_contacts(100 + k);
+  rep.set_wall_contacts(20 + k);
+  rep.set_max_overlap(0.01 * k);
+  rep.set_mean_overlap(0.001 * k);
+  rep.set_contact_failures(k);
+  rep.set_contact_evaluations(5000 * k);
+  rep.set_drag_guard_hits(2 * k);
+  auto* t = rep.mutable_timings();
+  t->set_neighbour(0.01 * k);
+  t->set_contact(0.02 * k);
+  t->set_liquid(0.03 * k);
+  t->set_integrate(0.04 * k);
+  t->set_total(0.1 * k);
+  rep.set_solid_fraction(0.7 + 0.001 * k);
+  return rep;
+}
+
+mushy::v1::Frame frame(const SyntheticRun& s, int k) {
+  const double r = reduction(s, k);
+  mushy::v1::Frame f;
+  f.set_count(kGrains);
+  for (int i = 0; i < kGrains; ++i) {
+    const Grain& g = kGrainsAtZero[i];
+    f.add_position(g.x / (1 - r));
+    f.add_position(g.y * (1 - r));
+    f.add_angle(grain_angle(i, k));
+    f.add_velocity(0.001 * i);
+    f.add_velocity(-0.002 * k);
+    f.add_omega(0.1 * i - 0.05 * k);
+    f.add_force(1.0 * i);
+    f.add_force(2.0 * k);
+    f.add_semi_axes(g.a);
+    f.add_semi_axes(g.b);
+  }
+  return f;
+}
+
+mushy::v1::SetupReply fem_setup(const SyntheticRun& s) {
+  mushy::v1::SetupReply reply;
+  *reply.mutable_interface() = interface(s, 0);
+  return reply;
+}
+
+mushy::v1::SetupReply dem_setup(const SyntheticRun& s) {
+  mushy::v1::SetupReply reply;
+  auto* p = reply.mutable_packing();
+  p->set_steps(12345);
+  p->set_wall_time(1.5);
+  p->set_max_overlap(0.02);
+  p->set_mean_overlap(0.004);
+  p->set_residual_force(1e-4);
+  p->set_solid_fraction(0.7);
+  p->set_alignment(alignment(s, 0));
+  p->set_converged(true);
+  p->set_grain_minor_semi_axis(0.4e-3);
+  p->set_time_step(1e-7);
+  p->set_critical_time_step(3e-7);
+  *reply.mutable_frame() = frame(s, 0);
+  return reply;
+}
+
+IncrementTimes times(int k) {
+  return {0.1 * k, 0.2 * k, 0.05 * k, 0.36 * k};
+}
+
+void write_run(const std::filesystem::path& h5, const SyntheticRun& s, int last, bool complete) {
+  ResultsWriter w(h5, run_info());
+  w.write_setup(fem_setup(s), dem_setup(s));
+  const int n = last < 0 ? s.increments : last;
+  for (int k = 1; k <= n; ++k) {
+    w.append_increment(interface(s, k), report(s, k), times(k));
+    for (int fk : s.frame_increments) {
+      if (fk == k) w.write_frame(frame(s, k), interface(s, k), reduction(s, k));
+    }
+  }
+  if (complete) w.set_status("completed");
+}
+
+namespace {
+
+std::filesystem::path process_dir() {
+  return std::filesystem::temp_directory_path() /
+         ("mushy_results_test_" + std::to_string(::getpid()));
+}
+
+// Removes this process's scratch files at the end unless MUSHY_KEEP_TEST_OUTPUT is set (then
+// the files, plots included, stay for a look).
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (std::getenv("MUSHY_KEEP_TEST_OUTPUT") != nullptr) return;
+    std::error_code ignored;
+    std::filesystem::remove_all(process_dir(), ignored);
+  }
+};
+
+[[maybe_unused]] ::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
+}  // namespace
+
+std::filesystem::path scratch_dir(const std::string& name) {
+  const auto dir = process_dir() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace mushy::results::testing

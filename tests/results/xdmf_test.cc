@@ -1,0 +1,201 @@
+// The XDMF sidecar: well-formed XML (checked by a small parser here), a temporal collection of
+// the frames, and every HDF reference naming an existing dataset by relative path with the
+// dataset's own dimensions.
+#include "orchestrator/results/xdmf.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "tests/results/h5_read.h"
+#include "tests/results/synthetic_run.h"
+
+namespace mushy::results::testing {
+namespace {
+
+struct Element {
+  std::string name;
+  std::map<std::string, std::string> attrs;
+  std::string text;
+  std::vector<std::unique_ptr<Element>> children;
+  Element* parent = nullptr;
+
+  std::vector<const Element*> find_all(const std::string& tag) const {
+    std::vector<const Element*> out;
+    for (const auto& c : children) {
+      if (c->name == tag) out.push_back(c.get());
+      const auto sub = c->find_all(tag);
+      out.insert(out.end(), sub.begin(), sub.end());
+    }
+    return out;
+  }
+  const Element* child(const std::string& tag) const {
+    for (const auto& c : children) {
+      if (c->name == tag) return c.get();
+    }
+    return nullptr;
+  }
+};
+
+// Enough XML for the sidecar: declarations, comments, elements, attributes in double quotes,
+// text. Throws on anything malformed (unbalanced or mismatched tags, unquoted attributes).
+std::unique_ptr<Element> parse_xml(const std::string& s) {
+  auto root = std::make_unique<Element>();
+  Element* cur = root.get();
+  size_t i = 0;
+  while (i < s.size()) {
+    if (s[i] != '<') {
+      const size_t end = s.find('<', i);
+      cur->text += s.substr(i, end - i);
+      i = end == std::string::npos ? s.size() : end;
+      continue;
+    }
+    if (s.compare(i, 2, "<?") == 0 || s.compare(i, 2, "<!") == 0) {
+      const size_t end = s.find('>', i);
+      if (end == std::string::npos) throw std::runtime_error("unterminated declaration");
+      i = end + 1;
+      continue;
+    }
+    const size_t end = s.find('>', i);
+    if (end == std::string::npos) throw std::runtime_error("unterminated tag");
+    std::string tag = s.substr(i + 1, end - i - 1);
+    i = end + 1;
+    if (tag.starts_with('/')) {
+      if (cur == root.get() || tag.substr(1) != cur->name) {
+        throw std::runtime_error("mismatched </" + tag.substr(1) + "> for <" + cur->name + ">");
+      }
+      cur = cur->parent;
+      continue;
+    }
+    const bool self_closing = tag.ends_with('/');
+    if (self_closing) tag.pop_back();
+    std::istringstream in(tag);
+    auto e = std::make_unique<Element>();
+    in >> e->name;
+    std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    size_t p = 0;
+    while ((p = rest.find_first_not_of(" \t\n", p)) != std::string::npos) {
+      const size_t eq = rest.find('=', p);
+      if (eq == std::string::npos || eq + 1 >= rest.size() || rest[eq + 1] != '"') {
+        throw std::runtime_error("bad attribute in <" + tag + ">");
+      }
+      const size_t close = rest.find('"', eq + 2);
+      if (close == std::string::npos) throw std::runtime_error("unterminated attribute");
+      e->attrs[rest.substr(p, eq - p)] = rest.substr(eq + 2, close - eq - 2);
+      p = close + 1;
+    }
+    e->parent = cur;
+    Element* raw = e.get();
+    cur->children.push_back(std::move(e));
+    if (!self_closing) cur = raw;
+  }
+  if (cur != root.get()) throw std::runtime_error("unclosed <" + cur->name + ">");
+  return root;
+}
+
+std::vector<hsize_t> parse_dims(const std::string& s) {
+  std::vector<hsize_t> d;
+  std::istringstream in(s);
+  for (hsize_t v; in >> v;) d.push_back(v);
+  return d;
+}
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \n\t"), b = s.find_last_not_of(" \n\t");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+TEST(XmlParserTest, RejectsMismatchedTags) {
+  EXPECT_THROW(parse_xml("<a><b></a></b>"), std::runtime_error);
+  EXPECT_THROW(parse_xml("<a>"), std::runtime_error);
+  EXPECT_NO_THROW(parse_xml("<?xml version=\"1.0\"?><a x=\"1\"><b/></a>"));
+}
+
+class XdmfTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir("xdmf");
+    write_run(dir_ / "run.h5", run_);
+    write_xdmf(dir_ / "run.h5", dir_ / "run.xdmf");
+    std::ifstream in(dir_ / "run.xdmf");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text_ = ss.str();
+    doc_ = parse_xml(text_);
+  }
+  std::filesystem::path dir_;
+  SyntheticRun run_;
+  std::string text_;
+  std::unique_ptr<Element> doc_;
+};
+
+TEST_F(XdmfTest, OneTemporalCollectionWithAFramePerStoredFrame) {
+  const auto xdmf = doc_->find_all("Xdmf");
+  ASSERT_EQ(xdmf.size(), 1u);
+  const Element* domain = xdmf[0]->child("Domain");
+  ASSERT_NE(domain, nullptr);
+  const Element* temporal = domain->child("Grid");
+  ASSERT_NE(temporal, nullptr);
+  EXPECT_EQ(temporal->attrs.at("CollectionType"), "Temporal");
+  ASSERT_EQ(temporal->children.size(), 3u);  // frames at increments 0, 3, 6
+  const int increments[] = {0, 3, 6};
+  for (int i = 0; i < 3; ++i) {
+    const Element* frame = temporal->children[i].get();
+    EXPECT_EQ(frame->attrs.at("CollectionType"), "Spatial");
+    ASSERT_NE(frame->child("Time"), nullptr);
+    EXPECT_NEAR(std::stod(frame->child("Time")->attrs.at("Value")), reduction(run_, increments[i]),
+                1e-12);
+    std::map<std::string, const Element*> grids;
+    for (const auto& c : frame->children) {
+      if (c->name == "Grid") grids[c->attrs.at("Name")] = c.get();
+    }
+    ASSERT_EQ(grids.count("grains"), 1u);
+    ASSERT_EQ(grids.count("interface"), 1u);
+    const Element* grains = grids["grains"];
+    EXPECT_EQ(grains->child("Topology")->attrs.at("TopologyType"), "Polyvertex");
+    EXPECT_EQ(grains->child("Topology")->attrs.at("NumberOfElements"), std::to_string(kGrains));
+    EXPECT_EQ(grains->child("Geometry")->attrs.at("GeometryType"), "XY");
+    std::map<std::string, std::string> attributes;
+    for (const auto* a : grains->find_all("Attribute")) {
+      attributes[a->attrs.at("Name")] = a->attrs.at("AttributeType");
+    }
+    EXPECT_EQ(attributes["sin_phi"], "Scalar");
+    EXPECT_EQ(attributes["angle"], "Scalar");
+    EXPECT_EQ(attributes["velocity"], "Vector");
+    EXPECT_EQ(attributes["semi_axes"], "Vector");
+    EXPECT_EQ(attributes["major_axis"], "Vector");
+
+    const Element* iface = grids["interface"]->child("Topology");
+    EXPECT_EQ(iface->attrs.at("TopologyType"), "Polyline");
+    EXPECT_EQ(iface->attrs.at("NodesPerElement"), std::to_string(kNodes + 1));
+    const auto conn = parse_dims(iface->child("DataItem")->text);  // inline node indices
+    ASSERT_EQ(conn.size(), size_t{kNodes + 1});
+    EXPECT_EQ(conn.front(), 0u);
+    EXPECT_EQ(conn.back(), 0u);  // closed
+    EXPECT_EQ(conn[kNodes - 1], hsize_t{kNodes - 1});
+  }
+}
+
+TEST_F(XdmfTest, EveryHdfReferenceIsRelativeAndMatchesTheDataset) {
+  H5File f((dir_ / "run.h5").string());
+  int hdf_items = 0;
+  for (const auto* item : doc_->find_all("DataItem")) {
+    if (item->attrs.at("Format") != "HDF") continue;
+    ++hdf_items;
+    const std::string ref = trim(item->text);
+    const size_t colon = ref.find(':');
+    ASSERT_NE(colon, std::string::npos) << ref;
+    EXPECT_EQ(ref.substr(0, colon), "run.h5") << "the path must be the file name alone";
+    const std::string path = ref.substr(colon + 1);
+    ASSERT_TRUE(link_exists(f.id(), path)) << path;
+    EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
+  }
+  // Per frame: the grain positions, 7 attributes and the interface geometry.
+  EXPECT_EQ(hdf_items, 3 * (1 + 7 + 1));
+}
+
+}  // namespace
+}  // namespace mushy::results::testing

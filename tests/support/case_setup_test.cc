@@ -1,0 +1,173 @@
+// The translation of a validated case into FemSetup / DemSetup (SI) and the run's settings.
+#include "orchestrator/setup/case_setup.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "support/case.h"
+#include "support/case_schema.h"
+
+namespace mushy::orchestrator {
+namespace {
+
+void expect_rel(double got, double want) {
+  EXPECT_NEAR(got, want, 1e-12 * std::abs(want));
+}
+
+TEST(FemSetup, DefaultsInSi) {
+  const v1::FemSetup s = make_fem_setup(Case::from_string("", "f.toml"));
+  EXPECT_EQ(s.backend(), "kinematic");
+  EXPECT_EQ(s.geometry().dimension(), v1::DIMENSION_PLANE_STRAIN);
+  expect_rel(s.geometry().magnet_width(), 0.01);
+  expect_rel(s.geometry().magnet_height(), 0.01);
+  expect_rel(s.geometry().thickness(), 0.001);
+  expect_rel(s.stroke().final_reduction(), 0.5);
+  expect_rel(s.stroke().die_speed(), 1e-3);
+  EXPECT_EQ(s.stroke().increments(), 50u);
+  EXPECT_EQ(s.kinematic().barrelling(), 0.0);
+  EXPECT_EQ(s.kinematic().nodes_per_side(), 16u);
+}
+
+TEST(FemSetup, CaseValuesConverted) {
+  const Case c = Case::from_string(
+      "[geometry]\nmagnet_width = \"2 cm\"\nmagnet_height = \"15 mm\"\nthickness = \"500 um\"\n"
+      "[stroke]\nfinal_reduction = \"35 %\"\ndie_speed = \"6 mm/min\"\nincrements = 70\n"
+      "[fem]\nbarrelling = 0.3\nnodes_per_side = 9\n[output]\nframes_at = [\"0 %\"]\n",
+      "f.toml");
+  const v1::FemSetup s = make_fem_setup(c);
+  expect_rel(s.geometry().magnet_width(), 0.02);
+  expect_rel(s.geometry().magnet_height(), 0.015);
+  expect_rel(s.geometry().thickness(), 5e-4);
+  expect_rel(s.stroke().final_reduction(), 0.35);
+  expect_rel(s.stroke().die_speed(), 1e-4);  // 6 mm/min
+  EXPECT_EQ(s.stroke().increments(), 70u);
+  EXPECT_DOUBLE_EQ(s.kinematic().barrelling(), 0.3);
+  EXPECT_EQ(s.kinematic().nodes_per_side(), 9u);
+}
+
+TEST(DemSetup, ThesisValuesInSi) {
+  const v1::DemSetup s = make_dem_setup(Case::from_string("", "d.toml"));
+  EXPECT_EQ(s.seed(), 1u);
+  EXPECT_EQ(s.dimension(), v1::DIMENSION_PLANE_STRAIN);
+  EXPECT_EQ(s.grains().shape(), v1::GRAIN_SHAPE_ELLIPSE);
+  EXPECT_EQ(s.grains().count(), 500u);
+  expect_rel(s.grains().solid_fraction(), 0.8);
+  expect_rel(s.grains().aspect_ratio(), 2.0);
+  expect_rel(s.grains().density(), 7860.0);  // 0.00786 g/mm^3
+  expect_rel(s.grains().thickness(), 1e-3);
+  EXPECT_EQ(s.contact().method(), v1::CONTACT_METHOD_COMMON_NORMAL);
+  EXPECT_EQ(s.contact().normal_law(), "thesis-half-spring");
+  EXPECT_EQ(s.contact().tangential_law(), "coulomb-spring");
+  expect_rel(s.contact().normal_stiffness(), 6.5e10);      // 65 MN/mm
+  expect_rel(s.contact().tangential_stiffness(), 1.5e10);  // 15 MN/mm
+  expect_rel(s.contact().friction(), 0.1);
+  expect_rel(s.contact().wall_friction(), 0.1);
+  expect_rel(s.contact().normal_damping_ratio(), 0.3);
+  expect_rel(s.contact().tangential_damping_ratio(), 0.3);
+  EXPECT_EQ(s.contact().max_iterations(), 50u);
+  expect_rel(s.contact().tolerance(), 1e-10);
+  EXPECT_EQ(s.liquid().model(), v1::LIQUID_MODEL_DRAG);
+  expect_rel(s.liquid().density(), 6900.0);  // 0.0069 g/mm^3
+  expect_rel(s.liquid().viscosity(), 8e-3);  // 8 mPa·s
+  expect_rel(s.liquid().reynolds_limit(), 1.0);
+  expect_rel(s.time().safety(), 0.5);
+  EXPECT_FALSE(s.time().has_time_step());
+  expect_rel(s.time().mass_scaling(), 1e8);
+  expect_rel(s.time().time_scaling(), 1.0);
+  expect_rel(s.time().neighbour_skin(), 0.5);
+  expect_rel(s.time().max_overlap(), 0.5);
+  EXPECT_EQ(s.packing().method(), "grow-relax");
+  EXPECT_EQ(s.packing().max_steps(), 2000000u);
+  expect_rel(s.packing().force_tolerance(), 1e-3);
+  expect_rel(s.packing().initial_scale(), 0.5);
+  EXPECT_EQ(s.packing().growth_stages(), 10u);
+  EXPECT_EQ(s.metrics().grid_nx(), 4u);
+  EXPECT_EQ(s.metrics().grid_ny(), 4u);
+  EXPECT_EQ(s.metrics().crop_samples(), 400u);
+  // The orchestrator fills the interface from the FEM's reply.
+  EXPECT_FALSE(s.has_initial_interface());
+}
+
+TEST(DemSetup, EnumsAndOptionalsFollowTheCase) {
+  const Case c = Case::from_string(
+      "[run]\nseed = 12345678901\n[grains]\nshape = \"disc\"\naspect_ratio = 1\n"
+      "[contact]\nmethod = \"perram-wertheim\"\n[liquid]\nmodel = \"none\"\n"
+      "viscosity = \"0.01 Pa*s\"\n[time]\ntime_step = \"20 ns\"\n[packing]\n"
+      "method = \"random-relax\"\n[metrics]\ngrid = [8, 3]\n",
+      "d.toml");
+  const v1::DemSetup s = make_dem_setup(c);
+  EXPECT_EQ(s.seed(), 12345678901u);
+  EXPECT_EQ(s.grains().shape(), v1::GRAIN_SHAPE_DISC);
+  EXPECT_EQ(s.contact().method(), v1::CONTACT_METHOD_PERRAM_WERTHEIM);
+  EXPECT_EQ(s.liquid().model(), v1::LIQUID_MODEL_NONE);
+  expect_rel(s.liquid().viscosity(), 0.01);
+  ASSERT_TRUE(s.time().has_time_step());
+  expect_rel(s.time().time_step(), 2e-8);
+  EXPECT_EQ(s.packing().method(), "random-relax");
+  EXPECT_EQ(s.metrics().grid_nx(), 8u);
+  EXPECT_EQ(s.metrics().grid_ny(), 3u);
+}
+
+TEST(SetupEnums, EveryValueTheSchemaAllowsHasATranslation) {
+  // A value added to the schema without its proto mapping must fail here, not in a run.
+  const auto allowed = [](const char* key) { return find_key_spec(key)->allowed; };
+  for (const auto& v : allowed("geometry.dimension")) {
+    EXPECT_NE(to_proto_dimension(v), v1::DIMENSION_UNSPECIFIED) << v;
+  }
+  for (const auto& v : allowed("grains.shape")) {
+    EXPECT_NE(to_proto_grain_shape(v), v1::GRAIN_SHAPE_UNSPECIFIED) << v;
+  }
+  for (const auto& v : allowed("contact.method")) {
+    EXPECT_NE(to_proto_contact_method(v), v1::CONTACT_METHOD_UNSPECIFIED) << v;
+  }
+  for (const auto& v : allowed("liquid.model")) {
+    EXPECT_NE(to_proto_liquid_model(v), v1::LIQUID_MODEL_UNSPECIFIED) << v;
+  }
+  for (const auto& v : allowed("run.mode")) EXPECT_NO_THROW(to_coupling_mode(v)) << v;
+  EXPECT_THROW(to_proto_grain_shape("cube"), std::logic_error);
+}
+
+TEST(RunSettings, DefaultsAndDurations) {
+  const RunSettings r = make_run_settings(Case::from_string("", "cases/quick-look.toml"));
+  EXPECT_EQ(r.name, "quick-look");
+  EXPECT_EQ(r.seed, 1u);
+  EXPECT_EQ(r.mode, CouplingMode::kOneWay);
+  EXPECT_EQ(r.output_dir, "results");
+  EXPECT_EQ(r.frames_at, (std::vector<double>{0.0, 0.25, 0.5}));
+  EXPECT_TRUE(r.plots);
+  EXPECT_TRUE(r.progress);
+  EXPECT_EQ(r.transport.liveness, std::chrono::seconds(10));
+  EXPECT_EQ(r.transport.heartbeat, std::chrono::milliseconds(500));
+  EXPECT_EQ(r.transport.startup_timeout, std::chrono::seconds(20));
+  EXPECT_EQ(r.transport.retries, 2);
+  EXPECT_EQ(r.transport.max_message_size, 256u * 1024u * 1024u);
+  EXPECT_FALSE(r.fem.executable || r.fem.endpoint);
+  EXPECT_FALSE(r.dem.executable || r.dem.endpoint);
+  EXPECT_DOUBLE_EQ(r.final_reduction, 0.5);
+  EXPECT_EQ(r.increments, 50u);
+}
+
+TEST(RunSettings, ServicesAndRounding) {
+  const Case c = Case::from_string(
+      "[fem]\nendpoint = \"tcp://127.0.0.1:7000\"\n[dem]\nexecutable = \"/opt/dem_service\"\n"
+      "[transport]\nheartbeat = \"0.25 ms\"\nliveness = \"2 min\"\nmax_message_size = 1\n"
+      "[run]\noutput_dir = \"out/runs\"\n",
+      "s.toml", {"output.plots=false"});
+  const RunSettings r = make_run_settings(c);
+  ASSERT_TRUE(r.fem.endpoint.has_value());
+  EXPECT_EQ(*r.fem.endpoint, "tcp://127.0.0.1:7000");
+  EXPECT_FALSE(r.fem.executable.has_value());
+  ASSERT_TRUE(r.dem.executable.has_value());
+  EXPECT_EQ(*r.dem.executable, "/opt/dem_service");
+  // A positive time never becomes a zero timeout.
+  EXPECT_EQ(r.transport.heartbeat, std::chrono::milliseconds(1));
+  EXPECT_EQ(r.transport.liveness, std::chrono::minutes(2));
+  EXPECT_EQ(r.transport.max_message_size, 1u << 20);
+  EXPECT_EQ(r.output_dir, std::filesystem::path("out/runs"));
+  EXPECT_FALSE(r.plots);
+}
+
+}  // namespace
+}  // namespace mushy::orchestrator

@@ -1,0 +1,517 @@
+// Case files: defaults, invalid files and overrides (matching the message), cross-checks,
+// and that resolved_toml() loads back to the same effective values.
+#include "support/case.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "support/case_schema.h"
+
+namespace mushy {
+namespace {
+
+bool contains(const std::string& s, const std::string& fragment) {
+  return s.find(fragment) != std::string::npos;
+}
+
+// The CaseError of loading `text`, or a failure when it loads.
+CaseError error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    Case::from_string(text, "test.toml", overrides);
+  } catch (const CaseError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "case loaded:\n" << text;
+  return CaseError("none", {});
+}
+
+#define EXPECT_CONTAINS(haystack, needle)                                                 \
+  EXPECT_TRUE(contains((haystack), (needle))) << "message:\n"                             \
+                                              << (haystack) << "\nexpected to contain:\n" \
+                                              << (needle)
+
+// ------------------------------------------------------------------ defaults
+
+TEST(CaseDefaults, EmptyFileGivesTheDocumentedDefaultsInSi) {
+  const Case c = Case::from_string("", "cases/example-run.toml");
+  EXPECT_EQ(c.string("run.name"), "example-run");  // the file's stem
+  EXPECT_EQ(c.integer("run.seed"), 1);
+  EXPECT_EQ(c.string("run.mode"), "one-way");
+  EXPECT_EQ(c.string("run.output_dir"), "results");
+  EXPECT_EQ(c.string("geometry.dimension"), "plane-strain");
+  EXPECT_DOUBLE_EQ(c.quantity("geometry.magnet_width"), 0.01);
+  EXPECT_DOUBLE_EQ(c.quantity("geometry.thickness"), 1e-3);
+  EXPECT_DOUBLE_EQ(c.quantity("stroke.final_reduction"), 0.5);
+  EXPECT_DOUBLE_EQ(c.quantity("stroke.die_speed"), 1e-3);
+  EXPECT_EQ(c.integer("stroke.increments"), 50);
+  EXPECT_EQ(c.string("grains.shape"), "ellipse");
+  EXPECT_EQ(c.integer("grains.count"), 500);
+  EXPECT_DOUBLE_EQ(c.quantity("grains.solid_fraction"), 0.8);
+  EXPECT_DOUBLE_EQ(c.number("grains.aspect_ratio"), 2.0);
+  // Thesis values (models.md section 8).
+  EXPECT_NEAR(c.quantity("grains.density"), 7860.0, 7860.0 * 1e-12);
+  EXPECT_NEAR(c.quantity("contact.normal_stiffness"), 6.5e10, 6.5e10 * 1e-12);
+  EXPECT_NEAR(c.quantity("contact.tangential_stiffness"), 1.5e10, 1.5e10 * 1e-12);
+  EXPECT_DOUBLE_EQ(c.number("contact.friction"), 0.1);
+  EXPECT_NEAR(c.quantity("liquid.density"), 6900.0, 6900.0 * 1e-12);
+  EXPECT_NEAR(c.quantity("liquid.viscosity"), 8e-3, 8e-3 * 1e-12);
+  EXPECT_EQ(c.string("liquid.model"), "drag");
+  EXPECT_DOUBLE_EQ(c.number("contact.tolerance"), 1e-10);
+  EXPECT_DOUBLE_EQ(c.number("time.mass_scaling"), 1e8);
+  EXPECT_FALSE(c.has("time.time_step"));
+  EXPECT_FALSE(c.has("fem.executable"));
+  EXPECT_FALSE(c.has("dem.endpoint"));
+  EXPECT_TRUE(c.has("grains.count"));
+  EXPECT_EQ(c.integer_list("metrics.grid"), (std::vector<std::int64_t>{4, 4}));
+  EXPECT_EQ(c.quantity_list("output.frames_at"), (std::vector<double>{0.0, 0.25, 0.5}));
+  EXPECT_TRUE(c.boolean("output.plots"));
+  EXPECT_DOUBLE_EQ(c.quantity("transport.heartbeat"), 0.5);
+  EXPECT_EQ(c.integer("transport.max_message_size"), 256);
+  for (const auto& spec : case_schema()) {
+    EXPECT_EQ(c.origin(spec.full_name()), Case::Origin::kDefault) << spec.full_name();
+  }
+}
+
+TEST(CaseSchema, EveryKeyIsReadableByItsAccessor) {
+  const Case c = Case::from_string("", "x.toml");
+  for (const auto& spec : case_schema()) {
+    const std::string k = spec.full_name();
+    if (!c.has(k)) continue;
+    switch (spec.kind) {
+      case KeyKind::kQuantity:
+      case KeyKind::kPercent:
+        EXPECT_TRUE(std::isfinite(c.quantity(k))) << k;
+        break;
+      case KeyKind::kNumber:
+        EXPECT_TRUE(spec.range.contains(c.number(k))) << k;
+        break;
+      case KeyKind::kInteger:
+        EXPECT_TRUE(spec.range.contains(static_cast<double>(c.integer(k)))) << k;
+        break;
+      case KeyKind::kEnum:
+        EXPECT_NE(std::find(spec.allowed.begin(), spec.allowed.end(), c.string(k)),
+                  spec.allowed.end())
+            << k;
+        break;
+      case KeyKind::kString:
+        EXPECT_FALSE(c.string(k).empty()) << k;
+        break;
+      case KeyKind::kBool:
+        (void)c.boolean(k);
+        break;
+      case KeyKind::kPercentList:
+        EXPECT_FALSE(c.quantity_list(k).empty()) << k;
+        break;
+      case KeyKind::kIntegerList:
+        EXPECT_EQ(c.integer_list(k).size(), spec.list_length) << k;
+        break;
+    }
+    EXPECT_FALSE(spec.help.empty()) << k;
+  }
+}
+
+TEST(CaseSchema, NamesAreUniqueAndHelpListsEveryKey) {
+  const std::string help = schema_help();
+  std::vector<std::string> names;
+  for (const auto& spec : case_schema()) {
+    EXPECT_EQ(std::count(names.begin(), names.end(), spec.full_name()), 0) << spec.full_name();
+    names.push_back(spec.full_name());
+    EXPECT_CONTAINS(help, spec.full_name());
+  }
+  EXPECT_CONTAINS(help, "\"65 MN/mm\"");
+  EXPECT_CONTAINS(help, "allowed: in (0 %, 95 %]");
+  EXPECT_CONTAINS(help, "one of common-normal, perram-wertheim");
+  EXPECT_GE(names.size(), 59u);  // the keys of the brief; more may come
+}
+
+TEST(CaseSchema, RangesAreOpenOrClosedAsDeclared) {
+  const KeySpec* psi = find_key_spec("grains.solid_fraction");
+  ASSERT_NE(psi, nullptr);
+  EXPECT_FALSE(psi->range.contains(0.0));
+  EXPECT_TRUE(psi->range.contains(0.95));
+  EXPECT_FALSE(psi->range.contains(0.9500001));
+  const KeySpec* kt = find_key_spec("contact.tangential_stiffness");
+  EXPECT_TRUE(kt->range.contains(0.0));
+  EXPECT_FALSE(kt->range.contains(-1.0));
+  EXPECT_EQ(find_key_spec("grains.nope"), nullptr);
+  EXPECT_EQ(find_key_spec("grains"), nullptr);
+}
+
+// ------------------------------------------------------------------ invalid files
+
+struct BadFile {
+  const char* file;
+  std::vector<std::string> fragments;
+};
+
+class BadCaseFile : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadCaseFile, MessageNamesKeyValueAndWhatIsAllowed) {
+  const BadFile& b = GetParam();
+  const std::filesystem::path path = std::filesystem::path(MUSHY_BAD_CASES) / b.file;
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  try {
+    Case::load(path);
+    FAIL() << path << " loaded";
+  } catch (const CaseError& e) {
+    const std::string what = e.what();
+    EXPECT_CONTAINS(what, path.string());  // the file name
+    for (const auto& f : b.fragments) EXPECT_CONTAINS(what, f);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, BadCaseFile,
+    ::testing::Values(
+        BadFile{"unknown_key.toml",
+                {"unknown_key.toml:3: unknown key 'grains.cout'; did you mean 'grains.count'?"}},
+        BadFile{"bad_unit.toml",
+                {"contact.normal_stiffness = '65 MNmm': unknown unit 'MNmm' in '65 MNmm'; known "
+                 "units:",
+                 "expected a stiffness (force/length) such as '65 MN/mm'"}},
+        BadFile{"solid_fraction_120.toml",
+                {"grains.solid_fraction = 120 %: must be in (0 %, 95 %]"}},
+        BadFile{"negative_stiffness.toml",
+                {"contact.normal_stiffness = -65 MN/mm: must be > 0 MN/mm"}},
+        BadFile{"bad_enum.toml",
+                {"contact.method = 'perram_wertheim': must be one of common-normal, "
+                 "perram-wertheim; did you mean 'perram-wertheim'?"}},
+        BadFile{"missing_unit.toml",
+                {"grains.density = 7860: missing unit; write a density as a string with its "
+                 "unit, such as '0.00786 g/mm^3'"}},
+        BadFile{"wrong_type.toml",
+                {"grains.count = '500': wrong type (a string); expected an integer such as 500 "
+                 "(write it without quotes)"}},
+        BadFile{"wrong_dimension.toml",
+                {"grains.density = '65 MN/mm': unit has the dimension of force/length; expected "
+                 "a density such as '0.00786 g/mm^3'"}},
+        BadFile{"unknown_section.toml", {"unknown section [grain]; did you mean [grains]?"}},
+        BadFile{"disc_aspect.toml",
+                {"grains.shape = 'disc' requires grains.aspect_ratio = 1; got "
+                 "grains.aspect_ratio = 2.0 (default); set grains.aspect_ratio = 1"}},
+        BadFile{"bad_syntax.toml", {"bad_syntax.toml:3:", "not valid TOML"}},
+        BadFile{"many_errors.toml",
+                {"case '", "5 errors", "many_errors.toml:3: run.seed = -1: must be >= 0",
+                 "many_errors.toml:6: grains.solid_fraction = '80': missing unit",
+                 "many_errors.toml:7: grains.aspect_ratio = '2': wrong type (a string); "
+                 "expected a number such as 2 (write it without quotes)",
+                 "many_errors.toml:11: unknown key 'contact.frction'; did you mean "
+                 "'contact.friction'?",
+                 "many_errors.toml:14: output.frames_at[1] = '25 mm': unit has the dimension "
+                 "of length; expected a percentage"}}));
+
+TEST(CaseErrors, AllErrorsOfAFileAreCollectedOnePerLine) {
+  try {
+    Case::load(std::filesystem::path(MUSHY_BAD_CASES) / "many_errors.toml");
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.errors().size(), 5u);
+    const std::string what = e.what();
+    EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 5);  // header + one line per error
+    for (const auto& line : e.errors()) EXPECT_CONTAINS(line, "many_errors.toml:");
+    // In the order of the file, whatever order the TOML table keeps its keys in.
+    const std::vector<std::string> lines{":3:", ":6:", ":7:", ":11:", ":14:"};
+    for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_CONTAINS(e.errors()[i], lines[i]);
+  }
+}
+
+TEST(CaseErrors, EveryShippedBadCaseFails) {
+  // cases/bad/ holds only invalid files; each must be refused (none may rot into a valid one).
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(MUSHY_BAD_CASES)) {
+    if (f.path().extension() != ".toml") continue;
+    ++n;
+    EXPECT_THROW(Case::load(f.path()), CaseError) << f.path();
+  }
+  EXPECT_GE(n, 10);
+}
+
+TEST(CaseErrors, MissingFile) {
+  try {
+    Case::load("/nonexistent/case.toml");
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_CONTAINS(std::string(e.what()), "cannot open case file '/nonexistent/case.toml'");
+  }
+}
+
+TEST(CaseErrors, KeyOutsideAnySectionOrInTheWrongSection) {
+  EXPECT_CONTAINS(std::string(error_of("seed = 3\n").what()),
+                  "test.toml:1: key 'seed' is outside any section; did you mean 'run.seed'");
+  EXPECT_CONTAINS(std::string(error_of("[grains]\nfriction = 0.2\n").what()),
+                  "unknown key 'grains.friction'; did you mean 'contact.friction'?");
+  EXPECT_CONTAINS(std::string(error_of("grains = 3\n").what()),
+                  "'grains' is a section: write it as [grains]");
+  EXPECT_CONTAINS(std::string(error_of("[grains]\nzzzzzz = 1\n").what()),
+                  "keys of [grains]: shape, count");
+}
+
+TEST(CaseErrors, TypesAndRanges) {
+  EXPECT_CONTAINS(std::string(error_of("[grains]\ncount = 2.5\n").what()),
+                  "grains.count = 2.5: wrong type (a float); expected an integer such as 500");
+  EXPECT_CONTAINS(std::string(error_of("[grains]\ncount = 0\n").what()),
+                  "grains.count = 0: must be in [1, 10000000]");
+  EXPECT_CONTAINS(std::string(error_of("[output]\nplots = \"yes\"\n").what()),
+                  "output.plots = 'yes': wrong type (a string); expected true or false");
+  EXPECT_CONTAINS(std::string(error_of("[contact]\nfriction = -0.1\n").what()),
+                  "contact.friction = -0.1: must be in [0, 10]");
+  EXPECT_CONTAINS(std::string(error_of("[contact]\ntolerance = 0.0\n").what()),
+                  "contact.tolerance = 0: must be in (0, 0.01]");
+  EXPECT_CONTAINS(std::string(error_of("[contact]\nfriction = nan\n").what()),
+                  "must be a finite number");
+  EXPECT_CONTAINS(std::string(error_of("[stroke]\nfinal_reduction = \"0.5\"\n").what()),
+                  "stroke.final_reduction = '0.5': missing unit; expected a percentage such as "
+                  "'50 %'");
+  EXPECT_CONTAINS(std::string(error_of("[stroke]\ndie_speed = \"1 mm\"\n").what()),
+                  "unit has the dimension of length; expected a speed such as '1 mm/s'");
+  EXPECT_CONTAINS(std::string(error_of("[metrics]\ngrid = [4]\n").what()),
+                  "metrics.grid = [4]: must have 2 elements, such as [4, 4]");
+  EXPECT_CONTAINS(std::string(error_of("[metrics]\ngrid = [4, 0]\n").what()),
+                  "metrics.grid[1] = 0: must be in [1, 1000]");
+  EXPECT_CONTAINS(std::string(error_of("[output]\nframes_at = \"25 %\"\n").what()),
+                  "wrong type (a string); expected a list of percentages");
+  EXPECT_CONTAINS(std::string(error_of("[run]\nname = \"a/b\"\n").what()),
+                  "run.name = 'a/b': contains '/'");
+  EXPECT_CONTAINS(std::string(error_of("[fem]\nendpoint = \"localhost:5\"\n").what()),
+                  "fem.endpoint = 'localhost:5': must be a ZeroMQ endpoint");
+}
+
+TEST(CaseErrors, BadFileStemAsDefaultName) {
+  try {
+    Case::from_string("", "my case.toml");
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_CONTAINS(std::string(e.what()), "run.name defaults to the file's stem 'my case'");
+  }
+  // Setting the name fixes it.
+  EXPECT_EQ(Case::from_string("[run]\nname = \"ok\"\n", "my case.toml").string("run.name"), "ok");
+}
+
+// ------------------------------------------------------------------ cross-checks
+
+TEST(CaseCrossChecks, DiscNeedsAspectRatioOne) {
+  const Case c = Case::from_string("[grains]\nshape = \"disc\"\naspect_ratio = 1\n", "d.toml");
+  EXPECT_EQ(c.string("grains.shape"), "disc");
+}
+
+TEST(CaseCrossChecks, FramesWithinTheStrokeAndAscending) {
+  EXPECT_CONTAINS(
+      std::string(error_of("[stroke]\nfinal_reduction = \"35 %\"\n").what()),
+      "output.frames_at[2] = 50 % is beyond stroke.final_reduction = \"35 %\"; each frame must "
+      "be in [0 %, 35 %]");
+  EXPECT_CONTAINS(std::string(error_of("[output]\nframes_at = [\"25 %\", \"10 %\"]\n").what()),
+                  "must be ascending without repeats");
+  // The last frame exactly at the final reduction is fine, however it is written.
+  const Case c = Case::from_string(
+      "[stroke]\nfinal_reduction = \"35 %\"\n[output]\nframes_at = [\"0 %\", \"35%\"]\n", "f.toml");
+  EXPECT_EQ(c.quantity_list("output.frames_at").size(), 2u);
+}
+
+TEST(CaseCrossChecks, HeartbeatBelowAQuarterOfLiveness) {
+  EXPECT_CONTAINS(std::string(error_of("[transport]\nheartbeat = \"3 s\"\n").what()),
+                  "transport.heartbeat = \"3 s\" must be below transport.liveness / 4 = 2.5 s");
+  EXPECT_NO_THROW(
+      Case::from_string("[transport]\nheartbeat = \"3 s\"\nliveness = \"1 min\"\n", "t.toml"));
+}
+
+TEST(CaseCrossChecks, ExecutableOrEndpointNotBoth) {
+  EXPECT_CONTAINS(
+      std::string(
+          error_of("[dem]\nexecutable = \"/bin/dem\"\nendpoint = \"tcp://127.0.0.1:9\"\n").what()),
+      "dem.endpoint = \"tcp://127.0.0.1:9\" and dem.executable = \"/bin/dem\" are both set");
+}
+
+// ------------------------------------------------------------------ overrides
+
+TEST(CaseOverrides, ParsedByTheKeysKind) {
+  const Case c = Case::from_string(
+      "[grains]\ncount = 300\n", "o.toml",
+      {"grains.solid_fraction=85%", "grains.count=200", "contact.method=perram-wertheim",
+       "output.plots=false", "output.frames_at=[0%,25%, 40 %]", "metrics.grid=[8,2]",
+       "contact.friction=0.25", "time.time_step=1e-7 s", "fem.endpoint='tcp://127.0.0.1:5555'",
+       " run.seed = 7 "});
+  EXPECT_DOUBLE_EQ(c.quantity("grains.solid_fraction"), 0.85);
+  EXPECT_EQ(c.integer("grains.count"), 200);  // the override wins over the file
+  EXPECT_EQ(c.origin("grains.count"), Case::Origin::kOverride);
+  EXPECT_EQ(c.string("contact.method"), "perram-wertheim");
+  EXPECT_FALSE(c.boolean("output.plots"));
+  EXPECT_EQ(c.quantity_list("output.frames_at"), (std::vector<double>{0.0, 0.25, 0.4}));
+  EXPECT_EQ(c.integer_list("metrics.grid"), (std::vector<std::int64_t>{8, 2}));
+  EXPECT_DOUBLE_EQ(c.number("contact.friction"), 0.25);
+  ASSERT_TRUE(c.has("time.time_step"));
+  EXPECT_DOUBLE_EQ(c.quantity("time.time_step"), 1e-7);
+  EXPECT_EQ(c.string("fem.endpoint"), "tcp://127.0.0.1:5555");
+  EXPECT_EQ(c.integer("run.seed"), 7);
+  EXPECT_EQ(c.overrides().size(), 10u);
+  EXPECT_EQ(c.overrides()[0], "grains.solid_fraction=85%");
+  EXPECT_EQ(c.origin("grains.shape"), Case::Origin::kDefault);
+}
+
+TEST(CaseOverrides, LaterOverrideWins) {
+  const Case c = Case::from_string("", "o.toml", {"grains.count=200", "grains.count=300"});
+  EXPECT_EQ(c.integer("grains.count"), 300);
+}
+
+struct BadOverride {
+  const char* override_text;
+  const char* fragment;
+};
+
+class InvalidOverride : public ::testing::TestWithParam<BadOverride> {};
+
+TEST_P(InvalidOverride, RejectedLikeTheFile) {
+  const BadOverride& b = GetParam();
+  const CaseError e = error_of("", {b.override_text});
+  const std::string what = e.what();
+  EXPECT_CONTAINS(what, std::string("override '") + b.override_text + "': ");
+  EXPECT_CONTAINS(what, b.fragment);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Overrides, InvalidOverride,
+    ::testing::Values(
+        BadOverride{"grains.solid_fraction=120%",
+                    "grains.solid_fraction = 120 %: must be in (0 %, 95 %]"},
+        BadOverride{"grains.solid_fraction=85", "missing unit; expected a percentage"},
+        BadOverride{"grains.count=abc",
+                    "grains.count = 'abc': wrong type (a string); expected an "
+                    "integer such as 500"},
+        BadOverride{"grains.count=2.5", "grains.count = 2.5: wrong type (a float)"},
+        BadOverride{"grains.cout=5", "unknown key 'grains.cout'; did you mean 'grains.count'?"},
+        BadOverride{"grain.count=5", "unknown section [grain]; did you mean [grains]?"},
+        BadOverride{"count=5", "'count' is not section.key"},
+        BadOverride{"grains.count", "expected section.key=value"},
+        BadOverride{"contact.method=perram",
+                    "contact.method = 'perram': must be one of "
+                    "common-normal, perram-wertheim"},
+        BadOverride{"contact.normal_stiffness=65 MNmm", "unknown unit 'MNmm'"},
+        BadOverride{"grains.density=65 MN/mm",
+                    "unit has the dimension of force/length; expected "
+                    "a density such as '0.00786 g/mm^3'"},
+        BadOverride{"output.plots=yes",
+                    "output.plots = 'yes': wrong type (a string); expected "
+                    "true or false"},
+        BadOverride{"output.frames_at=[0%,25mm]", "output.frames_at[1] = '25mm'"},
+        BadOverride{"output.frames_at=25%", "expected a list of percentages"},
+        BadOverride{"metrics.grid=[4,4,4]", "must have 2 elements"}));
+
+TEST(CaseOverrides, FileAndOverrideErrorsReportedTogether) {
+  const CaseError e = error_of("[grains]\ncount = -1\n", {"contact.friction=20"});
+  ASSERT_EQ(e.errors().size(), 2u);
+  EXPECT_CONTAINS(e.errors()[0], "test.toml:2: grains.count = -1");
+  EXPECT_CONTAINS(e.errors()[1],
+                  "override 'contact.friction=20': contact.friction = 20: must "
+                  "be in [0, 10]");
+}
+
+TEST(CaseOverrides, CanRepairAnInvalidFileValue) {
+  // Validation is of the effective value: an override replaces the file's bad one.
+  const Case c = Case::from_string("[grains]\ncount = -1\n", "r.toml", {"grains.count=10"});
+  EXPECT_EQ(c.integer("grains.count"), 10);
+}
+
+// ------------------------------------------------------------------ accessors
+
+TEST(CaseAccessors, MisuseIsALogicError) {
+  const Case c = Case::from_string("", "a.toml");
+  EXPECT_THROW(c.quantity("grains.count"), std::logic_error);
+  EXPECT_THROW(c.integer("grains.nope"), std::logic_error);
+  EXPECT_THROW(c.quantity("time.time_step"), std::logic_error);  // unset
+  EXPECT_THROW(c.string("fem.executable"), std::logic_error);    // unset
+  EXPECT_THROW(c.number("grains.count"), std::logic_error);
+  EXPECT_THROW(c.integer_list("output.frames_at"), std::logic_error);
+  EXPECT_NO_THROW(c.has("time.time_step"));
+}
+
+// ------------------------------------------------------------------ resolved and described
+
+// Every key has the same effective value in both cases.
+void expect_same_values(const Case& a, const Case& b) {
+  for (const auto& spec : case_schema()) {
+    const std::string k = spec.full_name();
+    ASSERT_EQ(a.has(k), b.has(k)) << k;
+    if (!a.has(k)) continue;
+    switch (spec.kind) {
+      case KeyKind::kQuantity:
+      case KeyKind::kPercent:
+        EXPECT_EQ(a.quantity(k), b.quantity(k)) << k;
+        break;
+      case KeyKind::kNumber:
+        EXPECT_EQ(a.number(k), b.number(k)) << k;
+        break;
+      case KeyKind::kInteger:
+        EXPECT_EQ(a.integer(k), b.integer(k)) << k;
+        break;
+      case KeyKind::kEnum:
+      case KeyKind::kString:
+        EXPECT_EQ(a.string(k), b.string(k)) << k;
+        break;
+      case KeyKind::kBool:
+        EXPECT_EQ(a.boolean(k), b.boolean(k)) << k;
+        break;
+      case KeyKind::kPercentList:
+        EXPECT_EQ(a.quantity_list(k), b.quantity_list(k)) << k;
+        break;
+      case KeyKind::kIntegerList:
+        EXPECT_EQ(a.integer_list(k), b.integer_list(k)) << k;
+        break;
+    }
+  }
+}
+
+TEST(CaseResolved, RoundTripsToTheSameEffectiveValues) {
+  const std::string text =
+      "[run]\nseed = 42\n[grains]\ndensity = \"7.86 mg/mm^3\"\naspect_ratio = 2.9\n"
+      "[contact]\nnormal_stiffness = \"65000 N/mm\"\ntolerance = 1.5e-11\n"
+      "[time]\nmass_scaling = 3.3e9\n[fem]\nexecutable = \"/opt/fem \\\"x\\\"\"\n";
+  const Case a = Case::from_string(text, "cases/round.toml",
+                                   {"grains.solid_fraction=87%", "output.frames_at=[0%, 20 %]",
+                                    "time.time_step=2.5e-8 s", "metrics.grid=[5,3]"});
+  const std::string resolved = a.resolved_toml();
+  const Case b = Case::from_string(resolved, "elsewhere/other-name.toml");
+  expect_same_values(a, b);
+  EXPECT_EQ(b.string("run.name"), "round");  // written out, not re-derived from the new stem
+  EXPECT_EQ(b.string("fem.executable"), "/opt/fem \"x\"");
+  // And once more: resolving is idempotent.
+  const auto body = [](const std::string& r) { return r.substr(r.find("\n[run]")); };
+  EXPECT_EQ(body(Case::from_string(b.resolved_toml(), "x.toml").resolved_toml()),
+            body(b.resolved_toml()));
+}
+
+TEST(CaseResolved, DefaultsRoundTripAndCarryUnitsAndSi) {
+  const Case a = Case::from_string("", "d.toml");
+  const std::string r = a.resolved_toml();
+  expect_same_values(a, Case::from_string(r, "other.toml"));
+  EXPECT_CONTAINS(r, "normal_stiffness = \"65 MN/mm\"  # 65000000000 N/m; default");
+  EXPECT_CONTAINS(r, "density = \"0.00786 g/mm^3\"  # 7860 kg/m^3; default");
+  EXPECT_CONTAINS(r, "# time_step: unset (default)");
+  EXPECT_CONTAINS(r, "max_message_size = 256  # MiB; default");
+  EXPECT_CONTAINS(r, "[transport]");
+}
+
+TEST(CaseDescribe, MarksDefaultsAndOverrides) {
+  const Case c =
+      Case::from_string("[grains]\ncount = 300\n", "cases/desc.toml", {"contact.friction=0.2"});
+  const std::string d = c.describe();
+  EXPECT_CONTAINS(d, "case 'desc' from cases/desc.toml with overrides: contact.friction=0.2");
+  EXPECT_CONTAINS(d, "[grains]");
+  EXPECT_CONTAINS(d, "count                    = 300\n");  // from the file: unmarked
+  EXPECT_CONTAINS(d, "= \"0.00786 g/mm^3\"  = 7860 kg/m^3   [default]");
+  EXPECT_CONTAINS(d, "= 0.2   [override]");
+  EXPECT_CONTAINS(d, "time_step                = (unset)   [default]");
+}
+
+TEST(CaseText, KeepsTheFileAsGiven) {
+  const std::string text = "# comment\n[grains]\ncount = 12  # few\n";
+  const Case c = Case::from_string(text, "t.toml");
+  EXPECT_EQ(c.text(), text);
+  EXPECT_EQ(c.source(), "t.toml");
+}
+
+}  // namespace
+}  // namespace mushy

@@ -1,0 +1,74 @@
+#include "proto/wire/service_args.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mushy::wire {
+namespace {
+
+using namespace std::chrono_literals;
+
+ServiceArgs parse(std::vector<std::string> args) {
+  args.insert(args.begin(), "fem_service");
+  std::vector<char*> argv;
+  for (auto& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  return parse_service_args(static_cast<int>(args.size()), argv.data());
+}
+
+std::string error_of(std::vector<std::string> args) {
+  try {
+    parse(std::move(args));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ServiceArgs, Defaults) {
+  const ServiceArgs args = parse({});
+  EXPECT_EQ(args.bind, "tcp://127.0.0.1:*");
+  EXPECT_EQ(args.heartbeat_interval, 500ms);
+  EXPECT_EQ(args.max_message_bytes, std::size_t{256} << 20);
+  EXPECT_FALSE(args.help);
+}
+
+TEST(ServiceArgs, BothFlagForms) {
+  const ServiceArgs args = parse(
+      {"--bind", "tcp://0.0.0.0:5555", "--heartbeat-ms=20", "--max-message-mb", "3", "--help"});
+  EXPECT_EQ(args.bind, "tcp://0.0.0.0:5555");
+  EXPECT_EQ(args.heartbeat_interval, 20ms);
+  EXPECT_EQ(args.max_message_bytes, std::size_t{3} << 20);
+  EXPECT_TRUE(args.help);
+  const ServerOptions options = args.server_options();
+  EXPECT_EQ(options.heartbeat_interval, 20ms);
+  EXPECT_EQ(options.max_message_bytes, std::size_t{3} << 20);
+}
+
+TEST(ServiceArgs, UnknownFlagIsNamedWithTheAllowedOnes) {
+  const std::string message = error_of({"--heartbeat", "5"});
+  EXPECT_NE(message.find("unknown flag '--heartbeat'"), std::string::npos) << message;
+  EXPECT_NE(message.find("--heartbeat-ms N"), std::string::npos) << message;
+  EXPECT_NE(message.find("--bind ENDPOINT"), std::string::npos) << message;
+}
+
+TEST(ServiceArgs, BadValuesAreRefused) {
+  EXPECT_NE(error_of({"--heartbeat-ms", "0"}).find("integer in [1, 600000], got '0'"),
+            std::string::npos);
+  EXPECT_NE(error_of({"--heartbeat-ms=fast"}).find("got 'fast'"), std::string::npos);
+  EXPECT_NE(error_of({"--max-message-mb"}).find("needs a value"), std::string::npos);
+  EXPECT_NE(error_of({"stray"}).find("unexpected argument 'stray'"), std::string::npos);
+  EXPECT_NE(error_of({"--bind="}).find("--bind needs an endpoint"), std::string::npos);
+}
+
+TEST(ServiceArgs, UsageListsTheFlags) {
+  const std::string usage = service_usage("dem_service");
+  EXPECT_NE(usage.find("usage: dem_service"), std::string::npos);
+  EXPECT_NE(usage.find("--max-message-mb"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mushy::wire
