@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <iostream>
@@ -267,8 +268,8 @@ void Server::announce() const {
 
 void Server::serve(Handler handler) {
   Impl& s = *impl_;
-  const std::string done_address =
-      "inproc://mushy-wire-worker-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+  static std::atomic<unsigned long> serve_count{0};  // inproc names must be unique per bind
+  const std::string done_address = "inproc://mushy-wire-worker-" + std::to_string(++serve_count);
   zmq::socket_t done(s.context, zmq::socket_type::pair);
   done.set(zmq::sockopt::linger, 0);
   done.bind(done_address);

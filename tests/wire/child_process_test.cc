@@ -18,10 +18,23 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+std::filesystem::path log_dir() {
+  return std::filesystem::temp_directory_path() / ("mushy-wire-test-" + std::to_string(::getpid()));
+}
+
+// Removes the test logs when the test program ends.
+class RemoveLogs : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ignored;
+    std::filesystem::remove_all(log_dir(), ignored);
+  }
+};
+[[maybe_unused]] const auto* const kRemoveLogs =
+    ::testing::AddGlobalTestEnvironment(new RemoveLogs);
+
 std::filesystem::path log_path(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("mushy-wire-test-" + std::to_string(::getpid()));
-  const auto path = dir / (name + ".log");
+  const auto path = log_dir() / (name + ".log");
   std::filesystem::remove(path);
   return path;
 }
@@ -52,7 +65,7 @@ ClientOptions watching(const ChildProcess& child) {
   return options;
 }
 
-TEST(ChildProcess, ReadsTheEndpointAndLogsEverythingElse) {
+TEST(WireChildProcess, ReadsTheEndpointAndLogsEverythingElse) {
   ChildProcess child = shell(
       "echo before; echo 'MUSHY_ENDPOINT tcp://127.0.0.1:5'; echo after; echo oops >&2; "
       "exec sleep 30",
@@ -70,7 +83,7 @@ TEST(ChildProcess, ReadsTheEndpointAndLogsEverythingElse) {
   EXPECT_FALSE(contains(log, "MUSHY_ENDPOINT")) << log;
 }
 
-TEST(ChildProcess, ExitedChildIsReportedByPeerCheck) {
+TEST(WireChildProcess, ExitedChildIsReportedByPeerCheck) {
   ChildProcess child = shell("echo 'MUSHY_ENDPOINT tcp://127.0.0.1:1'; exit 3", "exit3");
   Client client("fem_service", child.endpoint(), watching(child));
   try {
@@ -83,7 +96,7 @@ TEST(ChildProcess, ExitedChildIsReportedByPeerCheck) {
   }
 }
 
-TEST(ChildProcess, KilledChildIsReportedByPeerCheck) {
+TEST(WireChildProcess, KilledChildIsReportedByPeerCheck) {
   ChildProcess child = shell("echo 'MUSHY_ENDPOINT tcp://127.0.0.1:1'; kill -9 $$", "kill9");
   Client client("dem_service", child.endpoint(), watching(child));
   try {
@@ -95,7 +108,7 @@ TEST(ChildProcess, KilledChildIsReportedByPeerCheck) {
   }
 }
 
-TEST(ChildProcess, DeathBeforeAnnouncingIsAClearSpawnError) {
+TEST(WireChildProcess, DeathBeforeAnnouncingIsAClearSpawnError) {
   try {
     shell("echo 'cannot read the case file' >&2; exit 4", "early");
     FAIL() << "spawn succeeded";
@@ -105,7 +118,7 @@ TEST(ChildProcess, DeathBeforeAnnouncingIsAClearSpawnError) {
   }
 }
 
-TEST(ChildProcess, SilentChildTimesOut) {
+TEST(WireChildProcess, SilentChildTimesOut) {
   try {
     shell("exec sleep 30", "silent", 300ms);
     FAIL() << "spawn succeeded";
@@ -115,7 +128,7 @@ TEST(ChildProcess, SilentChildTimesOut) {
   }
 }
 
-TEST(ChildProcess, MissingExecutableIsNamed) {
+TEST(WireChildProcess, MissingExecutableIsNamed) {
   try {
     ChildProcess::spawn("/nonexistent/fem_service", {}, log_path("missing"), 1s);
     FAIL() << "spawn succeeded";
@@ -124,7 +137,7 @@ TEST(ChildProcess, MissingExecutableIsNamed) {
   }
 }
 
-TEST(ChildProcess, EchoServiceEndToEnd) {
+TEST(WireChildProcess, EchoServiceEndToEnd) {
   ChildProcess child =
       ChildProcess::spawn(WIRE_ECHO_SERVICE, {"--heartbeat-ms", "50"}, log_path("echo"), 10s);
   Client client("echo_service", child.endpoint(), watching(child));
@@ -140,7 +153,7 @@ TEST(ChildProcess, EchoServiceEndToEnd) {
   EXPECT_TRUE(contains(read_file(child.log_file()), "echo_service: shut down"));
 }
 
-TEST(ChildProcess, EchoServiceCrashNamesTheRequest) {
+TEST(WireChildProcess, EchoServiceCrashNamesTheRequest) {
   ChildProcess child = ChildProcess::spawn(WIRE_ECHO_SERVICE, {}, log_path("crash"), 10s);
   Client client("echo_service", child.endpoint(), watching(child));
   client.hello(v1::ROLE_FEM);
@@ -155,7 +168,7 @@ TEST(ChildProcess, EchoServiceCrashNamesTheRequest) {
   }
 }
 
-TEST(ChildProcess, ServiceWithBadFlagFailsToSpawnWithItsMessage) {
+TEST(WireChildProcess, ServiceWithBadFlagFailsToSpawnWithItsMessage) {
   try {
     ChildProcess::spawn(WIRE_ECHO_SERVICE, {"--frobnicate"}, log_path("badflag"), 10s);
     FAIL() << "spawn succeeded";
@@ -163,6 +176,27 @@ TEST(ChildProcess, ServiceWithBadFlagFailsToSpawnWithItsMessage) {
     EXPECT_TRUE(contains(e.what(), "exited with status 2 before announcing")) << e.what();
     EXPECT_TRUE(contains(e.what(), "unknown flag '--frobnicate'")) << e.what();
   }
+}
+
+std::size_t open_fds() {
+  std::size_t count = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    ++count;
+  }
+  return count;
+}
+
+TEST(WireChildProcess, LeavesNoFileDescriptorsBehind) {
+  const std::size_t before = open_fds();
+  {
+    ChildProcess child = ChildProcess::spawn(WIRE_ECHO_SERVICE, {}, log_path("fds"), 10s);
+    Client client("echo_service", child.endpoint(), watching(child));
+    client.hello(v1::ROLE_FEM);
+    client.shutdown();
+  }
+  EXPECT_THROW(shell("exit 1", "fds-early"), SpawnError);
+  EXPECT_THROW(shell("exec sleep 30", "fds-silent", 100ms), SpawnError);
+  EXPECT_EQ(open_fds(), before);
 }
 
 }  // namespace

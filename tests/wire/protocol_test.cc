@@ -75,7 +75,7 @@ void fill(Message& message, int depth) {
   }
 }
 
-TEST(Protocol, EveryPayloadKindRoundTrips) {
+TEST(WireProtocol, EveryPayloadKindRoundTrips) {
   const auto* descriptor = v1::Envelope::descriptor();
   const auto* payload = descriptor->FindOneofByName("payload");
   ASSERT_NE(payload, nullptr);
@@ -98,7 +98,7 @@ TEST(Protocol, EveryPayloadKindRoundTrips) {
   }
 }
 
-TEST(Protocol, PayloadNames) {
+TEST(WireProtocol, PayloadNames) {
   v1::Envelope envelope;
   EXPECT_EQ(payload_name(envelope), "(no payload)");
   envelope.mutable_fem_advance()->set_increment(3);
@@ -110,7 +110,7 @@ TEST(Protocol, PayloadNames) {
   EXPECT_EQ(error_code_name(v1::ERROR_CODE_INVALID_SETUP), "INVALID_SETUP");
 }
 
-TEST(Protocol, OversizeEncodeAndDecodeAreRefused) {
+TEST(WireProtocol, OversizeEncodeAndDecodeAreRefused) {
   v1::Envelope envelope;
   for (int i = 0; i < 1000; ++i) envelope.mutable_dem_report()->mutable_frame()->add_position(i);
   const std::string bytes = encode(envelope);
@@ -128,7 +128,7 @@ TEST(Protocol, OversizeEncodeAndDecodeAreRefused) {
   EXPECT_NO_THROW(decode(bytes, bytes.size()));
 }
 
-TEST(Protocol, GarbageIsNotAnEnvelope) {
+TEST(WireProtocol, GarbageIsNotAnEnvelope) {
   const std::string garbage(12, '\xff');
   try {
     decode(garbage);

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -133,7 +134,7 @@ Server::Handler echo_handler(std::atomic<int>& calls) {
   };
 }
 
-TEST(ServerClient, HelloReturnsTheIdentity) {
+TEST(WireServerClient, HelloReturnsTheIdentity) {
   std::atomic<int> calls{0};
   ServerThread server(echo_handler(calls));
   EXPECT_TRUE(contains(server.endpoint(), "tcp://127.0.0.1:"));
@@ -157,7 +158,7 @@ TEST(ServerClient, HelloReturnsTheIdentity) {
   EXPECT_TRUE(server.done());
 }
 
-TEST(ServerClient, HelloRoleMismatchIsRefused) {
+TEST(WireServerClient, HelloRoleMismatchIsRefused) {
   std::atomic<int> calls{0};
   ServerThread server(echo_handler(calls));
   Client client("fem_service", server.endpoint(), quick(2s, 0));
@@ -172,7 +173,7 @@ TEST(ServerClient, HelloRoleMismatchIsRefused) {
   }
 }
 
-TEST(ServerClient, RequestBeforeHelloIsRefused) {
+TEST(WireServerClient, RequestBeforeHelloIsRefused) {
   std::atomic<int> calls{0};
   ServerThread server(echo_handler(calls));
   Client client("fem_service", server.endpoint(), quick(2s, 0));
@@ -186,7 +187,7 @@ TEST(ServerClient, RequestBeforeHelloIsRefused) {
   EXPECT_EQ(calls, 0);
 }
 
-TEST(ServerClient, VersionMismatchIsRefusedNamingBothVersions) {
+TEST(WireServerClient, VersionMismatchIsRefusedNamingBothVersions) {
   std::atomic<int> calls{0};
   ServerThread server(echo_handler(calls));
   RawDealer dealer(server.endpoint());
@@ -203,7 +204,7 @@ TEST(ServerClient, VersionMismatchIsRefusedNamingBothVersions) {
       << message;
 }
 
-TEST(ServerClient, RepeatedSequenceIsAnsweredFromTheCache) {
+TEST(WireServerClient, RepeatedSequenceIsAnsweredFromTheCache) {
   std::atomic<int> calls{0};
   ServerThread server(echo_handler(calls));
   RawDealer dealer(server.endpoint());
@@ -228,7 +229,7 @@ TEST(ServerClient, RepeatedSequenceIsAnsweredFromTheCache) {
   EXPECT_EQ(calls, 3);
 }
 
-TEST(ServerClient, RetryWhileBusyIsNotExecutedTwice) {
+TEST(WireServerClient, RetryWhileBusyIsNotExecutedTwice) {
   std::atomic<int> calls{0};
   ServerOptions options;
   options.heartbeat_interval = 10s;  // no periodic heartbeats: the client must retry
@@ -249,7 +250,7 @@ TEST(ServerClient, RetryWhileBusyIsNotExecutedTwice) {
   EXPECT_GE(beats, 1);  // each retry of a request in progress is answered by a heartbeat
 }
 
-TEST(ServerClient, HandlerLongerThanLivenessSucceedsThanksToHeartbeats) {
+TEST(WireServerClient, HandlerLongerThanLivenessSucceedsThanksToHeartbeats) {
   std::atomic<int> calls{0};
   ServerOptions options;
   options.heartbeat_interval = 50ms;
@@ -305,7 +306,7 @@ class SilentRouter {
   zmq::socket_t socket_;
 };
 
-TEST(ServerClient, SilentServerGivesPeerLostAfterRetries) {
+TEST(WireServerClient, SilentServerGivesPeerLostAfterRetries) {
   SilentRouter router;
   Client client("fem_service", router.endpoint(), quick(200ms, 2));
   const auto start = Clock::now();
@@ -333,7 +334,7 @@ TEST(ServerClient, SilentServerGivesPeerLostAfterRetries) {
   EXPECT_EQ(second[0].sequence(), 2u);
 }
 
-TEST(ServerClient, StaleRepliesAreDropped) {
+TEST(WireServerClient, StaleRepliesAreDropped) {
   SilentRouter router;
   std::thread answerer([&router] {
     std::vector<zmq::message_t> frames;
@@ -361,7 +362,7 @@ TEST(ServerClient, StaleRepliesAreDropped) {
   EXPECT_EQ(reply.interface_state().increment(), 5u);
 }
 
-TEST(ServerClient, HandlerExceptionsBecomeRemoteErrors) {
+TEST(WireServerClient, HandlerExceptionsBecomeRemoteErrors) {
   ServerThread server([](const v1::Envelope& request, Progress&) -> v1::Envelope {
     if (request.has_fem_setup()) {
       throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, "magnet_width must be positive, got -1");
@@ -414,7 +415,7 @@ v1::Envelope big_advance_reply(std::size_t doubles) {
   return envelope;
 }
 
-TEST(ServerClient, OversizeMessagesAreRefused) {
+TEST(WireServerClient, OversizeMessagesAreRefused) {
   std::atomic<int> calls{0};
   ServerOptions options;
   options.max_message_bytes = 4096;
@@ -464,7 +465,20 @@ TEST(ServerClient, OversizeMessagesAreRefused) {
   EXPECT_EQ(calls, 2);
 }
 
-TEST(ServerClient, BadOptionsAreRefused) {
+TEST(WireServerClient, ProgressIsClamped) {
+  Progress progress;
+  progress.set("packing", 1.5);
+  EXPECT_EQ(progress.snapshot().fraction, 1.0);
+  EXPECT_EQ(progress.snapshot().activity, "packing");
+  progress.set_fraction(std::nan(""));
+  EXPECT_EQ(progress.snapshot().fraction, 0.0);
+  progress.set_fraction(-2.0);
+  EXPECT_EQ(progress.snapshot().fraction, 0.0);
+  progress.set_fraction(0.25);
+  EXPECT_EQ(progress.snapshot().fraction, 0.25);
+}
+
+TEST(WireServerClient, BadOptionsAreRefused) {
   ServerOptions options;
   options.heartbeat_interval = 0ms;
   EXPECT_THROW(Server("tcp://127.0.0.1:*", fem_identity(), options), WireError);

@@ -28,7 +28,7 @@ std::string error_of(std::vector<std::string> args) {
   return "(no error)";
 }
 
-TEST(ServiceArgs, Defaults) {
+TEST(WireServiceArgs, Defaults) {
   const ServiceArgs args = parse({});
   EXPECT_EQ(args.bind, "tcp://127.0.0.1:*");
   EXPECT_EQ(args.heartbeat_interval, 500ms);
@@ -36,7 +36,7 @@ TEST(ServiceArgs, Defaults) {
   EXPECT_FALSE(args.help);
 }
 
-TEST(ServiceArgs, BothFlagForms) {
+TEST(WireServiceArgs, BothFlagForms) {
   const ServiceArgs args = parse(
       {"--bind", "tcp://0.0.0.0:5555", "--heartbeat-ms=20", "--max-message-mb", "3", "--help"});
   EXPECT_EQ(args.bind, "tcp://0.0.0.0:5555");
@@ -48,14 +48,14 @@ TEST(ServiceArgs, BothFlagForms) {
   EXPECT_EQ(options.max_message_bytes, std::size_t{3} << 20);
 }
 
-TEST(ServiceArgs, UnknownFlagIsNamedWithTheAllowedOnes) {
+TEST(WireServiceArgs, UnknownFlagIsNamedWithTheAllowedOnes) {
   const std::string message = error_of({"--heartbeat", "5"});
   EXPECT_NE(message.find("unknown flag '--heartbeat'"), std::string::npos) << message;
   EXPECT_NE(message.find("--heartbeat-ms N"), std::string::npos) << message;
   EXPECT_NE(message.find("--bind ENDPOINT"), std::string::npos) << message;
 }
 
-TEST(ServiceArgs, BadValuesAreRefused) {
+TEST(WireServiceArgs, BadValuesAreRefused) {
   EXPECT_NE(error_of({"--heartbeat-ms", "0"}).find("integer in [1, 600000], got '0'"),
             std::string::npos);
   EXPECT_NE(error_of({"--heartbeat-ms=fast"}).find("got 'fast'"), std::string::npos);
@@ -64,7 +64,7 @@ TEST(ServiceArgs, BadValuesAreRefused) {
   EXPECT_NE(error_of({"--bind="}).find("--bind needs an endpoint"), std::string::npos);
 }
 
-TEST(ServiceArgs, UsageListsTheFlags) {
+TEST(WireServiceArgs, UsageListsTheFlags) {
   const std::string usage = service_usage("dem_service");
   EXPECT_NE(usage.find("usage: dem_service"), std::string::npos);
   EXPECT_NE(usage.find("--max-message-mb"), std::string::npos);

@@ -33,6 +33,20 @@ struct EllipseKernel {
                         const GeometryOptions& opt, double* warm, GeometryCounters& count) {
     const Ellipse ei = body(p, i), ej = body(p, j);
     ++count.evaluations;
+    // Separating-axis test along the line of centres: a positive gap there proves the pair
+    // apart, cheaply, for most listed pairs that are near but not touching.
+    const Vec2 r = ej.centre - ei.centre;
+    const double d = norm(r);
+    if (d > 0.0) {
+      const Vec2 u = r / d;
+      const double gap = d - support(ei, u) - support(ej, -u);
+      if (gap > 0.0) {
+        Contact2D c;
+        c.overlap = -gap;
+        c.normal = u;
+        return c;
+      }
+    }
     if (method == PairMethod::kCommonNormal) {
       Contact2D c = contact_common_normal(ei, ej, opt, warm);
       if (c.converged) return c;

@@ -106,6 +106,25 @@ bool facing_foot(const Ellipse& e, Vec2 x, Vec2 away, Vec2 toward, const Geometr
     return true;
   };
   if (std::abs(f0) <= 1e-15 * scale && accept(t0)) return true;
+  // Fast path: from a good start (a warm start, or late in the alternation) plain Newton lands
+  // on the nearest root in a few steps; it is kept only if that root faces the other body.
+  {
+    double t = t0;
+    for (int it = 0; it < 8; ++it) {
+      const double s = std::sin(t), c = std::cos(t);
+      const double f = eq.ap * s - eq.bq * c - eq.c2 * s * c;
+      const double df = eq.ap * c + eq.bq * s - eq.c2 * (c * c - s * s);
+      if (!(std::abs(df) > 0.0)) break;
+      const double step = f / df;
+      t -= step;
+      // Leaving the start's neighbourhood (where another root may be nearer): bracket instead.
+      if (std::abs(t - t0) > 0.25 * kBracketStep) break;
+      if (std::abs(step) < opt.tolerance) {
+        if (accept(t)) return true;
+        break;
+      }
+    }
+  }
   double f_right = f0, f_left = f0;
   for (int k = 1; k <= 16; ++k) {
     const double tr = t0 + k * kBracketStep, fr = eq.f(tr);
