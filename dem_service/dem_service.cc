@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "proto/wire/errors.h"
+#include "support/fault_injection.h"
 
 namespace mushy::dem {
 namespace {
@@ -22,7 +23,9 @@ std::vector<Vec2> polygon_of(const v1::InterfaceState& s) {
   return poly;
 }
 
-double nan() { return std::numeric_limits<double>::quiet_NaN(); }
+double nan() {
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 }  // namespace
 
@@ -31,13 +34,19 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
   p.seed = s.seed();
   const auto& g = s.grains();
   switch (g.shape()) {
-    case v1::GRAIN_SHAPE_ELLIPSE: p.shape = GrainShape::kEllipse; break;
-    case v1::GRAIN_SHAPE_DISC: p.shape = GrainShape::kDisc; break;
-    default: throw std::invalid_argument("grains.shape must be ellipse or disc");
+    case v1::GRAIN_SHAPE_ELLIPSE:
+      p.shape = GrainShape::kEllipse;
+      break;
+    case v1::GRAIN_SHAPE_DISC:
+      p.shape = GrainShape::kDisc;
+      break;
+    default:
+      throw std::invalid_argument("grains.shape must be ellipse or disc");
   }
   if (s.dimension() != v1::DIMENSION_PLANE_STRAIN)
-    throw std::invalid_argument("this DEM engine is two-dimensional: geometry.dimension must be "
-                                "plane-strain");
+    throw std::invalid_argument(
+        "this DEM engine is two-dimensional: geometry.dimension must be "
+        "plane-strain");
   p.count = g.count();
   p.solid_fraction = g.solid_fraction();
   p.aspect_ratio = g.aspect_ratio();
@@ -46,9 +55,14 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
 
   const auto& c = s.contact();
   switch (c.method()) {
-    case v1::CONTACT_METHOD_COMMON_NORMAL: p.method = PairMethod::kCommonNormal; break;
-    case v1::CONTACT_METHOD_PERRAM_WERTHEIM: p.method = PairMethod::kPerramWertheim; break;
-    default: throw std::invalid_argument("contact.method must be common-normal or perram-wertheim");
+    case v1::CONTACT_METHOD_COMMON_NORMAL:
+      p.method = PairMethod::kCommonNormal;
+      break;
+    case v1::CONTACT_METHOD_PERRAM_WERTHEIM:
+      p.method = PairMethod::kPerramWertheim;
+      break;
+    default:
+      throw std::invalid_argument("contact.method must be common-normal or perram-wertheim");
   }
   p.geometry.max_iterations = static_cast<int>(c.max_iterations());
   p.geometry.tolerance = c.tolerance();
@@ -61,9 +75,14 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
 
   const auto& l = s.liquid();
   switch (l.model()) {
-    case v1::LIQUID_MODEL_NONE: p.liquid = LiquidKind::kNone; break;
-    case v1::LIQUID_MODEL_DRAG: p.liquid = LiquidKind::kDrag; break;
-    default: throw std::invalid_argument("liquid.model must be none or drag for 2D ellipses");
+    case v1::LIQUID_MODEL_NONE:
+      p.liquid = LiquidKind::kNone;
+      break;
+    case v1::LIQUID_MODEL_DRAG:
+      p.liquid = LiquidKind::kDrag;
+      break;
+    default:
+      throw std::invalid_argument("liquid.model must be none or drag for 2D ellipses");
   }
   p.liquid_density = l.density();
   p.liquid_viscosity = l.viscosity();
@@ -118,8 +137,10 @@ v1::Frame DemService::frame_of(const Particles& p) {
 v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& progress) {
   v1::Envelope reply;
   switch (request.payload_case()) {
-    case v1::Envelope::kDemSetup: return setup(request.dem_setup(), progress);
-    case v1::Envelope::kDemAdvance: return advance(request.dem_advance(), progress);
+    case v1::Envelope::kDemSetup:
+      return setup(request.dem_setup(), progress);
+    case v1::Envelope::kDemAdvance:
+      return advance(request.dem_advance(), progress);
     case v1::Envelope::kSaveState: {
       if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
       saved_[request.save_state().tag()] = {engine_->save(), interface_};
@@ -192,6 +213,7 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
                        "dem_advance for increment " + std::to_string(a.increment()) +
                            ", expected " + std::to_string(interface_.increment() + 1));
+  maybe_inject_fault("dem_advance", a.increment());
   const double duration = a.target().time() - interface_.time();
   if (!(duration > 0.0))
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
@@ -250,9 +272,8 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
                       (interface_.time() > 0.0 ? interface_.reduction() / interface_.time() : 0.0) /
                       std::max(1e-12, 1.0 - interface_.reduction());
   const double diameter = 2.0 * engine_->minor_semi_axis() * std::sqrt(p.aspect_ratio);
-  r.set_inertial_number(pressure > 0.0
-                            ? rate * diameter * std::sqrt(p.density * p.mass_scaling / pressure)
-                            : nan());
+  r.set_inertial_number(
+      pressure > 0.0 ? rate * diameter * std::sqrt(p.density * p.mass_scaling / pressure) : nan());
   r.set_contacts(m.contacts);
   r.set_wall_contacts(m.wall_contacts);
   r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));

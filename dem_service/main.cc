@@ -20,9 +20,11 @@ int main(int argc, char** argv) {
   }
   try {
     wire::Server server(args.bind,
-                        {v1::ROLE_DEM, "ellipse-2d",
+                        {v1::ROLE_DEM,
+                         "ellipse-2d",
                          {"plane-strain", "ellipse", "disc", "oseen-drag", "save-restore"},
-                         "dem_service", ""},
+                         "dem_service",
+                         ""},
                         args.server_options());
     server.announce();
     dem::DemService service;

@@ -5,6 +5,7 @@
 #include "proto/wire/errors.h"
 #include "proto/wire/server.h"
 #include "proto/wire/service_args.h"
+#include "support/fault_injection.h"
 
 namespace mushy::fem {
 
@@ -31,6 +32,7 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
     case v1::Envelope::kFemAdvance: {
       if (!set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "fem_advance before fem_setup");
       const auto& a = request.fem_advance();
+      maybe_inject_fault("fem_advance", a.increment());
       if (a.increment() != increment_ + 1)
         throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
                            "fem_advance for increment " + std::to_string(a.increment()) +
@@ -85,9 +87,9 @@ int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend) 
     return 0;
   }
   try {
-    wire::Server server(
-        args.bind, {v1::ROLE_FEM, backend->name(), backend->capabilities(), "fem_service", ""},
-        args.server_options());
+    wire::Server server(args.bind,
+                        {v1::ROLE_FEM, backend->name(), backend->capabilities(), "fem_service", ""},
+                        args.server_options());
     server.announce();
     FemService service(std::move(backend));
     server.serve([&](const v1::Envelope& req, wire::Progress& progress) {

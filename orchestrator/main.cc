@@ -20,16 +20,17 @@ namespace {
 using namespace mushy;
 
 std::string plan(const Case& c, const orchestrator::RunSettings& s) {
-  std::string p = "would run: mode " + c.string("run.mode") + ", " +
-                  std::to_string(s.increments) + " increments to " +
-                  std::to_string(100.0 * s.final_reduction).substr(0, 5) + " % reduction\n";
+  std::string p = "would run: mode " + c.string("run.mode") + ", " + std::to_string(s.increments) +
+                  " increments to " + std::to_string(100.0 * s.final_reduction).substr(0, 5) +
+                  " % reduction\n";
   auto where = [](const orchestrator::ServiceLocation& l, const std::string& dflt) {
     if (l.endpoint) return "connect to " + *l.endpoint;
     return "start " + (l.executable ? *l.executable : dflt);
   };
-  p += "  fem_service: backend " + c.string("fem.backend") + ", " +
-       where(s.fem, (orchestrator::executable_dir() / ("fem_" + c.string("fem.backend"))).string()) +
-       "\n";
+  p +=
+      "  fem_service: backend " + c.string("fem.backend") + ", " +
+      where(s.fem, (orchestrator::executable_dir() / ("fem_" + c.string("fem.backend"))).string()) +
+      "\n";
   p += "  dem_service: " + c.string("grains.shape") + " grains, " +
        where(s.dem, (orchestrator::executable_dir() / "dem_service").string()) + "\n";
   p += "  results: " + (s.output_dir / s.name).string() + "/\n";
@@ -39,7 +40,8 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mushy: grain-by-grain simulation of mushy-state forming (FEM capsule + DEM grains)"};
+  CLI::App app{
+      "mushy: grain-by-grain simulation of mushy-state forming (FEM capsule + DEM grains)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("mushy ") + MUSHY_SOFTWARE_VERSION);
 

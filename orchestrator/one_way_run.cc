@@ -15,7 +15,9 @@ namespace mushy::orchestrator {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string percent(double f) {
   char b[32];
@@ -75,8 +77,8 @@ void OneWayRun::set_up() {
   stage_ = "fem_setup";
   v1::Envelope fem_req;
   *fem_req.mutable_fem_setup() = make_fem_setup(case_);
-  const v1::Envelope fem_reply = fem_->client().request_expecting(
-      fem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes);
+  const v1::Envelope fem_reply =
+      fem_->client().request_expecting(fem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes);
 
   stage_ = "dem_setup (packing the grains)";
   v1::Envelope dem_req;
@@ -84,8 +86,7 @@ void OneWayRun::set_up() {
   *dem_req.mutable_dem_setup()->mutable_initial_interface() = fem_reply.setup_reply().interface();
   const auto t0 = Clock::now();
   const v1::Envelope dem_reply = dem_->client().request_expecting(
-      dem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes,
-      [&](const v1::Heartbeat& h) {
+      dem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes, [&](const v1::Heartbeat& h) {
         progress_.status("packing: " + h.activity() + " " + percent(h.progress()));
       });
   const auto& k = dem_reply.setup_reply().packing();
@@ -94,8 +95,8 @@ void OneWayRun::set_up() {
                 "  packed %u grains (r = %.4g mm) in %llu steps, %.1f s: solid fraction %.1f %%, "
                 "A = %.4f, max overlap %.3g r, residual force %.2g%s; dt = %.3g s (critical %.3g)",
                 dem_req.dem_setup().grains().count(), 1e3 * k.grain_minor_semi_axis(),
-                static_cast<unsigned long long>(k.steps()), since(t0),
-                100.0 * k.solid_fraction(), k.alignment(), k.max_overlap(), k.residual_force(),
+                static_cast<unsigned long long>(k.steps()), since(t0), 100.0 * k.solid_fraction(),
+                k.alignment(), k.max_overlap(), k.residual_force(),
                 k.converged() ? "" : " (NOT converged: raise packing.max_steps)", k.time_step(),
                 k.critical_time_step());
   progress_.message(line);
@@ -180,9 +181,8 @@ int OneWayRun::run() {
     finish("completed");
   } catch (const std::exception& e) {
     progress_.finish();
-    std::string where = increment_ > 0 ? "increment " + std::to_string(increment_) + " (" +
-                                             stage_ + ")"
-                                       : stage_;
+    std::string where =
+        increment_ > 0 ? "increment " + std::to_string(increment_) + " (" + stage_ + ")" : stage_;
     const std::string message = "run failed at " + where + ": " + e.what();
     std::fprintf(stderr, "mushy: %s\n", message.c_str());
     finish("failed: " + message);

@@ -7,7 +7,8 @@
 namespace mushy::orchestrator {
 
 ProgressLine::ProgressLine(bool enabled)
-    : enabled_(enabled), tty_(isatty(fileno(stderr)) != 0),
+    : enabled_(enabled),
+      tty_(isatty(fileno(stderr)) != 0),
       start_(std::chrono::steady_clock::now()) {}
 
 void ProgressLine::status(const std::string& text) {
@@ -25,8 +26,8 @@ void ProgressLine::message(const std::string& text) {
   std::fflush(stderr);
 }
 
-void ProgressLine::increment(std::uint32_t k, std::uint32_t n, double reduction,
-                             double alignment, std::uint64_t steps, double dem_seconds) {
+void ProgressLine::increment(std::uint32_t k, std::uint32_t n, double reduction, double alignment,
+                             std::uint64_t steps, double dem_seconds) {
   if (!enabled_) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -10,7 +10,7 @@ namespace mushy::orchestrator {
 class ProgressLine {
  public:
   explicit ProgressLine(bool enabled);
-  void status(const std::string& text);  // transient (overwritten by the next)
+  void status(const std::string& text);   // transient (overwritten by the next)
   void message(const std::string& text);  // permanent line
   void increment(std::uint32_t k, std::uint32_t n, double reduction, double alignment,
                  std::uint64_t steps, double dem_seconds);

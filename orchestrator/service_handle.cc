@@ -30,8 +30,8 @@ ServiceHandle::ServiceHandle(std::string name, v1::Role role, const ServiceLocat
     const auto mib = std::max<std::size_t>(1, transport.max_message_size >> 20);
     child_ = wire::ChildProcess::spawn(
         exe,
-        {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms", std::to_string(transport.heartbeat.count()),
-         "--max-message-mb", std::to_string(mib)},
+        {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms",
+         std::to_string(transport.heartbeat.count()), "--max-message-mb", std::to_string(mib)},
         log_file, transport.startup_timeout);
     endpoint = child_->endpoint();
     options.peer_check = child_->peer_check();
@@ -49,8 +49,8 @@ ServiceHandle::~ServiceHandle() {
 }
 
 std::string ServiceHandle::describe() const {
-  std::string s = name_ + " (backend " + hello_.backend() + ", pid " +
-                  std::to_string(hello_.pid()) + ")";
+  std::string s =
+      name_ + " (backend " + hello_.backend() + ", pid " + std::to_string(hello_.pid()) + ")";
   if (child_)
     s += " started from " + child_->executable() + ", log " + child_->log_file().string();
   else

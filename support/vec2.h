@@ -34,14 +34,26 @@ struct Vec2 {
   }
 };
 
-constexpr Vec2 operator*(double s, Vec2 v) { return {s * v.x, s * v.y}; }
-constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+constexpr Vec2 operator*(double s, Vec2 v) {
+  return {s * v.x, s * v.y};
+}
+constexpr double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
 // z-component of the 3D cross product: the 2D "cross".
-constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+constexpr double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
 // Counter-clockwise perpendicular.
-constexpr Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
-constexpr double norm2(Vec2 a) { return a.x * a.x + a.y * a.y; }
+constexpr Vec2 perp(Vec2 a) {
+  return {-a.y, a.x};
+}
+inline double norm(Vec2 a) {
+  return std::hypot(a.x, a.y);
+}
+constexpr double norm2(Vec2 a) {
+  return a.x * a.x + a.y * a.y;
+}
 inline Vec2 normalized(Vec2 a) {
   const double n = norm(a);
   return n > 0.0 ? a / n : Vec2{};

@@ -84,7 +84,8 @@ TEST(Collision, DampingRemovesWhatTheDashpotDissipates) {
   // order in Δt (0.7 % of the energy at 0.05 Δt_crit), hence the small step here.
   p.safety = 0.005;
   Engine e(p);
-  e.place(grains({{{-1.01 * r, 5e-3}, 0.0, r, r, {1e-3, 0}}, {{1.01 * r, 5e-3}, 0.0, r, r, {-1e-3, 0}}}),
+  e.place(grains({{{-1.01 * r, 5e-3}, 0.0, r, r, {1e-3, 0}},
+                  {{1.01 * r, 5e-3}, 0.0, r, r, {-1e-3, 0}}}),
           box(1e-2, 1e-2));
   const double e0 = e.total_energy();
   double dissipated = 0.0;
@@ -123,8 +124,9 @@ TEST(CriticalStep, MatchesTheMeasuredFrequencyOfTheStiffestMode) {
   p.wall_friction = 0.0;
   const double d = 0.01 * r;
   Engine e(p);
-  e.place(grains({{{-(r - d / 2), 5e-3}, 0.0, r, r, {}, 1.0}, {{r - d / 2, 5e-3}, 0.0, r, r, {}, 1.0}}),
-          box(4 * r - 3 * d, 1e-2));
+  e.place(
+      grains({{{-(r - d / 2), 5e-3}, 0.0, r, r, {}, 1.0}, {{r - d / 2, 5e-3}, 0.0, r, r, {}, 1.0}}),
+      box(4 * r - 3 * d, 1e-2));
   const double m = e.particles().mass[0];
   const double k = 0.5 * p.laws.tangential_stiffness;
   const double omega = std::sqrt(6.0 * k / m);

@@ -10,7 +10,7 @@
 namespace mushy::dem {
 namespace {
 
-const OseenDrag kDrag{8e-3, 6900.0, 1.0, 1e-3};  // thesis liquid, 1 mm slice
+const OseenDrag kDrag{8e-3, 6900.0, 1.0, 1e-3};     // thesis liquid, 1 mm slice
 constexpr double kMajor = 3.2e-4, kWidth = 6.4e-4;  // a disc-like width: L3 = 2αr
 
 TEST(OseenDrag, MatchesLambsFormulaAtSmallReynoldsNumber) {
@@ -18,8 +18,8 @@ TEST(OseenDrag, MatchesLambsFormulaAtSmallReynoldsNumber) {
   std::uint64_t hits = 0;
   const Vec2 f = kDrag.force({v, 0}, kMajor, kWidth, &hits);
   const double re = kMajor * 6900.0 * v / 8e-3;
-  const double expected = 4 * std::numbers::pi * 8e-3 * v /
-                          (std::log(4 / re) - OseenDrag::kEuler + 0.5) * 1e-3;
+  const double expected =
+      4 * std::numbers::pi * 8e-3 * v / (std::log(4 / re) - OseenDrag::kEuler + 0.5) * 1e-3;
   EXPECT_NEAR(f.x, -expected, 1e-12 * expected);
   EXPECT_DOUBLE_EQ(f.y, 0.0);
   EXPECT_EQ(hits, 0u);

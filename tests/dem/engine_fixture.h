@@ -13,7 +13,7 @@ inline EngineParams thesis_params() {
   p.count = 2;
   p.solid_fraction = 0.5;
   p.aspect_ratio = 2.0;
-  p.density = 7860.0;              // 0.00786 g/mm³
+  p.density = 7860.0;  // 0.00786 g/mm³
   p.thickness = 1e-3;
   p.laws = {6.5e10, 1.5e10, 0.0, 0.0};  // 65 MN/mm, 15 MN/mm
   p.friction = 0.1;

@@ -10,7 +10,7 @@ namespace mushy::dem {
 struct ContactKinematics {
   Vec2 relative_velocity;  // of body 2 minus body 1, at the contact point
   double reduced_mass = 0.0;
-  double friction = 0.0;   // μ for this pair
+  double friction = 0.0;  // μ for this pair
   double dt = 0.0;
 };
 

@@ -23,7 +23,9 @@ void check_params(const LawParams& p) {
 
 }  // namespace
 
-std::vector<std::string> normal_law_names() { return {std::string(ThesisHalfSpring::name)}; }
+std::vector<std::string> normal_law_names() {
+  return {std::string(ThesisHalfSpring::name)};
+}
 
 std::vector<std::string> tangential_law_names() {
   return {std::string(CoulombSpring::name), std::string(Frictionless::name)};

@@ -132,8 +132,8 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
     if (check_overlap && ratio > params_.max_overlap) {
       std::ostringstream m;
       m << "grains " << i << " and " << j << " overlap by " << ratio
-        << " of their minor semi-axis at t = " << time_ << " s (limit time.max_overlap = "
-        << params_.max_overlap
+        << " of their minor semi-axis at t = " << time_
+        << " s (limit time.max_overlap = " << params_.max_overlap
         << "): the time step is too large for the stiffness, or the stroke too fast for the mass "
            "scaling";
       throw NumericalError(m.str());
@@ -153,8 +153,10 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
     w.touching = true;
     const Vec2 r = c.point - Vec2{p.x[g], p.y[g]};
     const Vec2 vg = Vec2{p.vx[g], p.vy[g]} + perp(r) * p.omega[g];
-    const Vec2 vw = w.vertex ? wall_.node_velocity(w.feature) : wall_.edge_velocity(w.feature, c.point);
-    const ContactLoad load = model.evaluate(c, {vg - vw, p.mass[g], params_.wall_friction, dt}, w.gamma);
+    const Vec2 vw =
+        w.vertex ? wall_.node_velocity(w.feature) : wall_.edge_velocity(w.feature, c.point);
+    const ContactLoad load =
+        model.evaluate(c, {vg - vw, p.mass[g], params_.wall_friction, dt}, w.gamma);
     p.fx[g] += load.force.x;
     p.fy[g] += load.force.y;
     p.torque[g] += cross(r, load.force);
@@ -166,8 +168,9 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
     if (check_overlap && ratio > params_.max_overlap) {
       std::ostringstream m;
       m << "grain " << g << " overlaps the interface by " << ratio
-        << " of its minor semi-axis at t = " << time_ << " s (limit time.max_overlap = "
-        << params_.max_overlap << "): the time step or the stroke speed is too large";
+        << " of its minor semi-axis at t = " << time_
+        << " s (limit time.max_overlap = " << params_.max_overlap
+        << "): the time step or the stroke speed is too large";
       throw NumericalError(m.str());
     }
   }
@@ -224,8 +227,8 @@ void Engine::check_finite(const char* where) const {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!std::isfinite(p.x[i] + p.y[i] + p.angle[i] + p.vx[i] + p.vy[i] + p.omega[i])) {
       std::ostringstream m;
-      m << "grain " << i << " has a non-finite state (NaN or infinity) " << where << " at t = "
-        << time_ << " s";
+      m << "grain " << i << " has a non-finite state (NaN or infinity) " << where
+        << " at t = " << time_ << " s";
       throw NumericalError(m.str());
     }
 }
@@ -236,9 +239,9 @@ void Engine::set_masses() {
   Particles& p = particles_;
   const double s = params_.mass_scaling;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double area =
-        params_.shape == GrainShape::kEllipse ? EllipseKernel::area(full_a_[i], full_b_[i])
-                                              : DiscKernel::area(full_a_[i], full_b_[i]);
+    const double area = params_.shape == GrainShape::kEllipse
+                            ? EllipseKernel::area(full_a_[i], full_b_[i])
+                            : DiscKernel::area(full_a_[i], full_b_[i]);
     p.mass[i] = params_.density * area * params_.thickness * s;
     p.inertia[i] = params_.shape == GrainShape::kEllipse
                        ? EllipseKernel::inertia(p.mass[i], full_a_[i], full_b_[i])
@@ -250,14 +253,15 @@ void Engine::choose_time_step() {
   const double k = std::visit(
       [](const auto& m) { return std::max(m.normal_stiffness(), m.tangential_stiffness()); },
       model_);
-  const double zeta = std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
+  const double zeta =
+      std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
   dt_critical_ = dem::critical_time_step(particles_, k, zeta).dt;
   if (params_.time_step) {
     if (*params_.time_step > dt_critical_) {
       std::ostringstream m;
       m << "time.time_step = " << *params_.time_step << " s exceeds the critical time step "
-        << dt_critical_ << " s of this case (stiffness " << 2.0 * k
-        << " N/m, lightest grain " << *std::min_element(particles_.mass.begin(), particles_.mass.end())
+        << dt_critical_ << " s of this case (stiffness " << 2.0 * k << " N/m, lightest grain "
+        << *std::min_element(particles_.mass.begin(), particles_.mass.end())
         << " kg after mass scaling): use a step below it, raise time.mass_scaling, or unset "
            "time.time_step to take time.safety x critical";
       throw std::invalid_argument(m.str());
@@ -271,8 +275,8 @@ void Engine::choose_time_step() {
 void Engine::place(const Particles& grains, const std::vector<Vec2>& cavity) {
   particles_ = grains;
   const std::size_t n = particles_.size();
-  for (auto* f : {&particles_.fx, &particles_.fy, &particles_.torque, &particles_.mass,
-                  &particles_.inertia})
+  for (auto* f :
+       {&particles_.fx, &particles_.fy, &particles_.torque, &particles_.mass, &particles_.inertia})
     f->assign(n, 0.0);
   for (auto* f : {&particles_.vx, &particles_.vy, &particles_.omega})
     if (f->size() != n) f->assign(n, 0.0);
@@ -391,8 +395,10 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
   std::uint64_t tries = 0;
   for (std::uint32_t i = 0; i < n;) {
     if (++tries > 1000ull * n + 100000ull)
-      throw std::invalid_argument("could not place grains inside the cavity: is it too small for "
-                                  "grains of minor semi-axis " + fmt(r_) + " m?");
+      throw std::invalid_argument(
+          "could not place grains inside the cavity: is it too small for "
+          "grains of minor semi-axis " +
+          fmt(r_) + " m?");
     const Vec2 c{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y)};
     if (!wall_.contains(c)) continue;
     bool clear = true;
@@ -424,8 +430,8 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
       for (std::uint32_t k = 0; k <= stages; ++k) {
         const double s = scale0 + (1.0 - scale0) * k / stages;
         // Intermediate stages need only be roughly balanced; the last one to the tolerance.
-        const double tol = k == stages ? params_.packing_force_tolerance
-                                       : 10.0 * params_.packing_force_tolerance;
+        const double tol =
+            k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
         const std::uint64_t left = budget - std::min(budget, result.steps);
         const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
         result.steps += relax_fire<Shape>(s, tol, share, residual);

@@ -56,9 +56,9 @@ struct Timings {
 struct IncrementStats {
   std::uint64_t steps = 0;
   double time_step = 0.0;
-  double max_overlap = 0.0;            // largest over the increment, fraction of b
-  double mean_interface_force = 0.0;   // N, time average of Σ wall normal forces
-  double dissipated = 0.0;             // J, by dashpots and sliding
+  double max_overlap = 0.0;           // largest over the increment, fraction of b
+  double mean_interface_force = 0.0;  // N, time average of Σ wall normal forces
+  double dissipated = 0.0;            // J, by dashpots and sliding
   std::uint64_t contact_failures = 0;
   std::uint64_t contact_evaluations = 0;
   std::uint64_t drag_guard_hits = 0;

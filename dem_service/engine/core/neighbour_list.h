@@ -14,8 +14,8 @@ namespace mushy::dem {
 
 struct PairEntry {
   std::uint32_t i = 0, j = 0;
-  double gamma = 0.0;           // tangential spring history
-  double warm = std::nan("");   // warm start of the contact-geometry iteration
+  double gamma = 0.0;          // tangential spring history
+  double warm = std::nan("");  // warm start of the contact-geometry iteration
   bool touching = false;
 };
 

@@ -25,4 +25,6 @@ Grid alignment_grid(const Particles& p, std::size_t nx, std::size_t ny, Vec2 lo,
 }  // namespace mushy::dem
 
 #include <cmath>
-inline double mushy::dem::sin_phi(double angle) { return std::abs(std::cos(angle)); }
+inline double mushy::dem::sin_phi(double angle) {
+  return std::abs(std::cos(angle));
+}

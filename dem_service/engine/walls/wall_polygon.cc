@@ -74,7 +74,9 @@ bool WallPolygon::reflex(std::size_t i) const {
   return cross(cur - prev, next - cur) < 0.0;
 }
 
-double WallPolygon::area() const { return signed_area(nodes_); }
+double WallPolygon::area() const {
+  return signed_area(nodes_);
+}
 
 double WallPolygon::perimeter() const {
   double p = 0.0;
@@ -106,6 +108,8 @@ double WallPolygon::displacement_since_mark() const {
   return std::sqrt(d2);
 }
 
-void WallPolygon::mark() { marked_ = nodes_; }
+void WallPolygon::mark() {
+  marked_ = nodes_;
+}
 
 }  // namespace mushy::dem

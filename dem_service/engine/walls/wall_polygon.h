@@ -36,7 +36,7 @@ class WallPolygon {
   // contact; every other corner is covered by its two edges.
   bool reflex(std::size_t i) const;
 
-  double area() const;       // shoelace
+  double area() const;  // shoelace
   double perimeter() const;
   bool contains(Vec2 p) const;  // even-odd rule
   void bounds(Vec2& lo, Vec2& hi) const;

@@ -1,0 +1,8 @@
+# End-to-end and service-harness tests: real service processes speaking the real contract.
+add_executable(e2e_test orchestrator_test.cc service_harness_test.cc)
+target_link_libraries(e2e_test PRIVATE mushy_wire ${HDF5_LIBRARIES} GTest::gtest_main)
+target_include_directories(e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                            MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(e2e_test mushy dem_service fem_kinematic)
+gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

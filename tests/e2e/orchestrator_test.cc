@@ -1,0 +1,137 @@
+// End to end: the orchestrator starts the real services, which speak the real contract;
+// failures of either service end the run cleanly with the finished increments on disk.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "run_command.h"
+#include "tests/results/h5_read.h"
+
+namespace mushy::e2e {
+namespace {
+
+using results::testing::H5File;
+using results::testing::read_all;
+using results::testing::string_attr;
+
+const std::string kSmall = (kSource / "cases/tests/small_capsule.toml").string();
+
+std::string out_flag(const std::filesystem::path& dir) {
+  return " --set run.output_dir=" + dir.string();
+}
+
+TEST(EndToEnd, SmallCaseRunsThroughBothServices) {
+  const auto dir = scratch("small");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set output.progress=true");
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto run_dir = dir / "small_capsule";
+  for (const char* f : {"results.h5", "results.xdmf", "summary.txt", "alignment.png",
+                        "snapshot_000.png", "snapshot_010.png", "snapshot_020.png"})
+    EXPECT_TRUE(std::filesystem::exists(run_dir / f)) << f;
+  H5File h5((run_dir / "results.h5").string());
+  EXPECT_EQ(string_attr(h5.id(), "/", "status"), "completed");
+  const auto a = read_all(h5.id(), "/metrics/alignment");
+  const auto r = read_all(h5.id(), "/metrics/reduction");
+  ASSERT_EQ(a.size(), 5u);  // the packed state and 4 increments
+  EXPECT_NEAR(r.back(), 0.20, 1e-12);
+  for (double v : a) EXPECT_TRUE(v > 0.0 && v <= 1.0) << v;
+  // Upsetting rotates the major axes away from the stroke: A grows [spec 4].
+  EXPECT_GT(a.back(), a.front());
+  // The interface the DEM followed is the FEM's: the cavity keeps its area (constant volume).
+  const auto v = read_all(h5.id(), "/metrics/magnet_volume");
+  for (double x : v) EXPECT_NEAR(x / v.front(), 1.0, 1e-12);
+}
+
+TEST(EndToEnd, SameSeedSameResult) {
+  const auto d1 = scratch("seed1"), d2 = scratch("seed2");
+  ASSERT_EQ(run("run " + kSmall + out_flag(d1)).status, 0);
+  ASSERT_EQ(run("run " + kSmall + out_flag(d2)).status, 0);
+  H5File a((d1 / "small_capsule/results.h5").string());
+  H5File b((d2 / "small_capsule/results.h5").string());
+  EXPECT_EQ(read_all(a.id(), "/metrics/alignment"), read_all(b.id(), "/metrics/alignment"));
+  EXPECT_EQ(read_all(a.id(), "/frames/frame_0002/position"),
+            read_all(b.id(), "/frames/frame_0002/position"));
+  const auto d3 = scratch("seed3");
+  ASSERT_EQ(run("run " + kSmall + out_flag(d3) + " --set run.seed=4").status, 0);
+  H5File c((d3 / "small_capsule/results.h5").string());
+  EXPECT_NE(read_all(a.id(), "/frames/frame_0000/position"),
+            read_all(c.id(), "/frames/frame_0000/position"));
+}
+
+// A service that dies mid-run: the orchestrator names it, the increment and the cause, and
+// results.h5 holds every finished increment.
+void expect_clean_failure(const std::string& fault, const std::string& service,
+                          const std::string& cause, std::size_t finished_rows,
+                          const std::string& extra = "") {
+  std::string tag = fault;
+  for (char& ch : tag)
+    if (ch == ':') ch = '_';
+  const auto dir = scratch("fault_" + tag);
+  const Outcome o = run("run " + kSmall + out_flag(dir) + extra, "MUSHY_FAULT=" + fault);
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_NE(o.output.find(service), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("increment 3"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find(cause), std::string::npos) << o.output;
+  H5File h5((dir / "small_capsule/results.h5").string());
+  const std::string status = string_attr(h5.id(), "/", "status");
+  EXPECT_EQ(status.rfind("failed: ", 0), 0u) << status;
+  EXPECT_EQ(read_all(h5.id(), "/metrics/alignment").size(), finished_rows);
+  EXPECT_TRUE(std::filesystem::exists(dir / "small_capsule/alignment.png"));
+}
+
+TEST(EndToEnd, KilledDemServiceEndsTheRunCleanly) {
+  expect_clean_failure("dem_advance:3:kill", "dem_service", "killed by signal 9", 3);
+}
+
+TEST(EndToEnd, CrashedFemServiceEndsTheRunCleanly) {
+  expect_clean_failure("fem_advance:3:abort", "fem_service", "signal 6", 3);
+}
+
+TEST(EndToEnd, SilentDemServiceIsDetectedWithinTheLivenessBound) {
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_clean_failure("dem_advance:3:hang", "dem_service", "did not answer", 3,
+                       " --set transport.liveness=2s --set transport.heartbeat=0.2s "
+                       "--set transport.retries=0");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(s, 30.0);
+}
+
+TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {
+  struct Bad {
+    const char* file;
+    const char* message;
+  };
+  for (const Bad& b : {Bad{"unknown_key.toml", "unknown key"}, Bad{"bad_unit.toml", "unit"},
+                       Bad{"solid_fraction_120.toml", "120 %"},
+                       Bad{"negative_stiffness.toml", "normal_stiffness"}}) {
+    const auto dir = scratch(std::string("bad_") + b.file);
+    const Outcome o = run("run " + (kSource / "cases/bad" / b.file).string() + out_flag(dir));
+    EXPECT_EQ(o.status, 2) << b.file << ": " << o.output;
+    EXPECT_NE(o.output.find(b.message), std::string::npos) << b.file << ": " << o.output;
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a refused case must not start a run";
+  }
+}
+
+TEST(EndToEnd, BadOverrideIsRefusedLikeTheFile) {
+  const Outcome o = run("validate " + kSmall + " --set grains.solid_fraction=120%");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("grains.solid_fraction"), std::string::npos) << o.output;
+}
+
+TEST(EndToEnd, ValidateSaysWhatWouldRun) {
+  const Outcome o = run("validate " + kSmall);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("fem_kinematic"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("dem_service"), std::string::npos) << o.output;
+}
+
+TEST(EndToEnd, UnstableTimeStepIsRejectedBeforeTheStroke) {
+  const auto dir = scratch("dt");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set time.time_step=1ms");
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_NE(o.output.find("exceeds the critical time step"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("dem_setup"), std::string::npos) << o.output;
+}
+
+}  // namespace
+}  // namespace mushy::e2e

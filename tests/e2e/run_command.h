@@ -1,0 +1,45 @@
+#pragma once
+// Runs the real executables (orchestrator, services) as a user would, for end-to-end tests.
+#include <sys/wait.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace mushy::e2e {
+
+inline const std::filesystem::path kBin = MUSHY_BIN_DIR;
+inline const std::filesystem::path kSource = MUSHY_SOURCE_DIR;
+
+struct Outcome {
+  int status = -1;       // exit status (or 128 + signal)
+  std::string output;    // stdout and stderr together
+  double seconds = 0.0;  // wall time
+};
+
+// `env` is prefixed to the command line (e.g. "MUSHY_FAULT=dem_advance:3:kill").
+inline Outcome run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " timeout 300 " + (kBin / "mushy").string() + " " + args + " 2>&1";
+  const auto t0 = std::chrono::steady_clock::now();
+  Outcome o;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return o;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) o.output += buf.data();
+  const int st = pclose(pipe);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+// A fresh, empty output folder per test.
+inline std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mushy_e2e_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace mushy::e2e

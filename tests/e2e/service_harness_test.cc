@@ -1,0 +1,229 @@
+// Each service alone, as its own process, driven by a test client over the real contract.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "proto/wire/child_process.h"
+#include "proto/wire/client.h"
+#include "proto/wire/errors.h"
+#include "run_command.h"
+
+namespace mushy::e2e {
+namespace {
+
+struct Service {
+  wire::ChildProcess child;
+  wire::Client client;
+  Service(const std::string& exe, const std::string& name)
+      : child(wire::ChildProcess::spawn((kBin / exe).string(), {},
+                                        scratch("harness_" + exe) / (exe + ".log"),
+                                        std::chrono::seconds(20))),
+        client(name, child.endpoint(), options(child)) {}
+  static wire::ClientOptions options(const wire::ChildProcess& c) {
+    wire::ClientOptions o;
+    o.peer_check = c.peer_check();
+    return o;
+  }
+  ~Service() {
+    try {
+      client.shutdown();
+      child.wait(std::chrono::seconds(5));
+    } catch (...) {
+    }
+  }
+  v1::Envelope ask(const v1::Envelope& e) { return client.request(e, wire::Idempotent::kYes); }
+};
+
+v1::FemSetup fem_setup(double barrelling = 0.0) {
+  v1::FemSetup s;
+  s.set_backend("kinematic");
+  auto* g = s.mutable_geometry();
+  g->set_dimension(v1::DIMENSION_PLANE_STRAIN);
+  g->set_magnet_width(4e-3);
+  g->set_magnet_height(2e-3);
+  g->set_thickness(1e-3);
+  s.mutable_stroke()->set_final_reduction(0.5);
+  s.mutable_stroke()->set_die_speed(1e-3);
+  s.mutable_stroke()->set_increments(10);
+  s.mutable_kinematic()->set_barrelling(barrelling);
+  s.mutable_kinematic()->set_nodes_per_side(8);
+  return s;
+}
+
+double area(const v1::InterfaceState& s) {
+  double a = 0.0;
+  const int n = s.coords_size() / 2;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    a += s.coords(2 * i) * s.coords(2 * j + 1) - s.coords(2 * j) * s.coords(2 * i + 1);
+  }
+  return 0.5 * a;
+}
+
+TEST(FemServiceHarness, KinematicBackendKeepsTheCavityVolumeAndFollowsTheDie) {
+  Service fem("fem_kinematic", "fem_service");
+  const v1::HelloReply hello = fem.client.hello(v1::ROLE_FEM);
+  EXPECT_EQ(hello.backend(), "kinematic");
+  v1::Envelope setup;
+  *setup.mutable_fem_setup() = fem_setup();
+  const v1::InterfaceState s0 = fem.ask(setup).setup_reply().interface();
+  EXPECT_EQ(s0.coords_size(), 2 * 4 * 8);
+  EXPECT_NEAR(area(s0), 8e-6, 1e-18);
+  for (std::uint32_t k = 1; k <= 10; ++k) {
+    v1::Envelope adv;
+    adv.mutable_fem_advance()->set_increment(k);
+    const v1::InterfaceState s = fem.ask(adv).interface_state();
+    EXPECT_NEAR(s.reduction(), 0.05 * k, 1e-12);
+    EXPECT_NEAR(area(s) / area(s0), 1.0, 1e-12);                    // constant volume
+    EXPECT_NEAR(s.upper_die(), 2e-3 * (1 - s.reduction()), 1e-15);  // h = h0 (1 − r)
+    EXPECT_NEAR(s.time(), s.reduction() * 2e-3 / 1e-3, 1e-12);      // constant die speed
+    EXPECT_NEAR(s.magnet_volume(), area(s) * 1e-3, 1e-20);
+    EXPECT_FALSE(s.has_magnet_pressure());  // no material model: nothing to report
+  }
+}
+
+TEST(FemServiceHarness, OrderIsEnforcedAndStateRestores) {
+  Service fem("fem_kinematic", "fem_service");
+  fem.client.hello(v1::ROLE_FEM);
+  v1::Envelope adv;
+  adv.mutable_fem_advance()->set_increment(1);
+  EXPECT_THROW(fem.ask(adv), wire::RemoteError);  // before setup
+  v1::Envelope setup;
+  *setup.mutable_fem_setup() = fem_setup(0.5);
+  fem.ask(setup);
+  v1::Envelope skip;
+  skip.mutable_fem_advance()->set_increment(2);
+  try {
+    fem.ask(skip);
+    FAIL() << "an increment out of order was served";
+  } catch (const wire::RemoteError& e) {
+    EXPECT_EQ(e.code(), v1::ERROR_CODE_BAD_REQUEST);
+    EXPECT_NE(e.remote_message().find("expected 1"), std::string::npos) << e.what();
+  }
+  fem.ask(adv);
+  v1::Envelope save;
+  save.mutable_save_state()->set_tag("k1");
+  fem.ask(save);
+  v1::Envelope adv2;
+  adv2.mutable_fem_advance()->set_increment(2);
+  const v1::InterfaceState first = fem.ask(adv2).interface_state();
+  v1::Envelope restore;
+  restore.mutable_restore_state()->set_tag("k1");
+  EXPECT_EQ(fem.ask(restore).state_ack().increment(), 1u);
+  const v1::InterfaceState again = fem.ask(adv2).interface_state();
+  EXPECT_EQ(first.SerializeAsString(), again.SerializeAsString());
+}
+
+v1::DemSetup dem_setup() {
+  v1::DemSetup s;
+  s.set_seed(11);
+  s.set_dimension(v1::DIMENSION_PLANE_STRAIN);
+  auto* g = s.mutable_grains();
+  g->set_shape(v1::GRAIN_SHAPE_ELLIPSE);
+  g->set_count(30);
+  g->set_solid_fraction(0.6);
+  g->set_aspect_ratio(2.0);
+  g->set_density(7860.0);
+  g->set_thickness(1e-3);
+  auto* c = s.mutable_contact();
+  c->set_method(v1::CONTACT_METHOD_COMMON_NORMAL);
+  c->set_normal_law("thesis-half-spring");
+  c->set_tangential_law("coulomb-spring");
+  c->set_normal_stiffness(6.5e10);
+  c->set_tangential_stiffness(1.5e10);
+  c->set_friction(0.1);
+  c->set_wall_friction(0.1);
+  c->set_normal_damping_ratio(0.3);
+  c->set_tangential_damping_ratio(0.3);
+  c->set_max_iterations(50);
+  c->set_tolerance(1e-10);
+  auto* l = s.mutable_liquid();
+  l->set_model(v1::LIQUID_MODEL_DRAG);
+  l->set_density(6900.0);
+  l->set_viscosity(8e-3);
+  l->set_reynolds_limit(1.0);
+  auto* t = s.mutable_time();
+  t->set_safety(0.3);
+  t->set_mass_scaling(1e8);
+  t->set_time_scaling(1.0);
+  t->set_neighbour_skin(0.5);
+  t->set_max_overlap(0.5);
+  auto* p = s.mutable_packing();
+  p->set_method("grow-relax");
+  p->set_max_steps(200000);
+  p->set_force_tolerance(1e-3);
+  p->set_initial_scale(0.5);
+  p->set_growth_stages(5);
+  s.mutable_metrics()->set_grid_nx(2);
+  s.mutable_metrics()->set_grid_ny(2);
+  s.mutable_metrics()->set_crop_samples(100);
+  return s;
+}
+
+v1::InterfaceState square(double side, double reduction, std::uint32_t increment) {
+  v1::InterfaceState s;
+  s.set_increment(increment);
+  s.set_reduction(reduction);
+  s.set_time(reduction * side / 20e-3);  // 20 mm/s
+  const double h = side * (1 - reduction), w = side * side / h;
+  for (double v : {-w / 2, 0.0, w / 2, 0.0, w / 2, h, -w / 2, h}) s.add_coords(v);
+  return s;
+}
+
+TEST(DemServiceHarness, PacksAdvancesAndRedoesAnIncrementIdentically) {
+  Service dem("dem_service", "dem_service");
+  EXPECT_EQ(dem.client.hello(v1::ROLE_DEM).backend(), "ellipse-2d");
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  const v1::SetupReply reply = dem.ask(setup).setup_reply();
+  EXPECT_TRUE(reply.packing().converged());
+  EXPECT_NEAR(reply.packing().solid_fraction(), 0.6, 1e-9);
+  EXPECT_EQ(reply.frame().count(), 30u);
+  EXPECT_LE(reply.packing().time_step(), reply.packing().critical_time_step());
+
+  v1::Envelope a1;
+  a1.mutable_dem_advance()->set_increment(1);
+  *a1.mutable_dem_advance()->mutable_target() = square(2e-3, 0.05, 1);
+  const v1::DemReport r1 = dem.ask(a1).dem_report();
+  EXPECT_EQ(r1.increment(), 1u);
+  EXPECT_GT(r1.steps(), 0u);
+  EXPECT_NEAR(r1.solid_fraction(), 0.6, 1e-9);  // the cavity keeps its area
+
+  v1::Envelope save;
+  save.mutable_save_state()->set_tag("start of 2");
+  dem.ask(save);
+  v1::Envelope a2;
+  a2.mutable_dem_advance()->set_increment(2);
+  *a2.mutable_dem_advance()->mutable_target() = square(2e-3, 0.10, 2);
+  a2.mutable_dem_advance()->set_want_frame(true);
+  const v1::DemReport first = dem.ask(a2).dem_report();
+  v1::Envelope restore;
+  restore.mutable_restore_state()->set_tag("start of 2");
+  EXPECT_EQ(dem.ask(restore).state_ack().increment(), 1u);
+  const v1::DemReport again = dem.ask(a2).dem_report();
+  EXPECT_EQ(first.frame().SerializeAsString(), again.frame().SerializeAsString());
+  EXPECT_EQ(first.alignment(), again.alignment());
+}
+
+TEST(DemServiceHarness, InvalidSetupIsRefusedWithTheReason) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  setup.mutable_dem_setup()->mutable_grains()->set_count(0);
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  try {
+    dem.ask(setup);
+    FAIL() << "zero grains were accepted";
+  } catch (const wire::RemoteError& e) {
+    EXPECT_EQ(e.code(), v1::ERROR_CODE_INVALID_SETUP);
+    EXPECT_NE(e.remote_message().find("grains.count"), std::string::npos) << e.what();
+  }
+  v1::Envelope restore;
+  restore.mutable_restore_state()->set_tag("never saved");
+  EXPECT_THROW(dem.ask(restore), wire::RemoteError);
+}
+
+}  // namespace
+}  // namespace mushy::e2e

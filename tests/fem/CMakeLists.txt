@@ -1,0 +1,3 @@
+add_executable(fem_test kinematic_backend_test.cc)
+target_link_libraries(fem_test PRIVATE mushy_fem_kinematic GTest::gtest_main)
+gtest_discover_tests(fem_test)
