@@ -41,7 +41,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
       const auto it = r.counters.find(counter_);
       if (it == r.counters.end()) continue;
-      const std::string name = r.run_name.str();
+      const std::string name = r.run_name.function_name;
       if (samples_.find(name) == samples_.end()) order_.push_back({r.family_index, name});
       samples_[name].push_back(it->second.value);
     }

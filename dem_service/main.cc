@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     std::cout << wire::service_usage("dem_service");
     return 0;
   }
+  args.apply_parent_death_signal();
   try {
     wire::Server server(args.bind,
                         {v1::ROLE_DEM,

@@ -86,6 +86,7 @@ int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend) 
     std::cout << wire::service_usage(program);
     return 0;
   }
+  args.apply_parent_death_signal();
   try {
     wire::Server server(args.bind,
                         {v1::ROLE_FEM, backend->name(), backend->capabilities(), "fem_service", ""},

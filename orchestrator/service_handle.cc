@@ -31,7 +31,7 @@ ServiceHandle::ServiceHandle(std::string name, v1::Role role, const ServiceLocat
     child_ = wire::ChildProcess::spawn(
         exe,
         {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms",
-         std::to_string(transport.heartbeat.count()), "--max-message-mb", std::to_string(mib)},
+         std::to_string(transport.heartbeat.count()), "--max-message-mb", std::to_string(mib), "--exit-with-parent"},
         log_file, transport.startup_timeout);
     endpoint = child_->endpoint();
     options.peer_check = child_->peer_check();

@@ -1,5 +1,11 @@
 #include "proto/wire/service_args.h"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+
 #include <charconv>
 #include <stdexcept>
 
@@ -8,7 +14,7 @@ namespace mushy::wire {
 namespace {
 
 constexpr std::string_view kAllowed =
-    "--bind ENDPOINT, --heartbeat-ms N, --max-message-mb N, --help";
+    "--bind ENDPOINT, --heartbeat-ms N, --max-message-mb N, --exit-with-parent, --help";
 
 long long parse_integer(std::string_view flag, std::string_view text, long long lo, long long hi) {
   long long value = 0;
@@ -31,12 +37,20 @@ ServerOptions ServiceArgs::server_options() const {
 
 std::string service_usage(std::string_view program) {
   return "usage: " + std::string(program) +
-         " [--bind ENDPOINT] [--heartbeat-ms N] [--max-message-mb N] [--help]\n"
+         " [--bind ENDPOINT] [--heartbeat-ms N] [--max-message-mb N] [--exit-with-parent] [--help]\n"
          "  --bind ENDPOINT     ZeroMQ endpoint to listen on (default tcp://127.0.0.1:*; the\n"
          "                      resolved one is printed as 'MUSHY_ENDPOINT <endpoint>')\n"
          "  --heartbeat-ms N    heartbeat interval while serving a request, ms (default 500)\n"
          "  --max-message-mb N  largest message accepted or sent, MiB (default 256)\n"
+         "  --exit-with-parent  end when the process that started this one dies\n"
          "  --help              print this and exit\n";
+}
+
+void ServiceArgs::apply_parent_death_signal() const {
+  if (!exit_with_parent) return;
+  const pid_t parent = getppid();
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) std::_Exit(0);  // the parent died before the request took effect
 }
 
 ServiceArgs parse_service_args(int argc, char** argv) {
@@ -75,6 +89,9 @@ ServiceArgs parse_service_args(int argc, char** argv) {
     } else if (flag == "--heartbeat-ms") {
       args.heartbeat_interval =
           std::chrono::milliseconds{parse_integer(flag, take_value(), 1, 600000)};
+    } else if (flag == "--exit-with-parent") {
+      if (has_value) throw std::invalid_argument("--exit-with-parent takes no value");
+      args.exit_with_parent = true;
     } else if (flag == "--max-message-mb") {
       args.max_message_bytes = static_cast<std::size_t>(parse_integer(flag, take_value(), 1, 65536))
                                << 20;

@@ -2,6 +2,8 @@
 //   --bind ENDPOINT       where to listen (default tcp://127.0.0.1:*, a free port)
 //   --heartbeat-ms N      heartbeat interval while a request is served (default 500)
 //   --max-message-mb N    largest message accepted or sent (default 256)
+//   --exit-with-parent    end when the parent dies (a child of an orchestrator that was killed
+//                         must not linger; Linux PR_SET_PDEATHSIG)
 //   --help
 // Both "--flag value" and "--flag=value" are accepted.
 #pragma once
@@ -20,6 +22,11 @@ struct ServiceArgs {
   std::chrono::milliseconds heartbeat_interval{500};
   std::size_t max_message_bytes = kDefaultMaxMessageBytes;
   bool help = false;
+  bool exit_with_parent = false;
+
+  // With exit_with_parent: ask the kernel for SIGTERM when the parent dies (and exit at once if
+  // it already has).
+  void apply_parent_death_signal() const;
 
   ServerOptions server_options() const;
 };

@@ -42,6 +42,20 @@ TEST(EndToEnd, SmallCaseRunsThroughBothServices) {
   for (double x : v) EXPECT_NEAR(x / v.front(), 1.0, 1e-12);
 }
 
+// Every shipped case is run by a test: the default one shortened (fewer grains, 4 % stroke).
+TEST(EndToEnd, DefaultCaseRunsShortened) {
+  const auto dir = scratch("default");
+  const Outcome o = run("run " + (kSource / "cases/plane_strain_capsule.toml").string() +
+                        out_flag(dir) +
+                        " --set grains.count=60 --set stroke.final_reduction=4% "
+                        "--set stroke.increments=2 --set output.frames_at=[0%,4%]");
+  ASSERT_EQ(o.status, 0) << o.output;
+  H5File h5((dir / "plane_strain_capsule/results.h5").string());
+  EXPECT_EQ(string_attr(h5.id(), "/", "status"), "completed");
+  EXPECT_EQ(read_all(h5.id(), "/metrics/alignment").size(), 3u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "plane_strain_capsule/snapshot_004.png"));
+}
+
 TEST(EndToEnd, SameSeedSameResult) {
   const auto d1 = scratch("seed1"), d2 = scratch("seed2");
   ASSERT_EQ(run("run " + kSmall + out_flag(d1)).status, 0);
