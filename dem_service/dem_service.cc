@@ -135,29 +135,21 @@ v1::Frame DemService::frame_of(const Particles& p) {
 }
 
 v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& progress) {
-  v1::Envelope reply;
   switch (request.payload_case()) {
     case v1::Envelope::kDemSetup:
       return setup(request.dem_setup(), progress);
     case v1::Envelope::kDemAdvance:
       return advance(request.dem_advance(), progress);
-    case v1::Envelope::kSaveState: {
+    case v1::Envelope::kSaveState:
       if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
-      saved_[request.save_state().tag()] = {engine_->save(), interface_};
-      reply.mutable_state_ack()->set_tag(request.save_state().tag());
-      reply.mutable_state_ack()->set_increment(interface_.increment());
-      return reply;
-    }
+      return saved_.save(request.save_state().tag(), {engine_->save(), interface_},
+                         interface_.increment());
     case v1::Envelope::kRestoreState: {
-      const auto it = saved_.find(request.restore_state().tag());
-      if (it == saved_.end())
-        throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE,
-                           "no saved state '" + request.restore_state().tag() + "'");
-      engine_->restore(it->second.state);
-      interface_ = it->second.interface;
-      reply.mutable_state_ack()->set_tag(it->first);
-      reply.mutable_state_ack()->set_increment(interface_.increment());
-      return reply;
+      const std::string& tag = request.restore_state().tag();
+      const Saved& saved = saved_.find(tag);
+      engine_->restore(saved.state);
+      interface_ = saved.interface;
+      return saved_.ack(tag, interface_.increment());
     }
     default:
       throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,

@@ -7,6 +7,7 @@
 
 #include "dem_service/engine/core/engine.h"
 #include "mushy/v1/mushy.pb.h"
+#include "proto/wire/checkpoints.h"
 #include "proto/wire/progress.h"
 
 namespace mushy::dem {
@@ -30,7 +31,7 @@ class DemService {
   };
   std::unique_ptr<Engine> engine_;
   v1::InterfaceState interface_;  // where the engine's wall is now
-  std::map<std::string, Saved> saved_;
+  wire::Checkpoints<Saved> saved_;
 };
 
 }  // namespace mushy::dem

@@ -48,23 +48,14 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
       increment_ = a.increment();
       return reply;
     }
-    case v1::Envelope::kSaveState: {
+    case v1::Envelope::kSaveState:
       if (!set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before fem_setup");
-      saved_[request.save_state().tag()] = {backend_->save(), increment_};
-      reply.mutable_state_ack()->set_tag(request.save_state().tag());
-      reply.mutable_state_ack()->set_increment(increment_);
-      return reply;
-    }
+      return saved_.save(request.save_state().tag(), backend_->save(), increment_);
     case v1::Envelope::kRestoreState: {
-      const auto it = saved_.find(request.restore_state().tag());
-      if (it == saved_.end())
-        throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE,
-                           "no saved state '" + request.restore_state().tag() + "'");
-      backend_->restore(*it->second.state);
-      increment_ = it->second.increment;
-      reply.mutable_state_ack()->set_tag(it->first);
-      reply.mutable_state_ack()->set_increment(increment_);
-      return reply;
+      const std::string& tag = request.restore_state().tag();
+      backend_->restore(*saved_.find(tag));
+      increment_ = saved_.increment(tag);
+      return saved_.ack(tag, increment_);
     }
     default:
       throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fem_service/fem_backend.h"
+#include "proto/wire/checkpoints.h"
 
 namespace mushy::fem {
 
@@ -19,11 +20,7 @@ class FemService {
   std::unique_ptr<FemBackend> backend_;
   bool set_up_ = false;
   std::uint32_t increment_ = 0;
-  struct Saved {
-    std::unique_ptr<FemBackend::State> state;
-    std::uint32_t increment;
-  };
-  std::map<std::string, Saved> saved_;
+  wire::Checkpoints<std::shared_ptr<const FemBackend::State>> saved_;
 };
 
 // The body of every fem_<backend> executable's main().
