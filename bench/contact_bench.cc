@@ -1,5 +1,6 @@
 // Cost of one pair-contact evaluation: ellipse-ellipse by the common-normal method [2.3] and
-// by Perram-Wertheim (each cold and warm-started), disc-disc, and grain-segment, all on
+// by Perram-Wertheim (each cold, warm-started from the previous step, and warm-started at
+// rest, i.e. from this configuration's own solution), disc-disc, and grain-segment, all on
 // fixed-seed sets of touching configurations like those of a packed bed (α = 2, random
 // orientations, small overlaps). Every benchmark sweeps its whole set once per iteration, so
 // the per_eval counter is the cost of one evaluation; the summary at the end divides each by
@@ -14,6 +15,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/ratio_reporter.h"
@@ -28,21 +30,23 @@ namespace mushy::dem {
 namespace {
 
 constexpr std::size_t kPairs = 4096;
-constexpr double kR = 1.6e-4;       // m, minor semi-axis of the default case's grains
-constexpr double kAlpha = 2.0;      // aspect ratio
-constexpr double kBox = 0.01;       // m, centres spread over the default 10 mm magnet
+constexpr double kR = 1.6e-4;   // m, minor semi-axis of the default case's grains
+constexpr double kAlpha = 2.0;  // aspect ratio
+constexpr double kBox = 0.01;   // m, centres spread over the default 10 mm magnet
 // Overlaps are drawn log-uniform in [1e-5, 1e-2] b: the default case's packed bed has a mean
 // overlap of ~2e-4 b and a maximum of ~1e-3 b; the stroke stays below 1e-2 b.
 constexpr double kOverlapLo = 1e-5, kOverlapHi = 1e-2;
 // "Previous step" of a warm start: the partner moved by this much (fraction of b, radians).
-// Per-step motions in the quasi-static stroke are far smaller, so this errs on the cold side.
-constexpr double kWarmShift = 1e-4;
+// In the default stroke the die moves 1 mm/s x 9.6 us = 1e-8 m = 6e-5 b per step, and
+// neighbouring grains move less relative to each other.
+constexpr double kWarmShift = 1e-5;
 constexpr std::uint64_t kSeed = 20240601;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct PairSet {
   std::vector<Ellipse> i, j;
   std::vector<double> warm_theta, warm_lambda;  // from the previous-step configuration
+  std::vector<double> rest_theta, rest_lambda;  // from this configuration (a pair at rest)
   Particles particles;                          // the same pairs as grains 2k, 2k+1
   double mean_overlap = 0.0;                    // fraction of b (Perram-Wertheim's)
   std::size_t rejected = 0;
@@ -73,7 +77,9 @@ const PairSet& ellipse_pairs() {
     s.particles.resize(2 * kPairs);
     while (s.i.size() < kPairs) {
       Ellipse ei{{rng.uniform(0.0, kBox), rng.uniform(0.0, kBox)},
-                 rng.uniform(0.0, std::numbers::pi), kAlpha * kR, kR};
+                 rng.uniform(0.0, std::numbers::pi),
+                 kAlpha * kR,
+                 kR};
       Ellipse ej{{0, 0}, rng.uniform(0.0, std::numbers::pi), kAlpha * kR, kR};
       const double phi = rng.uniform(0.0, 2.0 * std::numbers::pi);
       const Vec2 n{std::cos(phi), std::sin(phi)};
@@ -102,6 +108,8 @@ const PairSet& ellipse_pairs() {
       s.j.push_back(ej);
       s.warm_theta.push_back(theta);
       s.warm_lambda.push_back(lambda_prev);
+      s.rest_theta.push_back(theta0);
+      s.rest_lambda.push_back(lambda0);
       s.mean_overlap += c.overlap / kR / kPairs;
     }
     return s;
@@ -152,9 +160,9 @@ const WallSet& wall_set() {
 
 void set_per_eval(benchmark::State& state, std::size_t n) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
-  state.counters["per_eval"] = benchmark::Counter(
-      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                  benchmark::Counter::kInvert);
+  state.counters["per_eval"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
 }
 
 // Mean iterations and non-converged count over the set, outside the timed loop.
@@ -180,37 +188,45 @@ void disc_disc(benchmark::State& state) {
   set_per_eval(state, kPairs);
 }
 
-// warm: start from the previous step's solution; else cold (NaN in, as a new contact).
-void ellipse_common_normal(benchmark::State& state, bool warm) {
+// cold: NaN in, as for a new contact; warm: the previous step's solution; rest: this
+// configuration's own solution, as for a pair that has not moved since the last step.
+enum class Start { kCold, kWarm, kRest };
+
+double start(Start how, const std::vector<double>& warm, const std::vector<double>& rest,
+             std::size_t k) {
+  return how == Start::kCold ? kNaN : how == Start::kWarm ? warm[k] : rest[k];
+}
+
+void ellipse_common_normal(benchmark::State& state, Start how) {
   const PairSet& s = ellipse_pairs();
   const GeometryOptions opt;
   for (auto _ : state)
     for (std::size_t k = 0; k < kPairs; ++k) {
-      double theta = warm ? s.warm_theta[k] : kNaN;
+      double theta = start(how, s.warm_theta, s.rest_theta, k);
       Contact2D c = contact_common_normal(s.i[k], s.j[k], opt, &theta);
       benchmark::DoNotOptimize(c);
       benchmark::DoNotOptimize(theta);
     }
   set_per_eval(state, kPairs);
   set_quality(state, [&](std::size_t k) {
-    double theta = warm ? s.warm_theta[k] : kNaN;
+    double theta = start(how, s.warm_theta, s.rest_theta, k);
     return contact_common_normal(s.i[k], s.j[k], opt, &theta);
   });
 }
 
-void ellipse_perram_wertheim(benchmark::State& state, bool warm) {
+void ellipse_perram_wertheim(benchmark::State& state, Start how) {
   const PairSet& s = ellipse_pairs();
   const GeometryOptions opt;
   for (auto _ : state)
     for (std::size_t k = 0; k < kPairs; ++k) {
-      double lambda = warm ? s.warm_lambda[k] : kNaN;
+      double lambda = start(how, s.warm_lambda, s.rest_lambda, k);
       Contact2D c = contact_perram_wertheim(s.i[k], s.j[k], opt, &lambda);
       benchmark::DoNotOptimize(c);
       benchmark::DoNotOptimize(lambda);
     }
   set_per_eval(state, kPairs);
   set_quality(state, [&](std::size_t k) {
-    double lambda = warm ? s.warm_lambda[k] : kNaN;
+    double lambda = start(how, s.warm_lambda, s.rest_lambda, k);
     return contact_perram_wertheim(s.i[k], s.j[k], opt, &lambda);
   });
 }
@@ -250,8 +266,8 @@ void kernel_disc(benchmark::State& state) {
   for (auto _ : state)
     for (std::size_t k = 0; k < kPairs; ++k) {
       double w = kNaN;
-      Contact2D c = DiscKernel::pair(p, 2 * k, 2 * k + 1, PairMethod::kCommonNormal, opt, &w,
-                                     count);
+      Contact2D c =
+          DiscKernel::pair(p, 2 * k, 2 * k + 1, PairMethod::kCommonNormal, opt, &w, count);
       benchmark::DoNotOptimize(c);
     }
   set_per_eval(state, kPairs);
@@ -279,12 +295,13 @@ void disc_segment(benchmark::State& state) {
 
 void register_all() {
   benchmark::RegisterBenchmark("pair/disc_disc", disc_disc);
-  benchmark::RegisterBenchmark("pair/ellipse_common_normal_cold", ellipse_common_normal, false);
-  benchmark::RegisterBenchmark("pair/ellipse_common_normal_warm", ellipse_common_normal, true);
-  benchmark::RegisterBenchmark("pair/ellipse_perram_wertheim_cold", ellipse_perram_wertheim,
-                               false);
-  benchmark::RegisterBenchmark("pair/ellipse_perram_wertheim_warm", ellipse_perram_wertheim,
-                               true);
+  for (const auto& [how, tag] : {std::pair{Start::kCold, "cold"}, std::pair{Start::kWarm, "warm"},
+                                 std::pair{Start::kRest, "rest"}}) {
+    benchmark::RegisterBenchmark((std::string("pair/ellipse_common_normal_") + tag).c_str(),
+                                 ellipse_common_normal, how);
+    benchmark::RegisterBenchmark((std::string("pair/ellipse_perram_wertheim_") + tag).c_str(),
+                                 ellipse_perram_wertheim, how);
+  }
   benchmark::RegisterBenchmark("kernel/disc", kernel_disc);
   benchmark::RegisterBenchmark("kernel/ellipse_common_normal_warm", kernel_ellipse,
                                PairMethod::kCommonNormal);
@@ -314,15 +331,16 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
 
   const auto& s = mushy::dem::ellipse_pairs();
-  std::printf("contact sets: %zu pairs each, alpha = %g, b = %g m, overlaps log-uniform in "
-              "[%g, %g] b (ellipse pairs: mean Perram-Wertheim overlap %.3g b, %zu draws "
-              "rejected); warm starts from the partner moved by %g b and %g rad\n",
-              mushy::dem::kPairs, mushy::dem::kAlpha, mushy::dem::kR, mushy::dem::kOverlapLo,
-              mushy::dem::kOverlapHi, s.mean_overlap, s.rejected, mushy::dem::kWarmShift,
-              mushy::dem::kWarmShift);
+  std::printf(
+      "contact sets: %zu pairs each, alpha = %g, b = %g m, overlaps log-uniform in "
+      "[%g, %g] b (ellipse pairs: mean Perram-Wertheim overlap %.3g b, %zu draws "
+      "rejected); warm = from the partner moved by %g b and %g rad, rest = unmoved\n",
+      mushy::dem::kPairs, mushy::dem::kAlpha, mushy::dem::kR, mushy::dem::kOverlapLo,
+      mushy::dem::kOverlapHi, s.mean_overlap, s.rejected, mushy::dem::kWarmShift,
+      mushy::dem::kWarmShift);
   mushy::dem::register_all();
   mushy::bench::RatioReporter reporter("per_eval", mushy::dem::baseline, 1e9, "ns/eval",
-                                         benchmark::ConsoleReporter::OO_Tabular);
+                                       benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

@@ -4,6 +4,8 @@
 // benchmark also reports the split of the step into neighbour / contact / liquid /
 // integrate from IncrementStats::timings, as shares of the wall time of run(), and the summary
 // divides each ellipse cost per grain-step by that of discs at the same N in the same run.
+// Rates are per CPU second of the (single) benchmark thread, Google Benchmark's default: on
+// this shared machine the wall clock also counts the time other processes took the core.
 //
 //   build-bench/bin/engine_bench                                (3 interleaved repetitions)
 //   build-bench/bin/engine_bench --benchmark_filter=/2000 --benchmark_repetitions=1
@@ -36,6 +38,9 @@ constexpr double kAlpha = 2.0;
 // The default case's magnet is 10 mm square for 500 grains; the box grows with N so that the
 // grains keep the case's size (minor semi-axis 0.16 mm for ellipses).
 constexpr double kSide500 = 0.01;
+// Monodisperse discs at 80 % may take FIRE's full default budget (2e6 steps, ~10 min for
+// 10000) to meet the force tolerance; a bed this close to balance is enough to time steps.
+constexpr std::uint64_t kPackingMaxSteps = 20000;
 // Grain-steps per benchmark iteration, so that an iteration lasts some tens of milliseconds.
 constexpr std::uint64_t kGrainStepsPerIteration = 50000;
 
@@ -79,7 +84,9 @@ const Packed& packed(GrainShape shape, std::uint32_t n) {
   if (it != cache.end()) return it->second;
   Packed p;
   p.cavity = box(kSide500 * std::sqrt(n / 500.0));
-  Engine e(params(shape, PairMethod::kPerramWertheim, n));
+  EngineParams q = params(shape, PairMethod::kPerramWertheim, n);
+  q.packing_max_steps = kPackingMaxSteps;
+  Engine e(q);
   const PackingResult r = e.pack(p.cavity);
   std::fprintf(stderr,
                "packed %u %s: %llu steps in %.1f s, converged %s, mean/max overlap %.2g/%.2g b, "
@@ -130,11 +137,13 @@ void run_engine(benchmark::State& state, std::string name, GrainShape shape, Pai
   using C = benchmark::Counter;
   state.counters["grain_steps_per_s"] = C(grain_steps, C::kIsIterationInvariantRate);
   state.counters["per_grain_step"] = C(grain_steps, C::kIsIterationInvariantRate | C::kInvert);
-  state.counters["us_per_step"] = wall / static_cast<double>(total_steps) * 1e6;
+  state.counters["per_step"] =
+      C(static_cast<double>(steps), C::kIsIterationInvariantRate | C::kInvert);
   state.counters["neighbour"] = sum.neighbour / wall;
   state.counters["contact"] = sum.contact / wall;
   state.counters["liquid"] = sum.liquid / wall;
   state.counters["integrate"] = sum.integrate / wall;
+  state.counters["other"] = 1.0 - (sum.neighbour + sum.contact + sum.liquid + sum.integrate) / wall;
   state.counters["evals_per_grain"] =
       static_cast<double>(evaluations) / (static_cast<double>(n) * total_steps);
   state.counters["fallbacks"] = static_cast<double>(failures);
@@ -152,12 +161,10 @@ void register_all() {
     const std::string disc = "engine/disc/" + std::to_string(n);
     benchmark::RegisterBenchmark(disc.c_str(), run_engine, disc, GrainShape::kDisc,
                                  PairMethod::kPerramWertheim, n)
-        ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
     for (PairMethod m : {PairMethod::kCommonNormal, PairMethod::kPerramWertheim}) {
       const std::string name = "engine/ellipse_" + method_name(m) + "/" + std::to_string(n);
       benchmark::RegisterBenchmark(name.c_str(), run_engine, name, GrainShape::kEllipse, m, n)
-          ->UseRealTime()
           ->Unit(benchmark::kMillisecond);
     }
   }
@@ -181,8 +188,8 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   mushy::dem::register_all();
-  mushy::bench::RatioReporter reporter("per_grain_step", mushy::dem::baseline, 1e6,
-                                       "us/grain-step", benchmark::ConsoleReporter::OO_Tabular);
+  mushy::bench::RatioReporter reporter("per_grain_step", mushy::dem::baseline, 1e6, "us/grain-step",
+                                       benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

@@ -38,12 +38,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& reports) override {
     ConsoleReporter::ReportRuns(reports);
     for (const Run& r : reports) {
-      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+      if (r.error_occurred) continue;
+      // Single runs; or, when only aggregates are reported, their median.
+      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      if (r.run_type != Run::RT_Iteration && !median) continue;
       const auto it = r.counters.find(counter_);
       if (it == r.counters.end()) continue;
       const std::string name = r.run_name.function_name;
-      if (samples_.find(name) == samples_.end()) order_.push_back({r.family_index, name});
-      samples_[name].push_back(it->second.value);
+      if (samples_.find(name) == samples_.end() && medians_.find(name) == medians_.end())
+        order_.push_back({r.family_index, name});
+      (median ? medians_ : samples_)[name].push_back(it->second.value);
     }
   }
 
@@ -56,21 +60,28 @@ class RatioReporter : public benchmark::ConsoleReporter {
                 "baseline");
     std::sort(order_.begin(), order_.end());  // registration order, whatever the run order
     for (const auto& [family, name] : order_) {
-      const double m = median(samples_[name]);
+      const auto [m, reps] = value(name);
       const std::string base = baseline_(name);
-      const auto b = samples_.find(base);
-      if (base.empty() || b == samples_.end()) {
-        std::printf("%-44s %6zu %12.4g %10s\n", name.c_str(), samples_[name].size(), m * scale_,
-                    "-");
+      const auto [b, base_reps] = value(base);
+      if (base.empty() || base_reps == 0) {
+        std::printf("%-44s %6zu %12.4g %10s\n", name.c_str(), reps, m * scale_, "-");
       } else {
-        std::printf("%-44s %6zu %12.4g %10.3f  %s\n", name.c_str(), samples_[name].size(),
-                    m * scale_, m / median(b->second), base.c_str());
+        std::printf("%-44s %6zu %12.4g %10.3f  %s\n", name.c_str(), reps, m * scale_, m / b,
+                    base.c_str());
       }
     }
     std::fflush(stdout);
   }
 
  private:
+  // The median of a benchmark's runs and how many there were (0 = none).
+  std::pair<double, std::size_t> value(const std::string& name) const {
+    const auto s = samples_.find(name);
+    if (s != samples_.end() && !s->second.empty()) return {median(s->second), s->second.size()};
+    const auto m = medians_.find(name);
+    if (m != medians_.end() && !m->second.empty()) return {m->second.front(), 1};
+    return {0.0, 0};
+  }
   static double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t n = v.size();
@@ -81,7 +92,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   std::function<std::string(const std::string&)> baseline_;
   double scale_;
   std::string unit_;
-  std::map<std::string, std::vector<double>> samples_;
+  std::map<std::string, std::vector<double>> samples_, medians_;
   std::vector<std::pair<std::int64_t, std::string>> order_;
 };
 

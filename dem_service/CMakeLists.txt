@@ -1,4 +1,7 @@
 add_subdirectory(engine/shapes)
+if(CGAL_FOUND)
+  add_subdirectory(engine/liquid/cells)
+endif()
 
 # The engine: everything but the shapes' geometry (engine/shapes) and the service wrapper.
 add_library(mushy_dem_engine STATIC

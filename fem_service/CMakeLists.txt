@@ -6,3 +6,7 @@ add_library(mushy_fem_kinematic STATIC backends/kinematic/kinematic_backend.cc)
 target_link_libraries(mushy_fem_kinematic PUBLIC mushy_fem_service)
 add_executable(fem_kinematic backends/kinematic/main.cc)
 target_link_libraries(fem_kinematic PRIVATE mushy_fem_kinematic)
+
+if(deal.II_FOUND)
+  add_subdirectory(backends/dealii)
+endif()

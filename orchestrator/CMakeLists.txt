@@ -5,6 +5,7 @@ add_library(mushy_orchestrator STATIC one_way_run.cc progress_line.cc service_ha
 target_link_libraries(mushy_orchestrator PUBLIC mushy_setup mushy_results mushy_wire)
 target_compile_definitions(mushy_orchestrator PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")
 
-add_executable(mushy main.cc)
+# lsan_suppressions.cc: linked into every executable that draws text with cairo.
+add_executable(mushy main.cc results/lsan_suppressions.cc)
 target_link_libraries(mushy PRIVATE mushy_orchestrator CLI11::CLI11)
 target_compile_definitions(mushy PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")

@@ -253,9 +253,10 @@ std::vector<KeySpec> build_schema() {
       integer("stroke", "increments", "50", "[1, 100000]",
               "FEM increments over the stroke; the DEM follows the interface between them."));
   // ---------------------------------------------------------------- fem
-  k.push_back(enumeration("fem", "backend", {"kinematic"},
+  k.push_back(enumeration("fem", "backend", {"kinematic", "dealii"},
                           "FEM backend. kinematic: prescribed cavity motion (volume-preserving "
-                          "upsetting with optional barrelling), for tests and quick looks."));
+                          "upsetting with optional barrelling), for tests and quick looks; "
+                          "dealii: the rigid-viscoplastic capsule FEM [2.7] (fem.* keys below)."));
   k.push_back(optional_string("fem", "executable", "/usr/local/bin/fem_service",
                               "Path of the FEM service to start. Unset: the fem_service next to "
                               "the orchestrator.",
@@ -269,6 +270,60 @@ std::vector<KeySpec> build_schema() {
                      "spread (0 = straight walls)."));
   k.push_back(integer("fem", "nodes_per_side", "16", "[2, 10000]",
                       "kinematic backend: interface nodes on each side of the cavity."));
+  // dealii backend: the rigid-viscoplastic capsule FEM [2.7].
+  k.push_back(quantity("fem", "flow_stress_constant", kPressure, "MPa", "105 MPa", "> 0",
+                       "dealii: C of the capsule's flow stress C eps^n rate^m [2.7]. Thesis "
+                       "(mild steel, 1000 C): 105 MPa."));
+  k.push_back(number("fem", "strain_hardening_exponent", "0.1", "[0, 1)",
+                     "dealii: n of the flow stress. Thesis: 0.1."));
+  k.push_back(number("fem", "strain_rate_exponent", "0.11", "(0, 1]",
+                     "dealii: m of the flow stress (rate in 1/s). Thesis: 0.11."));
+  k.push_back(number("fem", "strain_floor", "0.01", "(0, 1)",
+                     "dealii: the effective strain is taken as at least this in the flow "
+                     "stress (C eps^n is 0 at eps = 0). Unstated in the thesis."));
+  k.push_back(quantity("fem", "cutoff_strain_rate", kFrequency, "1/s", "1e-3 1/s", "> 0",
+                       "dealii: below this effective strain rate the material is linear-viscous "
+                       "at the cut-off's stress (rigid zones). Unstated; ~1/70 of V/h here."));
+  k.push_back(number("fem", "compressibility", "1e-4", "(0, 0.1]",
+                     "dealii: g of the slightly compressible formulation, eps_v^2/g [2.7] "
+                     "(0.01-0.0001 in the literature)."));
+  k.push_back(enumeration("fem", "friction_law", {"friction-factor", "coulomb"},
+                          "dealii: die friction. friction-factor: tau = m sigma/sqrt3 with an "
+                          "arctan regularisation; coulomb: tau = mu p."));
+  k.push_back(number("fem", "friction", "0.25", "[0, 2]",
+                     "dealii: die-capsule friction coefficient (m or mu). Thesis: 0.25."));
+  k.push_back(number("fem", "friction_regularisation", "0.01", "(0, 1]",
+                     "dealii: u0 of the arctan friction law as a fraction of the die speed."));
+  k.push_back(quantity("fem", "die_angle", kAngle, "deg", "0 deg", "[-15, 15]",
+                       "dealii: die angle theta_d, positive concave, negative convex [3.5]. "
+                       "Thesis: -2 to 5 deg."));
+  k.push_back(percent("fem", "capsule_volume_rate", "50 %", "(0, 100)",
+                      "dealii: capsule volume rate zeta = Vc / (V + Vc) [3.5] with a uniform "
+                      "wall; ignored when fem.wall_thickness or fem.capsule_width/height is set."));
+  k.push_back(optional_quantity("fem", "wall_thickness", kLength, "mm", "2 mm", "> 0",
+                                "dealii: uniform capsule wall thickness, written in mm; "
+                                "overrides fem.capsule_volume_rate."));
+  k.push_back(optional_quantity("fem", "capsule_width", kLength, "mm", "14 mm", "> 0",
+                                "dealii: outer capsule width (axisymmetric: diameter), mm."));
+  k.push_back(optional_quantity("fem", "capsule_height", kLength, "mm", "14 mm", "> 0",
+                                "dealii: outer capsule height, mm."));
+  k.push_back(quantity("fem", "element_size", kLength, "mm", "0.5 mm", "> 0",
+                       "dealii: edge of the initial quadrilaterals, written in mm."));
+  k.push_back(number("fem", "min_mesh_quality", "0.05", "(0, 1)",
+                     "dealii: the run stops when a cell corner's scaled Jacobian falls below "
+                     "this."));
+  k.push_back(number("fem", "velocity_tolerance", "1e-6", "(0, 0.1)",
+                     "dealii: Newton stops when |dv|/|v| is below this (and the force test)."));
+  k.push_back(number("fem", "force_tolerance", "1e-6", "(0, 0.1)",
+                     "dealii: Newton stops when |R|/|f| is below this (and the velocity test)."));
+  k.push_back(integer("fem", "max_iterations", "40", "[2, 1000]",
+                      "dealii: Newton iterations per step before the step is cut."));
+  k.push_back(integer("fem", "direct_iterations", "3", "[0, 100]",
+                      "dealii: direct (secant) iterations for the first guess of a step."));
+  k.push_back(integer("fem", "max_cuts", "6", "[0, 30]",
+                      "dealii: halvings of a failing step before the run stops with a message."));
+  k.push_back(percent("fem", "max_reduction_step", "1 %", "(0, 10]",
+                      "dealii: largest updated-Lagrangian step, as capsule height reduction."));
   // ---------------------------------------------------------------- dem
   k.push_back(optional_string("dem", "executable", "/usr/local/bin/dem_service",
                               "Path of the DEM service to start. Unset: the dem_service next to "

@@ -76,7 +76,33 @@ v1::FemSetup make_fem_setup(const Case& c) {
   auto* k = s.mutable_kinematic();
   k->set_barrelling(c.number("fem.barrelling"));
   k->set_nodes_per_side(u32(c, "fem.nodes_per_side"));
+  fill_dealii_params(c, *s.mutable_dealii());
   return s;
+}
+
+void fill_dealii_params(const Case& c, v1::DealiiParams& d) {
+  d.set_flow_stress_constant(c.quantity("fem.flow_stress_constant"));
+  d.set_strain_hardening_exponent(c.number("fem.strain_hardening_exponent"));
+  d.set_strain_rate_exponent(c.number("fem.strain_rate_exponent"));
+  d.set_strain_floor(c.number("fem.strain_floor"));
+  d.set_cutoff_strain_rate(c.quantity("fem.cutoff_strain_rate"));
+  d.set_compressibility(c.number("fem.compressibility"));
+  d.set_friction_law(c.string("fem.friction_law"));
+  d.set_friction(c.number("fem.friction"));
+  d.set_friction_regularisation(c.number("fem.friction_regularisation"));
+  d.set_die_angle(c.quantity("fem.die_angle"));
+  d.set_capsule_volume_rate(c.quantity("fem.capsule_volume_rate"));
+  if (c.has("fem.wall_thickness")) d.set_wall_thickness(c.quantity("fem.wall_thickness"));
+  if (c.has("fem.capsule_width")) d.set_capsule_width(c.quantity("fem.capsule_width"));
+  if (c.has("fem.capsule_height")) d.set_capsule_height(c.quantity("fem.capsule_height"));
+  d.set_element_size(c.quantity("fem.element_size"));
+  d.set_min_mesh_quality(c.number("fem.min_mesh_quality"));
+  d.set_velocity_tolerance(c.number("fem.velocity_tolerance"));
+  d.set_force_tolerance(c.number("fem.force_tolerance"));
+  d.set_max_iterations(u32(c, "fem.max_iterations"));
+  d.set_direct_iterations(u32(c, "fem.direct_iterations"));
+  d.set_max_cuts(u32(c, "fem.max_cuts"));
+  d.set_max_reduction_step(c.quantity("fem.max_reduction_step"));
 }
 
 v1::DemSetup make_dem_setup(const Case& c) {

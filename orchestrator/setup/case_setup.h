@@ -47,6 +47,8 @@ struct RunSettings {
 };
 
 v1::FemSetup make_fem_setup(const Case& c);
+// The dealii backend's block of FemSetup (filled for every case: the keys have defaults).
+void fill_dealii_params(const Case& c, v1::DealiiParams& d);
 // initial_interface is left empty: the orchestrator fills it from the FEM's SetupReply.
 v1::DemSetup make_dem_setup(const Case& c);
 RunSettings make_run_settings(const Case& c);

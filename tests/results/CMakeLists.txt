@@ -5,7 +5,7 @@ add_executable(results_test
   xdmf_test.cc
   plots_test.cc
   summary_test.cc
-  lsan_suppressions.cc)
+  ${PROJECT_SOURCE_DIR}/orchestrator/results/lsan_suppressions.cc)
 target_link_libraries(results_test PRIVATE mushy_results ${HDF5_LIBRARIES} PkgConfig::CAIRO
   GTest::gtest_main)
 target_include_directories(results_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
