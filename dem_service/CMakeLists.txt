@@ -1,5 +1,5 @@
 add_subdirectory(engine/shapes)
-if(CGAL_FOUND)
+if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/engine/liquid/cells/CMakeLists.txt)
   add_subdirectory(engine/liquid/cells)
 endif()
 

@@ -7,6 +7,6 @@ target_link_libraries(mushy_fem_kinematic PUBLIC mushy_fem_service)
 add_executable(fem_kinematic backends/kinematic/main.cc)
 target_link_libraries(fem_kinematic PRIVATE mushy_fem_kinematic)
 
-if(deal.II_FOUND)
+if(deal.II_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/backends/dealii/CMakeLists.txt)
   add_subdirectory(backends/dealii)
 endif()
