@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -244,7 +246,9 @@ TEST(CaseErrors, KeyOutsideAnySectionOrInTheWrongSection) {
   EXPECT_CONTAINS(std::string(error_of("seed = 3\n").what()),
                   "test.toml:1: key 'seed' is outside any section; did you mean 'run.seed'");
   EXPECT_CONTAINS(std::string(error_of("[grains]\nfriction = 0.2\n").what()),
-                  "unknown key 'grains.friction'; did you mean 'contact.friction'?");
+                  "unknown key 'grains.friction'; did you mean '");
+  // The suggestion is a key of the same name in another section (contact. or fem.friction).
+  EXPECT_CONTAINS(std::string(error_of("[grains]\nfriction = 0.2\n").what()), ".friction'?");
   EXPECT_CONTAINS(std::string(error_of("grains = 3\n").what()),
                   "'grains' is a section: write it as [grains]");
   EXPECT_CONTAINS(std::string(error_of("[grains]\nzzzzzz = 1\n").what()),
@@ -500,10 +504,12 @@ TEST(CaseDescribe, MarksDefaultsAndOverrides) {
   const std::string d = c.describe();
   EXPECT_CONTAINS(d, "case 'desc' from cases/desc.toml with overrides: contact.friction=0.2");
   EXPECT_CONTAINS(d, "[grains]");
-  EXPECT_CONTAINS(d, "count                    = 300\n");  // from the file: unmarked
+  // Columns are padded to the longest key: match the words, not the spacing.
+  EXPECT_TRUE(std::regex_search(d, std::regex("\n  count +="))) << d;
+  EXPECT_TRUE(std::regex_search(d, std::regex("count += 300\n"))) << d;  // from the file: unmarked
   EXPECT_CONTAINS(d, "= \"0.00786 g/mm^3\"  = 7860 kg/m^3   [default]");
   EXPECT_CONTAINS(d, "= 0.2   [override]");
-  EXPECT_CONTAINS(d, "time_step                = (unset)   [default]");
+  EXPECT_TRUE(std::regex_search(d, std::regex("time_step += \\(unset\\)   \\[default\\]"))) << d;
 }
 
 TEST(CaseText, KeepsTheFileAsGiven) {

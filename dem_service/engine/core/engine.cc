@@ -508,6 +508,7 @@ IncrementStats Engine::advance(const std::vector<Vec2>& target, double duration,
 }
 
 IncrementStats Engine::run(std::uint64_t n) {
+  const auto t0 = Clock::now();
   IncrementStats s;
   s.steps = n;
   s.time_step = dt_;
@@ -526,6 +527,7 @@ IncrementStats Engine::run(std::uint64_t n) {
   s.contact_evaluations = t.geometry.evaluations;
   s.drag_guard_hits = t.drag_hits;
   s.timings = t.timings;
+  s.timings.total = seconds_since(t0);
   return s;
 }
 

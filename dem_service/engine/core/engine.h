@@ -115,6 +115,7 @@ class Engine {
   double time_step() const { return dt_; }
   double critical_time_step() const { return dt_critical_; }
   double minor_semi_axis() const { return r_; }
+  std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
   double total_energy() const;  // kinetic + elastic, J
 
  private:

@@ -302,6 +302,13 @@ Contact2D contact_perram_wertheim(const Ellipse& i, const Ellipse& j, const Geom
       hi = lambda;
     }
     double next = f2 < 0.0 ? lambda - f1 / f2 : 0.5 * (lo + hi);
+    // A Newton step below the tolerance has converged, even if it rounds onto the bracket's
+    // end (as it does from a warm start that is already the answer).
+    if (f2 < 0.0 && std::abs(next - lambda) < opt.tolerance) {
+      lambda = next;
+      ok = true;
+      break;
+    }
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // safeguard: stay in the bracket
     const double step = next - lambda;
     lambda = next;
