@@ -38,7 +38,7 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
-find_package(CGAL QUIET)
+find_package(CGAL REQUIRED)
 # deal.II backs the capsule FEM (a later backend); found here so the build reports it.
 find_package(deal.II 9.4 QUIET HINTS /usr/share/cmake/deal.II)
 message(STATUS "CGAL: ${CGAL_FOUND}, deal.II: ${deal.II_FOUND}")

@@ -1,7 +1,5 @@
 add_subdirectory(engine/shapes)
-if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/engine/liquid/cells/CMakeLists.txt)
-  add_subdirectory(engine/liquid/cells)
-endif()
+add_subdirectory(engine/liquid/cells)
 
 # The engine: everything but the shapes' geometry (engine/shapes) and the service wrapper.
 add_library(mushy_dem_engine STATIC
@@ -12,7 +10,7 @@ add_library(mushy_dem_engine STATIC
   engine/metrics/alignment.cc
   engine/metrics/crop.cc
   engine/walls/wall_polygon.cc)
-target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes)
+target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes mushy_liquid_cells)
 
 add_library(mushy_dem_service STATIC dem_service.cc)
 target_link_libraries(mushy_dem_service PUBLIC mushy_dem_engine mushy_wire mushy_proto)

@@ -32,6 +32,7 @@ double nan() {
 EngineParams DemService::params_from(const v1::DemSetup& s) {
   EngineParams p;
   p.seed = s.seed();
+  p.scene = s.scene() == v1::SCENE_BILLET ? Scene::kBillet : Scene::kCapsule;
   const auto& g = s.grains();
   switch (g.shape()) {
     case v1::GRAIN_SHAPE_ELLIPSE:
@@ -81,9 +82,26 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
     case v1::LIQUID_MODEL_DRAG:
       p.liquid = LiquidKind::kDrag;
       break;
+    case v1::LIQUID_MODEL_CELLS:
+      p.liquid = LiquidKind::kCells;
+      break;
+    case v1::LIQUID_MODEL_CELLS_VOLUME:
+      p.liquid = LiquidKind::kCellsVolume;
+      break;
     default:
-      throw std::invalid_argument("liquid.model must be none or drag for 2D ellipses");
+      throw std::invalid_argument("liquid.model must be none, drag, cells or cells-volume");
   }
+  p.bulk_modulus = l.bulk_modulus();
+  constexpr double kDegree = 180.0 / 3.14159265358979323846;
+  if (l.min_angle() > 0.0) p.min_angle = l.min_angle() * kDegree;
+  if (l.max_angle() > 0.0) p.max_angle = l.max_angle() * kDegree;
+  if (!l.free_surface().empty() && l.free_surface() != "flood-fill" &&
+      l.free_surface() != "alpha-shape")
+    throw std::invalid_argument("liquid.free_surface = '" + l.free_surface() +
+                                "': allowed are flood-fill, alpha-shape");
+  p.alpha_shape_surface = l.free_surface() == "alpha-shape";
+  if (l.alpha_radius_factor() > 0.0) p.alpha_radius_factor = l.alpha_radius_factor();
+  p.atmospheric_pressure = l.atmospheric_pressure();
   p.liquid_density = l.density();
   p.liquid_viscosity = l.viscosity();
   p.reynolds_limit = l.reynolds_limit();
@@ -116,8 +134,18 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
   return p;
 }
 
-v1::Frame DemService::frame_of(const Particles& p) {
+v1::Frame DemService::frame_of(const Particles& p, const liquid::LiquidCells2D* cells) {
   v1::Frame f;
+  if (cells) {
+    const auto& mesh = cells->cells();
+    auto* l = f.mutable_liquid();
+    for (std::size_t c = 0; c < mesh.size(); ++c) {
+      for (int v : mesh.vertices[c]) l->add_vertices(static_cast<std::uint32_t>(v));
+      l->add_pressure(mesh.pressure[c]);
+      l->add_solid_fraction(mesh.solid_fraction[c]);
+      l->add_status(static_cast<std::uint32_t>(mesh.status[c]));
+    }
+  }
   f.set_count(static_cast<std::uint32_t>(p.size()));
   for (std::size_t i = 0; i < p.size(); ++i) {
     f.add_position(p.x[i]);
@@ -142,8 +170,12 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
       return advance(request.dem_advance(), progress);
     case v1::Envelope::kSaveState:
       if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
-      return saved_.save(request.save_state().tag(), {engine_->save(), interface_},
-                         interface_.increment());
+      try {
+        return saved_.save(request.save_state().tag(), {engine_->save(), interface_},
+                           interface_.increment());
+      } catch (const std::invalid_argument& e) {
+        throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+      }
     case v1::Envelope::kRestoreState: {
       const std::string& tag = request.restore_state().tag();
       const Saved& saved = saved_.find(tag);
@@ -194,7 +226,7 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
   k->set_grain_minor_semi_axis(r.minor_semi_axis);
   k->set_time_step(r.time_step);
   k->set_critical_time_step(r.critical_time_step);
-  *out->mutable_frame() = frame_of(engine_->particles());
+  *out->mutable_frame() = frame_of(engine_->particles(), engine_->liquid_cells());
   *out->mutable_interface() = interface_;
   return reply;
 }
@@ -213,8 +245,11 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
                            std::to_string(duration) + " s)");
   IncrementStats stats;
   try {
-    stats = engine_->advance(polygon_of(a.target()), duration,
-                             [&](const std::string& what, double f) { progress.set(what, f); });
+    const ProgressFn report = [&](const std::string& what, double f) { progress.set(what, f); };
+    stats = engine_->has_polygon()
+                ? engine_->advance(polygon_of(a.target()), duration, report)
+                : engine_->advance_dies(a.target().lower_die(), a.target().upper_die(), duration,
+                                        report);
   } catch (const NumericalError& e) {
     throw ServiceError(v1::ERROR_CODE_NUMERICAL,
                        "increment " + std::to_string(a.increment()) + ": " + e.what());
@@ -224,7 +259,9 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
   interface_ = a.target();
   v1::Envelope reply;
   *reply.mutable_dem_report() = report(stats);
-  if (a.want_frame()) *reply.mutable_dem_report()->mutable_frame() = frame_of(engine_->particles());
+  if (a.want_frame())
+    *reply.mutable_dem_report()->mutable_frame() =
+        frame_of(engine_->particles(), engine_->liquid_cells());
   return reply;
 }
 
@@ -280,6 +317,28 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
   t->set_integrate(s.timings.integrate);
   t->set_total(s.timings.total);
   r.set_solid_fraction(m.solid_fraction);
+  if (const auto* cells = engine_->liquid_cells()) {
+    const auto& t = cells->totals();
+    const auto& mesh = cells->cells();
+    auto* l = r.mutable_liquid();
+    l->set_cells(static_cast<std::uint32_t>(t.cells));
+    l->set_active(static_cast<std::uint32_t>(t.active()));
+    l->set_free_surface(static_cast<std::uint32_t>(t.free_surface));
+    l->set_liquid_volume(t.liquid_volume * p.thickness);
+    l->set_billet_volume(t.billet_volume * p.thickness);
+    double sum = 0.0, area = 0.0, peak = -std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < mesh.size(); ++c) {
+      if (mesh.status[c] != liquid::CellStatus::kInterior) continue;
+      sum += mesh.pressure[c] * mesh.shape[c].size;
+      area += mesh.shape[c].size;
+      peak = std::max(peak, mesh.pressure[c]);
+    }
+    l->set_mean_pressure(area > 0.0 ? sum / area : nan());
+    l->set_max_pressure(area > 0.0 ? peak : nan());
+    l->set_rebuilds(cells->stats().rebuilds);
+    l->set_triangulation_time(s.triangulation_time);
+    l->set_pressure_time(s.timings.liquid - s.triangulation_time);
+  }
   return r;
 }
 

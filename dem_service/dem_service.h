@@ -18,7 +18,7 @@ class DemService {
   v1::Envelope handle(const v1::Envelope& request, wire::Progress& progress);
 
   static EngineParams params_from(const v1::DemSetup& setup);
-  static v1::Frame frame_of(const Particles& p);
+  static v1::Frame frame_of(const Particles& p, const liquid::LiquidCells2D* cells = nullptr);
 
  private:
   v1::Envelope setup(const v1::DemSetup& s, wire::Progress& progress);

@@ -1,7 +1,7 @@
 add_subdirectory(setup)
 add_subdirectory(results)
 
-add_library(mushy_orchestrator STATIC one_way_run.cc progress_line.cc service_handle.cc)
+add_library(mushy_orchestrator STATIC stroke_run.cc progress_line.cc service_handle.cc)
 target_link_libraries(mushy_orchestrator PUBLIC mushy_setup mushy_results mushy_wire)
 target_compile_definitions(mushy_orchestrator PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")
 

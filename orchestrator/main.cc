@@ -9,9 +9,9 @@
 #include <iostream>
 #include <optional>
 
-#include "orchestrator/one_way_run.h"
 #include "orchestrator/results/results.h"
 #include "orchestrator/setup/case_setup.h"
+#include "orchestrator/stroke_run.h"
 #include "support/case.h"
 #include "support/case_schema.h"
 
@@ -27,10 +27,13 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
     if (l.endpoint) return "connect to " + *l.endpoint;
     return "start " + (l.executable ? *l.executable : dflt);
   };
-  p +=
-      "  fem_service: backend " + c.string("fem.backend") + ", " +
-      where(s.fem, (orchestrator::executable_dir() / ("fem_" + c.string("fem.backend"))).string()) +
-      "\n";
+  if (s.mode == orchestrator::CouplingMode::kNone)
+    p += "  fem_service: not started (run.mode = none: a billet between flat dies)\n";
+  else
+    p += "  fem_service: backend " + c.string("fem.backend") + ", " +
+         where(s.fem,
+               (orchestrator::executable_dir() / ("fem_" + c.string("fem.backend"))).string()) +
+         "\n";
   p += "  dem_service: " + c.string("grains.shape") + " grains, " +
        where(s.dem, (orchestrator::executable_dir() / "dem_service").string()) + "\n";
   p += "  results: " + (s.output_dir / s.name).string() + "/\n";
@@ -100,6 +103,6 @@ int main(int argc, char** argv) {
     std::cout << c.describe() << "\n" << plan(c, settings);
     return 0;
   }
-  orchestrator::OneWayRun one_way(c, settings);
+  orchestrator::StrokeRun one_way(c, settings);
   return one_way.run();
 }

@@ -28,11 +28,12 @@ ServiceHandle::ServiceHandle(std::string name, v1::Role role, const ServiceLocat
   } else {
     const std::string exe = where.executable ? *where.executable : default_executable;
     const auto mib = std::max<std::size_t>(1, transport.max_message_size >> 20);
-    child_ = wire::ChildProcess::spawn(
-        exe,
-        {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms",
-         std::to_string(transport.heartbeat.count()), "--max-message-mb", std::to_string(mib), "--exit-with-parent"},
-        log_file, transport.startup_timeout);
+    child_ =
+        wire::ChildProcess::spawn(exe,
+                                  {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms",
+                                   std::to_string(transport.heartbeat.count()), "--max-message-mb",
+                                   std::to_string(mib), "--exit-with-parent"},
+                                  log_file, transport.startup_timeout);
     endpoint = child_->endpoint();
     options.peer_check = child_->peer_check();
   }

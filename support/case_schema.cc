@@ -225,9 +225,11 @@ std::vector<KeySpec> build_schema() {
   }
   k.push_back(integer("run", "seed", "1", ">= 0",
                       "Seed of the random grain packing; the same seed gives the same grains."));
-  k.push_back(enumeration("run", "mode", {"one-way"},
+  k.push_back(enumeration("run", "mode", {"one-way", "none"},
                           "Coupling mode. one-way: the FEM drives and the DEM follows the "
-                          "recorded interface (the thesis's method)."));
+                          "recorded interface (the thesis's method). none: no capsule, a billet "
+                          "of geometry.magnet_width x magnet_height upset directly between flat "
+                          "dies at stroke.die_speed; only the DEM runs (thesis ch. 5)."));
   k.push_back(
       string("run", "output_dir", "results",
              "Folder in which the run's folder is made (relative to the working directory).",
@@ -274,7 +276,7 @@ std::vector<KeySpec> build_schema() {
   k.push_back(quantity("fem", "flow_stress_constant", kPressure, "MPa", "105 MPa", "> 0",
                        "dealii: C of the capsule's flow stress C eps^n rate^m [2.7]. Thesis "
                        "(mild steel, 1000 C): 105 MPa."));
-  k.push_back(number("fem", "strain_hardening_exponent", "0.1", "[0, 1)",
+  k.push_back(number("fem", "hardening_exponent", "0.1", "[0, 1)",
                      "dealii: n of the flow stress. Thesis: 0.1."));
   k.push_back(number("fem", "strain_rate_exponent", "0.11", "(0, 1]",
                      "dealii: m of the flow stress (rate in 1/s). Thesis: 0.11."));
@@ -290,7 +292,7 @@ std::vector<KeySpec> build_schema() {
   k.push_back(enumeration("fem", "friction_law", {"friction-factor", "coulomb"},
                           "dealii: die friction. friction-factor: tau = m sigma/sqrt3 with an "
                           "arctan regularisation; coulomb: tau = mu p."));
-  k.push_back(number("fem", "friction", "0.25", "[0, 2]",
+  k.push_back(number("fem", "die_friction", "0.25", "[0, 2]",
                      "dealii: die-capsule friction coefficient (m or mu). Thesis: 0.25."));
   k.push_back(number("fem", "friction_regularisation", "0.01", "(0, 1]",
                      "dealii: u0 of the arctan friction law as a fraction of the die speed."));
@@ -310,7 +312,8 @@ std::vector<KeySpec> build_schema() {
   k.push_back(quantity("fem", "element_size", kLength, "mm", "0.5 mm", "> 0",
                        "dealii: edge of the initial quadrilaterals, written in mm."));
   k.push_back(number("fem", "min_mesh_quality", "0.05", "(0, 1)",
-                     "dealii: the run stops when a cell corner's scaled Jacobian falls below "
+                     "dealii: the run stops when a cell's smallest Jacobian at a Gauss point over "
+                     "its mean falls below "
                      "this."));
   k.push_back(number("fem", "velocity_tolerance", "1e-6", "(0, 0.1)",
                      "dealii: Newton stops when |dv|/|v| is below this (and the force test)."));
@@ -377,9 +380,11 @@ std::vector<KeySpec> build_schema() {
                      "Convergence tolerance of the contact-geometry iteration (radians / "
                      "relative)."));
   // ---------------------------------------------------------------- liquid
-  k.push_back(enumeration("liquid", "model", {"none", "drag"}, "drag",
+  k.push_back(enumeration("liquid", "model", {"none", "drag", "cells", "cells-volume"}, "drag",
                           "Liquid model. none: dry grains; drag: Oseen drag of the liquid on "
-                          "each grain [2.6]."));
+                          "each grain [2.6]; cells: Delaunay liquid cells with the thesis's "
+                          "pressure model [5.1-5.7] (discs); cells-volume: the same plus a bulk "
+                          "response of each cell to its volume change (liquid.bulk_modulus)."));
   k.push_back(quantity("liquid", "density", kDensity, "g/mm^3", "0.0069 g/mm^3", "> 0",
                        "Density of the liquid phase, written in g/mm^3. Thesis: 0.0069 g/mm^3."));
   k.push_back(quantity("liquid", "viscosity", kViscosity, "mPa*s", "8 mPa*s", "> 0",
@@ -387,6 +392,24 @@ std::vector<KeySpec> build_schema() {
   k.push_back(number("liquid", "reynolds_limit", "1.0", "(0, 3.5]",
                      "Grain Reynolds number above which the Oseen log term is frozen (the "
                      "guard of [2.6])."));
+  k.push_back(quantity("liquid", "bulk_modulus", kPressure, "MPa", "10 MPa", ">= 0",
+                       "cells-volume: bulk modulus K of the liquid cells, P += -K dV/V, written in "
+                       "MPa. Our choice (the thesis has no volume constancy); a stiffer liquid "
+                       "keeps the volume better and needs a smaller time step."));
+  k.push_back(quantity("liquid", "min_angle", kAngle, "deg", "10 deg", "[0, 60]",
+                       "Liquid cells: triangles with an angle below this are dropped. Thesis: 10 "
+                       "deg."));
+  k.push_back(quantity("liquid", "max_angle", kAngle, "deg", "170 deg", "[90, 180]",
+                       "Liquid cells: triangles with an angle above this are dropped. Thesis: "
+                       "170 deg."));
+  k.push_back(enumeration("liquid", "free_surface", {"flood-fill", "alpha-shape"}, "flood-fill",
+                          "Liquid cells on the outside. flood-fill: cells reachable from outside "
+                          "through dropped cells (the thesis); alpha-shape: also drop cells "
+                          "whose circumradius exceeds liquid.alpha_radius_factor grain radii."));
+  k.push_back(number("liquid", "alpha_radius_factor", "2.0", "(0, 100]",
+                     "alpha-shape: the alpha radius in mean grain radii."));
+  k.push_back(quantity("liquid", "atmospheric_pressure", kPressure, "MPa", "0 MPa", "",
+                       "Gauge pressure held by the cells on the free surface, written in MPa."));
   // ---------------------------------------------------------------- time
   k.push_back(number("time", "safety", "0.5", "(0, 1]",
                      "Time step as a fraction of the critical one, when time.time_step is unset."));

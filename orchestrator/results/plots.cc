@@ -110,6 +110,62 @@ std::optional<std::filesystem::path> pressure_plot(const ResultsFile& f,
   return path;
 }
 
+std::optional<std::filesystem::path> liquid_plot(const ResultsFile& f,
+                                                 const std::filesystem::path& dir) {
+  const auto r = scaled(f.metric("reduction"), 100.0);
+  const auto active = f.metric("liquid_active_cells");
+  const auto surface = f.metric("liquid_free_surface_cells");
+  if (!any_finite(active)) return std::nullopt;
+  std::vector<double> all = active;
+  all.insert(all.end(), surface.begin(), surface.end());
+  all.push_back(0.0);
+
+  PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
+  c.set_range(reduction_range(r), internal::data_range(all, 0.08));
+  c.draw_axes("Liquid cells against reduction" + run_label(f), "reduction in height (%)", "cells",
+              true);
+  c.clip_to_area();
+  c.polyline(r, active, kBlue, 2.2, false);
+  c.markers(r, active, kBlue, 3.5);
+  std::vector<PlotCanvas::LegendEntry> legend{
+      {"active cells (interior + free surface)", kBlue, false, true}};
+  if (any_finite(surface)) {
+    c.polyline(r, surface, kOrange, 2.2, false);
+    c.markers(r, surface, kOrange, 3.5);
+    legend.push_back({"free-surface cells", kOrange, false, true});
+  }
+  c.reset_clip();
+  c.legend(legend, false);
+  const auto path = dir / "liquid.png";
+  c.write_png(path);
+  return path;
+}
+
+std::optional<std::filesystem::path> volume_plot(const ResultsFile& f,
+                                                 const std::filesystem::path& dir) {
+  const auto r = scaled(f.metric("reduction"), 100.0);
+  const auto ratio = internal::billet_volume_ratio(f);
+  if (!any_finite(ratio)) return std::nullopt;
+  std::vector<double> all = ratio;
+  all.push_back(1.0);
+
+  PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
+  c.set_range(reduction_range(r), internal::data_range(all, 0.08));
+  c.draw_axes("Billet volume against reduction" + run_label(f), "reduction in height (%)",
+              "V / V₀ (union of the active liquid cells)", true);
+  c.clip_to_area();
+  c.horizontal_line(1.0, kGrey, 1.5, true);
+  c.polyline(r, ratio, kBlue, 2.2, false);
+  c.markers(r, ratio, kBlue, 3.5);
+  c.reset_clip();
+  c.legend({{"billet volume / first recorded", kBlue, false, true},
+            {"1, volume kept", kGrey, true, false}},
+           true);
+  const auto path = dir / "volume.png";
+  c.write_png(path);
+  return path;
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
@@ -118,6 +174,8 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
   std::filesystem::create_directories(out_dir);
   std::vector<std::filesystem::path> written{alignment_plot(f, out_dir)};
   if (auto p = pressure_plot(f, out_dir)) written.push_back(*p);
+  if (auto p = liquid_plot(f, out_dir)) written.push_back(*p);
+  if (auto p = volume_plot(f, out_dir)) written.push_back(*p);
 
   std::set<std::string> used;
   for (const auto& name : f.frame_names()) {

@@ -1,5 +1,6 @@
 // PNG plots of a results file (cairo): alignment.png, snapshot_<RRR>.png per frame and, when the
-// file has any finite pressure, pressure.png. Read the file after its writer is destroyed.
+// file has the series, pressure.png (any finite pressure), liquid.png (liquid cells) and
+// volume.png (billet volume). Read the file after its writer is destroyed.
 #pragma once
 
 #include <filesystem>

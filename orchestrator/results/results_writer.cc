@@ -64,6 +64,62 @@ std::vector<double> per_grain(const google::protobuf::RepeatedField<double>& fie
   return {field.begin(), field.end()};
 }
 
+// The liquid cells of a frame, checked: three grain indices per cell (each < grains), pressure
+// and solid fraction per cell or absent (NaN), a status 0..3 per cell.
+struct LiquidCells {
+  size_t count = 0, active = 0;
+  std::vector<double> pressure, solid_fraction;
+  std::vector<uint8_t> status;
+};
+
+LiquidCells liquid_cells(const mushy::v1::LiquidField& field, size_t grains) {
+  LiquidCells c;
+  if (field.vertices().empty() && field.pressure().empty() && field.solid_fraction().empty() &&
+      field.status().empty()) {
+    return c;
+  }
+  if (field.vertices_size() % 3 != 0) {
+    throw std::invalid_argument("write_frame: LiquidField.vertices has " +
+                                std::to_string(field.vertices_size()) +
+                                " values; expected three grain indices per cell");
+  }
+  c.count = static_cast<size_t>(field.vertices_size()) / 3;
+  for (uint32_t v : field.vertices()) {
+    if (v >= grains) {
+      throw std::invalid_argument("write_frame: LiquidField.vertices names grain " +
+                                  std::to_string(v) + "; the frame has " + std::to_string(grains) +
+                                  " grains (indices 0.." + std::to_string(grains) + ")");
+    }
+  }
+  auto per_cell = [&c](const google::protobuf::RepeatedField<double>& f, const char* name) {
+    if (f.empty()) return std::vector<double>(c.count, kNaN);
+    if (static_cast<size_t>(f.size()) != c.count) {
+      throw std::invalid_argument("write_frame: LiquidField." + std::string(name) + " has " +
+                                  std::to_string(f.size()) + " values; expected one per cell (" +
+                                  std::to_string(c.count) + ") or none");
+    }
+    return std::vector<double>(f.begin(), f.end());
+  };
+  c.pressure = per_cell(field.pressure(), "pressure");
+  c.solid_fraction = per_cell(field.solid_fraction(), "solid_fraction");
+  if (static_cast<size_t>(field.status_size()) != c.count) {
+    throw std::invalid_argument("write_frame: LiquidField.status has " +
+                                std::to_string(field.status_size()) +
+                                " values; expected one per cell (" + std::to_string(c.count) +
+                                "): 0 interior, 1 free surface, 2 hole, 3 exterior");
+  }
+  for (uint32_t st : field.status()) {
+    if (st > 3) {
+      throw std::invalid_argument("write_frame: LiquidField.status " + std::to_string(st) +
+                                  " is not a status; allowed: 0 interior, 1 free surface, 2 hole, "
+                                  "3 exterior");
+    }
+    c.status.push_back(static_cast<uint8_t>(st));
+    if (st <= 1) ++c.active;
+  }
+  return c;
+}
+
 }  // namespace
 
 struct ResultsWriter::Impl {
@@ -77,6 +133,7 @@ struct ResultsWriter::Impl {
   uint32_t grid_nx = 0, grid_ny = 0;
   std::optional<AppendableDataset> crop;
   bool setup_done = false;
+  bool setup_dies_known = false;  // the FEM setup reply gave the die positions
   int64_t last_increment = -1;
   int64_t last_frame_increment = -1;
   uint32_t frames = 0;
@@ -96,7 +153,7 @@ struct ResultsWriter::Impl {
   }
 
   void write_frame(const mushy::v1::Frame& frame, const mushy::v1::InterfaceState& iface,
-                   double reduction);
+                   double reduction, bool dies_known);
 };
 
 ResultsWriter::ResultsWriter(const std::filesystem::path& h5, const RunInfo& info)
@@ -208,9 +265,13 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   row.die_load = optional_value(iface.has_die_load(), iface.die_load());
   if (m.nodes > 0) {
     row.magnet_volume = iface.magnet_volume();
+    row.mesh_quality = iface.mesh_quality();
+  }
+  // Without a capsule the FEM reply may still carry the die positions (no coords).
+  m.setup_dies_known = m.nodes > 0 || fem.has_interface();
+  if (m.setup_dies_known) {
     row.upper_die = iface.upper_die();
     row.lower_die = iface.lower_die();
-    row.mesh_quality = iface.mesh_quality();
   }
   row.max_overlap = p.max_overlap();
   row.mean_overlap = p.mean_overlap();
@@ -227,7 +288,7 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   if (dem.frame().count() > 0) {
     mushy::v1::InterfaceState at_zero = iface;
     at_zero.set_increment(0);
-    m.write_frame(dem.frame(), at_zero, iface.reduction());
+    m.write_frame(dem.frame(), at_zero, iface.reduction(), m.setup_dies_known);
   }
 }
 
@@ -335,10 +396,12 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
   row.crop_loss = report.crop_loss();                  // [3.1]
   row.magnet_pressure = optional_value(iface.has_magnet_pressure(), iface.magnet_pressure());
   row.die_load = optional_value(iface.has_die_load(), iface.die_load());
-  row.magnet_volume = iface.magnet_volume();
+  if (m.nodes > 0) {  // without a capsule the state has only the die positions
+    row.magnet_volume = iface.magnet_volume();
+    row.mesh_quality = iface.mesh_quality();
+  }
   row.upper_die = iface.upper_die();
   row.lower_die = iface.lower_die();
-  row.mesh_quality = iface.mesh_quality();
   row.mean_interface_pressure = report.mean_interface_pressure();
   row.interface_force = report.interface_force();
   row.kinetic_energy = report.kinetic_energy();
@@ -364,6 +427,20 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
   row.dem_time_liquid = report.timings().liquid();
   row.dem_time_integrate = report.timings().integrate();
   row.dem_time_total = report.timings().total();
+  row.dem_time = report.time();
+  if (report.has_liquid()) {
+    const auto& l = report.liquid();
+    row.liquid_cells = l.cells();
+    row.liquid_active_cells = l.active();
+    row.liquid_free_surface_cells = l.free_surface();
+    row.liquid_volume = l.liquid_volume();
+    row.billet_volume = l.billet_volume();
+    row.liquid_mean_pressure = l.mean_pressure();
+    row.liquid_max_pressure = l.max_pressure();
+    row.liquid_rebuilds = static_cast<double>(l.rebuilds());
+    row.dem_time_triangulation = l.triangulation_time();
+    row.dem_time_pressure = l.pressure_time();
+  }
   m.append_coords(iface);
   m.append_metrics(row);  // /metrics/increment last: it marks the row complete
 
@@ -378,11 +455,12 @@ void ResultsWriter::write_frame(const mushy::v1::Frame& frame,
   if (!impl_->setup_done) {
     throw std::logic_error("ResultsWriter::write_frame called before write_setup");
   }
-  impl_->write_frame(frame, iface, reduction);
+  impl_->write_frame(frame, iface, reduction, /*dies_known=*/true);
 }
 
 void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
-                                      const mushy::v1::InterfaceState& iface, double reduction) {
+                                      const mushy::v1::InterfaceState& iface, double reduction,
+                                      bool dies_known) {
   const int64_t k = iface.increment();
   if (k <= last_frame_increment) {
     throw std::invalid_argument(
@@ -404,6 +482,7 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
                                 " grains (velocity, omega and force may be absent)");
   }
   const size_t m = interface_nodes(iface, "write_frame");
+  const LiquidCells liquid = liquid_cells(frame.liquid(), n);
 
   // φ is measured from the upsetting direction (y), so |sin φ| = |cos angle| [2.8].
   std::vector<double> sin_phi(n), major_axis(3 * n);
@@ -434,6 +513,18 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
   internal::write_doubles(id, "sin_phi", {n}, sin_phi.data());
   internal::write_doubles(id, "major_axis", {n, 3}, major_axis.data());
   internal::write_doubles(id, "interface", {m, 2}, iface.coords().data());
+  internal::write_attribute(id, "upper_die", dies_known ? iface.upper_die() : kNaN);
+  internal::write_attribute(id, "lower_die", dies_known ? iface.lower_die() : kNaN);
+  if (liquid.count > 0) {
+    Handle lg = internal::create_group(id, "liquid");
+    const hid_t l = lg.get();
+    internal::write_attribute(l, "count", uint64_t{liquid.count});
+    internal::write_attribute(l, "active", uint64_t{liquid.active});
+    internal::write_uint32(l, "cells", {liquid.count, 3}, frame.liquid().vertices().data());
+    internal::write_doubles(l, "pressure", {liquid.count}, liquid.pressure.data());
+    internal::write_doubles(l, "solid_fraction", {liquid.count}, liquid.solid_fraction.data());
+    internal::write_uint8(l, "status", {liquid.count}, liquid.status.data());
+  }
 
   ++frames;
   last_frame_increment = k;

@@ -44,12 +44,15 @@ class ResultsWriter {
 
   // One coupled increment: a row of every /metrics series, of /interface/coords, of
   // /distribution and /crop. iface.increment and report.increment must agree and exceed the
-  // previous increment; the interface keeps its node count and segments.
+  // previous increment; the interface keeps its node count and segments. Without an interface
+  // at setup (mode "none") iface carries no coords, only increment, time, reduction and the die
+  // positions. report.liquid, when set, fills the liquid_* series (NaN otherwise).
   void append_increment(const mushy::v1::InterfaceState& iface, const mushy::v1::DemReport& report,
                         const IncrementTimes& t);
 
   // A grain-state snapshot /frames/frame_NNNN at iface.increment (strictly after the previous
-  // frame's increment), with the interface polygon at that moment.
+  // frame's increment), with the interface polygon (possibly empty) and the die positions at that
+  // moment, and frame.liquid's cells under /frames/frame_NNNN/liquid when it has any.
   void write_frame(const mushy::v1::Frame& frame, const mushy::v1::InterfaceState& iface,
                    double reduction);
 

@@ -1,5 +1,6 @@
 #include "orchestrator/results/summary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -113,6 +114,41 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
          value("%.4f", 1e-6 * interpolate(r, p, at), 20));
   }
   line("");
+
+  const auto active = f.metric("liquid_active_cells");
+  if (std::any_of(active.begin(), active.end(), [](double v) { return std::isfinite(v); })) {
+    const auto ratio = internal::billet_volume_ratio(f);
+    const auto mean = f.metric("liquid_mean_pressure");
+    double p_max = 0;
+    for (double v : mean) {
+      if (std::isfinite(v)) p_max = std::max(p_max, std::abs(v));
+    }
+    // MPa unless every pressure is below 0.1 MPa (as in the snapshots).
+    const bool mpa = p_max >= 1e5;
+    line(
+        format("Liquid cells every %g %% of reduction (linear between increments; V0 = first "
+               "recorded billet volume)",
+               100.0 * every));
+    line(std::string("  reduction %     V / V0   active cells   p mean (") + (mpa ? "MPa" : "kPa") +
+         ")");
+    for (int k = 0;; ++k) {
+      const double t = k * every;
+      if (t > final_reduction + 1e-9) break;
+      const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
+      line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, ratio, at), 11) +
+           value("%.0f", interpolate(r, active, at), 15) +
+           value("%.4f", (mpa ? 1e-6 : 1e-3) * interpolate(r, mean, at), 15));
+    }
+    const auto rebuilds = f.metric("liquid_rebuilds");
+    double last_rebuilds = std::nan("");
+    for (double v : rebuilds) {
+      if (std::isfinite(v)) last_rebuilds = v;
+    }
+    line("  triangulations rebuilt    " + value("%.0f", last_rebuilds, 0));
+    line(format("  DEM time on the cells     %.3f s triangulation + %.3f s pressure",
+                nansum(f.metric("dem_time_triangulation")), nansum(f.metric("dem_time_pressure"))));
+    line("");
+  }
 
   if (const auto d = f.final_distribution()) {
     line(

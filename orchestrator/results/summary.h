@@ -1,7 +1,7 @@
 // A plain-text summary of a results file: the run, the packing, A / A cropped / C / mean
 // interface pressure at every `every` of reduction (linear interpolation between increments,
-// up to the final reduction), the final distribution of A (top row first) and the wall-time
-// split.
+// up to the final reduction), with liquid cells a second such table (billet volume ratio, active
+// cells, mean pressure), the final distribution of A (top row first) and the wall-time split.
 #pragma once
 
 #include <filesystem>

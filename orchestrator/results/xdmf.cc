@@ -39,11 +39,13 @@ std::string dims_text(const std::vector<hsize_t>& dims) {
 }
 
 // A DataItem pointing into the .h5 by file name (relative), with the dataset's own shape.
+// number_type and precision as XDMF names them: Float 8, UInt 4, UChar 1.
 void hdf_item(std::ostream& out, const std::string& indent, const std::string& file,
-              const std::string& path, const std::vector<hsize_t>& dims) {
-  out << indent << "<DataItem Dimensions=\"" << dims_text(dims)
-      << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << xml_escape(file) << ':'
-      << path << "</DataItem>\n";
+              const std::string& path, const std::vector<hsize_t>& dims,
+              const char* number_type = "Float", int precision = 8) {
+  out << indent << "<DataItem Dimensions=\"" << dims_text(dims) << "\" NumberType=\"" << number_type
+      << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << xml_escape(file) << ':' << path
+      << "</DataItem>\n";
 }
 
 }  // namespace
@@ -85,6 +87,35 @@ void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xd
         out << "          <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.type
             << "\" Center=\"Node\">\n";
         hdf_item(out, "            ", file, path, internal::dataset_dims(f.id(), path));
+        out << "          </Attribute>\n";
+      }
+      out << "        </Grid>\n";
+    }
+    const std::string cells = base + "/liquid/cells";
+    if (n > 0 && internal::exists(f.id(), cells)) {
+      // Every liquid cell, exterior and holes included: status tells them apart (threshold
+      // status 0..1 for the liquid itself).
+      const auto dims = internal::dataset_dims(f.id(), cells);
+      out << "        <Grid Name=\"liquid\" GridType=\"Uniform\">\n"
+          << "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << dims.at(0)
+          << "\" NodesPerElement=\"3\">\n";
+      hdf_item(out, "            ", file, cells, dims, "UInt", 4);
+      out << "          </Topology>\n"
+          << "          <Geometry GeometryType=\"XY\">\n";
+      hdf_item(out, "            ", file, base + "/position", pos);
+      out << "          </Geometry>\n";
+      const struct {
+        const char* name;
+        const char* number_type;
+        int precision;
+      } cell_attributes[] = {
+          {"pressure", "Float", 8}, {"solid_fraction", "Float", 8}, {"status", "UChar", 1}};
+      for (const auto& a : cell_attributes) {
+        const std::string path = base + "/liquid/" + a.name;
+        out << "          <Attribute Name=\"" << a.name
+            << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+        hdf_item(out, "            ", file, path, internal::dataset_dims(f.id(), path),
+                 a.number_type, a.precision);
         out << "          </Attribute>\n";
       }
       out << "        </Grid>\n";

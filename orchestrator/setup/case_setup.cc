@@ -53,12 +53,16 @@ v1::ContactMethod to_proto_contact_method(const std::string& value) {
 }
 
 v1::LiquidModel to_proto_liquid_model(const std::string& value) {
-  return lookup<v1::LiquidModel>(
-      "liquid.model", value, {{"none", v1::LIQUID_MODEL_NONE}, {"drag", v1::LIQUID_MODEL_DRAG}});
+  return lookup<v1::LiquidModel>("liquid.model", value,
+                                 {{"none", v1::LIQUID_MODEL_NONE},
+                                  {"drag", v1::LIQUID_MODEL_DRAG},
+                                  {"cells", v1::LIQUID_MODEL_CELLS},
+                                  {"cells-volume", v1::LIQUID_MODEL_CELLS_VOLUME}});
 }
 
 CouplingMode to_coupling_mode(const std::string& value) {
-  return lookup<CouplingMode>("run.mode", value, {{"one-way", CouplingMode::kOneWay}});
+  return lookup<CouplingMode>("run.mode", value,
+                              {{"one-way", CouplingMode::kOneWay}, {"none", CouplingMode::kNone}});
 }
 
 v1::FemSetup make_fem_setup(const Case& c) {
@@ -82,13 +86,13 @@ v1::FemSetup make_fem_setup(const Case& c) {
 
 void fill_dealii_params(const Case& c, v1::DealiiParams& d) {
   d.set_flow_stress_constant(c.quantity("fem.flow_stress_constant"));
-  d.set_strain_hardening_exponent(c.number("fem.strain_hardening_exponent"));
+  d.set_strain_hardening_exponent(c.number("fem.hardening_exponent"));
   d.set_strain_rate_exponent(c.number("fem.strain_rate_exponent"));
   d.set_strain_floor(c.number("fem.strain_floor"));
   d.set_cutoff_strain_rate(c.quantity("fem.cutoff_strain_rate"));
   d.set_compressibility(c.number("fem.compressibility"));
   d.set_friction_law(c.string("fem.friction_law"));
-  d.set_friction(c.number("fem.friction"));
+  d.set_friction(c.number("fem.die_friction"));
   d.set_friction_regularisation(c.number("fem.friction_regularisation"));
   d.set_die_angle(c.quantity("fem.die_angle"));
   d.set_capsule_volume_rate(c.quantity("fem.capsule_volume_rate"));
@@ -136,6 +140,15 @@ v1::DemSetup make_dem_setup(const Case& c) {
   l->set_density(c.quantity("liquid.density"));
   l->set_viscosity(c.quantity("liquid.viscosity"));
   l->set_reynolds_limit(c.number("liquid.reynolds_limit"));
+  l->set_bulk_modulus(c.quantity("liquid.bulk_modulus"));
+  l->set_min_angle(c.quantity("liquid.min_angle"));
+  l->set_max_angle(c.quantity("liquid.max_angle"));
+  l->set_free_surface(c.string("liquid.free_surface"));
+  l->set_alpha_radius_factor(c.number("liquid.alpha_radius_factor"));
+  l->set_atmospheric_pressure(c.quantity("liquid.atmospheric_pressure"));
+  // Without a capsule the grains are a billet between flat dies.
+  s.set_scene(to_coupling_mode(c.string("run.mode")) == CouplingMode::kNone ? v1::SCENE_BILLET
+                                                                            : v1::SCENE_CAPSULE);
 
   auto* t = s.mutable_time();
   t->set_safety(c.number("time.safety"));

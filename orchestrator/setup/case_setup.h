@@ -14,7 +14,8 @@
 
 namespace mushy::orchestrator {
 
-enum class CouplingMode { kOneWay };
+// one-way: FEM increments drive the DEM; none: no FEM, the orchestrator moves flat dies.
+enum class CouplingMode { kOneWay, kNone };
 
 // Where a service comes from: an executable to start, or an endpoint to connect to. Both unset:
 // start the service executable that sits next to the orchestrator.

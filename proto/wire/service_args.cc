@@ -3,10 +3,9 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <csignal>
 #include <cstdlib>
-
-#include <charconv>
 #include <stdexcept>
 
 namespace mushy::wire {
@@ -37,7 +36,8 @@ ServerOptions ServiceArgs::server_options() const {
 
 std::string service_usage(std::string_view program) {
   return "usage: " + std::string(program) +
-         " [--bind ENDPOINT] [--heartbeat-ms N] [--max-message-mb N] [--exit-with-parent] [--help]\n"
+         " [--bind ENDPOINT] [--heartbeat-ms N] [--max-message-mb N] [--exit-with-parent] "
+         "[--help]\n"
          "  --bind ENDPOINT     ZeroMQ endpoint to listen on (default tcp://127.0.0.1:*; the\n"
          "                      resolved one is printed as 'MUSHY_ENDPOINT <endpoint>')\n"
          "  --heartbeat-ms N    heartbeat interval while serving a request, ms (default 500)\n"

@@ -24,7 +24,7 @@ TEST(NeighbourList, ContainsEveryPairWithinReach) {
   WallPolygon wall(testing::box(1.2, 0.6));
   NeighbourList nl;
   const double skin = 0.004;
-  nl.build(p, wall, skin);
+  nl.build(p, &wall, DiePlanes{}, skin);
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   for (const auto& e : nl.pairs()) {
     ASSERT_LT(e.i, e.j);
@@ -52,14 +52,14 @@ TEST(NeighbourList, RebuildKeepsTheHistoryOfTouchingContacts) {
   p.b = {0.005, 0.005};
   WallPolygon wall(testing::box(1, 1));
   NeighbourList nl;
-  nl.build(p, wall, 0.002);
+  nl.build(p, &wall, DiePlanes{}, 0.002);
   ASSERT_EQ(nl.pairs().size(), 1u);
   nl.pairs()[0].touching = true;
   nl.pairs()[0].gamma = 1.25e-6;
-  EXPECT_FALSE(nl.needs_rebuild(p, wall));
+  EXPECT_FALSE(nl.needs_rebuild(p, 0.0));
   p.x[1] += 0.0011;  // more than half the skin
-  EXPECT_TRUE(nl.needs_rebuild(p, wall));
-  nl.build(p, wall, 0.002);
+  EXPECT_TRUE(nl.needs_rebuild(p, 0.0));
+  nl.build(p, &wall, DiePlanes{}, 0.002);
   ASSERT_EQ(nl.pairs().size(), 1u);
   EXPECT_DOUBLE_EQ(nl.pairs()[0].gamma, 1.25e-6);
 }

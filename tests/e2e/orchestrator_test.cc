@@ -45,15 +45,37 @@ TEST(EndToEnd, SmallCaseRunsThroughBothServices) {
 // Every shipped case is run by a test: the default one shortened (fewer grains, 4 % stroke).
 TEST(EndToEnd, DefaultCaseRunsShortened) {
   const auto dir = scratch("default");
-  const Outcome o = run("run " + (kSource / "cases/plane_strain_capsule.toml").string() +
-                        out_flag(dir) +
-                        " --set grains.count=60 --set stroke.final_reduction=4% "
-                        "--set stroke.increments=2 --set output.frames_at=[0%,4%]");
+  const Outcome o =
+      run("run " + (kSource / "cases/plane_strain_capsule.toml").string() + out_flag(dir) +
+          " --set grains.count=60 --set stroke.final_reduction=4% "
+          "--set stroke.increments=2 --set output.frames_at=[0%,4%]");
   ASSERT_EQ(o.status, 0) << o.output;
   H5File h5((dir / "plane_strain_capsule/results.h5").string());
   EXPECT_EQ(string_attr(h5.id(), "/", "status"), "completed");
   EXPECT_EQ(read_all(h5.id(), "/metrics/alignment").size(), 3u);
   EXPECT_TRUE(std::filesystem::exists(dir / "plane_strain_capsule/snapshot_004.png"));
+}
+
+// A billet between flat dies with liquid cells (thesis ch. 5): no FEM is started, the dies
+// move, and the cells' pressure field is recorded.
+TEST(EndToEnd, BilletWithLiquidCellsRunsTheDemAlone) {
+  const auto dir = scratch("billet");
+  const Outcome o = run("run " + (kSource / "cases/billet_discs_2d.toml").string() + out_flag(dir) +
+                        " --set grains.count=80 --set stroke.final_reduction=2% "
+                        "--set stroke.increments=2 --set output.frames_at=[0%,2%]");
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("no FEM"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("fem_service ("), std::string::npos) << "an FEM was started";
+  const auto run_dir = dir / "billet_discs_2d";
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "fem_service.log"));
+  H5File h5((run_dir / "results.h5").string());
+  EXPECT_EQ(string_attr(h5.id(), "/", "status"), "completed");
+  const auto upper = read_all(h5.id(), "/metrics/upper_die");
+  ASSERT_EQ(upper.size(), 3u);
+  EXPECT_NEAR(upper.back() / 5e-3, 0.98, 1e-12);  // the die moved by 2 %
+  const auto cells = read_all(h5.id(), "/metrics/liquid_active_cells");
+  EXPECT_GT(cells.back(), 50.0);  // about two triangles per grain inside the billet
+  EXPECT_TRUE(std::filesystem::exists(run_dir / "snapshot_002.png"));
 }
 
 TEST(EndToEnd, SameSeedSameResult) {

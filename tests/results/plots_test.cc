@@ -142,5 +142,175 @@ TEST_F(PlotsTest, SnapshotHasEqualAspect) {
   EXPECT_NEAR(sx, sy, 1e-9 * sx);
 }
 
+// ------------------------------------------------------------ the billet (mode "none")
+
+TEST(CoolWarmTest, BlueThroughGreyToRed) {
+  const Rgb lo = cool_warm(0), mid = cool_warm(0.5), hi = cool_warm(1);
+  EXPECT_GT(lo.b, lo.r);
+  EXPECT_GT(hi.r, hi.b);
+  EXPECT_NEAR(mid.r, mid.g, 1e-12);  // neutral in the middle
+  EXPECT_NEAR(mid.g, mid.b, 1e-12);
+  EXPECT_EQ(cool_warm(-1).b, lo.b);
+  EXPECT_EQ(cool_warm(2).r, hi.r);
+}
+
+internal::FrameData cells_with(std::vector<double> pressure, std::vector<uint32_t> status) {
+  internal::FrameData f;
+  f.count = 3;
+  f.position = {0, 0, 1, 0, 0, 1};
+  f.semi_axes = {1, 1, 1, 1, 1, 1};
+  for (size_t i = 0; i < pressure.size(); ++i)
+    f.liquid_cells.insert(f.liquid_cells.end(), {0, 1, 2});
+  f.liquid_pressure = pressure;
+  f.liquid_solid_fraction.assign(pressure.size(), 0.5);
+  f.liquid_status = status;
+  return f;
+}
+
+TEST(PressureScaleTest, DivergingAboutZeroOnlyForBothSignsAndOverActiveCellsOnly) {
+  EXPECT_FALSE(internal::pressure_scale(cells_with({1e6}, {2})).has_value()) << "a hole only";
+  EXPECT_FALSE(internal::pressure_scale(cells_with({}, {})).has_value());
+
+  const auto both = internal::pressure_scale(cells_with({-1e6, 5e5, 9e9}, {0, 1, 3}));
+  ASSERT_TRUE(both.has_value());
+  EXPECT_TRUE(both->diverging);
+  EXPECT_EQ(both->lo, -1e6);  // symmetric: 0 is the neutral middle
+  EXPECT_EQ(both->hi, 1e6);   // the exterior cell's 9e9 does not count
+  EXPECT_EQ(both->unit_name, "MPa");
+  const Rgb zero = both->colour(0.0), mid = cool_warm(0.5);
+  EXPECT_NEAR(zero.r, mid.r, 1e-12);
+  EXPECT_NEAR(zero.b, mid.b, 1e-12);
+
+  const auto small = internal::pressure_scale(cells_with({2e3, 1e3, -5e3}, {0, 1, 2}));
+  ASSERT_TRUE(small.has_value());
+  EXPECT_FALSE(small->diverging) << "the negative one is a hole";
+  EXPECT_EQ(small->lo, 1e3);
+  EXPECT_EQ(small->hi, 2e3);
+  EXPECT_EQ(small->unit_name, "kPa");
+  EXPECT_EQ(small->unit, 1e3);
+  const Rgb top = small->colour(2e3), vtop = viridis(1);
+  EXPECT_NEAR(top.g, vtop.g, 1e-12);
+}
+
+TEST(FrameDataTest, AllDiscsOnlyWhenEverySemiAxisPairIsEqual) {
+  auto f = cells_with({}, {});
+  EXPECT_TRUE(f.all_discs());
+  f.semi_axes[3] = 0.5;
+  EXPECT_FALSE(f.all_discs());
+}
+
+class BilletPlotsTest : public PlotsTest {
+ protected:
+  void SetUp() override { run_.billet = true; }
+  // The pixel colour at a point given in metres on a frame's snapshot.
+  Pixel at(const std::string& frame_name, const std::string& png, double x, double y) {
+    const internal::ResultsFile file(dir_ / "run.h5");
+    const auto canvas = internal::snapshot_canvas(file.frame(frame_name));
+    return pixel_at(dir_ / "plots" / png, canvas.px(1e3 * x), canvas.py(1e3 * y));
+  }
+  // The centroid of cell c in a frame.
+  std::pair<double, double> centroid(int c, int k) const {
+    const auto f = frame(run_, k);
+    double x = 0, y = 0;
+    for (uint32_t v : kCellVertices[c]) {
+      x += f.position(2 * v) / 3;
+      y += f.position(2 * v + 1) / 3;
+    }
+    return {x, y};
+  }
+};
+
+TEST_F(BilletPlotsTest, WritesTheLiquidAndVolumePlotsWhenTheSeriesExist) {
+  write("billet_plots");
+  for (const char* name : {"alignment.png", "liquid.png", "volume.png", "snapshot_000.png",
+                           "snapshot_021.png", "snapshot_042.png"}) {
+    EXPECT_TRUE(was_written(name)) << name;
+    const PngSize size = png_size(dir_ / "plots" / name);
+    EXPECT_EQ(size.width, 900u) << name;
+    EXPECT_EQ(size.height, 700u) << name;
+  }
+}
+
+TEST_F(BilletPlotsTest, NoLiquidOrVolumePlotWithoutTheSeries) {
+  run_.billet = false;
+  write("no_liquid_plots");
+  EXPECT_FALSE(was_written("liquid.png"));
+  EXPECT_FALSE(was_written("volume.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "plots" / "volume.png"));
+}
+
+TEST_F(BilletPlotsTest, ActiveCellsCarryTheirPressureOnADivergingMapAndExteriorOnesNone) {
+  write("billet_cells");
+  // Frame 1 at increment 3: cells 0..3 at 4e5 × (-1, 0, 1, 2) Pa; both signs, so the map is
+  // symmetric about 0 over ±8e5 Pa: t = 0.25, 0.5, 0.75, 1.
+  const double t[] = {0.25, 0.5, 0.75, 1.0};
+  for (int c = 0; c < 4; ++c) {
+    SCOPED_TRACE("cell " + std::to_string(c));
+    const auto [x, y] = centroid(c, 3);
+    expect_colour(at("frame_0001", "snapshot_021.png", x, y), cool_warm(t[c]));
+  }
+  // The exterior cell is not drawn: the background shows.
+  const auto [x, y] = centroid(4, 3);
+  expect_colour(at("frame_0001", "snapshot_021.png", x, y), {1, 1, 1});
+}
+
+TEST_F(BilletPlotsTest, OneSignedPressuresUseTheSequentialMapOverTheirRange) {
+  run_.pressure_offset = 1;  // cells 0..3 at 4e5 × (1, 2, 3, 4) Pa at increment 3
+  write("billet_sequential");
+  for (int c = 0; c < 4; ++c) {
+    SCOPED_TRACE("cell " + std::to_string(c));
+    const auto [x, y] = centroid(c, 3);
+    expect_colour(at("frame_0001", "snapshot_021.png", x, y), viridis(c / 3.0));
+  }
+}
+
+TEST_F(BilletPlotsTest, DiscsAreNeutralWithoutASinPhiBarAndTheDiesAreDrawn) {
+  write("billet_discs");
+  const internal::ResultsFile file(dir_ / "run.h5");
+  const auto f1 = file.frame("frame_0001");
+  const auto canvas = internal::snapshot_canvas(f1);
+  const auto png = dir_ / "plots" / "snapshot_021.png";
+  // Grain centres: the light neutral fill, whatever their angle.
+  for (int g : {0, 4, 5}) {
+    expect_colour(
+        pixel_at(png, canvas.px(1e3 * f1.position[2 * g]), canvas.py(1e3 * f1.position[2 * g + 1])),
+        internal::kGrainNeutral);
+  }
+  // The bar beside the axes is the pressure's: its middle is the neutral middle of cool_warm.
+  const double bar_x = canvas.right() + 41, bar_y = 0.5 * (canvas.top() + canvas.bottom());
+  expect_colour(pixel_at(png, bar_x, bar_y), cool_warm(0.5));
+  // The dies: dark lines across the plot at their heights (near the left edge, off the grains).
+  for (double die : {upper_die(run_, 3), lower_die(run_, 3)}) {
+    const double y = canvas.py(1e3 * die);
+    int darkest = 255;
+    for (int dy = -1; dy <= 1; ++dy)
+      darkest = std::min(darkest, pixel_at(png, canvas.left() + 8, y + dy).g);
+    EXPECT_LT(darkest, 60) << "no die line at y = " << die;
+  }
+  // Between the dies and the grains, nothing: background.
+  expect_colour(pixel_at(png, canvas.left() + 8, canvas.py(1e3 * kBilletMid)), {1, 1, 1});
+}
+
+TEST_F(BilletPlotsTest, DiscsWithoutLiquidHaveNoColourBar) {
+  run_.liquid_frames = false;
+  write("billet_no_liquid");
+  const internal::ResultsFile file(dir_ / "run.h5");
+  const auto f1 = file.frame("frame_0001");
+  const auto canvas = internal::snapshot_canvas(f1);
+  const auto png = dir_ / "plots" / "snapshot_021.png";
+  const double bar_x = canvas.right() + 41, bar_y = 0.5 * (canvas.top() + canvas.bottom());
+  expect_colour(pixel_at(png, bar_x, bar_y), {1, 1, 1});
+  expect_colour(pixel_at(png, canvas.px(1e3 * f1.position[0]), canvas.py(1e3 * f1.position[1])),
+                internal::kGrainNeutral);
+}
+
+TEST_F(PlotsTest, EllipsesKeepTheSinPhiBar) {
+  write("ellipse_bar");
+  const internal::ResultsFile file(dir_ / "run.h5");
+  const auto canvas = internal::snapshot_canvas(file.frame("frame_0001"));
+  const double bar_x = canvas.right() + 41, bar_y = 0.5 * (canvas.top() + canvas.bottom());
+  expect_colour(pixel_at(dir_ / "plots" / "snapshot_021.png", bar_x, bar_y), viridis(0.5));
+}
+
 }  // namespace
 }  // namespace mushy::results::testing

@@ -19,22 +19,54 @@ namespace {
 
 using Dims = std::vector<hsize_t>;
 
-const char* const kMetricNames[] = {"increment",         "time",
-                                    "reduction",         "alignment",
-                                    "alignment_cropped", "crop_loss",
-                                    "magnet_pressure",   "die_load",
-                                    "magnet_volume",     "mean_interface_pressure",
-                                    "interface_force",   "kinetic_energy",
-                                    "elastic_energy",    "energy_ratio",
-                                    "inertial_number",   "contacts",
-                                    "wall_contacts",     "max_overlap",
-                                    "mean_overlap",      "contact_failures",
-                                    "drag_guard_hits",   "dem_steps",
-                                    "solid_fraction",    "wall_fem",
-                                    "wall_dem",          "wall_transport",
-                                    "wall_total",        "dem_time_neighbour",
-                                    "dem_time_contact",  "dem_time_liquid",
-                                    "dem_time_integrate"};
+const char* const kMetricNames[] = {"increment",
+                                    "time",
+                                    "reduction",
+                                    "alignment",
+                                    "alignment_cropped",
+                                    "crop_loss",
+                                    "magnet_pressure",
+                                    "die_load",
+                                    "magnet_volume",
+                                    "mean_interface_pressure",
+                                    "interface_force",
+                                    "kinetic_energy",
+                                    "elastic_energy",
+                                    "energy_ratio",
+                                    "inertial_number",
+                                    "contacts",
+                                    "wall_contacts",
+                                    "max_overlap",
+                                    "mean_overlap",
+                                    "contact_failures",
+                                    "drag_guard_hits",
+                                    "dem_steps",
+                                    "solid_fraction",
+                                    "wall_fem",
+                                    "wall_dem",
+                                    "wall_transport",
+                                    "wall_total",
+                                    "dem_time_neighbour",
+                                    "dem_time_contact",
+                                    "dem_time_liquid",
+                                    "dem_time_integrate",
+                                    "dem_time",
+                                    "liquid_cells",
+                                    "liquid_active_cells",
+                                    "liquid_free_surface_cells",
+                                    "liquid_volume",
+                                    "billet_volume",
+                                    "liquid_mean_pressure",
+                                    "liquid_max_pressure",
+                                    "liquid_rebuilds",
+                                    "dem_time_triangulation",
+                                    "dem_time_pressure"};
+
+const char* const kLiquidSeries[] = {
+    "liquid_cells",        "liquid_active_cells", "liquid_free_surface_cells",
+    "liquid_volume",       "billet_volume",       "liquid_mean_pressure",
+    "liquid_max_pressure", "liquid_rebuilds",     "dem_time_triangulation",
+    "dem_time_pressure"};
 
 class ResultsWriterTest : public ::testing::Test {
  protected:
@@ -184,6 +216,7 @@ TEST_F(ResultsWriterTest, EverySeriesHoldsItsMessageFieldAtEveryIncrement) {
       {"dem_time_liquid", rep([](const R& r) { return r.timings().liquid(); })},
       {"dem_time_integrate", rep([](const R& r) { return r.timings().integrate(); })},
       {"dem_time_total", rep([](const R& r) { return r.timings().total(); })},
+      {"dem_time", rep([](const R& r) { return r.time(); })},
   };
   for (const auto& [name, get] : expected) {
     const auto v = read_all(f.id(), "/metrics/" + name);
@@ -192,6 +225,13 @@ TEST_F(ResultsWriterTest, EverySeriesHoldsItsMessageFieldAtEveryIncrement) {
   }
   // die_load is the one series the synthetic FEM never gives: NaN throughout.
   for (double v : read_all(f.id(), "/metrics/die_load")) EXPECT_TRUE(std::isnan(v));
+  // Nor has this run liquid cells: the liquid series are NaN throughout, the frames have none.
+  for (const char* name : kLiquidSeries) {
+    for (double v : read_all(f.id(), std::string("/metrics/") + name)) {
+      EXPECT_TRUE(std::isnan(v)) << name;
+    }
+  }
+  EXPECT_FALSE(link_exists(f.id(), "/frames/frame_0001/liquid"));
 }
 
 TEST_F(ResultsWriterTest, InterfaceHistoryIsExtensibleAndHoldsEveryIncrement) {
@@ -387,6 +427,157 @@ TEST_F(ResultsWriterTest, NoCapsuleMeansNoInterfaceGroup) {
   EXPECT_EQ(dims_of(f.id(), "/frames/frame_0000/interface"), (Dims{0, 2}));
 }
 
+// ------------------------------------------------------------ the billet (mode "none")
+
+class BilletWriterTest : public ResultsWriterTest {
+ protected:
+  void SetUp() override {
+    ResultsWriterTest::SetUp();
+    run_.billet = true;
+  }
+};
+
+TEST_F(BilletWriterTest, NoInterfaceButTheDiesAreRecordedAtEveryIncrement) {
+  write_run(h5_, run_);
+  H5File f(h5_);
+  EXPECT_EQ(string_attr(f.id(), "/", "mode"), "none");
+  EXPECT_FALSE(link_exists(f.id(), "/interface"));
+  const auto upper = read_all(f.id(), "/metrics/upper_die");
+  const auto lower = read_all(f.id(), "/metrics/lower_die");
+  const auto volume = read_all(f.id(), "/metrics/magnet_volume");
+  const auto quality = read_all(f.id(), "/metrics/mesh_quality");
+  ASSERT_EQ(upper.size(), size_t(run_.increments + 1));
+  // Row 0: the empty FEM setup gives no die positions.
+  EXPECT_TRUE(std::isnan(upper[0]));
+  EXPECT_TRUE(std::isnan(lower[0]));
+  for (int k = 1; k <= run_.increments; ++k) {
+    EXPECT_DOUBLE_EQ(upper[k], upper_die(run_, k));
+    EXPECT_DOUBLE_EQ(lower[k], lower_die(run_, k));
+    // There is no magnet: its volume and mesh quality are missing, not 0.
+    EXPECT_TRUE(std::isnan(volume[k])) << k;
+    EXPECT_TRUE(std::isnan(quality[k])) << k;
+  }
+  // No crop rectangle in a billet: NaN rows.
+  for (double v : read_all(f.id(), "/crop/rectangle")) EXPECT_TRUE(std::isnan(v));
+  // The frames have an empty interface and the die positions as attributes.
+  const int increments[] = {0, 3, 6};
+  for (int i = 0; i < 3; ++i) {
+    const std::string g = "/frames/frame_000" + std::to_string(i);
+    EXPECT_EQ(dims_of(f.id(), g + "/interface"), (Dims{0, 2})) << g;
+    EXPECT_EQ(dims_of(f.id(), g + "/position"), (Dims{kBilletGrains, 2})) << g;
+    const double up = number_attr(f.id(), g, "upper_die");
+    const double lo = number_attr(f.id(), g, "lower_die");
+    if (increments[i] == 0) {
+      EXPECT_TRUE(std::isnan(up) && std::isnan(lo)) << "unknown at setup";
+    } else {
+      EXPECT_DOUBLE_EQ(up, upper_die(run_, increments[i]));
+      EXPECT_DOUBLE_EQ(lo, lower_die(run_, increments[i]));
+    }
+  }
+}
+
+TEST_F(BilletWriterTest, DiePositionsOfAnFemSetupWithoutCoordsAreRowZero) {
+  ResultsWriter w(h5_, run_info());
+  mushy::v1::SetupReply fem;
+  *fem.mutable_interface() = interface(run_, 0);  // die positions, no coords
+  w.write_setup(fem, dem_setup(run_));
+  w.append_increment(interface(run_, 1), report(run_, 1), times(1));
+  w.set_status("completed");
+  { ResultsWriter done = std::move(w); }
+  H5File f(h5_);
+  EXPECT_FALSE(link_exists(f.id(), "/interface"));
+  EXPECT_DOUBLE_EQ(read_all(f.id(), "/metrics/upper_die")[0], kBilletMid + kBilletHalf);
+  EXPECT_DOUBLE_EQ(read_all(f.id(), "/metrics/lower_die")[0], kBilletMid - kBilletHalf);
+  EXPECT_DOUBLE_EQ(number_attr(f.id(), "/frames/frame_0000", "upper_die"),
+                   kBilletMid + kBilletHalf);
+}
+
+TEST_F(BilletWriterTest, LiquidSeriesFollowTheReportAndAreNaNWhereItHasNone) {
+  run_.liquid_from = 3;
+  write_run(h5_, run_);
+  H5File f(h5_);
+  using L = mushy::v1::LiquidReport;
+  struct Series {
+    const char* unit;
+    std::function<double(const L&)> get;
+  };
+  const std::map<std::string, Series> series = {
+      {"liquid_cells", {"1", [](const L& l) { return l.cells(); }}},
+      {"liquid_active_cells", {"1", [](const L& l) { return l.active(); }}},
+      {"liquid_free_surface_cells", {"1", [](const L& l) { return l.free_surface(); }}},
+      {"liquid_volume", {"m^3", [](const L& l) { return l.liquid_volume(); }}},
+      {"billet_volume", {"m^3", [](const L& l) { return l.billet_volume(); }}},
+      {"liquid_mean_pressure", {"Pa", [](const L& l) { return l.mean_pressure(); }}},
+      {"liquid_max_pressure", {"Pa", [](const L& l) { return l.max_pressure(); }}},
+      {"liquid_rebuilds", {"1", [](const L& l) { return static_cast<double>(l.rebuilds()); }}},
+      {"dem_time_triangulation", {"s", [](const L& l) { return l.triangulation_time(); }}},
+      {"dem_time_pressure", {"s", [](const L& l) { return l.pressure_time(); }}},
+  };
+  ASSERT_EQ(series.size(), std::size(kLiquidSeries));
+  for (const auto& [name, s] : series) {
+    const std::string path = "/metrics/" + name;
+    const auto v = read_all(f.id(), path);
+    ASSERT_EQ(v.size(), size_t(run_.increments + 1)) << name;
+    EXPECT_EQ(string_attr(f.id(), path, "unit"), s.unit) << name;
+    for (int k = 0; k <= run_.increments; ++k) {
+      if (k < run_.liquid_from) {
+        EXPECT_TRUE(std::isnan(v[k])) << name << " at " << k << ": no LiquidReport";
+      } else {
+        EXPECT_DOUBLE_EQ(v[k], s.get(report(run_, k).liquid())) << name << " at " << k;
+      }
+    }
+  }
+  EXPECT_DOUBLE_EQ(read_all(f.id(), "/metrics/billet_volume")[4], billet_volume(4));
+  const auto dem_time = read_all(f.id(), "/metrics/dem_time");
+  EXPECT_TRUE(std::isnan(dem_time[0]));
+  EXPECT_DOUBLE_EQ(dem_time[5], 0.5);  // DemReport.time = 0.1 k
+}
+
+TEST_F(BilletWriterTest, FramesStoreTheLiquidCells) {
+  write_run(h5_, run_);
+  H5File f(h5_);
+  const int increments[] = {0, 3, 6};
+  for (int i = 0; i < 3; ++i) {
+    const int k = increments[i];
+    const std::string g = "/frames/frame_000" + std::to_string(i) + "/liquid";
+    SCOPED_TRACE(g);
+    ASSERT_TRUE(link_exists(f.id(), g));
+    ASSERT_EQ(dims_of(f.id(), g + "/cells"), (Dims{kLiquidCells, 3}));
+    ASSERT_EQ(dims_of(f.id(), g + "/pressure"), (Dims{kLiquidCells}));
+    ASSERT_EQ(dims_of(f.id(), g + "/solid_fraction"), (Dims{kLiquidCells}));
+    ASSERT_EQ(dims_of(f.id(), g + "/status"), (Dims{kLiquidCells}));
+    EXPECT_EQ(type_class(f.id(), g + "/cells"), H5T_INTEGER);
+    EXPECT_EQ(type_class(f.id(), g + "/status"), H5T_INTEGER);
+    EXPECT_EQ(type_class(f.id(), g + "/pressure"), H5T_FLOAT);
+    EXPECT_EQ(number_attr(f.id(), g, "count"), kLiquidCells);
+    EXPECT_EQ(number_attr(f.id(), g, "active"), 4.0);  // interior + free surface
+    const auto cells = read_all(f.id(), g + "/cells");
+    const auto p = read_all(f.id(), g + "/pressure");
+    const auto sf = read_all(f.id(), g + "/solid_fraction");
+    const auto status = read_all(f.id(), g + "/status");
+    for (int c = 0; c < kLiquidCells; ++c) {
+      for (int v = 0; v < 3; ++v) EXPECT_EQ(cells[3 * c + v], kCellVertices[c][v]);
+      EXPECT_DOUBLE_EQ(p[c], cell_pressure(run_, c, k));
+      EXPECT_DOUBLE_EQ(sf[c], cell_solid_fraction(c, k));
+      EXPECT_EQ(status[c], kCellStatus[c]);
+    }
+  }
+  // Stored in the narrowest type that holds 0..3.
+  hid_t ds = H5Dopen2(f.id(), "/frames/frame_0001/liquid/status", H5P_DEFAULT);
+  hid_t t = H5Dget_type(ds);
+  EXPECT_EQ(H5Tget_size(t), 1u);
+  H5Tclose(t);
+  H5Dclose(ds);
+}
+
+TEST_F(BilletWriterTest, FramesWithoutLiquidCellsHaveNoLiquidGroup) {
+  run_.liquid_frames = false;
+  write_run(h5_, run_);
+  H5File f(h5_);
+  EXPECT_TRUE(link_exists(f.id(), "/frames/frame_0001/position"));
+  EXPECT_FALSE(link_exists(f.id(), "/frames/frame_0001/liquid"));
+}
+
 // Runs f and expects std::exception whose message contains `needle`.
 template <typename F>
 void expect_error(F f, const std::string& needle) {
@@ -432,8 +623,46 @@ TEST_F(ResultsWriterTest, BadCallsAreRefusedWithAMessage) {
   }
   // Nothing refused was written: still one increment and the packed state.
   H5File f(h5_);
+  EXPECT_FALSE(link_exists(f.id(), "/frames/frame_0001"));
   EXPECT_EQ(dims_of(f.id(), "/metrics/increment"), Dims{2});
   EXPECT_EQ(dims_of(f.id(), "/interface/coords")[0], 2u);
+}
+
+TEST_F(BilletWriterTest, BadLiquidFieldsAndCoordsAreRefusedWithAMessage) {
+  {
+    ResultsWriter w(h5_, run_info());
+    w.write_setup(fem_setup(run_), dem_setup(run_));
+    auto with_coords = interface(run_, 1);
+    with_coords.add_coords(0.0);
+    with_coords.add_coords(1.0);
+    expect_error([&] { w.append_increment(with_coords, report(run_, 1), times(1)); },
+                 "had 0 at setup");
+    w.append_increment(interface(run_, 1), report(run_, 1), times(1));
+    auto bad = [&](auto edit, const std::string& needle) {
+      auto fr = frame(run_, 1);
+      edit(*fr.mutable_liquid());
+      expect_error([&] { w.write_frame(fr, interface(run_, 1), reduction(run_, 1)); }, needle);
+    };
+    using LF = mushy::v1::LiquidField;
+    bad([](LF& l) { l.add_vertices(0); }, "three grain indices");
+    bad([](LF& l) { l.set_vertices(2, kBilletGrains); }, "names grain 6");
+    bad([](LF& l) { l.mutable_status()->RemoveLast(); }, "LiquidField.status has 4");
+    bad([](LF& l) { l.set_status(0, 7); }, "status 7 is not a status");
+    bad([](LF& l) { l.add_pressure(1.0); }, "LiquidField.pressure has 6");
+    bad([](LF& l) { l.mutable_solid_fraction()->RemoveLast(); }, "LiquidField.solid_fraction");
+    // Pressure and solid fraction may be absent: NaN.
+    auto bare = frame(run_, 1);
+    bare.mutable_liquid()->clear_pressure();
+    bare.mutable_liquid()->clear_solid_fraction();
+    w.write_frame(bare, interface(run_, 1), reduction(run_, 1));
+    w.set_status("completed");
+  }
+  H5File f(h5_);
+  EXPECT_EQ(dims_of(f.id(), "/metrics/increment"), Dims{2});
+  EXPECT_FALSE(link_exists(f.id(), "/frames/frame_0002"));
+  for (double v : read_all(f.id(), "/frames/frame_0001/liquid/pressure")) {
+    EXPECT_TRUE(std::isnan(v));
+  }
 }
 
 }  // namespace

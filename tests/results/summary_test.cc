@@ -114,5 +114,51 @@ TEST_F(SummaryTest, RejectsAStepOutsideZeroToOne) {
   EXPECT_THROW(write_summary(dir_ / "run.h5", dir_ / "x.txt", 1.5), std::invalid_argument);
 }
 
+TEST(BilletSummaryTest, LiquidTableEveryFivePercent) {
+  const auto dir = scratch_dir("summary_billet");
+  SyntheticRun run;
+  run.billet = true;
+  write_run(dir / "run.h5", run);
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  const auto lines = lines_of(dir / "summary.txt");
+  EXPECT_NE(lines[find_line(lines, "mode")].find("none"), std::string::npos);
+  const size_t head = find_line(lines, "V / V0");
+  ASSERT_LT(head, lines.size());
+  EXPECT_NE(lines[head].find("(MPa)"), std::string::npos) << "mean pressures reach 0.7 MPa";
+  // The liquid is reported from increment 1 (7 %): V / V0 = (1 - 0.01 k) / 0.99, active cells
+  // 40 + k, mean pressure 0.1 (k + 1) MPa, with k = r / 0.07; "-" before the first report.
+  for (int step = 0; step <= 8; ++step) {
+    const double t = 0.05 * step, k = t / 0.07;
+    const auto v = numbers_in(lines.at(head + 1 + step));
+    SCOPED_TRACE(lines[head + 1 + step]);
+    ASSERT_FALSE(v.empty());
+    EXPECT_NEAR(v[0], 100 * t, 1e-9);
+    if (t < 0.07) {
+      EXPECT_EQ(v.size(), 1u);
+      continue;
+    }
+    ASSERT_EQ(v.size(), 4u);
+    EXPECT_NEAR(v[1], (1 - 0.01 * k) / 0.99, 1e-4);
+    EXPECT_NEAR(v[2], 40 + k, 0.5);
+    EXPECT_NEAR(v[3], 0.1 * (k + 1), 1e-4);
+  }
+  ASSERT_NE(lines.at(head + 10).find("rebuilt"), std::string::npos) << lines[head + 10];
+  EXPECT_EQ(numbers_in(lines[head + 10]), std::vector<double>{6});  // the last count
+  // Triangulation 0.001 k and pressure 0.002 k s summed over k = 1..6.
+  const auto times = numbers_in(lines.at(head + 11));
+  ASSERT_EQ(times.size(), 2u) << lines[head + 11];
+  EXPECT_NEAR(times[0], 0.021, 1e-6);
+  EXPECT_NEAR(times[1], 0.042, 1e-6);
+}
+
+TEST(BilletSummaryTest, NoLiquidTableWithoutLiquidData) {
+  const auto dir = scratch_dir("summary_no_liquid");
+  write_run(dir / "run.h5", SyntheticRun{});
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  for (const auto& l : lines_of(dir / "summary.txt")) {
+    EXPECT_EQ(l.find("Liquid cells"), std::string::npos) << l;
+  }
+}
+
 }  // namespace
 }  // namespace mushy::results::testing

@@ -22,6 +22,33 @@ constexpr Grain kGrainsAtZero[kGrains] = {{0.0, 4e-3, 2.5e-3, 1.2e-3, 0.3},
                                           {-3e-3, 6.5e-3, 0.8e-3, 0.4e-3, 2.0},
                                           {3e-3, 6.5e-3, 0.8e-3, 0.4e-3, 0.0}};
 
+// Billet grains at 0 % reduction (m): x spreads by 1 / (1 - r), y closes towards kBilletMid.
+constexpr double kBilletAtZero[kBilletGrains][2] = {{-2e-3, 1e-3}, {2e-3, 1e-3}, {2e-3, 5e-3},
+                                                    {-2e-3, 5e-3}, {0.0, 3e-3},  {5e-3, 3e-3}};
+
+mushy::v1::Frame billet_frame(const SyntheticRun& s, int k) {
+  const double r = reduction(s, k);
+  mushy::v1::Frame f;
+  f.set_count(kBilletGrains);
+  for (int i = 0; i < kBilletGrains; ++i) {
+    f.add_position(kBilletAtZero[i][0] / (1 - r));
+    f.add_position(kBilletMid + (kBilletAtZero[i][1] - kBilletMid) * (1 - r));
+    f.add_angle(0.1 * i + 0.05 * k);  // discs turn too; |sin φ| means nothing for them
+    f.add_semi_axes(kBilletRadius);
+    f.add_semi_axes(kBilletRadius);
+  }
+  if (s.liquid_frames) {
+    auto* l = f.mutable_liquid();
+    for (int c = 0; c < kLiquidCells; ++c) {
+      for (uint32_t v : kCellVertices[c]) l->add_vertices(v);
+      l->add_pressure(cell_pressure(s, c, k));
+      l->add_solid_fraction(cell_solid_fraction(c, k));
+      l->add_status(kCellStatus[c]);
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 double grain_angle(int grain, int k) {
@@ -44,6 +71,15 @@ RunInfo run_info() {
 
 mushy::v1::InterfaceState interface(const SyntheticRun& s, int k) {
   const double r = reduction(s, k);
+  if (s.billet) {  // no capsule: the dies only
+    mushy::v1::InterfaceState st;
+    st.set_increment(k);
+    st.set_time(0.1 * k);
+    st.set_reduction(r);
+    st.set_upper_die(upper_die(s, k));
+    st.set_lower_die(lower_die(s, k));
+    return st;
+  }
   const double h = kHeight0 * (1 - r), w = kWidth0 / (1 - r);  // constant area
   mushy::v1::InterfaceState st;
   st.set_increment(k);
@@ -78,7 +114,22 @@ mushy::v1::DemReport report(const SyntheticRun& s, int k) {
   rep.set_alignment(alignment(s, k));
   rep.set_crop_loss(0.02 * k);
   rep.set_alignment_cropped(alignment(s, k) + 0.01);
-  for (double v : {-w / 2 + 1e-4, 1e-4, w / 2 - 1e-4, h - 1e-4}) rep.add_crop_rectangle(v);
+  if (!s.billet) {  // a billet has no cavity to crop
+    for (double v : {-w / 2 + 1e-4, 1e-4, w / 2 - 1e-4, h - 1e-4}) rep.add_crop_rectangle(v);
+  }
+  if (s.billet && k >= s.liquid_from) {
+    auto* l = rep.mutable_liquid();
+    l->set_cells(60 + 2 * k);
+    l->set_active(40 + k);
+    l->set_free_surface(10 + k);
+    l->set_liquid_volume(1e-9 * (1 - 0.02 * k));
+    l->set_billet_volume(billet_volume(k));
+    l->set_mean_pressure(1e5 * (k + 1));
+    l->set_max_pressure(3e5 * (k + 1));
+    l->set_rebuilds(k);
+    l->set_triangulation_time(0.001 * k);
+    l->set_pressure_time(0.002 * k);
+  }
   if (s.distribution_from_start || k > 1) {
     auto* d = rep.mutable_distribution();
     d->set_nx(kGrid);
@@ -119,6 +170,7 @@ mushy::v1::DemReport report(const SyntheticRun& s, int k) {
 }
 
 mushy::v1::Frame frame(const SyntheticRun& s, int k) {
+  if (s.billet) return billet_frame(s, k);
   const double r = reduction(s, k);
   mushy::v1::Frame f;
   f.set_count(kGrains);
@@ -140,7 +192,7 @@ mushy::v1::Frame frame(const SyntheticRun& s, int k) {
 
 mushy::v1::SetupReply fem_setup(const SyntheticRun& s) {
   mushy::v1::SetupReply reply;
-  *reply.mutable_interface() = interface(s, 0);
+  if (!s.billet) *reply.mutable_interface() = interface(s, 0);  // mode "none": empty
   return reply;
 }
 
@@ -167,7 +219,13 @@ IncrementTimes times(int k) {
 }
 
 void write_run(const std::filesystem::path& h5, const SyntheticRun& s, int last, bool complete) {
-  ResultsWriter w(h5, run_info());
+  RunInfo info = run_info();
+  if (s.billet) {
+    info.mode = "none";
+    info.fem_backend = "none";
+    info.dem_backend = "disc-2d";
+  }
+  ResultsWriter w(h5, info);
   w.write_setup(fem_setup(s), dem_setup(s));
   const int n = last < 0 ? s.increments : last;
   for (int k = 1; k <= n; ++k) {

@@ -2,6 +2,7 @@
 // can check what the file holds against the formulas here.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -17,6 +18,12 @@ struct SyntheticRun {
   bool interface_pressure = true;       // the DEM reports a mean interface pressure
   bool distribution_from_start = true;  // false: increment 1 has no distribution
   std::vector<int> frame_increments = {3, 6};
+  // A billet upset between two flat dies (mode "none"): empty FEM setup, InterfaceStates with
+  // the die positions only, kBilletGrains discs, liquid cells in the frames and DEM reports.
+  bool billet = false;
+  bool liquid_frames = true;    // billet: the frames carry liquid cells
+  int liquid_from = 1;          // billet: first increment whose DemReport has liquid
+  double pressure_offset = -1;  // billet: cell c has pressure 1e5 (k + 1) (c + offset)
 };
 
 inline constexpr double kWidth0 = 10e-3;  // m, the undeformed cavity
@@ -36,6 +43,34 @@ inline double grid_alignment(int k, int row, int col) {
 }
 inline double grid_count(int k, int row, int col) {
   return row * kGrid + col + k;
+}
+
+// The billet: discs of one radius at fixed points, squeezed about y = kBilletMid (upper die
+// kBilletMid + (1 - r) kBilletHalf, lower die kBilletMid - (1 - r) kBilletHalf). Five
+// cells: four around grain 4 (two interior, two free surface) and one exterior (1, 5, 2).
+inline constexpr int kBilletGrains = 6;
+inline constexpr double kBilletRadius = 0.5e-3;
+inline constexpr double kBilletMid = 3e-3, kBilletHalf = 3e-3;
+inline constexpr int kLiquidCells = 5;
+inline constexpr uint32_t kCellVertices[kLiquidCells][3] = {
+    {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}, {1, 5, 2}};
+inline constexpr uint32_t kCellStatus[kLiquidCells] = {0, 0, 1, 1, 3};
+inline constexpr double kExteriorPressure = 5e7;  // far off the scale if it were drawn
+
+inline double upper_die(const SyntheticRun& s, int k) {
+  return kBilletMid + (1 - reduction(s, k)) * kBilletHalf;
+}
+inline double lower_die(const SyntheticRun& s, int k) {
+  return kBilletMid - (1 - reduction(s, k)) * kBilletHalf;
+}
+inline double cell_pressure(const SyntheticRun& s, int cell, int k) {
+  return cell == 4 ? kExteriorPressure : 1e5 * (k + 1) * (cell + s.pressure_offset);
+}
+inline double cell_solid_fraction(int cell, int k) {
+  return 0.5 + 0.1 * cell + 0.001 * k;
+}
+inline double billet_volume(int k) {
+  return 4e-8 * (1 - 0.01 * k);
 }
 
 RunInfo run_info();

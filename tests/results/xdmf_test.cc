@@ -197,5 +197,76 @@ TEST_F(XdmfTest, EveryHdfReferenceIsRelativeAndMatchesTheDataset) {
   EXPECT_EQ(hdf_items, 3 * (1 + 7 + 1));
 }
 
+// The billet: no interface grid, a liquid grid of triangles over the grain centres.
+class BilletXdmfTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir("xdmf_billet");
+    run_.billet = true;
+    write_run(dir_ / "run.h5", run_);
+    write_xdmf(dir_ / "run.h5", dir_ / "run.xdmf");
+    std::ifstream in(dir_ / "run.xdmf");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    doc_ = parse_xml(ss.str());
+  }
+  std::filesystem::path dir_;
+  SyntheticRun run_;
+  std::unique_ptr<Element> doc_;
+};
+
+TEST_F(BilletXdmfTest, EachFrameHasGrainsAndLiquidCellsButNoInterface) {
+  const auto grids = doc_->find_all("Grid");
+  ASSERT_FALSE(grids.empty());
+  const Element* temporal = grids[0];
+  ASSERT_EQ(temporal->children.size(), 3u);
+  for (const auto& frame : temporal->children) {
+    std::map<std::string, const Element*> by_name;
+    for (const auto& c : frame->children) {
+      if (c->name == "Grid") by_name[c->attrs.at("Name")] = c.get();
+    }
+    EXPECT_EQ(by_name.count("interface"), 0u) << "no capsule, no interface polyline";
+    ASSERT_EQ(by_name.count("grains"), 1u);
+    ASSERT_EQ(by_name.count("liquid"), 1u);
+    const Element* liquid = by_name["liquid"];
+    const Element* topo = liquid->child("Topology");
+    EXPECT_EQ(topo->attrs.at("TopologyType"), "Triangle");
+    EXPECT_EQ(topo->attrs.at("NumberOfElements"), std::to_string(kLiquidCells));
+    EXPECT_EQ(topo->attrs.at("NodesPerElement"), "3");
+    const Element* conn = topo->child("DataItem");
+    EXPECT_EQ(conn->attrs.at("NumberType"), "UInt");
+    EXPECT_TRUE(trim(conn->text).ends_with("/liquid/cells")) << conn->text;
+    // The triangles' corners are the grain centres: the same geometry as the grains.
+    EXPECT_EQ(trim(liquid->child("Geometry")->child("DataItem")->text),
+              trim(by_name["grains"]->child("Geometry")->child("DataItem")->text));
+    std::map<std::string, const Element*> attributes;
+    for (const auto* a : liquid->find_all("Attribute")) attributes[a->attrs.at("Name")] = a;
+    for (const char* name : {"pressure", "solid_fraction", "status"}) {
+      ASSERT_EQ(attributes.count(name), 1u) << name;
+      EXPECT_EQ(attributes[name]->attrs.at("Center"), "Cell") << name;
+      EXPECT_EQ(parse_dims(attributes[name]->child("DataItem")->attrs.at("Dimensions")),
+                std::vector<hsize_t>{kLiquidCells})
+          << name;
+    }
+    EXPECT_EQ(attributes["status"]->child("DataItem")->attrs.at("NumberType"), "UChar");
+    EXPECT_EQ(attributes["status"]->child("DataItem")->attrs.at("Precision"), "1");
+  }
+}
+
+TEST_F(BilletXdmfTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
+  H5File f((dir_ / "run.h5").string());
+  int hdf_items = 0;
+  for (const auto* item : doc_->find_all("DataItem")) {
+    if (item->attrs.at("Format") != "HDF") continue;
+    ++hdf_items;
+    const std::string ref = trim(item->text);
+    const std::string path = ref.substr(ref.find(':') + 1);
+    ASSERT_TRUE(link_exists(f.id(), path)) << path;
+    EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
+  }
+  // Per frame: grains (position + 7 attributes), liquid (cells, position, 3 attributes).
+  EXPECT_EQ(hdf_items, 3 * (8 + 5));
+}
+
 }  // namespace
 }  // namespace mushy::results::testing

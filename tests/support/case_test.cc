@@ -4,11 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <regex>
 #include <string>
 #include <vector>
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "dem_service/engine/core/time_step.h"
+#include "dem_service/engine/liquid/cells/flow_laws.h"
 #include "support/random.h"
 
 namespace mushy::dem {
@@ -44,6 +45,12 @@ void validate(const EngineParams& p) {
   require(p.reynolds_limit > 0.0 && p.reynolds_limit < OseenDrag::singular_reynolds(),
           "liquid.reynolds_limit = " + fmt(p.reynolds_limit) + ": must be in (0, " +
               fmt(OseenDrag::singular_reynolds()) + "), where the Oseen denominator vanishes");
+  require((p.liquid != LiquidKind::kCells && p.liquid != LiquidKind::kCellsVolume) ||
+              p.shape == GrainShape::kDisc,
+          "liquid.model = cells / cells-volume needs grains.shape = disc (the liquid cells of "
+          "ellipses are not implemented yet)");
+  require(p.liquid != LiquidKind::kCellsVolume || p.bulk_modulus > 0.0,
+          "liquid.model = cells-volume needs a positive liquid.bulk_modulus");
   require(p.safety > 0.0 && p.safety <= 1.0, "time.safety must be in (0, 1]");
   require(!p.time_step || *p.time_step > 0.0, "time.time_step must be positive");
   require(p.mass_scaling >= 1.0, "time.mass_scaling must be >= 1");
@@ -67,6 +74,7 @@ struct Engine::StepTotals {
   std::uint64_t drag_hits = 0;
   GeometryCounters geometry;
   Timings timings;
+  double triangulation = 0.0;
 };
 
 Engine::Engine(const EngineParams& params)
@@ -141,10 +149,20 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
   }
   for (WallEntry& w : neighbours_.walls()) {
     const std::size_t g = w.grain;
-    const Contact2D c =
-        w.vertex ? Shape::vertex(p, g, wall_.node(w.feature))
-                 : Shape::segment(p, g, wall_.edge_start(w.feature), wall_.edge_end(w.feature),
-                                  wall_.inward_normal(w.feature));
+    Contact2D c;
+    Vec2 vw;
+    switch (w.kind) {
+      case WallKind::kEdge:
+        c = Shape::segment(p, g, wall_.edge_start(w.feature), wall_.edge_end(w.feature),
+                           wall_.inward_normal(w.feature));
+        break;
+      case WallKind::kVertex:
+        c = Shape::vertex(p, g, wall_.node(w.feature));
+        break;
+      case WallKind::kPlane:
+        c = Shape::line(p, g, dies_.point(w.feature), dies_.inward_normal(w.feature));
+        break;
+    }
     if (!c.touching) {
       w.touching = false;
       w.gamma = 0.0;
@@ -153,8 +171,17 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
     w.touching = true;
     const Vec2 r = c.point - Vec2{p.x[g], p.y[g]};
     const Vec2 vg = Vec2{p.vx[g], p.vy[g]} + perp(r) * p.omega[g];
-    const Vec2 vw =
-        w.vertex ? wall_.node_velocity(w.feature) : wall_.edge_velocity(w.feature, c.point);
+    switch (w.kind) {
+      case WallKind::kEdge:
+        vw = wall_.edge_velocity(w.feature, c.point);
+        break;
+      case WallKind::kVertex:
+        vw = wall_.node_velocity(w.feature);
+        break;
+      case WallKind::kPlane:
+        vw = dies_.velocity(w.feature);
+        break;
+    }
     const ContactLoad load =
         model.evaluate(c, {vg - vw, p.mass[g], params_.wall_friction, dt}, w.gamma);
     p.fx[g] += load.force.x;
@@ -198,15 +225,16 @@ template <class Shape, class Model>
 void Engine::step(const Model& model, double dt, StepTotals& t, bool check_overlap) {
   auto t0 = Clock::now();
   time_ += dt;
-  wall_.move_to(time_);
-  if (neighbours_.needs_rebuild(particles_, wall_)) {
-    neighbours_.build(particles_, wall_, params_.neighbour_skin * r_);
-    wall_.mark();
-  }
+  if (polygon_active_) wall_.move_to(time_);
+  dies_.move_to(time_);
+  const double wall_moved = std::max(polygon_active_ ? wall_.displacement_since_mark() : 0.0,
+                                     dies_.displacement_since_mark());
+  if (neighbours_.needs_rebuild(particles_, wall_moved)) rebuild_neighbours();
   particles_.clear_loads();
   t.timings.neighbour += seconds_since(t0);
   forces<Shape>(model, dt, t, check_overlap);
   if (params_.liquid == LiquidKind::kDrag) drag<Shape>(t);
+  if (cells_) liquid_cells(dt, t);
 
   // Symplectic Euler: velocities from the loads at the start of the step, then positions.
   t0 = Clock::now();
@@ -220,6 +248,40 @@ void Engine::step(const Model& model, double dt, StepTotals& t, bool check_overl
     p.angle[i] += p.omega[i] * dt;
   }
   t.timings.integrate += seconds_since(t0);
+}
+
+void Engine::rebuild_neighbours() {
+  neighbours_.build(particles_, polygon_active_ ? &wall_ : nullptr, dies_,
+                    params_.neighbour_skin * r_);
+  wall_.mark();
+  dies_.mark();
+}
+
+// Liquid cells [5.4–5.7]: the pressure of the Delaunay cells pushes each grain, the liquid
+// drags it [5.5] and resists its spin [5.6].
+void Engine::liquid_cells(double dt, StepTotals& t) {
+  const auto t0 = Clock::now();
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  centres_.resize(n);
+  velocities_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    centres_[i] = {p.x[i], p.y[i]};
+    velocities_[i] = {p.vx[i], p.vy[i]};
+  }
+  cells_->update(centres_, p.b, velocities_, dt);
+  const auto& loads = cells_->loads();
+  const auto& lp = cells_->parameters();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 f = loads.pressure_force[i] + loads.drag_force[i];
+    p.fx[i] += f.x;
+    p.fy[i] += f.y;
+    const double m = liquid::viscous_moment_2d(lp, p.b[i], p.omega[i]);
+    p.torque[i] += m;
+    t.dissipation -= dot(loads.drag_force[i], velocities_[i]) + m * p.omega[i];
+  }
+  t.triangulation += cells_->stats().triangulation_seconds;
+  t.timings.liquid += seconds_since(t0);
 }
 
 void Engine::check_finite(const char* where) const {
@@ -287,8 +349,7 @@ void Engine::place(const Particles& grains, const std::vector<Vec2>& cavity) {
   set_masses();
   choose_time_step();
   neighbours_ = NeighbourList{};
-  neighbours_.build(particles_, wall_, params_.neighbour_skin * r_);
-  wall_.mark();
+  rebuild_neighbours();
 }
 
 double Engine::residual_force() const {
@@ -446,8 +507,31 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
   p.a = full_a_;
   p.b = full_b_;
   for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
-  neighbours_.build(p, wall_, params_.neighbour_skin * r_);
-  wall_.mark();
+  if (params_.scene == Scene::kBillet) {
+    // The packing outline's sides go; the dies stay where its bottom and top were.
+    Vec2 lo, hi;
+    wall_.bounds(lo, hi);
+    dies_ = DiePlanes(lo.y, hi.y);
+    polygon_active_ = false;
+  }
+  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume) {
+    liquid::LiquidParameters lp;
+    lp.viscosity = params_.liquid_viscosity;
+    lp.density = params_.liquid_density;
+    lp.reynolds_limit = params_.reynolds_limit;
+    lp.min_angle_deg = params_.min_angle;
+    lp.max_angle_deg = params_.max_angle;
+    lp.free_surface = params_.alpha_shape_surface ? liquid::FreeSurfaceMethod::kAlphaShape
+                                                  : liquid::FreeSurfaceMethod::kDegenerateFloodFill;
+    lp.alpha_radius_factor = params_.alpha_radius_factor;
+    lp.atmospheric_pressure = params_.atmospheric_pressure;
+    lp.model = params_.liquid == LiquidKind::kCellsVolume ? liquid::PressureModel::kVolumeConstancy
+                                                          : liquid::PressureModel::kThesis;
+    lp.bulk_modulus = params_.bulk_modulus;
+    lp.thickness = params_.thickness;
+    cells_ = std::make_unique<liquid::LiquidCells2D>(lp);
+  }
+  rebuild_neighbours();
   const Measures m = measure();
   neighbours_.clear_history();
   time_ = 0.0;
@@ -469,13 +553,28 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
 
 IncrementStats Engine::advance(const std::vector<Vec2>& target, double duration,
                                const ProgressFn& progress) {
-  const auto t0 = Clock::now();
+  if (!polygon_active_)
+    throw std::invalid_argument("this scene has no interface polygon: the dies drive it");
   // The DEM clock may run faster than the FEM's (time scaling): the same interface motion in
   // a shorter time.
   const double span = duration / params_.time_scaling;
+  wall_.begin_motion(target, time_, span);
+  return run_motion(span, progress);
+}
+
+IncrementStats Engine::advance_dies(double lower, double upper, double duration,
+                                    const ProgressFn& progress) {
+  if (dies_.empty()) throw std::invalid_argument("this scene has no dies: the interface drives it");
+  if (!(upper > lower)) throw std::invalid_argument("the upper die must stay above the lower one");
+  const double span = duration / params_.time_scaling;
+  dies_.begin_motion(lower, upper, time_, span);
+  return run_motion(span, progress);
+}
+
+IncrementStats Engine::run_motion(double span, const ProgressFn& progress) {
+  const auto t0 = Clock::now();
   const auto steps = static_cast<std::uint64_t>(std::ceil(span / dt_ * (1.0 - 1e-12)));
   const double dt = span / static_cast<double>(std::max<std::uint64_t>(steps, 1));
-  wall_.begin_motion(target, time_, span);
   IncrementStats s;
   s.steps = steps;
   s.time_step = dt;
@@ -495,7 +594,8 @@ IncrementStats Engine::advance(const std::vector<Vec2>& target, double duration,
       }
     }
   });
-  wall_.end_motion();
+  if (polygon_active_) wall_.end_motion();
+  if (!dies_.empty()) dies_.end_motion();
   check_finite("at the end of an increment");
   s.max_overlap = t.max_overlap;
   s.mean_interface_force = steps ? wall_force_sum / static_cast<double>(steps) : 0.0;
@@ -503,6 +603,7 @@ IncrementStats Engine::advance(const std::vector<Vec2>& target, double duration,
   s.contact_evaluations = t.geometry.evaluations;
   s.drag_guard_hits = t.drag_hits;
   s.timings = t.timings;
+  s.triangulation_time = t.triangulation;
   s.timings.total = seconds_since(t0);
   return s;
 }
@@ -531,10 +632,19 @@ IncrementStats Engine::run(std::uint64_t n) {
   return s;
 }
 
+Engine::State Engine::save() const {
+  if (cells_)
+    throw std::invalid_argument(
+        "save/restore of the liquid-cell state is not implemented: a billet run with liquid "
+        "cells cannot be checkpointed yet");
+  return {particles_, neighbours_, wall_, dies_, time_};
+}
+
 void Engine::restore(const State& s) {
   particles_ = s.particles;
   neighbours_ = s.neighbours;
   wall_ = s.wall;
+  dies_ = s.dies;
   time_ = s.time;
 }
 
@@ -552,14 +662,22 @@ Contact2D Engine::pair_geometry(const PairEntry& e) const {
 
 Contact2D Engine::wall_geometry(const WallEntry& w) const {
   const Particles& p = particles_;
-  if (w.vertex)
-    return params_.shape == GrainShape::kEllipse
-               ? EllipseKernel::vertex(p, w.grain, wall_.node(w.feature))
-               : DiscKernel::vertex(p, w.grain, wall_.node(w.feature));
+  const bool ellipse = params_.shape == GrainShape::kEllipse;
+  switch (w.kind) {
+    case WallKind::kVertex:
+      return ellipse ? EllipseKernel::vertex(p, w.grain, wall_.node(w.feature))
+                     : DiscKernel::vertex(p, w.grain, wall_.node(w.feature));
+    case WallKind::kPlane: {
+      const Vec2 q = dies_.point(w.feature), n = dies_.inward_normal(w.feature);
+      return ellipse ? EllipseKernel::line(p, w.grain, q, n) : DiscKernel::line(p, w.grain, q, n);
+    }
+    case WallKind::kEdge:
+      break;
+  }
   const Vec2 a = wall_.edge_start(w.feature), b = wall_.edge_end(w.feature);
   const Vec2 n = wall_.inward_normal(w.feature);
-  return params_.shape == GrainShape::kEllipse ? EllipseKernel::segment(p, w.grain, a, b, n)
-                                               : DiscKernel::segment(p, w.grain, a, b, n);
+  return ellipse ? EllipseKernel::segment(p, w.grain, a, b, n)
+                 : DiscKernel::segment(p, w.grain, a, b, n);
 }
 
 double Engine::elastic_energy() const {
@@ -593,13 +711,28 @@ Measures Engine::measure() const {
   Measures m;
   const Particles& p = particles_;
   m.alignment = alignment(p);
-  m.cavity_area = wall_.area();
-  m.perimeter = wall_.perimeter();
   Vec2 lo, hi;
-  wall_.bounds(lo, hi);
+  if (polygon_active_) {
+    m.cavity_area = wall_.area();
+    m.perimeter = wall_.perimeter();
+    wall_.bounds(lo, hi);
+    m.crop = largest_inscribed_rectangle(wall_.nodes(), params_.crop_samples);
+    m.crop_loss = crop_loss(m.cavity_area, m.crop);
+  } else {
+    // A billet between dies: the magnet is what the grains and their liquid occupy.
+    lo = {p.size() ? p.x[0] : 0.0, dies_.lower()};
+    hi = {lo.x, dies_.upper()};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      lo.x = std::min(lo.x, p.x[i] - p.a[i]);
+      hi.x = std::max(hi.x, p.x[i] + p.a[i]);
+    }
+    m.cavity_area = cells_ && cells_->totals().billet_volume > 0.0 ? cells_->totals().billet_volume
+                                                                   : (hi.x - lo.x) * (hi.y - lo.y);
+    m.perimeter = 2.0 * (hi.x - lo.x);
+    m.crop = {lo, lo};
+    m.crop_loss = std::nan("");
+  }
   m.grid = alignment_grid(p, params_.grid_nx, params_.grid_ny, lo, hi);
-  m.crop = largest_inscribed_rectangle(wall_.nodes(), params_.crop_samples);
-  m.crop_loss = crop_loss(m.cavity_area, m.crop);
   double sum = 0.0, grain_area = 0.0;
   std::size_t inside = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -19,9 +19,11 @@
 #include "dem_service/engine/core/engine_params.h"
 #include "dem_service/engine/core/neighbour_list.h"
 #include "dem_service/engine/core/particles.h"
+#include "dem_service/engine/liquid/cells/liquid_cells_2d.h"
 #include "dem_service/engine/liquid/oseen_drag.h"
 #include "dem_service/engine/metrics/alignment.h"
 #include "dem_service/engine/metrics/crop.h"
+#include "dem_service/engine/walls/die_planes.h"
 #include "dem_service/engine/walls/wall_polygon.h"
 
 namespace mushy::dem {
@@ -63,6 +65,7 @@ struct IncrementStats {
   std::uint64_t contact_evaluations = 0;
   std::uint64_t drag_guard_hits = 0;
   Timings timings;
+  double triangulation_time = 0.0;  // s, liquid cells (part of timings.liquid)
 };
 
 struct Measures {
@@ -78,8 +81,8 @@ struct Measures {
   double max_overlap = 0.0;
   double solid_fraction = 0.0;
   double interface_force = 0.0;  // N, at this instant
-  double cavity_area = 0.0;
-  double perimeter = 0.0;
+  double cavity_area = 0.0;      // capsule: the interface's area; billet: the liquid cells' union
+  double perimeter = 0.0;        // length of the walls the grains press on (billet: both dies)
 };
 
 class Engine {
@@ -88,6 +91,7 @@ class Engine {
     Particles particles;
     NeighbourList neighbours;
     WallPolygon wall;
+    DiePlanes dies;
     double time = 0.0;
   };
 
@@ -96,9 +100,13 @@ class Engine {
   PackingResult pack(const std::vector<Vec2>& cavity, const ProgressFn& progress = {});
   IncrementStats advance(const std::vector<Vec2>& target, double duration,
                          const ProgressFn& progress = {});
+  // Billet scenes: the dies move linearly to (lower, upper) over `duration` seconds.
+  IncrementStats advance_dies(double lower, double upper, double duration,
+                              const ProgressFn& progress = {});
   Measures measure() const;
 
-  State save() const { return {particles_, neighbours_, wall_, time_}; }
+  // The liquid-cell state is not part of State yet: save() refuses when cells are in use.
+  State save() const;
   void restore(const State& s);
 
   // For tests and tools: place grains directly (shape fields and kinematics), then call
@@ -110,6 +118,10 @@ class Engine {
   const Particles& particles() const { return particles_; }
   Particles& particles() { return particles_; }
   const WallPolygon& wall() const { return wall_; }
+  const DiePlanes& dies() const { return dies_; }
+  bool has_polygon() const { return polygon_active_; }
+  // The liquid cells, when the liquid model has them (else null).
+  const liquid::LiquidCells2D* liquid_cells() const { return cells_.get(); }
   const EngineParams& params() const { return params_; }
   double time() const { return time_; }
   double time_step() const { return dt_; }
@@ -124,6 +136,9 @@ class Engine {
   void forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
   template <class Shape>
   void drag(StepTotals& totals);
+  void liquid_cells(double dt, StepTotals& totals);
+  IncrementStats run_motion(double span, const ProgressFn& progress);
+  void rebuild_neighbours();
   template <class Shape, class Model>
   void step(const Model& model, double dt, StepTotals& totals, bool check_overlap);
   template <class Shape>
@@ -151,6 +166,10 @@ class Engine {
   Particles particles_;
   NeighbourList neighbours_;
   WallPolygon wall_;
+  DiePlanes dies_;
+  bool polygon_active_ = true;  // the interface polygon is a wall (always but in billet strokes)
+  std::unique_ptr<liquid::LiquidCells2D> cells_;
+  std::vector<Vec2> centres_, velocities_;  // buffers for the liquid cells
   std::vector<double> full_a_, full_b_;
   double time_ = 0.0;
   double dt_ = 0.0, dt_critical_ = 0.0;

@@ -11,11 +11,15 @@
 namespace mushy::dem {
 
 enum class GrainShape { kEllipse, kDisc };
-enum class LiquidKind { kNone, kDrag };
+enum class LiquidKind { kNone, kDrag, kCells, kCellsVolume };
+// capsule: the grains are inside the FEM interface polygon; billet: after packing in the given
+// outline, only two flat dies hold them (the sides are free).
+enum class Scene { kCapsule, kBillet };
 enum class PackingMethod { kGrowRelax, kRandomRelax };
 
 struct EngineParams {
   std::uint64_t seed = 1;
+  Scene scene = Scene::kCapsule;
 
   GrainShape shape = GrainShape::kEllipse;
   std::uint32_t count = 0;
@@ -36,6 +40,13 @@ struct EngineParams {
   double liquid_density = 0.0;
   double liquid_viscosity = 0.0;
   double reynolds_limit = 1.0;
+  // Liquid cells (kCells, kCellsVolume), models.md section 6.
+  double bulk_modulus = 0.0;         // Pa, kCellsVolume
+  double min_angle = 10.0;           // degrees
+  double max_angle = 170.0;          // degrees
+  bool alpha_shape_surface = false;  // free surface by alpha shape instead of flood fill
+  double alpha_radius_factor = 2.0;
+  double atmospheric_pressure = 0.0;  // Pa gauge
 
   double safety = 0.5;
   std::optional<double> time_step;  // s; must not exceed the critical step

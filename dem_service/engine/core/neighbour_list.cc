@@ -10,7 +10,8 @@ std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (static_cast<std::uint64_t>(i) << 32) | j;
 }
 std::uint64_t wall_key(const WallEntry& w) {
-  return (static_cast<std::uint64_t>(w.grain) << 32) | (w.vertex ? 0x80000000u : 0u) | w.feature;
+  return (static_cast<std::uint64_t>(w.grain) << 32) | (static_cast<std::uint64_t>(w.kind) << 30) |
+         w.feature;
 }
 
 double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
@@ -24,10 +25,10 @@ double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
 
 void NeighbourList::clear_history() {
   for (auto& e : pairs_) e = PairEntry{e.i, e.j};
-  for (auto& w : walls_) w = WallEntry{w.grain, w.feature, w.vertex};
+  for (auto& w : walls_) w = WallEntry{w.grain, w.feature, w.kind};
 }
 
-bool NeighbourList::needs_rebuild(const Particles& p, const WallPolygon& wall) const {
+bool NeighbourList::needs_rebuild(const Particles& p, double wall_displacement) const {
   if (x0_.size() != p.size()) return true;
   double d2 = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -35,10 +36,11 @@ bool NeighbourList::needs_rebuild(const Particles& p, const WallPolygon& wall) c
     d2 = std::max(d2, dx * dx + dy * dy);
   }
   const double d = std::sqrt(d2);
-  return 2.0 * d > skin_ || d + wall.displacement_since_mark() > skin_;
+  return 2.0 * d > skin_ || d + wall_displacement > skin_;
 }
 
-void NeighbourList::build(const Particles& p, const WallPolygon& wall, double skin) {
+void NeighbourList::build(const Particles& p, const WallPolygon* wall, const DiePlanes& dies,
+                          double skin) {
   skin_ = skin;
   ++builds_;
   const std::size_t n = p.size();
@@ -114,23 +116,26 @@ void NeighbourList::build(const Particles& p, const WallPolygon& wall, double sk
   for (const auto& w : walls_)
     if (w.touching) old_walls.emplace(wall_key(w), &w);
   std::vector<WallEntry> walls;
-  const std::size_t m = wall.size();
+  const std::size_t m = wall ? wall->size() : 0;
   std::vector<std::uint32_t> reflex;
   for (std::size_t v = 0; v < m; ++v)
-    if (wall.reflex(v)) reflex.push_back(static_cast<std::uint32_t>(v));
+    if (wall->reflex(v)) reflex.push_back(static_cast<std::uint32_t>(v));
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 c{p.x[i], p.y[i]};
     const double reach = p.a[i] + skin;
-    auto add = [&](std::uint32_t feature, bool vertex) {
-      WallEntry w{static_cast<std::uint32_t>(i), feature, vertex};
+    auto add = [&](std::uint32_t feature, WallKind kind) {
+      WallEntry w{static_cast<std::uint32_t>(i), feature, kind};
       if (auto it = old_walls.find(wall_key(w)); it != old_walls.end()) w = *it->second;
       walls.push_back(w);
     };
     for (std::size_t e = 0; e < m; ++e)
-      if (distance_to_segment(c, wall.edge_start(e), wall.edge_end(e)) < reach)
-        add(static_cast<std::uint32_t>(e), false);
+      if (distance_to_segment(c, wall->edge_start(e), wall->edge_end(e)) < reach)
+        add(static_cast<std::uint32_t>(e), WallKind::kEdge);
     for (const auto v : reflex)
-      if (norm(wall.node(v) - c) < reach) add(v, true);
+      if (norm(wall->node(v) - c) < reach) add(v, WallKind::kVertex);
+    for (std::size_t k = 0; k < dies.size(); ++k)
+      if (dot(c - dies.point(k), dies.inward_normal(k)) < reach)
+        add(static_cast<std::uint32_t>(k), WallKind::kPlane);
   }
   walls_.swap(walls);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dem_service/engine/core/particles.h"
+#include "dem_service/engine/walls/die_planes.h"
 #include "dem_service/engine/walls/wall_polygon.h"
 
 namespace mushy::dem {
@@ -19,10 +20,12 @@ struct PairEntry {
   bool touching = false;
 };
 
+enum class WallKind : std::uint8_t { kEdge, kVertex, kPlane };
+
 struct WallEntry {
   std::uint32_t grain = 0;
-  std::uint32_t feature = 0;  // edge index, or node index when `vertex`
-  bool vertex = false;
+  std::uint32_t feature = 0;  // edge index, node index (kVertex) or die index (kPlane)
+  WallKind kind = WallKind::kEdge;
   double gamma = 0.0;
   bool touching = false;
 };
@@ -30,9 +33,11 @@ struct WallEntry {
 class NeighbourList {
  public:
   // skin: absolute distance (m) added to the bounding radii.
-  void build(const Particles& p, const WallPolygon& wall, double skin);
-  // True once some grain has moved, or the wall has moved, by more than half the skin.
-  bool needs_rebuild(const Particles& p, const WallPolygon& wall) const;
+  // wall: the interface polygon, or null when there is none (a billet between dies).
+  void build(const Particles& p, const WallPolygon* wall, const DiePlanes& dies, double skin);
+  // True once some grain has moved by more than half the skin, or a grain and a wall together
+  // by more than the whole skin. wall_displacement: the walls' largest move since the build.
+  bool needs_rebuild(const Particles& p, double wall_displacement) const;
   // Forget every contact (history and warm starts): used after packing.
   void clear_history();
 

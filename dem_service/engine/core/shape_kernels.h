@@ -66,6 +66,9 @@ struct EllipseKernel {
   static Contact2D vertex(const Particles& p, std::size_t i, Vec2 v) {
     return contact_vertex(body(p, i), v);
   }
+  static Contact2D line(const Particles& p, std::size_t i, Vec2 point, Vec2 n) {
+    return contact_line(body(p, i), point, n);
+  }
   static double width_across(const Particles& p, std::size_t i, Vec2 dir) {
     return projected_length(body(p, i), dir);
   }
@@ -87,6 +90,9 @@ struct DiscKernel {
   }
   static Contact2D vertex(const Particles& p, std::size_t i, Vec2 v) {
     return contact_disc_vertex(body(p, i), v);
+  }
+  static Contact2D line(const Particles& p, std::size_t i, Vec2 point, Vec2 n) {
+    return contact_disc_line(body(p, i), point, n);
   }
   static double width_across(const Particles& p, std::size_t i, Vec2) { return 2.0 * p.b[i]; }
 };

@@ -250,6 +250,16 @@ void write_uint32(hid_t loc, const std::string& name, const std::vector<hsize_t>
         "write " + name);
 }
 
+void write_uint8(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
+                 const uint8_t* data) {
+  Handle space = simple_space(dims);
+  Handle ds(H5Dcreate2(loc, name.c_str(), H5T_STD_U8LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                       H5P_DEFAULT),
+            H5Dclose, "create dataset " + name);
+  if (product(dims) == 0) return;
+  check(H5Dwrite(ds.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+}
+
 std::string read_string(hid_t loc, const std::string& name) {
   Handle ds = open_dataset(loc, name);
   Handle type(H5Dget_type(ds.get()), H5Tclose, "type of " + name);

@@ -62,6 +62,8 @@ void write_doubles(hid_t loc, const std::string& name, const std::vector<hsize_t
                    const double* data);
 void write_uint32(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
                   const uint32_t* data);
+void write_uint8(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
+                 const uint8_t* data);
 std::string read_string(hid_t loc, const std::string& name);
 std::vector<std::string> read_strings(hid_t loc, const std::string& name);
 std::vector<hsize_t> dataset_dims(hid_t loc, const std::string& name);

@@ -23,6 +23,12 @@ struct MetricRow {
   double wall_fem = kNaN, wall_dem = kNaN, wall_transport = kNaN, wall_total = kNaN;
   double dem_time_neighbour = kNaN, dem_time_contact = kNaN, dem_time_liquid = kNaN;
   double dem_time_integrate = kNaN, dem_time_total = kNaN;
+  double dem_time = kNaN;
+  // DemReport.liquid (liquid-cell models only).
+  double liquid_cells = kNaN, liquid_active_cells = kNaN, liquid_free_surface_cells = kNaN;
+  double liquid_volume = kNaN, billet_volume = kNaN;
+  double liquid_mean_pressure = kNaN, liquid_max_pressure = kNaN, liquid_rebuilds = kNaN;
+  double dem_time_triangulation = kNaN, dem_time_pressure = kNaN;
 };
 
 struct MetricColumn {
@@ -70,6 +76,17 @@ inline constexpr std::array kMetricColumns = {
     MetricColumn{"dem_time_liquid", "s", &MetricRow::dem_time_liquid},
     MetricColumn{"dem_time_integrate", "s", &MetricRow::dem_time_integrate},
     MetricColumn{"dem_time_total", "s", &MetricRow::dem_time_total},
+    MetricColumn{"dem_time", "s", &MetricRow::dem_time},
+    MetricColumn{"liquid_cells", "1", &MetricRow::liquid_cells},
+    MetricColumn{"liquid_active_cells", "1", &MetricRow::liquid_active_cells},
+    MetricColumn{"liquid_free_surface_cells", "1", &MetricRow::liquid_free_surface_cells},
+    MetricColumn{"liquid_volume", "m^3", &MetricRow::liquid_volume},
+    MetricColumn{"billet_volume", "m^3", &MetricRow::billet_volume},
+    MetricColumn{"liquid_mean_pressure", "Pa", &MetricRow::liquid_mean_pressure},
+    MetricColumn{"liquid_max_pressure", "Pa", &MetricRow::liquid_max_pressure},
+    MetricColumn{"liquid_rebuilds", "1", &MetricRow::liquid_rebuilds},
+    MetricColumn{"dem_time_triangulation", "s", &MetricRow::dem_time_triangulation},
+    MetricColumn{"dem_time_pressure", "s", &MetricRow::dem_time_pressure},
     MetricColumn{"increment", "1", &MetricRow::increment},
 };
 

@@ -84,7 +84,42 @@ FrameData ResultsFile::frame(const std::string& name) const {
     throw std::runtime_error(path_.string() + ": /frames/" + name +
                              " has datasets of inconsistent lengths");
   }
+  f.upper_die = has_attribute(g.get(), "upper_die") ? read_double_attribute(g.get(), "upper_die")
+                                                    : std::nan("");
+  f.lower_die = has_attribute(g.get(), "lower_die") ? read_double_attribute(g.get(), "lower_die")
+                                                    : std::nan("");
+  if (exists(g.get(), "liquid/cells")) {
+    Handle l = open_group(g.get(), "liquid");
+    const auto cells = read_doubles(l.get(), "cells");
+    const auto status = read_doubles(l.get(), "status");
+    f.liquid_pressure = read_doubles(l.get(), "pressure");
+    f.liquid_solid_fraction = read_doubles(l.get(), "solid_fraction");
+    const size_t m = status.size();
+    if (cells.size() != 3 * m || f.liquid_pressure.size() != m ||
+        f.liquid_solid_fraction.size() != m) {
+      throw std::runtime_error(path_.string() + ": /frames/" + name +
+                               "/liquid has datasets of inconsistent lengths");
+    }
+    for (double v : cells) {
+      if (!(v >= 0 && v < static_cast<double>(f.count))) {
+        throw std::runtime_error(path_.string() + ": /frames/" + name +
+                                 "/liquid/cells names a grain outside 0.." +
+                                 std::to_string(f.count));
+      }
+      f.liquid_cells.push_back(static_cast<uint32_t>(v));
+    }
+    for (double v : status) f.liquid_status.push_back(static_cast<uint32_t>(v));
+  }
   return f;
+}
+
+bool FrameData::all_discs() const {
+  if (count == 0) return false;
+  for (size_t i = 0; i < count; ++i) {
+    const double a = semi_axes[2 * i], b = semi_axes[2 * i + 1];
+    if (!(std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)))) return false;
+  }
+  return true;
 }
 
 std::optional<Distribution> ResultsFile::final_distribution() const {
@@ -131,6 +166,15 @@ std::optional<std::array<double, 4>> ResultsFile::crop_rectangle(uint64_t increm
     return std::nullopt;
   }
   return std::nullopt;
+}
+
+std::vector<double> billet_volume_ratio(const ResultsFile& f) {
+  auto v = f.metric("billet_volume");
+  const auto first =
+      std::find_if(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; });
+  const double v0 = first == v.end() ? std::nan("") : *first;
+  for (double& x : v) x /= v0;
+  return v;
 }
 
 }  // namespace mushy::results::internal

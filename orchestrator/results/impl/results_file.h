@@ -19,7 +19,16 @@ struct FrameData {
   size_t count = 0;
   std::vector<double> position, angle, semi_axes, sin_phi;  // [n,2], [n], [n,2], [n]
   std::vector<double> interface;                            // [m,2]
+  double upper_die = 0, lower_die = 0;  // m; NaN when not recorded (no dies, older files)
+  // Liquid cells (empty without): three grain indices per cell, pressure (Pa), solid fraction,
+  // status 0 interior, 1 free surface, 2 hole, 3 exterior.
+  std::vector<uint32_t> liquid_cells;
+  std::vector<double> liquid_pressure, liquid_solid_fraction;
+  std::vector<uint32_t> liquid_status;
   size_t interface_nodes() const { return interface.size() / 2; }
+  size_t liquid_count() const { return liquid_status.size(); }
+  // Every grain is a disc (a == b): |sin φ| means nothing then.
+  bool all_discs() const;
 };
 
 struct Distribution {
@@ -57,5 +66,9 @@ class ResultsFile {
   Handle file_;
   size_t rows_ = 0;
 };
+
+// /metrics/billet_volume divided by its first finite positive value (NaN where absent); all NaN
+// when no row has one. Shared by the volume plot and the summary.
+std::vector<double> billet_volume_ratio(const ResultsFile& f);
 
 }  // namespace mushy::results::internal

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 
 namespace mushy::results::internal {
@@ -11,13 +12,19 @@ namespace {
 constexpr double kMm = 1e3;  // plot units per metre
 constexpr PlotCanvas::Margins kMargins{80, 140, 60, 75};
 
-void colour_bar(PlotCanvas& c) {
+bool is_active(uint32_t status) {
+  return status <= 1;  // 0 interior, 1 free surface
+}
+
+// A vertical bar of `map` over [lo, hi] (displayed units) right of the axes, with ticks.
+void colour_bar(PlotCanvas& c, const std::function<Rgb(double)>& map, double lo, double hi,
+                const std::string& label) {
   cairo_t* cr = c.cr();
   const double x0 = c.right() + 30, w = 22, y0 = c.top(), y1 = c.bottom();
   const int steps = 200;
   for (int i = 0; i < steps; ++i) {
     const double t0 = static_cast<double>(i) / steps, t1 = static_cast<double>(i + 1) / steps;
-    set_colour(cr, viridis(0.5 * (t0 + t1)));
+    set_colour(cr, map(0.5 * (t0 + t1)));
     // Overlap by half a pixel so no white seams show between the strips.
     cairo_rectangle(cr, x0, y1 - t1 * (y1 - y0) - 0.5, w, (t1 - t0) * (y1 - y0) + 1.0);
     cairo_fill(cr);
@@ -26,17 +33,57 @@ void colour_bar(PlotCanvas& c) {
   cairo_set_line_width(cr, 1);
   cairo_rectangle(cr, x0, y0, w, y1 - y0);
   cairo_stroke(cr);
-  for (int i = 0; i <= 5; ++i) {
-    const double t = 0.2 * i, y = y1 - t * (y1 - y0);
+  const auto ticks = nice_ticks(lo, hi, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : std::max(hi - lo, 1e-12);
+  for (double v : ticks) {
+    const double t = (v - lo) / (hi - lo), y = y1 - t * (y1 - y0);
     cairo_move_to(cr, x0 + w, y);
     cairo_line_to(cr, x0 + w + 5, y);
     cairo_stroke(cr);
-    c.text(x0 + w + 9, y + 4.5, tick_label(t, 0.2), 13, PlotCanvas::Align::kLeft);
+    c.text(x0 + w + 9, y + 4.5, tick_label(v, step), 13, PlotCanvas::Align::kLeft);
   }
-  c.text(x0 + 0.5 * w, y0 - 10, "|sin \u03c6|", 14, PlotCanvas::Align::kCenter);
+  c.text(x0 + 0.5 * w, y0 - 10, label, 14, PlotCanvas::Align::kCenter);
+}
+
+bool dies_drawn(const FrameData& f) {
+  return f.interface_nodes() < 2 && std::isfinite(f.upper_die) && std::isfinite(f.lower_die);
 }
 
 }  // namespace
+
+Rgb PressureScale::colour(double pressure) const {
+  const double t = (pressure - lo) / (hi - lo);
+  return diverging ? cool_warm(t) : viridis(t);
+}
+
+std::optional<PressureScale> pressure_scale(const FrameData& f) {
+  std::vector<double> p;
+  bool any_active = false;
+  for (size_t i = 0; i < f.liquid_count(); ++i) {
+    if (!is_active(f.liquid_status[i])) continue;
+    any_active = true;
+    if (std::isfinite(f.liquid_pressure[i])) p.push_back(f.liquid_pressure[i]);
+  }
+  if (!any_active) return std::nullopt;
+  PressureScale s;
+  const auto [lo_it, hi_it] = std::minmax_element(p.begin(), p.end());
+  const double lo = p.empty() ? 0.0 : *lo_it, hi = p.empty() ? 0.0 : *hi_it;
+  if (lo < 0 && hi > 0) {
+    s.diverging = true;
+    const double m = std::max(-lo, hi);
+    s.lo = -m;
+    s.hi = m;
+  } else {
+    const Range r = data_range(p, 0.0);  // widens a constant pressure to a small range
+    s.lo = r.lo;
+    s.hi = r.hi;
+  }
+  if (std::max(std::abs(lo), std::abs(hi)) < 1e5) {  // below 0.1 MPa: kPa reads better
+    s.unit = 1e3;
+    s.unit_name = "kPa";
+  }
+  return s;
+}
 
 PlotCanvas snapshot_canvas(const FrameData& f) {
   std::vector<double> xs, ys;
@@ -50,6 +97,7 @@ PlotCanvas snapshot_canvas(const FrameData& f) {
     xs.insert(xs.end(), {x - a, x + a});
     ys.insert(ys.end(), {y - a, y + a});
   }
+  if (dies_drawn(f)) ys.insert(ys.end(), {kMm * f.upper_die, kMm * f.lower_die});
   PlotCanvas c(kPlotWidth, kPlotHeight, kMargins);
   c.set_range_equal_aspect(data_range(xs, 0.04), data_range(ys, 0.04));
   return c;
@@ -60,8 +108,30 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
   cairo_t* cr = c.cr();
   // Pixels per plot unit, equal on both axes.
   const double s = (c.right() - c.left()) / (c.x_range().hi - c.x_range().lo);
-  double sum = 0;
+  const auto scale = pressure_scale(f);
+  const bool discs = f.all_discs();
   c.clip_to_area();
+
+  // Active liquid cells under the grains; each stroked in its own colour so no seams show.
+  size_t active = 0;
+  if (scale) {
+    for (size_t i = 0; i < f.liquid_count(); ++i) {
+      if (!is_active(f.liquid_status[i])) continue;
+      ++active;
+      cairo_new_path(cr);
+      for (int v = 0; v < 3; ++v) {
+        const uint32_t g = f.liquid_cells[3 * i + static_cast<size_t>(v)];
+        cairo_line_to(cr, c.px(kMm * f.position[2 * g]), c.py(kMm * f.position[2 * g + 1]));
+      }
+      cairo_close_path(cr);
+      set_colour(cr, scale->colour(f.liquid_pressure[i]));
+      cairo_fill_preserve(cr);
+      cairo_set_line_width(cr, 0.8);
+      cairo_stroke(cr);
+    }
+  }
+
+  double sum = 0;
   for (size_t i = 0; i < f.count; ++i) {
     const double x = kMm * f.position[2 * i], y = kMm * f.position[2 * i + 1];
     const double a = kMm * f.semi_axes[2 * i], b = kMm * f.semi_axes[2 * i + 1];
@@ -74,10 +144,10 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
     cairo_new_path(cr);
     cairo_arc(cr, 0, 0, 1, 0, 2 * std::numbers::pi);
     cairo_restore(cr);  // stroke in pixel space so the outline width does not scale
-    set_colour(cr, viridis(f.sin_phi[i]));
+    set_colour(cr, scale || discs ? kGrainNeutral : viridis(f.sin_phi[i]));
     cairo_fill_preserve(cr);
-    cairo_set_source_rgba(cr, 0, 0, 0, 0.45);
-    cairo_set_line_width(cr, 0.6);
+    cairo_set_source_rgba(cr, 0, 0, 0, scale || discs ? 0.7 : 0.45);
+    cairo_set_line_width(cr, scale || discs ? 0.8 : 0.6);
     cairo_stroke(cr);
   }
   if (f.interface_nodes() > 1) {
@@ -89,6 +159,16 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
     set_colour(cr, {0, 0, 0});
     set_dashed(cr, false);
     cairo_set_line_width(cr, 1.8);
+    cairo_stroke(cr);
+  } else if (dies_drawn(f)) {
+    // No capsule: the flat dies, as lines across the whole plot.
+    set_colour(cr, {0, 0, 0});
+    set_dashed(cr, false);
+    cairo_set_line_width(cr, 2.0);
+    for (double y : {f.upper_die, f.lower_die}) {
+      cairo_move_to(cr, c.left(), c.py(kMm * y));
+      cairo_line_to(cr, c.right(), c.py(kMm * y));
+    }
     cairo_stroke(cr);
   }
   if (crop) {
@@ -103,12 +183,26 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
   }
   c.reset_clip();
 
-  char title[128];
-  const double alignment = f.count > 0 ? sum / static_cast<double>(f.count) : std::nan("");
-  std::snprintf(title, sizeof title, "Grains at %.1f %% reduction: A = %.3f (%zu grains)",
-                100.0 * f.reduction, alignment, f.count);
+  char title[160];
+  const std::string liquid =
+      scale ? ", " + std::to_string(active) + " liquid cells" : std::string();
+  if (discs) {
+    std::snprintf(title, sizeof title, "Discs at %.1f %% reduction (%zu grains%s)",
+                  100.0 * f.reduction, f.count, liquid.c_str());
+  } else {
+    const double alignment = f.count > 0 ? sum / static_cast<double>(f.count) : std::nan("");
+    std::snprintf(title, sizeof title, "Grains at %.1f %% reduction: A = %.3f (%zu grains%s)",
+                  100.0 * f.reduction, alignment, f.count, liquid.c_str());
+  }
   c.draw_axes(title, "x (mm)", "y (mm)", false);
-  colour_bar(c);
+  if (scale) {
+    const PressureScale p = *scale;
+    colour_bar(
+        c, [&p](double t) { return p.diverging ? cool_warm(t) : viridis(t); }, p.lo / p.unit,
+        p.hi / p.unit, "p (" + p.unit_name + ")");
+  } else if (!discs) {
+    colour_bar(c, viridis, 0.0, 1.0, "|sin \u03c6|");
+  }
 }
 
 }  // namespace mushy::results::internal

@@ -1,4 +1,4 @@
-#include "orchestrator/one_way_run.h"
+#include "orchestrator/stroke_run.h"
 
 #include <chrono>
 #include <cmath>
@@ -27,12 +27,12 @@ std::string percent(double f) {
 
 }  // namespace
 
-OneWayRun::OneWayRun(const Case& c, RunSettings settings)
+StrokeRun::StrokeRun(const Case& c, RunSettings settings)
     : case_(c), settings_(std::move(settings)), progress_(settings_.progress) {
   dir_ = settings_.output_dir / settings_.name;
 }
 
-bool OneWayRun::wants_frame(std::uint32_t k) const {
+bool StrokeRun::wants_frame(std::uint32_t k) const {
   const auto n = settings_.increments;
   for (const double f : settings_.frames_at) {
     if (f <= 0.0) continue;  // the packed state is frame 0
@@ -43,17 +43,38 @@ bool OneWayRun::wants_frame(std::uint32_t k) const {
   return false;
 }
 
-void OneWayRun::start_services() {
+v1::InterfaceState StrokeRun::rigid_dies(std::uint32_t k) const {
+  const double w = case_.quantity("geometry.magnet_width");
+  const double h0 = case_.quantity("geometry.magnet_height");
+  const double r = settings_.final_reduction * k / settings_.increments;
+  v1::InterfaceState s;
+  s.set_increment(k);
+  s.set_reduction(r);
+  s.set_time(r * h0 / case_.quantity("stroke.die_speed"));
+  s.set_lower_die(0.0);
+  s.set_upper_die(h0 * (1.0 - r));
+  s.set_dimension_nodes(2);
+  s.set_mesh_quality(1.0);
+  if (k == 0)  // the outline the grains are packed in
+    for (double v : {-w / 2, 0.0, w / 2, 0.0, w / 2, h0, -w / 2, h0}) s.add_coords(v);
+  return s;
+}
+
+void StrokeRun::start_services() {
   const auto exe_dir = executable_dir();
-  const std::string backend = case_.string("fem.backend");
-  stage_ = "starting fem_service";
-  fem_ = std::make_unique<ServiceHandle>("fem_service", v1::ROLE_FEM, settings_.fem,
-                                         (exe_dir / ("fem_" + backend)).string(),
-                                         dir_ / "fem_service.log", settings_.transport);
-  if (fem_->hello().backend() != backend)
-    throw std::runtime_error("fem_service runs backend '" + fem_->hello().backend() +
-                             "' but the case asks for fem.backend = '" + backend + "'");
-  progress_.message("  " + fem_->describe());
+  if (with_fem()) {
+    const std::string backend = case_.string("fem.backend");
+    stage_ = "starting fem_service";
+    fem_ = std::make_unique<ServiceHandle>("fem_service", v1::ROLE_FEM, settings_.fem,
+                                           (exe_dir / ("fem_" + backend)).string(),
+                                           dir_ / "fem_service.log", settings_.transport);
+    if (fem_->hello().backend() != backend)
+      throw std::runtime_error("fem_service runs backend '" + fem_->hello().backend() +
+                               "' but the case asks for fem.backend = '" + backend + "'");
+    progress_.message("  " + fem_->describe());
+  } else {
+    progress_.message("  no FEM (run.mode = none): a billet between flat dies");
+  }
   stage_ = "starting dem_service";
   dem_ = std::make_unique<ServiceHandle>("dem_service", v1::ROLE_DEM, settings_.dem,
                                          (exe_dir / "dem_service").string(),
@@ -62,8 +83,8 @@ void OneWayRun::start_services() {
 
   results::RunInfo info;
   info.run_name = settings_.name;
-  info.mode = "one-way";
-  info.fem_backend = fem_->hello().backend();
+  info.mode = case_.string("run.mode");
+  info.fem_backend = fem_ ? fem_->hello().backend() : "none";
   info.dem_backend = dem_->hello().backend();
   info.case_text = case_.text();
   info.resolved_case = case_.resolved_toml();
@@ -73,17 +94,26 @@ void OneWayRun::start_services() {
   writer_ = std::make_unique<results::ResultsWriter>(dir_ / "results.h5", info);
 }
 
-void OneWayRun::set_up() {
-  stage_ = "fem_setup";
-  v1::Envelope fem_req;
-  *fem_req.mutable_fem_setup() = make_fem_setup(case_);
-  const v1::Envelope fem_reply =
-      fem_->client().request_expecting(fem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes);
+void StrokeRun::set_up() {
+  v1::Envelope fem_reply;
+  if (fem_) {
+    stage_ = "fem_setup";
+    v1::Envelope fem_req;
+    *fem_req.mutable_fem_setup() = make_fem_setup(case_);
+    fem_reply = fem_->client().request_expecting(fem_req, v1::Envelope::kSetupReply,
+                                                 wire::Idempotent::kYes);
+  } else {
+    // No capsule: the dies' starting positions stand for the interface at 0 %.
+    v1::InterfaceState dies = rigid_dies(0);
+    dies.clear_coords();
+    *fem_reply.mutable_setup_reply()->mutable_interface() = dies;
+  }
 
   stage_ = "dem_setup (packing the grains)";
   v1::Envelope dem_req;
   *dem_req.mutable_dem_setup() = make_dem_setup(case_);
-  *dem_req.mutable_dem_setup()->mutable_initial_interface() = fem_reply.setup_reply().interface();
+  *dem_req.mutable_dem_setup()->mutable_initial_interface() =
+      fem_ ? fem_reply.setup_reply().interface() : rigid_dies(0);
   const auto t0 = Clock::now();
   const v1::Envelope dem_reply = dem_->client().request_expecting(
       dem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes, [&](const v1::Heartbeat& h) {
@@ -104,16 +134,21 @@ void OneWayRun::set_up() {
   set_up_ = true;
 }
 
-void OneWayRun::stroke() {
+void StrokeRun::stroke() {
   const std::uint32_t n = settings_.increments;
   for (std::uint32_t k = 1; k <= n; ++k) {
     increment_ = k;
     const auto t0 = Clock::now();
-    stage_ = "fem_advance";
-    v1::Envelope fem_req;
-    fem_req.mutable_fem_advance()->set_increment(k);
-    const v1::Envelope iface = fem_->client().request_expecting(
-        fem_req, v1::Envelope::kInterfaceState, wire::Idempotent::kYes);
+    v1::Envelope iface;
+    if (fem_) {
+      stage_ = "fem_advance";
+      v1::Envelope fem_req;
+      fem_req.mutable_fem_advance()->set_increment(k);
+      iface = fem_->client().request_expecting(fem_req, v1::Envelope::kInterfaceState,
+                                               wire::Idempotent::kYes);
+    } else {
+      *iface.mutable_interface_state() = rigid_dies(k);
+    }
     const double fem_time = since(t0);
 
     stage_ = "dem_advance";
@@ -153,7 +188,7 @@ void OneWayRun::stroke() {
   }
 }
 
-void OneWayRun::finish(const std::string& status) {
+void StrokeRun::finish(const std::string& status) {
   if (writer_) writer_->set_status(status);
   if (fem_) fem_->stop();
   if (dem_) dem_->stop();
@@ -169,9 +204,10 @@ void OneWayRun::finish(const std::string& status) {
   }
 }
 
-int OneWayRun::run() {
+int StrokeRun::run() {
   std::filesystem::create_directories(dir_);
-  progress_.message("mushy: running " + case_.source() + " one-way into " + dir_.string());
+  progress_.message("mushy: running " + case_.source() + " (mode " + case_.string("run.mode") +
+                    ") into " + dir_.string());
   const auto t0 = Clock::now();
   try {
     start_services();

@@ -1,7 +1,9 @@
 #pragma once
-// A one-way coupled run (the thesis's method): each FEM increment's interface drives the DEM.
+// A run over the stroke, increment by increment, in one of two modes:
+//   one-way (the thesis's method): each FEM increment's interface drives the DEM;
+//   none: no capsule and no FEM; the orchestrator moves two flat dies and the DEM follows.
 //
-//   run():  start_services → set_up → for each increment { fem advance → dem advance → record }
+//   run():  start_services → set_up → for each increment { interface → dem advance → record }
 //           → finish (status, XDMF, plots, summary)
 //
 // Everything is flushed to results.h5 after each increment, so a failure (a service dies, a
@@ -20,9 +22,9 @@
 
 namespace mushy::orchestrator {
 
-class OneWayRun {
+class StrokeRun {
  public:
-  OneWayRun(const Case& c, RunSettings settings);
+  StrokeRun(const Case& c, RunSettings settings);
   // 0 on success; 1 when the run failed (the message has been printed and stored).
   int run();
   const std::filesystem::path& directory() const { return dir_; }
@@ -33,6 +35,9 @@ class OneWayRun {
   void stroke();
   void finish(const std::string& status);
   bool wants_frame(std::uint32_t increment) const;
+  // mode none: the flat dies at increment k (the billet's outline at k = 0).
+  v1::InterfaceState rigid_dies(std::uint32_t k) const;
+  bool with_fem() const { return settings_.mode == CouplingMode::kOneWay; }
 
   const Case& case_;
   RunSettings settings_;

@@ -1,0 +1,49 @@
+#pragma once
+// Liquid cells between discs (thesis chapter 5): a Delaunay triangulation of the grain centres
+// kept across updates, the pressure model of cell_pressure.h on it, and the loads on the grains.
+//
+// Call order: construct with the parameters; every DEM step (or every k-th), update() with the
+// grains' centres, radii and velocities, always in the same grain order (grain indices are the
+// cells' vertices); then read loads() (add them to the grains' forces), cells() and totals()
+// for output. reset() forgets the triangulation and the pressure history.
+//
+// Topology: the first update builds the triangulation; later ones move its vertices in place,
+// and if every triangle keeps its orientation and the hull stays convex the Delaunay property
+// is restored by Lawson edge flips (exactly Delaunay again); otherwise it is rebuilt.
+// CGAL stays inside the .cc (pimpl).
+#include <memory>
+#include <span>
+
+#include "dem_service/engine/liquid/cells/cell_pressure.h"
+#include "dem_service/engine/liquid/cells/liquid_parameters.h"
+#include "dem_service/engine/liquid/cells/topology_stats.h"
+#include "support/vec2.h"
+
+namespace mushy::dem::liquid {
+
+class LiquidCells2D {
+ public:
+  explicit LiquidCells2D(const LiquidParameters& parameters);  // validates them
+  ~LiquidCells2D();
+  LiquidCells2D(LiquidCells2D&&) noexcept;
+  LiquidCells2D& operator=(LiquidCells2D&&) noexcept;
+
+  // centres (m), radii (m, > 0), velocities (m/s): one per grain, at least 3 grains not all on
+  // one line, no two centres equal; dt > 0 (s). Throws std::invalid_argument otherwise.
+  void update(std::span<const Vec2> centres, std::span<const double> radii,
+              std::span<const Vec2> velocities, double dt);
+
+  const CellMesh<Vec2, 3>& cells() const;
+  const GrainLoads<Vec2>& loads() const;
+  const LiquidTotals& totals() const;
+  const TopologyStats& stats() const;
+  const LiquidParameters& parameters() const;
+
+  void reset();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mushy::dem::liquid

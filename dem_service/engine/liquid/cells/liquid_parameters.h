@@ -1,0 +1,71 @@
+#pragma once
+// Parameters of the liquid-pressure cell model (models.md section 6). SI units. Every choice the
+// thesis leaves open is a member here with its documented default; validate() refuses values
+// outside their range with a message naming the member and what is allowed.
+
+namespace mushy::dem::liquid {
+
+// Which cells are "outside": both remove the degenerate cells first (angle / height-ratio
+// criteria), then flood-fill from the infinite cell through removed cells.
+enum class FreeSurfaceMethod {
+  // The thesis: only the degeneracy criteria remove cells.
+  kDegenerateFloodFill,
+  // Additionally remove cells whose circumradius exceeds alpha (the interior of the alpha
+  // complex, CGAL's REGULARIZED alpha shape with alpha = radius²): catches concave bays whose
+  // spanning triangles are not degenerate.
+  kAlphaShape,
+};
+
+// models.md [5.2]/[6.2] reads "P''_m = Σ L_k P'_k / Σ L_k + P_m", and P_m has two meanings in
+// the scan. Both readings are offered; both keep a uniform pressure uniform.
+enum class ExchangeOrder {
+  // The flow increments [5.1] are added to last step's pressure, then the cells exchange
+  // ("+P_m" read as the relaxation form P_m + Σ L_k (P'_k − P_m) / Σ L_k). Default.
+  kAddThenExchange,
+  // Last step's pressures exchange, then this step's increment is added ("+P_m" read as the
+  // increment of this step).
+  kExchangeThenAdd,
+};
+
+enum class PressureModel {
+  kThesis,  // [5.1–5.3, 6.1–6.3] only
+  // Plus a bulk response of each cell to its liquid-volume change: P += −K (V − V_ref)/V_ref.
+  kVolumeConstancy,
+};
+
+struct LiquidParameters {
+  double viscosity = 8.0e-3;    // η, Pa s (models.md section 8: 8 mPa s)
+  double density = 6900.0;      // ρ_ℓ, kg/m³ (0.0069 g/mm³)
+  double reynolds_limit = 1.0;  // 2D [5.1]/[5.5] logarithm frozen past this Re (see oseen_drag.h)
+
+  double min_angle_deg = 10.0;     // triangles with an angle below this are degenerate
+  double max_angle_deg = 170.0;    // ... or above this
+  double height_ratio_min = 0.1;   // tetrahedra: height / regular height below this ...
+  double height_ratio_max = 10.0;  // ... or above this are degenerate
+
+  FreeSurfaceMethod free_surface = FreeSurfaceMethod::kDegenerateFloodFill;
+  double alpha_radius_factor = 2.0;  // alpha radius = factor × mean grain radius
+
+  double atmospheric_pressure = 0.0;  // Pa, gauge; free-surface cells hold it
+  ExchangeOrder exchange_order = ExchangeOrder::kAddThenExchange;
+  int exchange_sweeps = 1;  // Jacobi sweeps of [5.2] per update (thesis: 1)
+  // 0: the thesis, the [5.1] increment is added once per step whatever the step. > 0: the
+  // increment is scaled by dt / increment_reference_dt, making the field independent of dt.
+  double increment_reference_dt = 0.0;
+
+  PressureModel model = PressureModel::kThesis;
+  double bulk_modulus = 0.0;  // K, Pa; must be > 0 with kVolumeConstancy
+
+  double drag_coefficient_3d = 6.0;  // [6.5] F = −c π η r v; scan reads 4, Stokes is 6
+  double thickness = 1.0;            // 2D: forces per unit length × this slice thickness (m)
+
+  // Topology maintenance: false keeps the triangulation, moves its points and repairs it by
+  // flips (rebuilding only when a cell inverts or the hull stops being convex); true rebuilds
+  // from scratch every update (the thesis; for comparison).
+  bool rebuild_every_step = false;
+
+  // Throws std::invalid_argument naming the offending member and the allowed range.
+  void validate() const;
+};
+
+}  // namespace mushy::dem::liquid

@@ -1,0 +1,134 @@
+// The dealii backend behind the FEM contract: setup checks, the interface it reports, and
+// save/restore through the FemBackend interface.
+#include "fem_service/backends/dealii/dealii_backend.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fem_service/backends/dealii/capsule_solver.h"
+
+namespace mushy::fem {
+namespace {
+
+v1::FemSetup default_setup() {
+  v1::FemSetup s;
+  s.set_backend("dealii");
+  auto* g = s.mutable_geometry();
+  g->set_dimension(v1::DIMENSION_PLANE_STRAIN);
+  g->set_magnet_width(10e-3);
+  g->set_magnet_height(10e-3);
+  g->set_thickness(1e-3);
+  auto* st = s.mutable_stroke();
+  st->set_final_reduction(0.1);
+  st->set_die_speed(1e-3);
+  st->set_increments(5);
+  auto* d = s.mutable_dealii();
+  d->set_flow_stress_constant(105e6);
+  d->set_strain_hardening_exponent(0.1);
+  d->set_strain_rate_exponent(0.11);
+  d->set_strain_floor(0.01);
+  d->set_cutoff_strain_rate(1e-3);
+  d->set_compressibility(1e-4);
+  d->set_friction_law("friction-factor");
+  d->set_friction(0.25);
+  d->set_friction_regularisation(0.01);
+  d->set_die_angle(0.0);
+  d->set_capsule_volume_rate(0.5);
+  d->set_element_size(1e-3);
+  d->set_min_mesh_quality(0.05);
+  d->set_velocity_tolerance(1e-6);
+  d->set_force_tolerance(1e-6);
+  d->set_max_iterations(40);
+  d->set_direct_iterations(3);
+  d->set_max_cuts(6);
+  d->set_max_reduction_step(0.01);
+  return s;
+}
+
+double polygon_area(const v1::InterfaceState& s) {
+  double a2 = 0.0;
+  const int n = s.coords_size() / 2;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    a2 += s.coords(2 * i) * s.coords(2 * j + 1) - s.coords(2 * j) * s.coords(2 * i + 1);
+  }
+  return a2 / 2;
+}
+
+TEST(DealiiBackend, WallThicknessFollowsTheCapsuleVolumeRate) {
+  const double t = wall_thickness_for(0.5, 10e-3, 10e-3, false);
+  EXPECT_NEAR((10e-3 + 2 * t) * (10e-3 + 2 * t), 2 * 100e-6, 1e-15);
+  const double ta = wall_thickness_for(0.3, 10e-3, 5e-3, true);
+  EXPECT_NEAR((10e-3 + 2 * ta) * (10e-3 + 2 * ta) * (5e-3 + 2 * ta) * 0.7, 100e-6 * 5e-3, 1e-15);
+}
+
+TEST(DealiiBackend, ReportsACounterClockwiseInterfaceOfConstantVolumeAndCount) {
+  DealiiBackend b;
+  const auto s0 = b.setup(default_setup());
+  EXPECT_NEAR(polygon_area(s0) * 1e-3, s0.magnet_volume(), 1e-15);
+  EXPECT_GT(polygon_area(s0), 0.0);
+  EXPECT_FALSE(s0.has_die_load());
+  wire::Progress progress;
+  v1::FemAdvance a;
+  a.set_increment(1);
+  const auto s1 = b.advance(a, progress);
+  EXPECT_EQ(s1.coords_size(), s0.coords_size());
+  EXPECT_NEAR(s1.reduction(), 0.02, 1e-12);
+  EXPECT_NEAR(s1.time(), 0.02 * s0.upper_die() / 1e-3, 1e-9);
+  EXPECT_NEAR(s1.magnet_volume() / s0.magnet_volume(), 1.0, 1e-9);
+  EXPECT_GT(s1.die_load(), 0.0);
+  EXPECT_GT(s1.magnet_pressure(), 0.0);
+  EXPECT_GT(s1.mesh_quality(), 0.5);
+  EXPECT_NEAR(s1.upper_die(), s0.upper_die() * 0.98, 1e-12);
+
+  const auto saved = b.save();
+  a.set_increment(2);
+  const auto s2 = b.advance(a, progress);
+  b.restore(*saved);
+  const auto s2b = b.advance(a, progress);
+  EXPECT_DOUBLE_EQ(s2.die_load(), s2b.die_load());
+  EXPECT_DOUBLE_EQ(s2.coords(7), s2b.coords(7));
+}
+
+TEST(DealiiBackend, AxisymmetricReportsTheVolumeOfRevolution) {
+  auto setup = default_setup();
+  setup.mutable_geometry()->set_dimension(v1::DIMENSION_AXISYMMETRIC);
+  DealiiBackend b;
+  const auto s0 = b.setup(setup);
+  EXPECT_NEAR(s0.magnet_volume(), M_PI * 25e-6 * 10e-3, 1e-15);
+}
+
+TEST(DealiiBackend, BadSetupsAreRejectedWithTheKey) {
+  const auto rejects = [](auto edit, const std::string& key) {
+    auto s = default_setup();
+    edit(s);
+    DealiiBackend b;
+    try {
+      b.setup(s);
+      ADD_FAILURE() << "accepted bad " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  rejects(
+      [](v1::FemSetup& s) {
+        s.mutable_dealii()->set_capsule_width(8e-3);
+        s.mutable_dealii()->set_capsule_height(14e-3);
+      },
+      "fem.capsule_width");
+  rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_capsule_volume_rate(1.2); },
+          "fem.capsule_volume_rate");
+  rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_capsule_volume_rate(0.0); },
+          "fem.capsule_volume_rate");
+  rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_die_angle(0.4); }, "fem.die_angle");
+  rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_flow_stress_constant(-1); },
+          "fem.flow_stress_constant");
+  rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_friction_law("sticky"); },
+          "fem.friction_law");
+  rejects([](v1::FemSetup& s) { s.mutable_geometry()->set_dimension(v1::DIMENSION_UNSPECIFIED); },
+          "geometry.dimension");
+}
+
+}  // namespace
+}  // namespace mushy::fem

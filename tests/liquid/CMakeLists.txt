@@ -1,0 +1,10 @@
+# Liquid-pressure cells: lattices, degenerate cells, the flow field, the exchange rule, the
+# pressure forces, volume constancy and moving versus rebuilding.
+if(TARGET mushy_liquid_cells)
+  add_executable(mushy_liquid_tests
+    cells_2d_test.cc
+    laws_test.cc
+  )
+  target_link_libraries(mushy_liquid_tests PRIVATE mushy_liquid_cells GTest::gtest_main)
+  gtest_discover_tests(mushy_liquid_tests)
+endif()
