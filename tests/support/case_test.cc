@@ -7,7 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -497,6 +497,19 @@ TEST(CaseResolved, DefaultsRoundTripAndCarryUnitsAndSi) {
   EXPECT_CONTAINS(r, "[transport]");
 }
 
+// A line "  <key>   <rest>" of describe(): the key, padding, then exactly `rest`.
+bool has_line(const std::string& text, const std::string& key, const std::string& rest) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const auto start = line.find_first_not_of(' ');
+    if (start == std::string::npos || line.compare(start, key.size(), key) != 0) continue;
+    const auto value = line.find_first_not_of(' ', start + key.size());
+    if (value != start + key.size() && value != std::string::npos && line.substr(value) == rest)
+      return true;
+  }
+  return false;
+}
+
 TEST(CaseDescribe, MarksDefaultsAndOverrides) {
   const Case c =
       Case::from_string("[grains]\ncount = 300\n", "cases/desc.toml", {"contact.friction=0.2"});
@@ -504,11 +517,10 @@ TEST(CaseDescribe, MarksDefaultsAndOverrides) {
   EXPECT_CONTAINS(d, "case 'desc' from cases/desc.toml with overrides: contact.friction=0.2");
   EXPECT_CONTAINS(d, "[grains]");
   // Columns are padded to the longest key: match the words, not the spacing.
-  EXPECT_TRUE(std::regex_search(d, std::regex("\n  count +="))) << d;
-  EXPECT_TRUE(std::regex_search(d, std::regex("count += 300\n"))) << d;  // from the file: unmarked
+  EXPECT_TRUE(has_line(d, "count", "= 300")) << d;  // from the file: unmarked
   EXPECT_CONTAINS(d, "= \"0.00786 g/mm^3\"  = 7860 kg/m^3   [default]");
   EXPECT_CONTAINS(d, "= 0.2   [override]");
-  EXPECT_TRUE(std::regex_search(d, std::regex("time_step += \\(unset\\)   \\[default\\]"))) << d;
+  EXPECT_TRUE(has_line(d, "time_step", "= (unset)   [default]")) << d;
 }
 
 TEST(CaseText, KeepsTheFileAsGiven) {

@@ -272,6 +272,13 @@ void Engine::liquid_cells(double dt, StepTotals& t) {
   cells_->update(centres_, p.b, velocities_, dt);
   const auto& loads = cells_->loads();
   const auto& lp = cells_->parameters();
+  for (const double pressure : cells_->cells().pressure)
+    if (!std::isfinite(pressure)) {
+      std::ostringstream m;
+      m << "a liquid cell's pressure is not finite at t = " << time_
+        << " s: the liquid response is too stiff for the time step (liquid.bulk_modulus)";
+      throw NumericalError(m.str());
+    }
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 f = loads.pressure_force[i] + loads.drag_force[i];
     p.fx[i] += f.x;
@@ -312,9 +319,14 @@ void Engine::set_masses() {
 }
 
 void Engine::choose_time_step() {
-  const double k = std::visit(
+  double k = std::visit(
       [](const auto& m) { return std::max(m.normal_stiffness(), m.tangential_stiffness()); },
       model_);
+  // The liquid cells' bulk response acts as one more spring per grain, bounded by the floor
+  // of the cells' reference liquid (cells/liquid_parameters.h): K · thickness / (2 · fraction).
+  if (params_.liquid == LiquidKind::kCellsVolume)
+    k += params_.bulk_modulus * params_.thickness /
+         (2.0 * liquid::LiquidParameters{}.min_reference_fraction);
   const double zeta =
       std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
   dt_critical_ = dem::critical_time_step(particles_, k, zeta).dt;

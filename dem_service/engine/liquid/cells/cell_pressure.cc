@@ -23,10 +23,6 @@ Vec3 drag(const LiquidParameters& p, double r, Vec3 v, std::uint64_t*) {
   return drag_force_3d(p, r, v);  // [6.5]
 }
 
-// A reference liquid volume below this fraction of the cell is treated as none (overlapping
-// grains fill the cell): the bulk term would be singular.
-constexpr double kMinReferenceFraction = 1e-6;
-
 }  // namespace
 
 template <class Vec, int N>
@@ -145,7 +141,9 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       const int k = mesh.neighbours[c][j];
       masked_[c][j] = (k >= 0 && is_active(mesh.status[k])) ? k : -1;
     }
-    const double floor = kMinReferenceFraction * s.size;
+    // A nearly full cell's liquid would make the bulk term singular (and stiffer than any
+    // time step): its reference is floored at a fraction of the cell.
+    const double floor = p.min_reference_fraction * s.size;
     const int prev = find_previous(key, mesh.previous[c], search_by_key);
     if (prev >= 0 && prev_ref_[prev] > 0.0) {
       flow_[c] = prev_flow_[prev];

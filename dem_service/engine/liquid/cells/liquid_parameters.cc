@@ -38,6 +38,9 @@ void LiquidParameters::validate() const {
   require(std::isfinite(increment_reference_dt) && increment_reference_dt >= 0.0,
           "increment_reference_dt must be >= 0 (0: per step, as the thesis), got " +
               std::to_string(increment_reference_dt));
+  require(
+      min_reference_fraction > 0.0 && min_reference_fraction <= 1.0,
+      "min_reference_fraction must be in (0, 1], got " + std::to_string(min_reference_fraction));
   require(std::isfinite(bulk_modulus) && bulk_modulus >= 0.0,
           "bulk_modulus must be finite and >= 0 (Pa), got " + std::to_string(bulk_modulus));
   require(model != PressureModel::kVolumeConstancy || bulk_modulus > 0.0,

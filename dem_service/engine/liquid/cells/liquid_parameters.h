@@ -55,6 +55,10 @@ struct LiquidParameters {
 
   PressureModel model = PressureModel::kThesis;
   double bulk_modulus = 0.0;  // K, Pa; must be > 0 with kVolumeConstancy
+  // The reference liquid volume of a cell is at least this fraction of the cell: it bounds the
+  // bulk stiffness a grain feels at about K · thickness / (2 · fraction) in 2D (a full cell
+  // would otherwise be infinitely stiff and blow the time step up).
+  double min_reference_fraction = 0.05;
 
   double drag_coefficient_3d = 6.0;  // [6.5] F = −c π η r v; scan reads 4, Stokes is 6
   double thickness = 1.0;            // 2D: forces per unit length × this slice thickness (m)
