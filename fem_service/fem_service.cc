@@ -1,15 +1,16 @@
 #include "fem_service/fem_service.h"
 
-#include <iostream>
 
 #include "proto/wire/errors.h"
 #include "proto/wire/server.h"
-#include "proto/wire/service_args.h"
+#include "proto/wire/service_main.h"
 #include "support/fault_injection.h"
 
 namespace mushy::fem {
 
+using wire::run_service;
 using wire::ServiceError;
+using wire::ServiceIdentity;
 
 v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& progress) {
   v1::Envelope reply;
@@ -65,33 +66,14 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
 }
 
 int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend) {
+  const ServiceIdentity identity{v1::ROLE_FEM, backend->name(), backend->capabilities(),
+                                 "fem_service", ""};
   const std::string program = "fem_" + backend->name();
-  wire::ServiceArgs args;
-  try {
-    args = wire::parse_service_args(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return 2;
-  }
-  if (args.help) {
-    std::cout << wire::service_usage(program);
-    return 0;
-  }
-  args.apply_parent_death_signal();
-  try {
-    wire::Server server(args.bind,
-                        {v1::ROLE_FEM, backend->name(), backend->capabilities(), "fem_service", ""},
-                        args.server_options());
-    server.announce();
-    FemService service(std::move(backend));
-    server.serve([&](const v1::Envelope& req, wire::Progress& progress) {
-      return service.handle(req, progress);
-    });
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  FemService service(std::move(backend));
+  return run_service(argc, argv, program, identity,
+                     [&](const v1::Envelope& req, wire::Progress& progress) {
+                       return service.handle(req, progress);
+                     });
 }
 
 }  // namespace mushy::fem

@@ -7,7 +7,8 @@ add_library(mushy_wire STATIC
   server.cc
   client.cc
   child_process.cc
-  service_args.cc)
+  service_args.cc
+  service_main.cc)
 target_link_libraries(mushy_wire PUBLIC mushy_proto PkgConfig::ZMQ Threads::Threads)
 # HelloReply.software_version defaults to the project version.
 target_compile_definitions(mushy_wire PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")
