@@ -228,36 +228,34 @@ void write_strings(hid_t loc, const std::string& name, const std::vector<std::st
         "write " + name);
 }
 
+namespace {
+
+// A dataset of `dims` in the file type, filled from memory of the matching native type.
+void write_typed(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
+                 hid_t file_type, hid_t memory_type, const void* data) {
+  Handle space = simple_space(dims);
+  Handle ds(
+      H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose, "create dataset " + name);
+  if (product(dims) == 0) return;
+  check(H5Dwrite(ds.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+}
+
+}  // namespace
+
 void write_doubles(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
                    const double* data) {
-  Handle space = simple_space(dims);
-  Handle ds(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                       H5P_DEFAULT),
-            H5Dclose, "create dataset " + name);
-  if (product(dims) == 0) return;
-  check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
-        "write " + name);
+  write_typed(loc, name, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data);
 }
 
 void write_uint32(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
                   const uint32_t* data) {
-  Handle space = simple_space(dims);
-  Handle ds(H5Dcreate2(loc, name.c_str(), H5T_STD_U32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                       H5P_DEFAULT),
-            H5Dclose, "create dataset " + name);
-  if (product(dims) == 0) return;
-  check(H5Dwrite(ds.get(), H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
-        "write " + name);
+  write_typed(loc, name, dims, H5T_STD_U32LE, H5T_NATIVE_UINT32, data);
 }
 
 void write_uint8(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
                  const uint8_t* data) {
-  Handle space = simple_space(dims);
-  Handle ds(H5Dcreate2(loc, name.c_str(), H5T_STD_U8LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                       H5P_DEFAULT),
-            H5Dclose, "create dataset " + name);
-  if (product(dims) == 0) return;
-  check(H5Dwrite(ds.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+  write_typed(loc, name, dims, H5T_STD_U8LE, H5T_NATIVE_UINT8, data);
 }
 
 std::string read_string(hid_t loc, const std::string& name) {
