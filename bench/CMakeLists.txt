@@ -5,3 +5,17 @@ target_link_libraries(contact_bench PRIVATE mushy_dem_engine benchmark::benchmar
 
 add_executable(engine_bench engine_bench.cc)
 target_link_libraries(engine_bench PRIVATE mushy_dem_engine benchmark::benchmark)
+
+# Benchmarks of the 3D parts, each in its own file; built when its library is.
+if(TARGET mushy_shapes3d AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/contact3d_bench.cc)
+  add_executable(contact3d_bench contact3d_bench.cc)
+  target_link_libraries(contact3d_bench PRIVATE mushy_shapes3d benchmark::benchmark)
+endif()
+if(TARGET mushy_dem_engine3d AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/engine3d_bench.cc)
+  add_executable(engine3d_bench engine3d_bench.cc)
+  target_link_libraries(engine3d_bench PRIVATE mushy_dem_engine3d benchmark::benchmark)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liquid3d_bench.cc)
+  add_executable(liquid3d_bench liquid3d_bench.cc)
+  target_link_libraries(liquid3d_bench PRIVATE mushy_liquid_cells benchmark::benchmark)
+endif()

@@ -1,5 +1,11 @@
 add_subdirectory(engine/shapes)
 add_subdirectory(engine/liquid/cells)
+# The 3D grains (spheres, spheroids): geometry and the engine, each its own library.
+foreach(sub engine/shapes3d engine3d)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
 
 # The engine: everything but the shapes' geometry (engine/shapes) and the service wrapper.
 add_library(mushy_dem_engine STATIC
