@@ -144,6 +144,7 @@ void StrokeRun::stroke() {
       stage_ = "fem_advance";
       v1::Envelope fem_req;
       fem_req.mutable_fem_advance()->set_increment(k);
+      fem_req.mutable_fem_advance()->set_want_mesh(wants_frame(k));
       iface = fem_->client().request_expecting(fem_req, v1::Envelope::kInterfaceState,
                                                wire::Idempotent::kYes);
     } else {

@@ -315,6 +315,20 @@ std::vector<KeySpec> build_schema() {
                      "dealii: the run stops when a cell's smallest Jacobian at a Gauss point over "
                      "its mean falls below "
                      "this."));
+  k.push_back(number("fem", "remesh_quality", "0.3", "(0, 1)",
+                     "dealii: remesh (gmsh, from the deformed boundary; the effective strain is "
+                     "transferred) when the mesh quality falls below this."));
+  k.push_back(quantity("fem", "remesh_min_angle", kAngle, "deg", "15 deg", "[0, 60)",
+                       "dealii: remesh when a cell's corner angle falls below this."));
+  k.push_back(integer("fem", "max_remeshes", "20", "[0, 1000]",
+                      "dealii: remeshes allowed over the stroke; 0 = never (the run then stops "
+                      "at fem.min_mesh_quality)."));
+  k.push_back(number("fem", "remesh_volume_tolerance", "1e-9", "(0, 0.1)",
+                     "dealii: largest relative change of the capsule or magnet volume a remesh "
+                     "may cause before the run stops."));
+  k.push_back(string("fem", "mesher", "gmsh",
+                     "dealii: the gmsh executable used for remeshing (Debian package gmsh).",
+                     check_not_empty));
   k.push_back(number("fem", "velocity_tolerance", "1e-6", "(0, 0.1)",
                      "dealii: Newton stops when |dv|/|v| is below this (and the force test)."));
   k.push_back(number("fem", "force_tolerance", "1e-6", "(0, 0.1)",

@@ -107,6 +107,11 @@ void fill_dealii_params(const Case& c, v1::DealiiParams& d) {
   d.set_direct_iterations(u32(c, "fem.direct_iterations"));
   d.set_max_cuts(u32(c, "fem.max_cuts"));
   d.set_max_reduction_step(c.quantity("fem.max_reduction_step"));
+  d.set_remesh_quality(c.number("fem.remesh_quality"));
+  d.set_remesh_min_angle(c.quantity("fem.remesh_min_angle"));
+  d.set_max_remeshes(u32(c, "fem.max_remeshes"));
+  d.set_remesh_volume_tolerance(c.number("fem.remesh_volume_tolerance"));
+  d.set_mesher(c.string("fem.mesher"));
 }
 
 v1::DemSetup make_dem_setup(const Case& c) {

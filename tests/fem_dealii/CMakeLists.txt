@@ -4,7 +4,7 @@ if(NOT TARGET mushy_fem_dealii)
   message(STATUS "tests/fem_dealii: deal.II not found, skipped")
   return()
 endif()
-add_executable(fem_dealii_test capsule_validation_test.cc dealii_backend_test.cc)
+add_executable(fem_dealii_test capsule_validation_test.cc dealii_backend_test.cc remesh_test.cc)
 target_link_libraries(fem_dealii_test PRIVATE mushy_fem_dealii GTest::gtest_main)
 gtest_discover_tests(fem_dealii_test DISCOVERY_TIMEOUT 60)
 

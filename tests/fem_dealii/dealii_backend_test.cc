@@ -43,6 +43,11 @@ v1::FemSetup default_setup() {
   d->set_direct_iterations(3);
   d->set_max_cuts(6);
   d->set_max_reduction_step(0.01);
+  d->set_remesh_quality(0.3);
+  d->set_remesh_min_angle(0.26);
+  d->set_max_remeshes(20);
+  d->set_remesh_volume_tolerance(1e-9);
+  d->set_mesher("gmsh");
   return s;
 }
 

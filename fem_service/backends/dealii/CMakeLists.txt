@@ -9,7 +9,8 @@ endif()
 set(MUSHY_DEALII_INCLUDES ${DEAL_II_INCLUDE_DIRS})
 list(REMOVE_ITEM MUSHY_DEALII_INCLUDES /usr/include)
 
-add_library(mushy_fem_dealii_solver STATIC capsule_solver.cc parameters.cc)
+add_library(mushy_fem_dealii_solver STATIC capsule_solver.cc field_transfer.cc parameters.cc
+            remesher.cc)
 target_include_directories(mushy_fem_dealii_solver SYSTEM PRIVATE ${MUSHY_DEALII_INCLUDES})
 target_compile_definitions(mushy_fem_dealii_solver PRIVATE ${DEAL_II_USER_DEFINITIONS}
                            $<$<CONFIG:Debug>:${DEAL_II_USER_DEFINITIONS_DEBUG}>)

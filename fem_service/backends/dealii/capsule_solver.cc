@@ -31,14 +31,19 @@
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+
+#include "fem_service/backends/dealii/field_transfer.h"
+#include "fem_service/backends/dealii/remesher.h"
 
 namespace mushy::fem::capsule {
 
@@ -49,6 +54,11 @@ namespace internal {
 
 constexpr int kNoDie = 0, kLowerDie = 1, kUpperDie = 2;
 constexpr unsigned kQ = 4;  // quadrature points per cell (2 x 2 Gauss)
+// Numbers the remeshing work folders of this process (several solvers may live in one).
+std::atomic<unsigned> remesh_serial{0};
+// A converged velocity above this many die speeds is taken as a spurious root (upsetting moves
+// material at a few die speeds at most).
+constexpr double kRunawayFactor = 30.0;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -128,12 +138,13 @@ CapsuleSolver::Snapshot::~Snapshot() = default;
 namespace internal {
 struct SnapshotData final : CapsuleSolver::Snapshot {
   internal::MeshTopology mesh;
-  std::vector<char> on_axis, on_interface, on_boundary;
+  std::vector<char> on_axis, on_interface, on_boundary, reported;
   std::vector<int> contact;
   std::vector<unsigned> chain;
   std::vector<double> strain, velocity, node_k, node_normal, node_area;
   double lambda = 0.0, reduction = 0.0, time = 0.0, cavity_volume0 = 0.0;
-  unsigned steps = 0;
+  unsigned steps = 0, generation = 0;
+  double quality_ref = 1.0, angle_ref = 0.0;
 };
 }  // namespace internal
 using internal::SnapshotData;
@@ -156,6 +167,7 @@ class CapsuleSolver::Impl {
   internal::MeshTopology topology;  // cells; vertex positions live in tria
   std::vector<std::array<global_dof_index, 2>> vdofs;
   std::vector<char> on_axis, on_interface, on_boundary;
+  std::vector<char> reported;  // interface nodes given to the DEM (not remeshing's midpoints)
   std::vector<int> contact;
   std::vector<unsigned> chain;  // cavity wall, counter-clockwise, from the axis to the axis
   std::vector<double> strain;   // effective strain per quadrature point
@@ -166,6 +178,11 @@ class CapsuleSolver::Impl {
   double lam = 0.0;
   double red = 0.0, t = 0.0, cavity_volume0 = 0.0;
   unsigned steps = 0;
+  unsigned generation = 0;  // remeshes so far
+  // Mesh quality and smallest corner angle right after the last remesh (or of the initial mesh).
+  double quality_ref = 1.0, angle_ref = 0.0;
+  double last_strain_transfer = 0.0;  // relative change of the strain integral at the last remesh
+  bool fresh_mesh = false;            // just remeshed: the next solve starts with direct iterations
 
   dealii::SparsityPattern sparsity;
   dealii::SparseMatrix<double> matrix;
@@ -216,12 +233,17 @@ class CapsuleSolver::Impl {
                 IncrementReport& report);
   void move_mesh(double dt);
   unsigned detect_new_contacts();
+  bool needs_remesh() const;
+  std::vector<unsigned> boundary_loop() const;
+  double remesh();
+  double strain_integral() const;
 
   // ---- measures
   std::vector<Point> chain_points(double dt) const;
   double magnet_volume() const;
   double capsule_volume() const;
   double mesh_quality() const;
+  double min_corner_angle() const;
   double die_load() const;
   double cavity_wall_normal_stress() const;
 
@@ -240,6 +262,8 @@ CapsuleSolver::Impl::Impl(const Parameters& p) : prm(p) {
   x_ref = prm.dies.angle > 0.0 ? prm.geometry.width / 2 : 0.0;
   make_initial_mesh();
   initial_guess();
+  quality_ref = mesh_quality();
+  angle_ref = min_corner_angle();
 }
 
 // A structured mesh of the right half: grid lines at the cavity's edges, cells inside the cavity
@@ -290,6 +314,7 @@ void CapsuleSolver::Impl::make_initial_mesh() {
   const std::size_t nv = mesh.vertices.size();
   on_axis.assign(nv, 0);
   on_interface.assign(nv, 0);
+  reported.assign(nv, 0);
   for (std::size_t k = 0; k < nv; ++k) on_axis[k] = mesh.vertices[k].x == 0.0;
   chain.clear();
   if (cavity && !through) {
@@ -302,6 +327,7 @@ void CapsuleSolver::Impl::make_initial_mesh() {
       chain.push_back(static_cast<unsigned>(id[j * nx + ia]));
     for (std::size_t i = ia; i-- > 0;) chain.push_back(static_cast<unsigned>(id[j1 * nx + i]));
     for (const unsigned c : chain) on_interface[c] = 1;
+    reported = on_interface;
   }
   rebuild(mesh);
   strain.assign(mesh.cells.size() * internal::kQ, 0.0);
@@ -339,11 +365,21 @@ void CapsuleSolver::Impl::rebuild(const internal::MeshTopology& mesh) {
   tria.clear();
   tria.create_triangulation(points, cells, dealii::SubCellData());
   // The strain history is indexed by cell: the triangulation must keep our cell order.
+  topology.cells.resize(cells.size());
   for (const auto& cell : tria.active_cell_iterators())
-    for (unsigned k = 0; k < 4; ++k)
-      if (cell->vertex_index(k) != mesh.cells[cell->active_cell_index()][k])
+    for (unsigned k = 0; k < 4; ++k) {
+      if (cell->vertex_index(k) != cells[cell->active_cell_index()].vertices[k])
         throw std::logic_error("capsule mesh: deal.II reordered the cells or their vertices");
-  topology.cells = mesh.cells;
+      topology.cells[cell->active_cell_index()][k] = cell->vertex_index(k);
+    }
+  // Every cell positively oriented in deal.II's vertex order (a reflected cell would make its
+  // Jacobian, and so its stiffness, negative).
+  for (const auto& c : topology.cells) {
+    const Vec2 a = mesh.vertices[c[0]], b = mesh.vertices[c[1]], d = mesh.vertices[c[2]],
+               e = mesh.vertices[c[3]];
+    if (!(cross(e - a, d - b) > 0.0))
+      throw std::logic_error("capsule mesh: a cell is not positively oriented");
+  }
   topology.vertices.clear();
   dof.reinit(tria);
   dof.distribute_dofs(fe);
@@ -686,8 +722,17 @@ bool CapsuleSolver::Impl::solve_newton(double dt, std::optional<double> pressure
     const bool volume_held =
         !constrained || std::abs(g_value) * dt <= 1e-11 * std::abs(cavity_volume0);
     if (it > 0 && !secant && dv_rel < np.velocity_tolerance &&
-        rnorm <= np.force_tolerance * fnorm && volume_held)
+        rnorm <= np.force_tolerance * fnorm && volume_held) {
+      // The cavity constraint measured at the end of the step is quadratic in v and has a
+      // spurious root where the cavity folds over; a velocity far beyond the die speed is that.
+      const double limit = internal::kRunawayFactor * prm.dies.speed;
+      if (v.linfty_norm() > limit) {
+        why = "the velocity ran away to " + std::to_string(v.linfty_norm() / prm.dies.speed) +
+              " times the die speed (a spurious solution)";
+        return false;
+      }
       return true;
+    }
     ++newton_iterations;
     const auto t0 = std::chrono::steady_clock::now();
     solver.initialize(matrix);
@@ -758,7 +803,7 @@ bool CapsuleSolver::Impl::try_step(double dr, std::optional<double> pressure, bo
   for (int round = 0;; ++round) {
     setup_constraints();
     constraints.distribute(v);
-    if (!solve_newton(dt, pressure, first_guess || round > 0, why)) return false;
+    if (!solve_newton(dt, pressure, first_guess || round > 0 || fresh_mesh, why)) return false;
     const unsigned released = release_tensile_nodes();
     if (released == 0) break;
     report.contact_changes += released;
@@ -781,13 +826,7 @@ bool CapsuleSolver::Impl::try_step(double dr, std::optional<double> pressure, bo
   t += dt;
   report.contact_changes += detect_new_contacts();
   ++steps;
-  const double q = mesh_quality();
-  if (q < prm.mesh.min_quality) {
-    std::ostringstream s;
-    s << "mesh quality " << q << " fell below fem.min_mesh_quality (" << prm.mesh.min_quality
-      << ") at " << 100 * red << " % reduction";
-    throw std::runtime_error(s.str());
-  }
+  fresh_mesh = false;
   return true;
 }
 
@@ -838,6 +877,20 @@ IncrementReport CapsuleSolver::Impl::advance_to(double target, std::optional<dou
     if (try_step(dr, pressure, steps == 0 || cut > 0, why, report)) {
       ++report.steps;
       if (cut > 0) --cut;
+      if (needs_remesh()) {
+        report.remesh_volume_change = std::max(report.remesh_volume_change, remesh());
+        ++report.remeshes;
+      }
+      const double q = mesh_quality();
+      if (q < prm.mesh.min_quality) {
+        std::ostringstream s;
+        s << "mesh quality " << q << " fell below fem.min_mesh_quality (" << prm.mesh.min_quality
+          << ") at " << 100 * red << " % reduction after " << generation << " remeshes"
+          << (generation >= prm.remesh.max_remeshes && prm.remesh.max_remeshes > 0
+                  ? " (fem.max_remeshes reached)"
+                  : "");
+        throw std::runtime_error(s.str());
+      }
       continue;
     }
     restore(before);
@@ -859,6 +912,236 @@ IncrementReport CapsuleSolver::Impl::advance_to(double target, std::optional<dou
   report.solve_seconds = solve_seconds;
   if (has_cavity() && pressure) report.magnet_pressure = *pressure;
   return report;
+}
+
+// ------------------------------------------------------------------------------ remeshing
+
+// Remesh when the quality or the smallest corner angle is below its threshold and has also
+// dropped to 90 % of its value after the last remesh (a bad angle between two kept boundary
+// edges survives any remesh; this stops remeshing it every step).
+bool CapsuleSolver::Impl::needs_remesh() const {
+  if (generation >= prm.remesh.max_remeshes) return false;
+  const double q = mesh_quality(), a = min_corner_angle();
+  return (q < prm.remesh.quality && q < 0.9 * quality_ref) ||
+         (a < prm.remesh.min_angle && a < 0.9 * angle_ref);
+}
+
+// The boundary's vertices as one closed loop, counter-clockwise (the body on the left).
+std::vector<unsigned> CapsuleSolver::Impl::boundary_loop() const {
+  std::vector<std::array<int, 2>> next(tria.n_vertices(), {-1, -1});
+  for (const auto& cell : tria.active_cell_iterators())
+    for (unsigned f = 0; f < 4; ++f) {
+      const auto face = cell->face(f);
+      if (!face->at_boundary()) continue;
+      const unsigned i = face->vertex_index(0), j = face->vertex_index(1);
+      (next[i][0] < 0 ? next[i][0] : next[i][1]) = static_cast<int>(j);
+      (next[j][0] < 0 ? next[j][0] : next[j][1]) = static_cast<int>(i);
+    }
+  unsigned start = 0;
+  while (start < next.size() && next[start][0] < 0) ++start;
+  std::vector<unsigned> loop{start};
+  int prev = -1, at = static_cast<int>(start);
+  for (;;) {
+    const auto& nb = next[static_cast<unsigned>(at)];
+    if (nb[1] < 0) throw std::logic_error("capsule mesh: a boundary vertex with one boundary edge");
+    const int to = nb[0] != prev ? nb[0] : nb[1];
+    if (to == static_cast<int>(start)) break;
+    loop.push_back(static_cast<unsigned>(to));
+    prev = at;
+    at = to;
+    if (loop.size() > next.size())
+      throw std::logic_error("capsule mesh: the boundary is not a single closed loop");
+  }
+  const auto& x = tria.get_vertices();
+  double area = 0.0;
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const Point a = x[loop[k]], b = x[loop[(k + 1) % loop.size()]];
+    area += a[0] * b[1] - b[0] * a[1];
+  }
+  if (area < 0.0) std::reverse(loop.begin(), loop.end());
+  return loop;
+}
+
+// A new mesh inside the current boundary (remesher.h). Boundary nodes keep their positions, die
+// contacts, axis and interface roles; velocities and the effective strain are transferred
+// (field_transfer.h). The capsule's and the magnet's volumes are checked across the transfer.
+double CapsuleSolver::Impl::remesh() {
+  const double capsule_before = capsule_volume(), magnet_before = magnet_volume();
+  const double strain_before = strain_integral();
+  const auto xs = vertex_positions();
+  QuadMesh old{xs, topology.cells};
+  const std::vector<double> old_strain = strain;
+  std::vector<double> old_vx(xs.size()), old_vy(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    old_vx[i] = v(vdofs[i][0]);
+    old_vy[i] = v(vdofs[i][1]);
+  }
+
+  // The loop, with an even number of edges: split the longest edge off the interface if needed.
+  std::vector<unsigned> loop = boundary_loop();
+  std::vector<Vec2> boundary;
+  for (const unsigned i : loop) boundary.push_back(xs[i]);
+  std::vector<int> split_after;  // loop position k: a new node between loop[k] and loop[k+1]
+  if (loop.size() % 2 != 0) {
+    std::size_t best = loop.size();
+    double longest = -1.0;
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const unsigned i = loop[k], j = loop[(k + 1) % loop.size()];
+      if (on_interface[i] && on_interface[j]) continue;
+      const double len = norm(xs[j] - xs[i]);
+      if (len > longest) {
+        longest = len;
+        best = k;
+      }
+    }
+    boundary.insert(boundary.begin() + static_cast<long>(best) + 1,
+                    0.5 * (xs[loop[best]] + xs[loop[(best + 1) % loop.size()]]));
+    split_after.push_back(static_cast<int>(best));
+  }
+  RemeshRequest request;
+  request.boundary = boundary;
+  request.element_size = prm.mesh.element_size;
+  request.mesher = prm.remesh.mesher;
+  request.work_dir = std::filesystem::temp_directory_path() /
+                     ("mushy-remesh-" + std::to_string(::getpid()) + "-" +
+                      std::to_string(internal::remesh_serial.fetch_add(1)));
+  const RemeshResult fresh = remesh_with_gmsh(request);
+
+  // Old index of each new boundary vertex (-1 for the split node and inner nodes).
+  std::vector<int> from(fresh.vertices.size(), -1);
+  std::vector<std::array<int, 2>> split_of(fresh.vertices.size(), {-1, -1});
+  {
+    std::size_t b = 0;
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      from[b++] = static_cast<int>(loop[k]);
+      if (!split_after.empty() && static_cast<int>(k) == split_after[0])
+        split_of[b++] = {static_cast<int>(loop[k]), static_cast<int>(loop[(k + 1) % loop.size()])};
+    }
+  }
+  const std::size_t nv = fresh.vertices.size();
+  std::vector<char> axis(nv, 0), iface(nv, 0), rep(nv, 0);
+  std::vector<int> die(nv, internal::kNoDie);
+  std::vector<int> new_of_old(xs.size(), -1);
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (from[i] >= 0) {
+      const auto o = static_cast<unsigned>(from[i]);
+      new_of_old[o] = static_cast<int>(i);
+      axis[i] = on_axis[o];
+      iface[i] = on_interface[o];
+      rep[i] = reported[o];
+      die[i] = contact[o];
+    } else if (split_of[i][0] >= 0) {
+      const auto a = static_cast<unsigned>(split_of[i][0]),
+                 c = static_cast<unsigned>(split_of[i][1]);
+      axis[i] = on_axis[a] && on_axis[c];
+      die[i] = contact[a] == contact[c] ? contact[a] : internal::kNoDie;
+    }
+  }
+  // The subdivision fall-back's midpoints take what both ends of their edge share.
+  const std::size_t nb = boundary.size();
+  for (std::size_t k = 0; k < nb && !fresh.edge_midpoint.empty(); ++k) {
+    const int m = fresh.edge_midpoint[k];
+    if (m < 0) continue;
+    const auto i = static_cast<std::size_t>(m), a = k, c = (k + 1) % nb;
+    axis[i] = axis[a] && axis[c];
+    iface[i] = iface[a] && iface[c];
+    die[i] = die[a] == die[c] ? die[a] : internal::kNoDie;
+  }
+  // The chain in new indices (a boundary vertex's new index is its place in the loop), with the
+  // midpoints of its edges when there are any.
+  std::vector<unsigned> new_chain;
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const auto c = static_cast<unsigned>(new_of_old[chain[k]]);
+    new_chain.push_back(c);
+    if (k + 1 == chain.size() || fresh.edge_midpoint.empty()) continue;
+    const auto d = static_cast<unsigned>(new_of_old[chain[k + 1]]);
+    const std::size_t edge = (c + 1) % nb == d ? c : d;
+    if (fresh.edge_midpoint[edge] >= 0)
+      new_chain.push_back(static_cast<unsigned>(fresh.edge_midpoint[edge]));
+  }
+  chain = new_chain;
+
+  internal::MeshTopology mesh{fresh.vertices, fresh.cells};
+  rebuild(mesh);
+  on_axis = axis;
+  on_interface = iface;
+  reported = rep;
+  contact = die;
+
+  // Velocities at the new nodes (the first guess of the next step), the strain at the new
+  // quadrature points.
+  const PointLocator locator(old);
+  const auto vx = interpolate(old, locator, old_vx, fresh.vertices);
+  const auto vy = interpolate(old, locator, old_vy, fresh.vertices);
+  for (std::size_t i = 0; i < nv; ++i) {
+    v(vdofs[i][0]) = from[i] >= 0 ? old_vx[static_cast<unsigned>(from[i])] : vx[i];
+    v(vdofs[i][1]) = from[i] >= 0 ? old_vy[static_cast<unsigned>(from[i])] : vy[i];
+  }
+  dealii::FEValues<2> fev(fe, quadrature, dealii::update_quadrature_points);
+  std::vector<Vec2> qp(tria.n_active_cells() * internal::kQ);
+  for (const auto& cell : tria.active_cell_iterators()) {
+    fev.reinit(cell);
+    for (unsigned q = 0; q < internal::kQ; ++q) {
+      const Point p = fev.quadrature_point(q);
+      qp[cell->active_cell_index() * internal::kQ + q] = {p[0], p[1]};
+    }
+  }
+  strain = interpolate(old, locator, gauss_to_nodes(old, old_strain, 0.0), qp);
+  rate.assign(strain.size(), 0.0);
+  cell_stress.assign(tria.n_active_cells(), {0, 0, 0, 0});
+  const double k0 = node_k.empty() ? 0.0 : *std::max_element(node_k.begin(), node_k.end());
+  node_k.assign(nv, k0);
+  node_normal.assign(nv, 0.0);
+  node_area.assign(nv, 0.0);
+  node_friction.assign(nv, 0.0);
+  setup_constraints();
+  constraints.distribute(v);
+  ++generation;
+  fresh_mesh = true;
+  quality_ref = mesh_quality();
+  angle_ref = min_corner_angle();
+
+  const double dc = std::abs(capsule_volume() / capsule_before - 1.0);
+  const double dm = magnet_before > 0.0 ? std::abs(magnet_volume() / magnet_before - 1.0) : 0.0;
+  const double change = std::max(dc, dm);
+  if (!(change <= prm.remesh.volume_tolerance)) {
+    std::ostringstream s;
+    s << "remesh " << generation << " at " << 100 * red
+      << " % reduction changed the capsule volume by " << dc << " and the magnet volume by " << dm
+      << " (relative), more than "
+      << "fem.remesh_volume_tolerance = " << prm.remesh.volume_tolerance;
+    throw std::runtime_error(s.str());
+  }
+  last_strain_transfer = strain_before > 0.0 ? strain_integral() / strain_before - 1.0 : 0.0;
+  return change;
+}
+
+double CapsuleSolver::Impl::strain_integral() const {
+  dealii::FEValues<2> fev(fe, quadrature,
+                          dealii::update_quadrature_points | dealii::update_JxW_values);
+  double s = 0.0;
+  for (const auto& cell : dof.active_cell_iterators()) {
+    fev.reinit(cell);
+    for (unsigned q = 0; q < internal::kQ; ++q)
+      s += strain[cell->active_cell_index() * internal::kQ + q] * fev.JxW(q) *
+           (axisymmetric ? 2 * std::numbers::pi * fev.quadrature_point(q)[0] : weight_thickness);
+  }
+  return sym * s;
+}
+
+// The smallest interior angle over all cells' corners.
+double CapsuleSolver::Impl::min_corner_angle() const {
+  double lo = std::numbers::pi;
+  const auto& x = tria.get_vertices();
+  for (const auto& c : topology.cells) {
+    const std::array<unsigned, 4> ring{c[0], c[1], c[3], c[2]};  // counter-clockwise
+    for (int k = 0; k < 4; ++k) {
+      const Point p = x[ring[k]], a = x[ring[(k + 1) % 4]], b = x[ring[(k + 3) % 4]];
+      const dealii::Tensor<1, 2> u = a - p, w = b - p;
+      lo = std::min(lo, std::acos(std::clamp(u * w / (u.norm() * w.norm()), -1.0, 1.0)));
+    }
+  }
+  return lo;
 }
 
 // ------------------------------------------------------------------------------ measures
@@ -938,6 +1221,7 @@ SnapshotData CapsuleSolver::Impl::save() const {
   s.mesh.vertices = vertex_positions();
   s.on_axis = on_axis;
   s.on_interface = on_interface;
+  s.reported = reported;
   s.on_boundary = on_boundary;
   s.contact = contact;
   s.chain = chain;
@@ -951,6 +1235,9 @@ SnapshotData CapsuleSolver::Impl::save() const {
   s.time = t;
   s.cavity_volume0 = cavity_volume0;
   s.steps = steps;
+  s.generation = generation;
+  s.quality_ref = quality_ref;
+  s.angle_ref = angle_ref;
   return s;
 }
 
@@ -961,6 +1248,7 @@ void CapsuleSolver::Impl::restore(const SnapshotData& s) {
     rebuild(s.mesh);
   on_axis = s.on_axis;
   on_interface = s.on_interface;
+  reported = s.reported;
   on_boundary = s.on_boundary;
   contact = s.contact;
   chain = s.chain;
@@ -977,6 +1265,9 @@ void CapsuleSolver::Impl::restore(const SnapshotData& s) {
   t = s.time;
   cavity_volume0 = s.cavity_volume0;
   steps = s.steps;
+  generation = s.generation;
+  quality_ref = s.quality_ref;
+  angle_ref = s.angle_ref;
 }
 
 // ------------------------------------------------------------------------------ public face
@@ -1023,7 +1314,10 @@ std::size_t CapsuleSolver::n_dofs() const {
 }
 
 std::vector<Vec2> CapsuleSolver::interface_polygon() const {
-  const auto p = impl_->chain_points(0.0);
+  const auto all = impl_->chain_points(0.0);
+  std::vector<Point> p;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (impl_->reported[impl_->chain[k]]) p.push_back(all[k]);
   std::vector<Vec2> out;
   if (p.empty()) return out;
   for (const Point& q : p) out.push_back({q[0], q[1]});
@@ -1064,6 +1358,48 @@ double CapsuleSolver::mean_effective_strain() const {
     }
   }
   return s / w;
+}
+
+CapsuleSolver::MeshFields CapsuleSolver::mesh_fields() const {
+  const Impl& m = *impl_;
+  MeshFields f;
+  f.vertices = m.vertex_positions();
+  f.generation = m.generation;
+  const std::size_t nc = m.topology.cells.size();
+  f.cells.reserve(nc);
+  for (const auto& c : m.topology.cells) f.cells.push_back({c[0], c[1], c[3], c[2]});
+  f.effective_strain.assign(nc, 0.0);
+  f.strain_rate.assign(nc, 0.0);
+  f.flow_stress.assign(nc, 0.0);
+  f.mean_stress.assign(nc, 0.0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    for (unsigned q = 0; q < internal::kQ; ++q) {
+      const double eps = m.strain[c * internal::kQ + q], r = m.rate[c * internal::kQ + q];
+      f.effective_strain[c] += eps / internal::kQ;
+      f.strain_rate[c] += r / internal::kQ;
+      f.flow_stress[c] +=
+          flow_stress(m.prm.material, eps, std::max(r, m.prm.material.cutoff_strain_rate)) /
+          internal::kQ;
+    }
+    const auto& st = m.cell_stress[c];
+    f.mean_stress[c] = (st[0] + st[1] + st[2]) / 3.0;
+  }
+  return f;
+}
+unsigned CapsuleSolver::remeshes() const {
+  return impl_->generation;
+}
+double CapsuleSolver::min_corner_angle() const {
+  return impl_->min_corner_angle();
+}
+double CapsuleSolver::strain_integral() const {
+  return impl_->strain_integral();
+}
+double CapsuleSolver::remesh() {
+  return impl_->remesh();
+}
+double CapsuleSolver::last_strain_transfer() const {
+  return impl_->last_strain_transfer;
 }
 
 std::unique_ptr<CapsuleSolver::Snapshot> CapsuleSolver::save() const {

@@ -11,8 +11,10 @@
 // speed. "Reduction" is that of the capsule's height (die stroke / initial capsule height).
 //
 // No deal.II header leaks out of this file: the implementation lives in capsule_solver.cc.
+#include <array>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fem_service/backends/dealii/parameters.h"
@@ -35,8 +37,10 @@ struct IncrementReport {
   double magnet_power = 0.0;     // pressure x cavity volume rate
   unsigned steps = 0;            // updated-Lagrangian steps taken
   unsigned newton_iterations = 0;
-  unsigned cuts = 0;             // steps halved after a failure
-  unsigned contact_changes = 0;  // nodes that touched or left a die
+  unsigned cuts = 0;                  // steps halved after a failure
+  unsigned contact_changes = 0;       // nodes that touched or left a die
+  unsigned remeshes = 0;              // remeshes during this call
+  double remesh_volume_change = 0.0;  // largest relative capsule/magnet volume change of a remesh
   double assembly_seconds = 0.0;
   double solve_seconds = 0.0;
 };
@@ -71,6 +75,25 @@ class CapsuleSolver {
   double cavity_wall_normal_stress() const;
   // Lagrange multiplier of the volume constraint (Pa): the magnet's mean stress.
   double lambda() const;
+
+  // The mesh of the modelled half with cell means of the fields, for output. Cells are listed
+  // counter-clockwise (not in deal.II's order).
+  struct MeshFields {
+    std::vector<Vec2> vertices;
+    std::vector<std::array<unsigned, 4>> cells;
+    std::vector<double> effective_strain, strain_rate, flow_stress, mean_stress;
+    unsigned generation = 0;  // remeshes so far
+  };
+  MeshFields mesh_fields() const;
+  unsigned remeshes() const;
+  double min_corner_angle() const;  // rad, over all cells
+  // Integral of the effective strain over the capsule (m^3): what a transfer should keep.
+  double strain_integral() const;
+  // Remesh now (tests; advance_to remeshes by itself on the fem.remesh_* criteria). Returns the
+  // largest relative change of the capsule and magnet volumes.
+  double remesh();
+  // Relative change of strain_integral() across the last remesh (the transfer's smoothing).
+  double last_strain_transfer() const;
 
   // Geometry probes for the tests: outer boundary nodes (x >= 0) and the mean effective strain.
   std::vector<Vec2> outer_boundary() const;

@@ -102,6 +102,11 @@ capsule::Parameters DealiiBackend::parameters_from(const v1::FemSetup& s) {
   p.dies.angle = d.die_angle();
   p.mesh.element_size = d.element_size();
   p.mesh.min_quality = d.min_mesh_quality();
+  p.remesh.quality = d.remesh_quality();
+  p.remesh.min_angle = d.remesh_min_angle();
+  p.remesh.max_remeshes = d.max_remeshes();
+  p.remesh.volume_tolerance = d.remesh_volume_tolerance();
+  p.remesh.mesher = d.mesher();
   p.newton.velocity_tolerance = d.velocity_tolerance();
   p.newton.force_tolerance = d.force_tolerance();
   p.newton.max_iterations = d.max_iterations();
@@ -123,10 +128,10 @@ v1::InterfaceState DealiiBackend::setup(const v1::FemSetup& s) {
   last_->magnet_volume = solver_->magnet_volume();
   last_->capsule_volume = solver_->capsule_volume();
   increment_ = 0;
-  return state(0);
+  return state(0, true);
 }
 
-v1::InterfaceState DealiiBackend::state(std::uint32_t increment) const {
+v1::InterfaceState DealiiBackend::state(std::uint32_t increment, bool with_mesh) const {
   v1::InterfaceState s;
   s.set_increment(increment);
   s.set_time(solver_->time());
@@ -148,7 +153,26 @@ v1::InterfaceState DealiiBackend::state(std::uint32_t increment) const {
   s.set_mesh_quality(solver_->mesh_quality());
   s.set_upper_die(solver_->upper_die_height());
   s.set_lower_die(solver_->lower_die_height());
+  s.set_remeshes(solver_->remeshes());
+  s.set_die_angle(setup_.dealii().die_angle());
+  if (with_mesh) fill_mesh(*s.mutable_mesh());
   return s;
+}
+
+void DealiiBackend::fill_mesh(v1::FemMesh& m) const {
+  const auto f = solver_->mesh_fields();
+  for (const Vec2 x : f.vertices) {
+    m.add_coords(x.x);
+    m.add_coords(x.y);
+  }
+  for (const auto& c : f.cells)
+    for (const unsigned v : c) m.add_cells(v);
+  *m.mutable_effective_strain() = {f.effective_strain.begin(), f.effective_strain.end()};
+  *m.mutable_strain_rate() = {f.strain_rate.begin(), f.strain_rate.end()};
+  *m.mutable_flow_stress() = {f.flow_stress.begin(), f.flow_stress.end()};
+  *m.mutable_mean_stress() = {f.mean_stress.begin(), f.mean_stress.end()};
+  m.set_axisymmetric(setup_.geometry().dimension() == v1::DIMENSION_AXISYMMETRIC);
+  m.set_generation(f.generation);
 }
 
 v1::InterfaceState DealiiBackend::advance(const v1::FemAdvance& a, wire::Progress& progress) {
@@ -164,7 +188,7 @@ v1::InterfaceState DealiiBackend::advance(const v1::FemAdvance& a, wire::Progres
   *last_ = solver_->advance_to(target, pressure);
   increment_ = a.increment();
   progress.set("dealii: increment " + std::to_string(a.increment()), 1.0);
-  return state(increment_);
+  return state(increment_, a.want_mesh());
 }
 
 std::unique_ptr<FemBackend::State> DealiiBackend::save() const {

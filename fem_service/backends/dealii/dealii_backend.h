@@ -46,7 +46,8 @@ class DealiiBackend final : public FemBackend {
 
  private:
   struct Saved;
-  v1::InterfaceState state(std::uint32_t increment) const;
+  v1::InterfaceState state(std::uint32_t increment, bool with_mesh) const;
+  void fill_mesh(v1::FemMesh& mesh) const;
   v1::FemSetup setup_;
   std::unique_ptr<capsule::CapsuleSolver> solver_;
   std::unique_ptr<capsule::IncrementReport> last_;

@@ -69,6 +69,16 @@ void Parameters::validate() const {
           "must be positive and at most the half-width and the height of the capsule");
   require(mesh.min_quality > 0.0 && mesh.min_quality < 1.0, "fem.min_mesh_quality",
           mesh.min_quality, "must be in (0, 1)");
+  require(remesh.quality > mesh.min_quality && remesh.quality < 1.0, "fem.remesh_quality",
+          remesh.quality, "must be in (fem.min_mesh_quality, 1)");
+  require(remesh.min_angle >= 0.0 && remesh.min_angle < std::numbers::pi / 3,
+          "fem.remesh_min_angle", remesh.min_angle, "must be in [0, 60 deg) (rad)");
+  require(remesh.volume_tolerance > 0.0 && remesh.volume_tolerance < 0.1,
+          "fem.remesh_volume_tolerance", remesh.volume_tolerance, "must be in (0, 0.1)");
+  if (remesh.max_remeshes > 0 && remesh.mesher.empty())
+    throw std::invalid_argument(
+        "fem.mesher is empty: name the gmsh executable, or set "
+        "fem.max_remeshes = 0");
   const auto& n = newton;
   require(n.velocity_tolerance > 0.0 && n.velocity_tolerance < 0.1, "fem.velocity_tolerance",
           n.velocity_tolerance, "must be in (0, 0.1)");

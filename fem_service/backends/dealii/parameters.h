@@ -50,6 +50,17 @@ struct MeshParams {
   double min_quality = 0.05;     // stop when a cell's min/mean Gauss-point Jacobian is below
 };
 
+// Remeshing (remesher.h): triggered when the mesh quality falls below `quality` or a corner angle
+// below `min_angle`, but only once the measure has also dropped to 90 % of its value right after
+// the previous remesh (a kept boundary node can make a bad angle no remesh removes).
+struct RemeshParams {
+  double quality = 0.3;                   // (fem.remesh_quality)
+  double min_angle = 0.2617993877991494;  // rad, 15 deg (fem.remesh_min_angle)
+  unsigned max_remeshes = 20;             // 0 = never (fem.max_remeshes)
+  double volume_tolerance = 1e-9;         // per remesh, relative (fem.remesh_volume_tolerance)
+  std::string mesher = "gmsh";            // (fem.mesher)
+};
+
 struct NewtonParams {
   double velocity_tolerance = 1e-6;  // |dv| / |v|       (fem.velocity_tolerance)
   double force_tolerance = 1e-6;     // |R| / |f_int|    (fem.force_tolerance)
@@ -65,6 +76,7 @@ struct Parameters {
   Friction friction;
   Dies dies;
   MeshParams mesh;
+  RemeshParams remesh;
   NewtonParams newton;
 
   // Throws std::invalid_argument naming the key and the allowed range.
