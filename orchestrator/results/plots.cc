@@ -5,6 +5,7 @@
 #include <numbers>
 #include <set>
 
+#include "orchestrator/results/impl/fem_plot.h"
 #include "orchestrator/results/impl/plot_canvas.h"
 #include "orchestrator/results/impl/results_file.h"
 #include "orchestrator/results/impl/snapshot.h"
@@ -166,6 +167,94 @@ std::optional<std::filesystem::path> volume_plot(const ResultsFile& f,
   return path;
 }
 
+// y at x by linear interpolation over the rows where both are finite (x increasing).
+double interpolate_finite(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  double x0 = NAN, y0 = NAN;
+  for (size_t i = 0; i < std::min(xs.size(), ys.size()); ++i) {
+    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i])) continue;
+    if (xs[i] == x) return ys[i];
+    if (std::isfinite(x0) && x0 < x && x < xs[i])
+      return y0 + (ys[i] - y0) * (x - x0) / (xs[i] - x0);
+    x0 = xs[i];
+    y0 = ys[i];
+  }
+  return NAN;
+}
+
+// Die load (kN) against the die stroke (mm), the reduction (%) on a top axis; the magnet
+// pressure (MPa) in a second panel below when the FEM gives one. Only with a die load.
+std::optional<std::filesystem::path> load_stroke_plot(const ResultsFile& f,
+                                                      const std::filesystem::path& dir) {
+  const auto load = scaled(f.metric("die_load"), 1e-3);
+  const auto stroke = scaled(internal::die_stroke(f), 1e3);
+  const auto r = scaled(f.metric("reduction"), 100.0);
+  const auto pm = scaled(f.metric("magnet_pressure"), 1e-6);
+  if (!any_finite(load) || !any_finite(stroke)) return std::nullopt;
+  const bool two = any_finite(pm);
+  const int height = two ? 900 : internal::kPlotHeight;
+  const double top = 110, panel = two ? 320 : height - top - 75;
+  internal::Range x_range = internal::data_range(stroke, 0.0);
+  x_range = {0, x_range.hi > 0 ? 1.02 * x_range.hi : 1};
+
+  PlotCanvas c(internal::kPlotWidth, height, {90, 40, top, height - top - panel});
+  std::vector<double> all = load;
+  all.push_back(0.0);
+  c.set_range(x_range, internal::data_range(all, 0.08));
+  c.draw_axes("", two ? "" : "die stroke (mm)", "die load (kN)", true);
+  c.clip_to_area();
+  c.polyline(stroke, load, kBlue, 2.2, false);
+  c.markers(stroke, load, kBlue, 3.5);
+  c.reset_clip();
+  c.legend({{"die load, FEM (whole capsule)", kBlue, false, true}}, false);
+
+  // The reduction on the top axis, where the stroke reaches it.
+  cairo_t* cr = c.cr();
+  internal::set_colour(cr, {0, 0, 0});
+  cairo_set_line_width(cr, 1.0);
+  const auto rt = internal::nice_ticks(0, internal::data_range(r, 0.0).hi, 6);
+  const double step = rt.size() > 1 ? rt[1] - rt[0] : 1.0;
+  for (double t : rt) {
+    const double x = interpolate_finite(r, stroke, t);
+    if (!std::isfinite(x)) continue;
+    cairo_move_to(cr, c.px(x), c.top());
+    cairo_line_to(cr, c.px(x), c.top() - 6);
+    cairo_stroke(cr);
+    c.text(c.px(x), c.top() - 11, internal::tick_label(t, step), 13, PlotCanvas::Align::kCenter);
+  }
+  c.text(0.5 * (c.left() + c.right()), c.top() - 34, "reduction in height (%)", 15,
+         PlotCanvas::Align::kCenter);
+  c.text(0.5 * (c.left() + c.right()), 32, "Die load against stroke" + run_label(f), 17,
+         PlotCanvas::Align::kCenter, true);
+
+  if (two) {
+    const double top2 = top + panel + 60;
+    c.set_margins({90, 40, top2, height - top2 - panel});
+    std::vector<double> p_all = pm;
+    p_all.push_back(0.0);
+    c.set_range(x_range, internal::data_range(p_all, 0.08));
+    c.draw_axes("", "die stroke (mm)", "magnet pressure (MPa)", true);
+    c.clip_to_area();
+    c.polyline(stroke, pm, kOrange, 2.2, false);
+    c.markers(stroke, pm, kOrange, 3.5);
+    c.reset_clip();
+    c.legend({{"magnet pressure, FEM (-\u03bb of [2.7])", kOrange, false, true}}, false);
+  }
+  const auto path = dir / "load_stroke.png";
+  c.write_png(path);
+  return path;
+}
+
+// A file name from the reduction in whole percent, with a suffix when taken.
+std::string unique_name(const std::string& prefix, double reduction, std::set<std::string>& used) {
+  char stem[48];
+  std::snprintf(stem, sizeof stem, "%s_%03ld", prefix.c_str(), std::lround(100.0 * reduction));
+  std::string file = std::string(stem) + ".png";
+  for (int k = 1; used.count(file) > 0; ++k)
+    file = std::string(stem) + "_" + std::to_string(k) + ".png";
+  used.insert(file);
+  return file;
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
@@ -176,20 +265,34 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
   if (auto p = pressure_plot(f, out_dir)) written.push_back(*p);
   if (auto p = liquid_plot(f, out_dir)) written.push_back(*p);
   if (auto p = volume_plot(f, out_dir)) written.push_back(*p);
+  if (auto p = load_stroke_plot(f, out_dir)) written.push_back(*p);
 
   std::set<std::string> used;
+  std::vector<internal::FrameData> frames;
   for (const auto& name : f.frame_names()) {
-    const auto frame = f.frame(name);
-    char stem[48];
-    std::snprintf(stem, sizeof stem, "snapshot_%03ld", std::lround(100.0 * frame.reduction));
-    std::string file = std::string(stem) + ".png";
-    for (int k = 1; used.count(file) > 0; ++k)
-      file = std::string(stem) + "_" + std::to_string(k) + ".png";
-    used.insert(file);
+    const auto& frame = frames.emplace_back(f.frame(name));
+    const std::string file = unique_name("snapshot", frame.reduction, used);
     auto canvas = internal::snapshot_canvas(frame);
     internal::render_snapshot(canvas, frame, f.crop_rectangle(frame.increment));
     canvas.write_png(out_dir / file);
     written.push_back(out_dir / file);
+  }
+
+  const auto mesh_names = f.mesh_names();
+  if (!mesh_names.empty()) {
+    const auto scale = internal::strain_scale(f);
+    for (const auto& name : mesh_names) {
+      const auto mesh = f.mesh(name);
+      const internal::FrameData* frame = nullptr;
+      for (const auto& fr : frames) {
+        if (fr.increment == mesh.increment) frame = &fr;
+      }
+      const std::string file = unique_name("fem_mesh", mesh.reduction, used);
+      auto canvas = internal::fem_mesh_canvas(mesh, frame);
+      internal::render_fem_mesh(canvas, mesh, frame, f.die_angle(), scale);
+      canvas.write_png(out_dir / file);
+      written.push_back(out_dir / file);
+    }
   }
   return written;
 }

@@ -5,9 +5,11 @@
 #include <ctime>
 #include <exception>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
+#include "orchestrator/results/impl/fem_mesh.h"
 #include "orchestrator/results/impl/h5.h"
 #include "orchestrator/results/impl/metrics.h"
 
@@ -33,6 +35,13 @@ std::string utc_now_iso8601() {
 
 double optional_value(bool has, double value) {
   return has ? value : kNaN;
+}
+
+// The setup's interface is increment 0 whatever the reply says.
+mushy::v1::InterfaceState at_increment_zero(const mushy::v1::InterfaceState& iface) {
+  mushy::v1::InterfaceState s = iface;
+  s.set_increment(0);
+  return s;
 }
 
 // Checks the interface's coordinates are 2D and returns the node count.
@@ -138,6 +147,7 @@ struct ResultsWriter::Impl {
   int64_t last_frame_increment = -1;
   uint32_t frames = 0;
   uint64_t increments = 0;
+  std::set<uint64_t> mesh_increments;  // increments with a /fem/mesh_NNNN
   std::string status;
   int uncaught_at_construction = 0;
 
@@ -150,6 +160,18 @@ struct ResultsWriter::Impl {
 
   void append_coords(const mushy::v1::InterfaceState& iface) {
     if (coords) coords->append(iface.coords().data());
+  }
+
+  // Whether iface brings a mesh not stored yet (checked; throws if malformed). One mesh per
+  // increment: the orchestrator hands the same state to append_increment and write_frame.
+  bool new_mesh(const mushy::v1::InterfaceState& iface, const std::string& where) const {
+    if (!internal::has_mesh(iface)) return false;
+    internal::check_mesh(iface.mesh(), where);
+    return mesh_increments.count(iface.increment()) == 0;
+  }
+  void store_mesh(const mushy::v1::InterfaceState& iface) {
+    internal::write_mesh(file.get(), iface);
+    mesh_increments.insert(iface.increment());
   }
 
   void write_frame(const mushy::v1::Frame& frame, const mushy::v1::InterfaceState& iface,
@@ -208,6 +230,7 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   // Interface: row 0 of the history; segments fixed for the run.
   const auto& iface = fem.interface();
   m.nodes = interface_nodes(iface, "write_setup (FEM interface)");
+  const bool setup_mesh = m.new_mesh(iface, "write_setup (FEM interface)");
   m.segments.assign(iface.segments().begin(), iface.segments().end());
   if (m.segments.size() % 2 != 0) {
     throw std::invalid_argument("write_setup: InterfaceState.segments has an odd count (" +
@@ -267,6 +290,7 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
     row.magnet_volume = iface.magnet_volume();
     row.mesh_quality = iface.mesh_quality();
   }
+  if (m.nodes > 0 || setup_mesh) row.remeshes = iface.remeshes();
   // Without a capsule the FEM reply may still carry the die positions (no coords).
   m.setup_dies_known = m.nodes > 0 || fem.has_interface();
   if (m.setup_dies_known) {
@@ -278,6 +302,9 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   row.dem_steps = static_cast<double>(p.steps());
   row.dem_time_step = p.time_step();
   row.solid_fraction = p.solid_fraction();
+  // The dies' angle is the case's, fixed for the run [spec 4]; 0 (flat) without an FEM.
+  internal::write_attribute(root, "die_angle", iface.die_angle());
+  if (setup_mesh) m.store_mesh(at_increment_zero(iface));
   m.append_coords(iface);
   m.append_metrics(row);
 
@@ -286,9 +313,7 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   internal::flush(root);
 
   if (dem.frame().count() > 0) {
-    mushy::v1::InterfaceState at_zero = iface;
-    at_zero.set_increment(0);
-    m.write_frame(dem.frame(), at_zero, iface.reduction(), m.setup_dies_known);
+    m.write_frame(dem.frame(), at_increment_zero(iface), iface.reduction(), m.setup_dies_known);
   }
 }
 
@@ -321,6 +346,7 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
     throw std::invalid_argument("append_increment: the interface segments changed at increment " +
                                 std::to_string(k) + "; they must stay those of the setup");
   }
+  const bool mesh = m.new_mesh(iface, "append_increment");
   if (!report.crop_rectangle().empty() && report.crop_rectangle_size() != 4) {
     throw std::invalid_argument("append_increment: DemReport.crop_rectangle has " +
                                 std::to_string(report.crop_rectangle_size()) +
@@ -400,6 +426,7 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
     row.magnet_volume = iface.magnet_volume();
     row.mesh_quality = iface.mesh_quality();
   }
+  if (m.nodes > 0 || !m.mesh_increments.empty() || mesh) row.remeshes = iface.remeshes();
   row.upper_die = iface.upper_die();
   row.lower_die = iface.lower_die();
   row.mean_interface_pressure = report.mean_interface_pressure();
@@ -441,6 +468,7 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
     row.dem_time_triangulation = l.triangulation_time();
     row.dem_time_pressure = l.pressure_time();
   }
+  if (mesh) m.store_mesh(iface);
   m.append_coords(iface);
   m.append_metrics(row);  // /metrics/increment last: it marks the row complete
 
@@ -483,6 +511,7 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
   }
   const size_t m = interface_nodes(iface, "write_frame");
   const LiquidCells liquid = liquid_cells(frame.liquid(), n);
+  const bool mesh = new_mesh(iface, "write_frame");
 
   // φ is measured from the upsetting direction (y), so |sin φ| = |cos angle| [2.8].
   std::vector<double> sin_phi(n), major_axis(3 * n);
@@ -525,6 +554,8 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
     internal::write_doubles(l, "solid_fraction", {liquid.count}, liquid.solid_fraction.data());
     internal::write_uint8(l, "status", {liquid.count}, liquid.status.data());
   }
+
+  if (mesh) store_mesh(iface);
 
   ++frames;
   last_frame_increment = k;

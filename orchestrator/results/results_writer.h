@@ -11,6 +11,11 @@
 //   ~ResultsWriter()                  closes; if destroyed by an exception unwinding while the
 //                                     status is still "running", the status becomes "failed: ..."
 //
+// FEM meshes: any call whose InterfaceState carries a non-empty mesh (write_setup's FEM reply,
+// append_increment, write_frame) stores it as /fem/mesh_NNNN (NNNN = its increment), once per
+// increment: a later mesh for an increment already stored is ignored. A malformed mesh makes the
+// call throw std::invalid_argument before anything is written.
+//
 // Every call flushes the file (H5Fflush) before returning, so a crash loses at most the call in
 // progress. The file is exclusively locked by HDF5 while open: read it (write_xdmf, write_plots,
 // write_summary, h5dump) after the writer is destroyed, or with HDF5_USE_FILE_LOCKING=FALSE.
@@ -40,6 +45,7 @@ class ResultsWriter {
   // The undeformed interface (FEM) and the packed state (DEM): row 0 of /interface/coords and
   // /metrics, /setup/packing, and the packed grains as frame_0000 when dem.frame() has grains.
   // The FEM reply may be empty (mode "none": no capsule); then /interface is not written.
+  // Stores the root attribute die_angle and, when the FEM reply has one, the mesh at increment 0.
   void write_setup(const mushy::v1::SetupReply& fem, const mushy::v1::SetupReply& dem);
 
   // One coupled increment: a row of every /metrics series, of /interface/coords, of

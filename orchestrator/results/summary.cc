@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +42,24 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
     }
   }
   return std::nan("");
+}
+
+// The index of the largest (or, with `least`, the smallest) finite value; none if no value is.
+std::optional<size_t> extreme(const std::vector<double>& v, bool least) {
+  std::optional<size_t> best;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) continue;
+    if (!best || (least ? v[i] < v[*best] : v[i] > v[*best])) best = i;
+  }
+  return best;
+}
+
+// The index of the last finite value; none if no value is.
+std::optional<size_t> last_finite(const std::vector<double>& v) {
+  for (size_t i = v.size(); i-- > 0;) {
+    if (std::isfinite(v[i])) return i;
+  }
+  return std::nullopt;
 }
 
 double nansum(const std::vector<double>& v) {
@@ -147,6 +166,42 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
     line("  triangulations rebuilt    " + value("%.0f", last_rebuilds, 0));
     line(format("  DEM time on the cells     %.3f s triangulation + %.3f s pressure",
                 nansum(f.metric("dem_time_triangulation")), nansum(f.metric("dem_time_pressure"))));
+    line("");
+  }
+
+  // The capsule FEM: whenever the run has a capsule (an interface, meshes or a die load).
+  const auto load = f.metric("die_load");
+  const auto meshes = f.mesh_names();
+  if (internal::exists(f.id(), "interface") || !meshes.empty() || extreme(load, false)) {
+    const auto stroke = internal::die_stroke(f);
+    const auto pm = f.metric("magnet_pressure");
+    const auto quality = f.metric("mesh_quality");
+    const auto remeshes = f.metric("remeshes");
+    auto at = [&r](size_t i) { return format(" at %.1f %% reduction", 100.0 * r.at(i)); };
+    line("Capsule FEM");
+    line(format("  die angle                %.2f deg (positive concave)",
+                f.die_angle() * 180.0 / std::numbers::pi));
+    if (const auto i = extreme(load, false)) {
+      line(format("  peak die load            %.4g kN", 1e-3 * load[*i]) + at(*i) +
+           (std::isfinite(stroke.at(*i)) ? format(" (die stroke %.3f mm)", 1e3 * stroke[*i])
+                                         : std::string()));
+    } else {
+      line("  peak die load            -");
+    }
+    if (const auto i = last_finite(pm)) {
+      line(format("  final magnet pressure    %.4g MPa", 1e-6 * pm[*i]) + at(*i));
+    } else {
+      line("  final magnet pressure    -");
+    }
+    const auto i_remesh = last_finite(remeshes);
+    line("  remeshes                 " + value("%.0f", i_remesh ? remeshes[*i_remesh] : NAN, 0));
+    if (const auto i = extreme(quality, true)) {
+      line(format("  worst mesh quality       %.4f", quality[*i]) + at(*i));
+    } else {
+      line("  worst mesh quality       -");
+    }
+    line(format("  meshes stored            %zu", meshes.size()) +
+         (meshes.empty() ? std::string() : " (/fem)"));
     line("");
   }
 

@@ -48,6 +48,38 @@ void hdf_item(std::ostream& out, const std::string& indent, const std::string& f
       << "</DataItem>\n";
 }
 
+// The FEM meshes as a second temporal collection (time = reduction, as for the frames): the
+// modelled half as stored, quadrilaterals with the cell fields. Mirroring is left to ParaView
+// (Reflect): an XDMF function over hyperslabs is not read reliably by its readers.
+void fem_collection(std::ostream& out, const internal::ResultsFile& f, const std::string& file) {
+  const auto names = f.mesh_names();
+  if (names.empty()) return;
+  out << "    <Grid Name=\"fem\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& name : names) {
+    const std::string base = "/fem/" + name;
+    const auto cells = internal::dataset_dims(f.id(), base + "/cells");
+    out << "      <Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
+        << "        <Time Value=\"" << f.number_attribute(base, "reduction") << "\"/>\n"
+        << "        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << cells.at(0)
+        << "\" NodesPerElement=\"4\">\n";
+    hdf_item(out, "          ", file, base + "/cells", cells, "UInt", 4);
+    out << "        </Topology>\n"
+        << "        <Geometry GeometryType=\"XY\">\n";
+    hdf_item(out, "          ", file, base + "/coords",
+             internal::dataset_dims(f.id(), base + "/coords"));
+    out << "        </Geometry>\n";
+    for (const char* field : {"effective_strain", "strain_rate", "flow_stress", "mean_stress"}) {
+      const std::string path = base + "/" + field;
+      out << "        <Attribute Name=\"" << field
+          << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+      hdf_item(out, "          ", file, path, internal::dataset_dims(f.id(), path));
+      out << "        </Attribute>\n";
+    }
+    out << "      </Grid>\n";
+  }
+  out << "    </Grid>\n";
+}
+
 }  // namespace
 
 void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xdmf) {
@@ -137,8 +169,9 @@ void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xd
     }
     out << "      </Grid>\n";
   }
-  out << "    </Grid>\n"
-      << "  </Domain>\n"
+  out << "    </Grid>\n";
+  fem_collection(out, f, file);
+  out << "  </Domain>\n"
       << "</Xdmf>\n";
 
   std::ofstream os(xdmf);

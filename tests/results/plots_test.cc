@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "orchestrator/results/colormap.h"
+#include "orchestrator/results/impl/fem_plot.h"
 #include "orchestrator/results/impl/results_file.h"
 #include "orchestrator/results/impl/snapshot.h"
 #include "tests/results/synthetic_run.h"
@@ -310,6 +311,134 @@ TEST_F(PlotsTest, EllipsesKeepTheSinPhiBar) {
   const auto canvas = internal::snapshot_canvas(file.frame("frame_0001"));
   const double bar_x = canvas.right() + 41, bar_y = 0.5 * (canvas.top() + canvas.bottom());
   expect_colour(pixel_at(dir_ / "plots" / "snapshot_021.png", bar_x, bar_y), viridis(0.5));
+}
+
+// ------------------------------------------------------------ the FEM mesh (mesh backends)
+
+// Pixels within `tol` (0..255 per channel) of a colour.
+int count_pixels(const std::filesystem::path& png, Rgb c, double tol) {
+  cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
+  EXPECT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(s);
+  const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  int n = 0;
+  for (int y = 0; y < h; ++y) {
+    const auto* row = reinterpret_cast<const uint32_t*>(data + y * stride);
+    for (int x = 0; x < w; ++x) {
+      const uint32_t p = row[x];
+      if (std::abs(static_cast<double>((p >> 16) & 0xff) - 255 * c.r) <= tol &&
+          std::abs(static_cast<double>((p >> 8) & 0xff) - 255 * c.g) <= tol &&
+          std::abs(static_cast<double>(p & 0xff) - 255 * c.b) <= tol) {
+        ++n;
+      }
+    }
+  }
+  cairo_surface_destroy(s);
+  return n;
+}
+
+// Darkest green channel in a 3 x 3 block: a black line through the point reads low.
+int darkest_near(const std::filesystem::path& png, double x, double y) {
+  int darkest = 255;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) darkest = std::min(darkest, pixel_at(png, x + dx, y + dy).g);
+  }
+  return darkest;
+}
+
+class FemPlotsTest : public PlotsTest {
+ protected:
+  void SetUp() override {
+    run_.fem_mesh = true;  // meshes at 0, 3, 6 (frames there too); a remesh at 4
+    run_.die_angle = 0.05;
+  }
+};
+
+TEST_F(FemPlotsTest, WritesTheLoadStrokeCurveAndAMeshFigurePerStoredMesh) {
+  write("fem_plots");
+  for (const char* name : {"fem_mesh_000.png", "fem_mesh_021.png", "fem_mesh_042.png"}) {
+    EXPECT_TRUE(was_written(name)) << name;
+    const PngSize size = png_size(dir_ / "plots" / name);
+    EXPECT_EQ(size.width, 900u) << name;
+    EXPECT_EQ(size.height, 700u) << name;
+  }
+  ASSERT_TRUE(was_written("load_stroke.png"));
+  const auto load = dir_ / "plots" / "load_stroke.png";
+  const PngSize size = png_size(load);
+  EXPECT_EQ(size.width, 900u);
+  EXPECT_EQ(size.height, 900u) << "two panels: load and magnet pressure";
+  // Both curves are drawn: many pixels of the load's blue and the pressure's orange.
+  EXPECT_GT(count_pixels(load, {0.12, 0.35, 0.70}, 2), 300);
+  EXPECT_GT(count_pixels(load, {0.90, 0.45, 0.05}, 2), 300);
+  // alignment, pressure, load-stroke; 3 snapshots; 3 meshes.
+  EXPECT_EQ(written_.size(), 2u + 1 + 3 + 3);
+}
+
+TEST_F(FemPlotsTest, CellsCarryTheirStrainOnBothHalvesAndTheGrainsLieOnTop) {
+  write("fem_cells");
+  const internal::ResultsFile file(dir_ / "run.h5");
+  const auto scale = internal::strain_scale(file);
+  // The largest strain of the run: the last mesh's (r = 0.42, factor up to 2).
+  EXPECT_NEAR(scale.hi, 0.42 * 2, 1e-12);
+  const auto m = file.mesh("mesh_0006");
+  const auto fr = file.frame("frame_0002");
+  ASSERT_EQ(fr.increment, 6u);
+  const auto canvas = internal::fem_mesh_canvas(m, &fr);
+  const auto png = dir_ / "plots" / "fem_mesh_042.png";
+  for (size_t e = 0; e < m.cell_count(); ++e) {
+    double x = 0, y = 0;
+    for (size_t v = 0; v < 4; ++v) {
+      x += 0.25 * m.coords[2 * m.cells[4 * e + v]];
+      y += 0.25 * m.coords[2 * m.cells[4 * e + v] + 1];
+    }
+    SCOPED_TRACE("cell " + std::to_string(e));
+    const Rgb want = viridis(mesh_strain(run_, 6, static_cast<int>(e)) / scale.hi);
+    expect_colour(pixel_at(png, canvas.px(1e3 * x), canvas.py(1e3 * y)), want);
+    expect_colour(pixel_at(png, canvas.px(-1e3 * x), canvas.py(1e3 * y)), want);  // mirrored
+  }
+  // Grain centres (inside the cavity, which has no cells): the neutral fill.
+  for (int g = 0; g < kGrains; ++g) {
+    expect_colour(
+        pixel_at(png, canvas.px(1e3 * fr.position[2 * g]), canvas.py(1e3 * fr.position[2 * g + 1])),
+        internal::kGrainNeutral);
+  }
+}
+
+TEST_F(FemPlotsTest, InclinedDiesAreDrawnInTheMeshFiguresAndTheSnapshots) {
+  write("fem_dies");
+  const internal::ResultsFile file(dir_ / "run.h5");
+  const double t = std::tan(run_.die_angle);
+  const auto m = file.mesh("mesh_0003");
+  const auto fr = file.frame("frame_0001");
+  struct Figure {
+    internal::PlotCanvas canvas;
+    std::filesystem::path png;
+  };
+  Figure figures[] = {{internal::fem_mesh_canvas(m, &fr), dir_ / "plots" / "fem_mesh_021.png"},
+                      {internal::snapshot_canvas(fr), dir_ / "plots" / "snapshot_021.png"}};
+  for (const auto& [canvas, png] : figures) {
+    SCOPED_TRACE(png.filename().string());
+    const double px = canvas.left() + 4;
+    const double x = canvas.x_range().lo + 4 / (canvas.px(1) - canvas.px(0));  // mm
+    // Concave: the lower face rises and the upper one falls with |x|.
+    const double lower = 1e3 * fr.lower_die + std::abs(x) * t;
+    const double upper = 1e3 * fr.upper_die - std::abs(x) * t;
+    EXPECT_LT(darkest_near(png, px, canvas.py(lower)), 80) << "no lower die face";
+    EXPECT_LT(darkest_near(png, px, canvas.py(upper)), 80) << "no upper die face";
+    // Where a flat die would be, at the edge: nothing.
+    EXPECT_GT(pixel_at(png, px, canvas.py(1e3 * fr.lower_die)).g, 200);
+  }
+}
+
+TEST_F(PlotsTest, NoLoadStrokeOrMeshFiguresWithoutThem) {
+  write("no_fem_plots");
+  for (const auto& p : written_) {
+    EXPECT_FALSE(p.filename().string().starts_with("fem_mesh")) << p;
+    EXPECT_NE(p.filename(), "load_stroke.png");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "plots" / "load_stroke.png"));
 }
 
 }  // namespace

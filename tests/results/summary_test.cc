@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "tests/results/synthetic_run.h"
@@ -157,6 +158,57 @@ TEST(BilletSummaryTest, NoLiquidTableWithoutLiquidData) {
   write_summary(dir / "run.h5", dir / "summary.txt");
   for (const auto& l : lines_of(dir / "summary.txt")) {
     EXPECT_EQ(l.find("Liquid cells"), std::string::npos) << l;
+  }
+}
+
+TEST(FemSummaryTest, PeakLoadFinalPressureRemeshesAndWorstMeshQuality) {
+  const auto dir = scratch_dir("summary_fem");
+  SyntheticRun run;
+  run.fem_mesh = true;
+  run.die_angle = 2.0 * std::numbers::pi / 180;
+  write_run(dir / "run.h5", run);
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  const auto lines = lines_of(dir / "summary.txt");
+  ASSERT_LT(find_line(lines, "Capsule FEM"), lines.size());
+  EXPECT_NEAR(numbers_in(lines[find_line(lines, "die angle")]).at(0), 2.0, 1e-9);
+  // Die load 1e3 k (8 - k) N: 16 kN at k = 4 (28 %), where the dies have closed by
+  // (h0 + 2 wall) r.
+  const auto peak = numbers_in(lines[find_line(lines, "peak die load")]);
+  ASSERT_EQ(peak.size(), 3u) << lines[find_line(lines, "peak die load")];
+  EXPECT_NEAR(peak[0], 16.0, 1e-9);
+  EXPECT_NEAR(peak[1], 28.0, 1e-9);
+  EXPECT_NEAR(peak[2], 1e3 * die_stroke(run, 4), 5e-4);
+  // Magnet pressure 2 MPa k: 12 MPa at 42 %.
+  EXPECT_EQ(numbers_in(lines[find_line(lines, "final magnet pressure")]),
+            (std::vector<double>{12, 42}));
+  EXPECT_EQ(numbers_in(lines[find_line(lines, "remeshes")]), std::vector<double>{1});
+  // Quality 1 - 0.05 k before the remesh at 4: 0.85 at k = 3 (21 %) is the worst.
+  const auto worst = numbers_in(lines[find_line(lines, "worst mesh quality")]);
+  ASSERT_EQ(worst.size(), 2u);
+  EXPECT_NEAR(worst[0], 0.85, 1e-9);
+  EXPECT_NEAR(worst[1], 21.0, 1e-9);
+  EXPECT_EQ(numbers_in(lines[find_line(lines, "meshes stored")]), std::vector<double>{3});
+}
+
+TEST(FemSummaryTest, KinematicCapsuleHasNoLoadAndNoMeshes) {
+  const auto dir = scratch_dir("summary_kinematic");
+  write_run(dir / "run.h5", SyntheticRun{});
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  const auto lines = lines_of(dir / "summary.txt");
+  EXPECT_TRUE(lines[find_line(lines, "peak die load")].ends_with("-"));
+  EXPECT_EQ(numbers_in(lines[find_line(lines, "remeshes")]), std::vector<double>{0});
+  EXPECT_EQ(numbers_in(lines[find_line(lines, "worst mesh quality")]), (std::vector<double>{1, 0}));
+  EXPECT_EQ(numbers_in(lines[find_line(lines, "meshes stored")]), std::vector<double>{0});
+}
+
+TEST(FemSummaryTest, NoCapsuleSectionForABillet) {
+  const auto dir = scratch_dir("summary_billet_fem");
+  SyntheticRun run;
+  run.billet = true;
+  write_run(dir / "run.h5", run);
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  for (const auto& l : lines_of(dir / "summary.txt")) {
+    EXPECT_EQ(l.find("Capsule FEM"), std::string::npos) << l;
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -49,7 +50,63 @@ mushy::v1::Frame billet_frame(const SyntheticRun& s, int k) {
   return f;
 }
 
+bool has_mesh_at(const SyntheticRun& s, int k) {
+  if (!s.fem_mesh) return false;
+  if (k == 0) return true;
+  for (int m : s.mesh_increments) {
+    if (m == k) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+mushy::v1::FemMesh mesh(const SyntheticRun& s, int k) {
+  const double r = reduction(s, k);
+  const double h = kHeight0 * (1 - r), w = kWidth0 / (1 - r);
+  const double ty = kWall * (1 - r), tx = kWall / (1 - r);
+  const int gen = mesh_generation(s, k);
+  // Structured lines: a columns over the cavity's half width, b over the wall; c rows over the
+  // cavity's height, one over each wall. The cavity's cells are left out.
+  const int a = gen == 0 ? 2 : 3, b = gen == 0 ? 1 : 2, c = gen == 0 ? 2 : 3;
+  std::vector<double> xs, ys;
+  for (int i = 0; i <= a; ++i) xs.push_back(0.5 * w * i / a);
+  for (int i = 1; i <= b; ++i) xs.push_back(0.5 * w + tx * i / b);
+  ys.push_back(-ty);
+  for (int j = 0; j <= c; ++j) ys.push_back(h * j / c);
+  ys.push_back(h + ty);
+  const int nx = static_cast<int>(xs.size()) - 1, ny = static_cast<int>(ys.size()) - 1;
+  auto in_cavity = [&](int i, int j) { return i < a && j >= 1 && j <= c; };
+  std::vector<int> index((nx + 1) * (ny + 1), -1);
+  std::vector<std::array<int, 4>> quads;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      if (in_cavity(i, j)) continue;
+      quads.push_back({j * (nx + 1) + i, j * (nx + 1) + i + 1, (j + 1) * (nx + 1) + i + 1,
+                       (j + 1) * (nx + 1) + i});  // counter-clockwise
+    }
+  }
+  mushy::v1::FemMesh m;
+  for (const auto& q : quads) {
+    for (int g : q) {
+      if (index[g] < 0) {
+        index[g] = m.coords_size() / 2;
+        m.add_coords(xs[g % (nx + 1)]);
+        m.add_coords(ys[g / (nx + 1)]);
+      }
+      m.add_cells(static_cast<uint32_t>(index[g]));
+    }
+  }
+  for (int e = 0; e < static_cast<int>(quads.size()); ++e) {
+    m.add_effective_strain(mesh_strain(s, k, e));
+    m.add_strain_rate(mesh_strain_rate(k, e));
+    m.add_flow_stress(mesh_flow_stress(k, e));
+    m.add_mean_stress(mesh_mean_stress(k, e));
+  }
+  m.set_generation(gen);
+  m.set_axisymmetric(false);
+  return m;
+}
 
 double grain_angle(int grain, int k) {
   return kGrainsAtZero[grain].angle - 0.03 * k;
@@ -99,6 +156,16 @@ mushy::v1::InterfaceState interface(const SyntheticRun& s, int k) {
   st.set_upper_die(h);
   st.set_lower_die(0.0);
   st.set_dimension_nodes(2);
+  st.set_die_angle(s.die_angle);
+  if (s.fem_mesh) {
+    const double ty = kWall * (1 - r);
+    st.set_upper_die(h + ty);
+    st.set_lower_die(-ty);
+    if (k > 0) st.set_die_load(die_load(k));
+    st.set_mesh_quality(mesh_quality(s, k));
+    st.set_remeshes(mesh_generation(s, k));
+    if (has_mesh_at(s, k)) *st.mutable_mesh() = mesh(s, k);
+  }
   return st;
 }
 
@@ -220,6 +287,7 @@ IncrementTimes times(int k) {
 
 void write_run(const std::filesystem::path& h5, const SyntheticRun& s, int last, bool complete) {
   RunInfo info = run_info();
+  if (s.fem_mesh) info.fem_backend = "dealii";
   if (s.billet) {
     info.mode = "none";
     info.fem_backend = "none";

@@ -24,6 +24,13 @@ struct SyntheticRun {
   bool liquid_frames = true;    // billet: the frames carry liquid cells
   int liquid_from = 1;          // billet: first increment whose DemReport has liquid
   double pressure_offset = -1;  // billet: cell c has pressure 1e5 (k + 1) (c + offset)
+  // A mesh backend (dealii-like): a capsule wall of kWall around the cavity, the dies on its
+  // outside, a FemMesh of the half x >= 0 at setup and at mesh_increments, a die load, and a
+  // remesh (a finer mesh, generation 1) at increment remesh_at.
+  bool fem_mesh = false;
+  std::vector<int> mesh_increments = {3, 6};
+  int remesh_at = 4;
+  double die_angle = 0;  // rad, every InterfaceState's (any backend)
 };
 
 inline constexpr double kWidth0 = 10e-3;  // m, the undeformed cavity
@@ -73,7 +80,37 @@ inline double billet_volume(int k) {
   return 4e-8 * (1 - 0.01 * k);
 }
 
+// The mesh runs (fem_mesh): wall thickness at 0 % and the known cell fields of cell c.
+inline constexpr double kWall = 1e-3;
+inline int mesh_generation(const SyntheticRun& s, int k) {
+  return k >= s.remesh_at ? 1 : 0;
+}
+inline double mesh_strain(const SyntheticRun& s, int k, int cell) {
+  return reduction(s, k) * (1 + 0.25 * (cell % 5));
+}
+inline double mesh_strain_rate(int k, int cell) {
+  return 0.5 + 0.01 * cell + 0.001 * k;
+}
+inline double mesh_flow_stress(int k, int cell) {
+  return 1e8 + 1e5 * cell + 1e6 * k;
+}
+inline double mesh_mean_stress(int k, int cell) {
+  return -1e6 * (k + 1) - 1e4 * cell;
+}
+inline double die_load(int k) {  // N, from increment 1; peak 16 kN at k = 4
+  return 1e3 * k * (8 - k);
+}
+inline double mesh_quality(const SyntheticRun& s, int k) {  // worst 0.85 at k = 3
+  return k < s.remesh_at ? 1 - 0.05 * k : 1 - 0.04 * (k - s.remesh_at + 1);
+}
+// The die gap closes by the capsule height times the reduction.
+inline double die_stroke(const SyntheticRun& s, int k) {
+  return (kHeight0 + 2 * kWall) * reduction(s, k);
+}
+
 RunInfo run_info();
+// The mesh of a mesh run at increment k (whether or not the state carries it then).
+mushy::v1::FemMesh mesh(const SyntheticRun& s, int k);
 mushy::v1::InterfaceState interface(const SyntheticRun& s, int k);
 mushy::v1::DemReport report(const SyntheticRun& s, int k);
 mushy::v1::Frame frame(const SyntheticRun& s, int k);

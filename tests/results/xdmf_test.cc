@@ -268,5 +268,75 @@ TEST_F(BilletXdmfTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
   EXPECT_EQ(hdf_items, 3 * (8 + 5));
 }
 
+// A mesh backend: a second temporal collection "fem", one quadrilateral grid per stored mesh.
+class FemXdmfTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir("xdmf_fem");
+    run_.fem_mesh = true;  // meshes at 0, 3, 6; a remesh at 4
+    write_run(dir_ / "run.h5", run_);
+    write_xdmf(dir_ / "run.h5", dir_ / "run.xdmf");
+    std::ifstream in(dir_ / "run.xdmf");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    doc_ = parse_xml(ss.str());
+  }
+  std::filesystem::path dir_;
+  SyntheticRun run_;
+  std::unique_ptr<Element> doc_;
+};
+
+TEST_F(FemXdmfTest, MeshesAreATemporalCollectionOfQuadrilateralsWithCellFields) {
+  const Element* domain = doc_->find_all("Domain").at(0);
+  std::map<std::string, const Element*> collections;
+  for (const auto& c : domain->children) collections[c->attrs.at("Name")] = c.get();
+  ASSERT_EQ(collections.count("frames"), 1u);
+  ASSERT_EQ(collections.count("fem"), 1u);
+  EXPECT_EQ(domain->children.front()->attrs.at("Name"), "frames") << "frames stay first";
+  const Element* fem = collections["fem"];
+  EXPECT_EQ(fem->attrs.at("CollectionType"), "Temporal");
+  ASSERT_EQ(fem->children.size(), 3u);
+  const int increments[] = {0, 3, 6};
+  for (int i = 0; i < 3; ++i) {
+    const int k = increments[i];
+    const Element* grid = fem->children[i].get();
+    SCOPED_TRACE(grid->attrs.at("Name"));
+    EXPECT_EQ(grid->attrs.at("GridType"), "Uniform");
+    EXPECT_NEAR(std::stod(grid->child("Time")->attrs.at("Value")), reduction(run_, k), 1e-12);
+    const Element* topo = grid->child("Topology");
+    EXPECT_EQ(topo->attrs.at("TopologyType"), "Quadrilateral");
+    EXPECT_EQ(topo->attrs.at("NumberOfElements"), std::to_string(mesh(run_, k).cells_size() / 4));
+    EXPECT_EQ(topo->attrs.at("NodesPerElement"), "4");
+    EXPECT_EQ(topo->child("DataItem")->attrs.at("NumberType"), "UInt");
+    EXPECT_EQ(grid->child("Geometry")->attrs.at("GeometryType"), "XY");
+    std::map<std::string, const Element*> attributes;
+    for (const auto* a : grid->find_all("Attribute")) attributes[a->attrs.at("Name")] = a;
+    for (const char* name : {"effective_strain", "strain_rate", "flow_stress", "mean_stress"}) {
+      ASSERT_EQ(attributes.count(name), 1u) << name;
+      EXPECT_EQ(attributes[name]->attrs.at("Center"), "Cell") << name;
+    }
+  }
+}
+
+TEST_F(FemXdmfTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
+  H5File f((dir_ / "run.h5").string());
+  int hdf_items = 0;
+  for (const auto* item : doc_->find_all("DataItem")) {
+    if (item->attrs.at("Format") != "HDF") continue;
+    ++hdf_items;
+    const std::string ref = trim(item->text);
+    EXPECT_EQ(ref.substr(0, ref.find(':')), "run.h5");
+    const std::string path = ref.substr(ref.find(':') + 1);
+    ASSERT_TRUE(link_exists(f.id(), path)) << path;
+    EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
+  }
+  // Frames as without meshes; per mesh: cells, coords and 4 fields.
+  EXPECT_EQ(hdf_items, 3 * (1 + 7 + 1) + 3 * (2 + 4));
+}
+
+TEST_F(XdmfTest, NoFemCollectionWithoutMeshes) {
+  for (const auto* grid : doc_->find_all("Grid")) EXPECT_NE(grid->attrs.at("Name"), "fem");
+}
+
 }  // namespace
 }  // namespace mushy::results::testing

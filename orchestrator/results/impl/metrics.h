@@ -13,7 +13,7 @@ struct MetricRow {
   double increment = kNaN, time = kNaN, reduction = kNaN;
   double alignment = kNaN, alignment_cropped = kNaN, crop_loss = kNaN;
   double magnet_pressure = kNaN, die_load = kNaN, magnet_volume = kNaN;
-  double upper_die = kNaN, lower_die = kNaN, mesh_quality = kNaN;
+  double upper_die = kNaN, lower_die = kNaN, mesh_quality = kNaN, remeshes = kNaN;
   double mean_interface_pressure = kNaN, interface_force = kNaN;
   double kinetic_energy = kNaN, elastic_energy = kNaN, energy_ratio = kNaN;
   double inertial_number = kNaN;
@@ -51,6 +51,7 @@ inline constexpr std::array kMetricColumns = {
     MetricColumn{"upper_die", "m", &MetricRow::upper_die},
     MetricColumn{"lower_die", "m", &MetricRow::lower_die},
     MetricColumn{"mesh_quality", "1", &MetricRow::mesh_quality},
+    MetricColumn{"remeshes", "1", &MetricRow::remeshes},
     MetricColumn{"mean_interface_pressure", "Pa", &MetricRow::mean_interface_pressure},
     MetricColumn{"interface_force", "N", &MetricRow::interface_force},
     MetricColumn{"kinetic_energy", "J", &MetricRow::kinetic_energy},

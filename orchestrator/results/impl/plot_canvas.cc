@@ -67,6 +67,35 @@ Range data_range(const std::vector<double>& values, double pad) {
   return {lo - pad * span, hi + pad * span};
 }
 
+// A vertical bar of `map` over [lo, hi] (displayed units) right of the axes, with ticks.
+void colour_bar(PlotCanvas& c, const std::function<Rgb(double)>& map, double lo, double hi,
+                const std::string& label) {
+  cairo_t* cr = c.cr();
+  const double x0 = c.right() + 30, w = 22, y0 = c.top(), y1 = c.bottom();
+  const int steps = 200;
+  for (int i = 0; i < steps; ++i) {
+    const double t0 = static_cast<double>(i) / steps, t1 = static_cast<double>(i + 1) / steps;
+    set_colour(cr, map(0.5 * (t0 + t1)));
+    // Overlap by half a pixel so no white seams show between the strips.
+    cairo_rectangle(cr, x0, y1 - t1 * (y1 - y0) - 0.5, w, (t1 - t0) * (y1 - y0) + 1.0);
+    cairo_fill(cr);
+  }
+  set_colour(cr, {0, 0, 0});
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x0, y0, w, y1 - y0);
+  cairo_stroke(cr);
+  const auto ticks = nice_ticks(lo, hi, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : std::max(hi - lo, 1e-12);
+  for (double v : ticks) {
+    const double t = (v - lo) / (hi - lo), y = y1 - t * (y1 - y0);
+    cairo_move_to(cr, x0 + w, y);
+    cairo_line_to(cr, x0 + w + 5, y);
+    cairo_stroke(cr);
+    c.text(x0 + w + 9, y + 4.5, tick_label(v, step), 13, PlotCanvas::Align::kLeft);
+  }
+  c.text(x0 + 0.5 * w, y0 - 10, label, 14, PlotCanvas::Align::kCenter);
+}
+
 PlotCanvas::PlotCanvas(int width, int height, Margins margins)
     : width_(width), height_(height), m_(margins) {
   surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
@@ -95,6 +124,10 @@ PlotCanvas::PlotCanvas(PlotCanvas&& o) noexcept
       y_(o.y_) {
   o.surface_ = nullptr;
   o.cr_ = nullptr;
+}
+
+void PlotCanvas::set_margins(Margins margins) {
+  m_ = margins;
 }
 
 void PlotCanvas::set_range(Range x, Range y) {

@@ -5,6 +5,7 @@
 #include <cairo.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ class PlotCanvas {
   PlotCanvas& operator=(const PlotCanvas&) = delete;
 
   cairo_t* cr() const { return cr_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Moves the axes box (a figure of several panels draws one after the other).
+  void set_margins(Margins margins);
   void set_range(Range x, Range y);
   // Widens the narrower range so one data unit has the same length on both axes.
   void set_range_equal_aspect(Range x, Range y);
@@ -89,5 +94,9 @@ void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0);
 void set_dashed(cairo_t* cr, bool dashed);
 // Tick label with as many decimals as the tick step needs.
 std::string tick_label(double value, double step);
+// A vertical bar of `map` (over t in [0, 1]) right of the axes, labelled lo..hi (displayed
+// units) with ticks and `label` on top: 22 px wide, 30 px right of the axes box.
+void colour_bar(PlotCanvas& c, const std::function<Rgb(double)>& map, double lo, double hi,
+                const std::string& label);
 
 }  // namespace mushy::results::internal

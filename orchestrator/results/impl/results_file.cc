@@ -88,6 +88,7 @@ FrameData ResultsFile::frame(const std::string& name) const {
                                                     : std::nan("");
   f.lower_die = has_attribute(g.get(), "lower_die") ? read_double_attribute(g.get(), "lower_die")
                                                     : std::nan("");
+  f.die_angle = die_angle();
   if (exists(g.get(), "liquid/cells")) {
     Handle l = open_group(g.get(), "liquid");
     const auto cells = read_doubles(l.get(), "cells");
@@ -111,6 +112,66 @@ FrameData ResultsFile::frame(const std::string& name) const {
     for (double v : status) f.liquid_status.push_back(static_cast<uint32_t>(v));
   }
   return f;
+}
+
+std::vector<std::string> ResultsFile::mesh_names() const {
+  std::vector<std::pair<uint64_t, std::string>> found;
+  if (!exists(id(), "fem")) return {};
+  Handle g = open_group(id(), "fem");
+  H5G_info_t info;
+  check(H5Gget_info(g.get(), &info), "list /fem");
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    check(static_cast<herr_t>(len < 0 ? -1 : 0), "name in /fem");
+    std::string name(static_cast<size_t>(len), '\0');
+    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
+    if (!name.starts_with("mesh_")) continue;
+    Handle m = open_group(g.get(), name);
+    found.emplace_back(static_cast<uint64_t>(read_double_attribute(m.get(), "increment")), name);
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> names;
+  for (auto& [k, name] : found) names.push_back(std::move(name));
+  return names;
+}
+
+FemMeshData ResultsFile::mesh(const std::string& name) const {
+  FemMeshData m;
+  m.name = name;
+  Handle g = open_group(id(), "fem/" + name);
+  m.increment = static_cast<uint64_t>(read_double_attribute(g.get(), "increment"));
+  m.reduction = read_double_attribute(g.get(), "reduction");
+  m.time = read_double_attribute(g.get(), "time");
+  m.generation = static_cast<uint32_t>(read_double_attribute(g.get(), "generation"));
+  m.axisymmetric = read_double_attribute(g.get(), "axisymmetric") != 0;
+  m.upper_die = read_double_attribute(g.get(), "upper_die");
+  m.lower_die = read_double_attribute(g.get(), "lower_die");
+  m.coords = read_doubles(g.get(), "coords");
+  const auto cells = read_doubles(g.get(), "cells");
+  m.effective_strain = read_doubles(g.get(), "effective_strain");
+  m.strain_rate = read_doubles(g.get(), "strain_rate");
+  m.flow_stress = read_doubles(g.get(), "flow_stress");
+  m.mean_stress = read_doubles(g.get(), "mean_stress");
+  const size_t nc = cells.size() / 4;
+  if (cells.size() % 4 != 0 || m.coords.size() % 2 != 0 || m.effective_strain.size() != nc ||
+      m.strain_rate.size() != nc || m.flow_stress.size() != nc || m.mean_stress.size() != nc) {
+    throw std::runtime_error(path_.string() + ": /fem/" + name +
+                             " has datasets of inconsistent lengths");
+  }
+  for (double v : cells) {
+    if (!(v >= 0 && v < static_cast<double>(m.nodes()))) {
+      throw std::runtime_error(path_.string() + ": /fem/" + name +
+                               "/cells names a node outside 0.." + std::to_string(m.nodes()));
+    }
+    m.cells.push_back(static_cast<uint32_t>(v));
+  }
+  return m;
+}
+
+double ResultsFile::die_angle() const {
+  return has_attribute(id(), "die_angle") ? read_double_attribute(id(), "die_angle") : 0.0;
 }
 
 bool FrameData::all_discs() const {
@@ -175,6 +236,19 @@ std::vector<double> billet_volume_ratio(const ResultsFile& f) {
   const double v0 = first == v.end() ? std::nan("") : *first;
   for (double& x : v) x /= v0;
   return v;
+}
+
+std::vector<double> die_stroke(const ResultsFile& f) {
+  const auto upper = f.metric("upper_die"), lower = f.metric("lower_die");
+  std::vector<double> stroke(upper.size(), std::nan(""));
+  double gap0 = std::nan("");
+  for (size_t i = 0; i < std::min(upper.size(), lower.size()); ++i) {
+    const double gap = upper[i] - lower[i];
+    if (!std::isfinite(gap)) continue;
+    if (!std::isfinite(gap0)) gap0 = gap;
+    stroke[i] = gap0 - gap;
+  }
+  return stroke;
 }
 
 }  // namespace mushy::results::internal

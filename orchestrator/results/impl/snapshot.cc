@@ -16,40 +16,28 @@ bool is_active(uint32_t status) {
   return status <= 1;  // 0 interior, 1 free surface
 }
 
-// A vertical bar of `map` over [lo, hi] (displayed units) right of the axes, with ticks.
-void colour_bar(PlotCanvas& c, const std::function<Rgb(double)>& map, double lo, double hi,
-                const std::string& label) {
-  cairo_t* cr = c.cr();
-  const double x0 = c.right() + 30, w = 22, y0 = c.top(), y1 = c.bottom();
-  const int steps = 200;
-  for (int i = 0; i < steps; ++i) {
-    const double t0 = static_cast<double>(i) / steps, t1 = static_cast<double>(i + 1) / steps;
-    set_colour(cr, map(0.5 * (t0 + t1)));
-    // Overlap by half a pixel so no white seams show between the strips.
-    cairo_rectangle(cr, x0, y1 - t1 * (y1 - y0) - 0.5, w, (t1 - t0) * (y1 - y0) + 1.0);
-    cairo_fill(cr);
-  }
-  set_colour(cr, {0, 0, 0});
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x0, y0, w, y1 - y0);
-  cairo_stroke(cr);
-  const auto ticks = nice_ticks(lo, hi, 5);
-  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : std::max(hi - lo, 1e-12);
-  for (double v : ticks) {
-    const double t = (v - lo) / (hi - lo), y = y1 - t * (y1 - y0);
-    cairo_move_to(cr, x0 + w, y);
-    cairo_line_to(cr, x0 + w + 5, y);
-    cairo_stroke(cr);
-    c.text(x0 + w + 9, y + 4.5, tick_label(v, step), 13, PlotCanvas::Align::kLeft);
-  }
-  c.text(x0 + 0.5 * w, y0 - 10, label, 14, PlotCanvas::Align::kCenter);
-}
-
+// Flat dies only without a capsule (with one, its cavity wall says enough); inclined dies always.
 bool dies_drawn(const FrameData& f) {
-  return f.interface_nodes() < 2 && std::isfinite(f.upper_die) && std::isfinite(f.lower_die);
+  return (f.interface_nodes() < 2 || f.die_angle != 0) && std::isfinite(f.upper_die) &&
+         std::isfinite(f.lower_die);
 }
 
 }  // namespace
+
+void draw_dies(PlotCanvas& c, double upper_die, double lower_die, double die_angle) {
+  cairo_t* cr = c.cr();
+  const double t = std::tan(die_angle);
+  const double xs[] = {c.x_range().lo, 0.0, c.x_range().hi};  // mm; the kink on the axis x = 0
+  set_colour(cr, {0, 0, 0});
+  set_dashed(cr, false);
+  cairo_set_line_width(cr, 2.0);
+  for (double sign : {-1.0, 1.0}) {  // upper: y = upper - |x| tan θ; lower: lower + |x| tan θ
+    const double y0 = kMm * (sign < 0 ? upper_die : lower_die);
+    cairo_new_path(cr);
+    for (double x : xs) cairo_line_to(cr, c.px(x), c.py(y0 + sign * std::abs(x) * t));
+    cairo_stroke(cr);
+  }
+}
 
 Rgb PressureScale::colour(double pressure) const {
   const double t = (pressure - lo) / (hi - lo);
@@ -160,17 +148,8 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
     set_dashed(cr, false);
     cairo_set_line_width(cr, 1.8);
     cairo_stroke(cr);
-  } else if (dies_drawn(f)) {
-    // No capsule: the flat dies, as lines across the whole plot.
-    set_colour(cr, {0, 0, 0});
-    set_dashed(cr, false);
-    cairo_set_line_width(cr, 2.0);
-    for (double y : {f.upper_die, f.lower_die}) {
-      cairo_move_to(cr, c.left(), c.py(kMm * y));
-      cairo_line_to(cr, c.right(), c.py(kMm * y));
-    }
-    cairo_stroke(cr);
   }
+  if (dies_drawn(f)) draw_dies(c, f.upper_die, f.lower_die, f.die_angle);
   if (crop) {
     const auto& r = *crop;
     cairo_rectangle(cr, c.px(kMm * r[0]), c.py(kMm * r[3]), (r[2] - r[0]) * kMm * s,

@@ -33,6 +33,10 @@ std::optional<PressureScale> pressure_scale(const FrameData& frame);
 // a point (x, y) in metres is at pixel (px(1e3 x), py(1e3 y)).
 PlotCanvas snapshot_canvas(const FrameData& frame);
 
+// The die faces across the whole plot (a canvas in mm, equal aspect, x = 0 on the axis): flat,
+// or inclined by die_angle (rad, positive concave): y = lower + |x| tan θ, y = upper − |x| tan θ.
+void draw_dies(PlotCanvas& canvas, double upper_die, double lower_die, double die_angle);
+
 // Draws the frame on a canvas from snapshot_canvas.
 void render_snapshot(PlotCanvas& canvas, const FrameData& frame,
                      const std::optional<std::array<double, 4>>& crop);
