@@ -1,0 +1,50 @@
+#include "dem_service/engine3d/engine3d.h"
+
+#include "dem_service/engine3d/engine3d_impl.h"
+
+namespace mushy::dem3d {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+}  // namespace
+
+void validate(const Engine3DParams& p) {
+  require(p.solid_fraction >= 0.0 && p.solid_fraction <= 0.74,
+          "grains.solid_fraction = " + fmt(p.solid_fraction) +
+              ": must be in [0, 0.74] (0.74 is full close packing in 3D)");
+  require(p.aspect_ratio >= 1.0, "grains.aspect_ratio = " + fmt(p.aspect_ratio) + ": must be >= 1");
+  require(p.density > 0.0, "grains.density = " + fmt(p.density) + ": must be positive");
+  require(p.friction >= 0.0 && p.wall_friction >= 0.0, "contact friction must be >= 0");
+  require(p.liquid == LiquidKind3D::kNone || p.liquid_viscosity > 0.0,
+          "liquid.viscosity = " + fmt(p.liquid_viscosity) +
+              ": must be positive when liquid.model = drag");
+  require(p.drag_coefficient > 0.0, "liquid.drag_coefficient must be positive (default 6 pi)");
+  require(p.drag_moment_coefficient >= 0.0, "liquid.drag_moment_coefficient must be >= 0");
+  require(std::isfinite(p.gravity.x + p.gravity.y + p.gravity.z), "gravity must be finite");
+  require(p.safety > 0.0 && p.safety <= 1.0,
+          "time.safety = " + fmt(p.safety) + ": must be in (0, 1]");
+  require(!p.time_step || *p.time_step > 0.0, "time.time_step must be positive");
+  require(p.mass_scaling >= 1.0, "time.mass_scaling = " + fmt(p.mass_scaling) + ": must be >= 1");
+  require(p.neighbour_skin > 0.0, "time.neighbour_skin must be positive");
+  require(p.max_overlap > 0.0 && p.max_overlap <= 1.0, "time.max_overlap must be in (0, 1]");
+  require(p.quench_interval >= 1, "packing.quench_interval must be >= 1");
+  require(p.packing_force_tolerance > 0.0, "packing.force_tolerance must be positive");
+  require(p.packing_wall_margin >= 0.0 && p.packing_wall_margin <= 1.0,
+          "packing.wall_margin = " + fmt(p.packing_wall_margin) + ": must be in [0, 1]");
+  require(p.packing_initial_scale > 0.0 && p.packing_initial_scale <= 1.0,
+          "packing.initial_scale must be in (0, 1]");
+  require(p.packing_stages >= 1, "packing.growth_stages must be >= 1");
+}
+
+template class Engine3D<SphereKernel>;
+
+}  // namespace mushy::dem3d

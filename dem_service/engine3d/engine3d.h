@@ -1,0 +1,180 @@
+#pragma once
+// The 3D distinct element engine [4.1–4.25] for grains of one shape kernel (sphere_kernel.h;
+// a spheroid kernel plugs in the same way): m v̇ + F_c + F_ℓ = m g, I ω̇ + ω × Iω + M_c = 0.
+//
+//   set_dies(lo, hi), set_profile(nodes)   the walls: flat dies, revolved FEM interface
+//   pack_cylinder(R, H)                    initial disposition (spec section 5), relaxed
+//   place(grains)                          or grains placed by hand (tests, tools)
+//   advance_dies / advance_profile / advance   walls move linearly to targets over a duration
+//   run(n)                                 n steps with the walls fixed
+//   measure()                              alignment, energies, overlaps, solid fraction
+//   save() / restore()                     the whole state (implicit coupling's redo)
+//
+// Each step: walls move → neighbour lists (rebuilt on displacement) → contact geometry (the
+// kernel) → contact law (chosen once, std::visit per call, not per pair) → drag → symplectic
+// Euler for translation and the splitting of rigid_body.h for rotation.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem_service/engine3d/die_planes3d.h"
+#include "dem_service/engine3d/engine3d_params.h"
+#include "dem_service/engine3d/law_registry3d.h"
+#include "dem_service/engine3d/neighbour_list3d.h"
+#include "dem_service/engine3d/particles3d.h"
+#include "dem_service/engine3d/revolved_profile.h"
+#include "dem_service/engine3d/sphere_kernel.h"
+#include "dem_service/engine3d/stokes_drag.h"
+
+namespace mushy::dem3d {
+
+// A numerical failure (NaN, overlap past the limit): the run must stop, not carry on. The
+// message names the grain, the step and the time.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using ProgressFn = std::function<void(const std::string& activity, double fraction)>;
+
+struct PackingResult3D {
+  std::uint64_t steps = 0;
+  double wall_time = 0.0;
+  double minor_semi_axis = 0.0;      // r (m)
+  double lattice_spacing = 0.0;      // kHcpQuench: d of the lattice (m)
+  double initial_max_overlap = 0.0;  // before relaxation, fraction of b
+  double max_overlap = 0.0;          // after, fraction of b (pairs and walls)
+  double mean_overlap = 0.0;         // over touching pairs
+  double residual_force = 0.0;       // max |F| / (k b)
+  bool converged = false;
+  double solid_fraction = 0.0;
+  double alignment = 0.0;
+  double time_step = 0.0, critical_time_step = 0.0;
+};
+
+struct Timings3D {
+  double neighbour = 0.0, contact = 0.0, liquid = 0.0, integrate = 0.0, total = 0.0;
+};
+
+struct IncrementStats3D {
+  std::uint64_t steps = 0;
+  double time_step = 0.0;
+  double max_overlap = 0.0;      // largest over the increment, fraction of b
+  double dissipated = 0.0;       // J, by dashpots, sliding and drag
+  double mean_die_force = 0.0;   // N, time average of the normal force on the upper die
+  double mean_wall_force = 0.0;  // N, time average of Σ normal forces on all walls
+  std::uint64_t contact_evaluations = 0, contact_failures = 0;
+  Timings3D timings;
+};
+
+struct Measures3D {
+  double alignment = 0.0;
+  double kinetic_energy = 0.0;
+  double elastic_energy = 0.0;
+  double potential_energy = 0.0;  // −Σ m g·x
+  double dissipated = 0.0;        // J, since place() / pack()
+  std::uint32_t contacts = 0, wall_contacts = 0;
+  double max_overlap = 0.0, mean_overlap = 0.0;  // fraction of b
+  double cavity_volume = 0.0;                    // NaN when no wall encloses the grains
+  double solid_fraction = 0.0;                   // NaN with the cavity
+  double die_force[2] = {0.0, 0.0};  // N, elastic normal force on the lower and upper die
+};
+
+template <class Kernel>
+class Engine3D {
+ public:
+  struct State {
+    Particles3D particles;
+    NeighbourList3D neighbours;
+    DiePlanes3D dies;
+    RevolvedProfile profile;
+    double time = 0.0;
+    std::uint64_t steps = 0;
+    double dissipated = 0.0;
+  };
+
+  explicit Engine3D(const Engine3DParams& params);
+
+  void set_dies(double lower, double upper);
+  void set_profile(std::vector<Vec2> nodes);
+  void clear_walls();
+
+  // Fills the cylinder ρ ≤ R, 0 ≤ z ≤ H (walls: dies at 0 and H, the side as a profile) with
+  // params.count grains at params.solid_fraction and relaxes them with the walls fixed.
+  PackingResult3D pack_cylinder(double radius, double height, const ProgressFn& progress = {});
+  // Grains given (shape and kinematics); masses, inertias and the time step derived here.
+  void place(const Particles3D& grains);
+
+  IncrementStats3D advance_dies(double lower, double upper, double duration);
+  IncrementStats3D advance_profile(const std::vector<Vec2>& target, double duration);
+  IncrementStats3D advance(std::optional<std::pair<double, double>> dies,
+                           const std::vector<Vec2>* profile, double duration);
+  IncrementStats3D run(std::uint64_t n);
+  Measures3D measure() const;
+
+  State save() const;
+  void restore(const State& s);
+
+  const Particles3D& particles() const { return particles_; }
+  Particles3D& particles() { return particles_; }
+  const DiePlanes3D& dies() const { return dies_; }
+  const RevolvedProfile& profile() const { return profile_; }
+  const NeighbourList3D& neighbours() const { return neighbours_; }
+  const Engine3DParams& params() const { return params_; }
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return steps_; }
+  double time_step() const { return dt_; }
+  double critical_time_step() const { return dt_critical_; }
+  double total_energy() const;  // kinetic + elastic + potential, J
+  double dissipated() const { return dissipated_; }
+  std::size_t memory_bytes() const;  // heap bytes of the particle state and neighbour lists
+  // Rebuild the neighbour lists now (normally done on displacement).
+  void rebuild_neighbours();
+
+ private:
+  struct StepTotals;
+  template <class Model>
+  void forces(const Model& model, double dt, StepTotals& t, bool check_overlap);
+  void liquid_and_body_forces(StepTotals& t);
+  void integrate(double dt, StepTotals& t);
+  template <class Model>
+  void step(const Model& model, double dt, StepTotals& t, bool check_overlap);
+  IncrementStats3D run_steps(std::uint64_t n, double dt, bool moving);
+  std::uint64_t relax_quench(std::uint64_t max_steps, double& residual);
+  std::uint64_t relax_fire(double scale, double tolerance, std::uint64_t max_steps,
+                           double& residual);
+  double residual_force() const;
+  double elastic_energy() const;
+  Contact3D pair_geometry(const PairEntry3D& e) const;
+  Contact3D wall_geometry(const WallEntry3D& w) const;
+  Vec3 wall_velocity(const WallEntry3D& w, const Contact3D& c) const;
+  void set_masses();
+  void choose_time_step();
+  void check_finite(const char* where) const;
+  void overlap_error(std::size_t i, std::size_t j, double ratio, const char* what) const;
+  const RevolvedProfile* profile_ptr() const { return profile_.empty() ? nullptr : &profile_; }
+
+  Engine3DParams params_;
+  ContactModel3DVariant model_;
+  PackingModel3D packing_model_;
+  StokesDrag drag_;
+  Particles3D particles_;
+  NeighbourList3D neighbours_;
+  DiePlanes3D dies_;
+  RevolvedProfile profile_;
+  std::vector<double> full_a_, full_b_;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  double dissipated_ = 0.0;
+  double dt_ = 0.0, dt_critical_ = 0.0;
+  double r_min_ = 0.0;  // smallest minor semi-axis
+};
+
+extern template class Engine3D<SphereKernel>;
+using SphereEngine = Engine3D<SphereKernel>;
+
+}  // namespace mushy::dem3d

@@ -1,0 +1,62 @@
+#pragma once
+// Everything the 3D DEM engine needs, in SI units (the orchestrator converts the case file's).
+#include <cstdint>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "dem_service/engine3d/law_registry3d.h"
+#include "dem_service/engine3d/math3d.h"
+
+namespace mushy::dem3d {
+
+enum class LiquidKind3D { kNone, kDrag };
+// kHcpQuench: the thesis's disposition (spec section 5): HCP centres, random orientations,
+//   plain dynamics with all velocities zeroed every `quench_interval` steps.
+// kGrowRelax: random centres, grains grown from `packing_initial_scale` to full size in
+//   `packing_stages` stages, each relaxed by FIRE: random orientation at higher solid fraction
+//   (the lattice imposes none of its order, and grown grains do not have to squeeze past each
+//   other at full size).
+enum class PackingMethod3D { kHcpQuench, kGrowRelax };
+
+struct Engine3DParams {
+  std::uint64_t seed = 1;
+
+  std::uint32_t count = 0;      // grains, for pack_cylinder()
+  double solid_fraction = 0.0;  // of the cavity volume
+  double aspect_ratio = 1.0;    // α = a / b
+  double density = 0.0;         // kg/m³
+
+  std::string normal_law = "linear-spring";
+  std::string tangential_law = "coulomb-spring";
+  LawParams laws;
+  double friction = 0.1;       // μ between grains [4.19]
+  double wall_friction = 0.1;  // μ between grains and walls
+
+  LiquidKind3D liquid = LiquidKind3D::kNone;
+  double liquid_viscosity = 0.0;                     // η (Pa s)
+  double drag_coefficient = 6.0 * std::numbers::pi;  // [4.25]: 6π (Stokes); the scan's 4π
+  double drag_moment_coefficient = 0.0;              // [6.6]: 8π to apply; 0 = off
+
+  // Body force per unit mass (m/s²); acts on the mass-scaled mass like every other inertia.
+  Vec3 gravity;
+
+  double safety = 0.5;              // time step = safety × critical, unless time_step is set
+  std::optional<double> time_step;  // s; refused when above the critical step
+  double mass_scaling = 1.0;
+  double neighbour_skin = 0.5;  // fraction of the smallest minor semi-axis
+  double max_overlap = 0.5;     // fraction of the minor semi-axis: beyond it the run stops
+
+  PackingMethod3D packing = PackingMethod3D::kHcpQuench;
+  std::uint64_t packing_max_steps = 200'000;
+  double packing_force_tolerance = 1e-3;  // max |F| / (k b) at which the packing is stable
+  std::uint32_t quench_interval = 50;     // steps between velocity resets (spec section 5)
+  double packing_wall_margin = 1.0;       // lattice centres keep this × a from the walls
+  double packing_initial_scale = 0.5;     // kGrowRelax
+  std::uint32_t packing_stages = 10;      // kGrowRelax
+};
+
+// Throws std::invalid_argument naming the parameter, its value and what is allowed.
+void validate(const Engine3DParams& p);
+
+}  // namespace mushy::dem3d

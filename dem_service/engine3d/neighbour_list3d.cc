@@ -1,0 +1,171 @@
+#include "dem_service/engine3d/neighbour_list3d.h"
+
+#include <algorithm>
+
+namespace mushy::dem3d {
+namespace {
+
+PairEntry3D pair_entry(std::size_t i, std::size_t j) {
+  PairEntry3D e;
+  e.i = static_cast<std::uint32_t>(i);
+  e.j = static_cast<std::uint32_t>(j);
+  return e;
+}
+WallEntry3D wall_entry(std::size_t grain, std::size_t feature, WallKind3D kind) {
+  WallEntry3D w;
+  w.grain = static_cast<std::uint32_t>(grain);
+  w.feature = static_cast<std::uint32_t>(feature);
+  w.kind = kind;
+  return w;
+}
+
+std::uint64_t key(const PairEntry3D& e) {
+  return (static_cast<std::uint64_t>(e.i) << 32) | e.j;
+}
+std::uint64_t key(const WallEntry3D& w) {
+  return (static_cast<std::uint64_t>(w.grain) << 32) | (static_cast<std::uint64_t>(w.kind) << 30) |
+         w.feature;
+}
+
+// Copy the history of touching old entries onto the new ones with the same key; both sorted.
+template <class Entry>
+void carry_history(const std::vector<Entry>& old_list, std::vector<Entry>& new_list) {
+  auto o = old_list.begin();
+  for (Entry& e : new_list) {
+    const std::uint64_t k = key(e);
+    while (o != old_list.end() && key(*o) < k) ++o;
+    if (o != old_list.end() && key(*o) == k && o->touching) e = *o;
+  }
+}
+
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double s = std::clamp(dot(p - a, d) / norm2(d), 0.0, 1.0);
+  return norm(p - (a + d * s));
+}
+
+}  // namespace
+
+void NeighbourList3D::clear_history() {
+  for (auto& e : pairs_) e = pair_entry(e.i, e.j);
+  for (auto& w : walls_) w = wall_entry(w.grain, w.feature, w.kind);
+}
+
+bool NeighbourList3D::needs_rebuild(const Particles3D& p, double wall_displacement) const {
+  if (x0_.size() != p.size()) return true;
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+    d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+  }
+  const double d = std::sqrt(d2);
+  return 2.0 * d > skin_ || d + wall_displacement > skin_;
+}
+
+std::size_t NeighbourList3D::memory_bytes() const {
+  return (pairs_.capacity() + scratch_pairs_.capacity()) * sizeof(PairEntry3D) +
+         (walls_.capacity() + scratch_walls_.capacity()) * sizeof(WallEntry3D) +
+         (x0_.capacity() + y0_.capacity() + z0_.capacity()) * sizeof(double) +
+         (head_.capacity() + next_.capacity()) * sizeof(std::int32_t);
+}
+
+void NeighbourList3D::build(const Particles3D& p, const RevolvedProfile* profile,
+                            const DiePlanes3D& dies, double skin) {
+  skin_ = skin;
+  ++builds_;
+  const std::size_t n = p.size();
+  std::vector<PairEntry3D>& pairs = scratch_pairs_;
+  pairs.clear();
+
+  if (n > 0) {
+    double rmax = 0.0;
+    Vec3 lo = p.position(0), hi = lo;
+    for (std::size_t i = 0; i < n; ++i) {
+      rmax = std::max(rmax, p.bounding_radius(i));
+      lo = {std::min(lo.x, p.x[i]), std::min(lo.y, p.y[i]), std::min(lo.z, p.z[i])};
+      hi = {std::max(hi.x, p.x[i]), std::max(hi.y, p.y[i]), std::max(hi.z, p.z[i])};
+    }
+    // Cells at least one interaction range wide; coarser when the grains are so spread out
+    // that the grid would hold far more cells than grains (memory stays linear in n).
+    double cell = 2.0 * rmax + skin;
+    std::int64_t nx, ny, nz;
+    for (;;) {
+      nx = static_cast<std::int64_t>(std::floor((hi.x - lo.x) / cell)) + 1;
+      ny = static_cast<std::int64_t>(std::floor((hi.y - lo.y) / cell)) + 1;
+      nz = static_cast<std::int64_t>(std::floor((hi.z - lo.z) / cell)) + 1;
+      if (static_cast<double>(nx) * ny * nz <= 4.0 * static_cast<double>(n) + 64.0) break;
+      cell *= 1.5;
+    }
+    head_.assign(static_cast<std::size_t>(nx * ny * nz), -1);
+    next_.assign(n, -1);
+    auto index = [&](double v, double l, std::int64_t m) {
+      return std::min<std::int64_t>(m - 1, static_cast<std::int64_t>((v - l) / cell));
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t c =
+          (index(p.z[i], lo.z, nz) * ny + index(p.y[i], lo.y, ny)) * nx + index(p.x[i], lo.x, nx);
+      next_[i] = head_[static_cast<std::size_t>(c)];
+      head_[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(i);
+    }
+    auto consider = [&](std::size_t i, std::size_t j) {
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double reach = p.bounding_radius(i) + p.bounding_radius(j) + skin;
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) return;
+      pairs.push_back(pair_entry(std::min(i, j), std::max(i, j)));
+    };
+    // Each pair once: own cell (j after i in the chain) and 13 of the 26 neighbours.
+    static constexpr int kHalf[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
+                                         {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
+                                         {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
+    for (std::int64_t cz = 0; cz < nz; ++cz)
+      for (std::int64_t cy = 0; cy < ny; ++cy)
+        for (std::int64_t cx = 0; cx < nx; ++cx)
+          for (std::int32_t i = head_[static_cast<std::size_t>((cz * ny + cy) * nx + cx)]; i >= 0;
+               i = next_[static_cast<std::size_t>(i)]) {
+            const auto si = static_cast<std::size_t>(i);
+            for (std::int32_t j = next_[si]; j >= 0; j = next_[static_cast<std::size_t>(j)])
+              consider(si, static_cast<std::size_t>(j));
+            for (const auto& o : kHalf) {
+              const std::int64_t qx = cx + o[0], qy = cy + o[1], qz = cz + o[2];
+              if (qx < 0 || qx >= nx || qy < 0 || qy >= ny || qz < 0 || qz >= nz) continue;
+              for (std::int32_t j = head_[static_cast<std::size_t>((qz * ny + qy) * nx + qx)];
+                   j >= 0; j = next_[static_cast<std::size_t>(j)])
+                consider(si, static_cast<std::size_t>(j));
+            }
+          }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const PairEntry3D& l, const PairEntry3D& r) { return key(l) < key(r); });
+  }
+  carry_history(pairs_, pairs);
+  pairs_.swap(pairs);
+
+  // Grain-wall candidates, generated in key order (grain, kind, feature).
+  std::vector<WallEntry3D>& walls = scratch_walls_;
+  walls.clear();
+  const std::size_t segments = profile ? profile->segments() : 0;
+  std::vector<std::uint32_t> reflex;
+  for (std::size_t k = 0; profile && k < profile->nodes(); ++k)
+    if (profile->reflex(k)) reflex.push_back(static_cast<std::uint32_t>(k));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = p.position(i);
+    const double reach = p.bounding_radius(i) + skin;
+    for (std::size_t k = 0; k < dies.size(); ++k)
+      if (dot(c - dies.point(k), dies.inward_normal(k)) < reach)
+        walls.push_back(wall_entry(i, k, WallKind3D::kPlane));
+    if (segments == 0) continue;
+    const Vec2 rz = meridian(c).rz;
+    for (std::size_t s = 0; s < segments; ++s)
+      if (distance_to_segment(rz, profile->node(s), profile->node(s + 1)) < reach)
+        walls.push_back(wall_entry(i, s, WallKind3D::kSegment));
+    for (const auto k : reflex)
+      if (norm(profile->node(k) - rz) < reach) walls.push_back(wall_entry(i, k, WallKind3D::kRing));
+  }
+  carry_history(walls_, walls);
+  walls_.swap(walls);
+
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+}
+
+}  // namespace mushy::dem3d
