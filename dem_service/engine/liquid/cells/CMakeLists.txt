@@ -5,6 +5,7 @@ add_library(mushy_liquid_cells STATIC
   cell_pressure.cc
   flow_laws.cc
   liquid_cells_2d.cc
+  liquid_cells_3d.cc
   liquid_parameters.cc
   pressure_exchange.cc
 )

@@ -102,6 +102,26 @@ std::array<double, 4> tetrahedron_height_ratios(const std::array<Vec3, 4>& x) {
   return ratio;
 }
 
+std::array<double, 6> tetrahedron_dihedral_angles(const std::array<Vec3, 4>& x) {
+  // Outward normal of facet k (opposite vertex k).
+  std::array<Vec3, 4> n{};
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 a = x[(k + 1) % 4], b = x[(k + 2) % 4], c = x[(k + 3) % 4];
+    Vec3 m = cross(b - a, c - a);
+    if (dot(m, x[k] - a) > 0.0) m = -m;
+    n[k] = m;
+  }
+  constexpr int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  std::array<double, 6> angle{};
+  for (int e = 0; e < 6; ++e) {
+    int other[2], m = 0;  // the two facets meeting at edge e are those opposite the others
+    for (int k = 0; k < 4; ++k)
+      if (k != kEdge[e][0] && k != kEdge[e][1]) other[m++] = k;
+    angle[e] = std::numbers::pi - angle_between(n[other[0]], n[other[1]]);
+  }
+  return angle;
+}
+
 double open_face_area(Vec3 a, Vec3 b, Vec3 c, double ra, double rb, double rc) {
   const double area = 0.5 * norm(cross(b - a, c - a));
   const double sectors =

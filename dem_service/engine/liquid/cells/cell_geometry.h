@@ -61,6 +61,9 @@ double open_face_area(Vec3 a, Vec3 b, Vec3 c, double ra, double rb, double rc);
 // F_p = P Σ_sectors ½ r² θ n_out.
 Vec3 cone_pressure_force_3d(double pressure, Vec3 c, double r, Vec3 a, Vec3 b, Vec3 d);
 
+// Interior dihedral angles (rad) at the edges 01, 02, 03, 12, 13, 23.
+std::array<double, 6> tetrahedron_dihedral_angles(const std::array<Vec3, 4>& x);
+
 // The tetrahedron with spheres of radii r at its vertices; degenerate by the height-ratio bounds.
 CellShape<Vec3, 4> tetrahedron_cell(const std::array<Vec3, 4>& x, const std::array<double, 4>& r,
                                     double height_ratio_min, double height_ratio_max);
