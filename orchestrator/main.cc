@@ -27,6 +27,8 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
     if (l.endpoint) return "connect to " + *l.endpoint;
     return "start " + (l.executable ? *l.executable : dflt);
   };
+  if (s.mode == orchestrator::CouplingMode::kFemOnly)
+    p += "  dem_service: not started (run.mode = fem-only: the capsule FEM alone)\n";
   if (s.mode == orchestrator::CouplingMode::kNone)
     p += "  fem_service: not started (run.mode = none: a billet between flat dies)\n";
   else
@@ -34,8 +36,9 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
          where(s.fem,
                (orchestrator::executable_dir() / ("fem_" + c.string("fem.backend"))).string()) +
          "\n";
-  p += "  dem_service: " + c.string("grains.shape") + " grains, " +
-       where(s.dem, (orchestrator::executable_dir() / "dem_service").string()) + "\n";
+  if (s.mode != orchestrator::CouplingMode::kFemOnly)
+    p += "  dem_service: " + c.string("grains.shape") + " grains, " +
+         where(s.dem, (orchestrator::executable_dir() / "dem_service").string()) + "\n";
   p += "  results: " + (s.output_dir / s.name).string() + "/\n";
   return p;
 }

@@ -32,6 +32,22 @@ StrokeRun::StrokeRun(const Case& c, RunSettings settings)
   dir_ = settings_.output_dir / settings_.name;
 }
 
+v1::DemReport StrokeRun::no_dem_report(const v1::InterfaceState& iface) {
+  v1::DemReport r;
+  // Every double of the report (top level) NaN, so the results read "not computed", not 0.
+  const auto* d = r.GetDescriptor();
+  const auto* refl = r.GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const auto* f = d->field(i);
+    if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE && !f->is_repeated())
+      refl->SetDouble(&r, f, std::nan(""));
+  }
+  r.set_increment(iface.increment());
+  r.set_reduction(iface.reduction());
+  r.set_time(iface.time());
+  return r;
+}
+
 bool StrokeRun::wants_frame(std::uint32_t k) const {
   const auto n = settings_.increments;
   for (const double f : settings_.frames_at) {
@@ -75,17 +91,21 @@ void StrokeRun::start_services() {
   } else {
     progress_.message("  no FEM (run.mode = none): a billet between flat dies");
   }
-  stage_ = "starting dem_service";
-  dem_ = std::make_unique<ServiceHandle>("dem_service", v1::ROLE_DEM, settings_.dem,
-                                         (exe_dir / "dem_service").string(),
-                                         dir_ / "dem_service.log", settings_.transport);
-  progress_.message("  " + dem_->describe());
+  if (with_dem()) {
+    stage_ = "starting dem_service";
+    dem_ = std::make_unique<ServiceHandle>("dem_service", v1::ROLE_DEM, settings_.dem,
+                                           (exe_dir / "dem_service").string(),
+                                           dir_ / "dem_service.log", settings_.transport);
+    progress_.message("  " + dem_->describe());
+  } else {
+    progress_.message("  no DEM (run.mode = fem-only): the capsule FEM alone");
+  }
 
   results::RunInfo info;
   info.run_name = settings_.name;
   info.mode = case_.string("run.mode");
   info.fem_backend = fem_ ? fem_->hello().backend() : "none";
-  info.dem_backend = dem_->hello().backend();
+  info.dem_backend = dem_ ? dem_->hello().backend() : "none";
   info.case_text = case_.text();
   info.resolved_case = case_.resolved_toml();
   info.overrides = case_.overrides();
@@ -109,6 +129,11 @@ void StrokeRun::set_up() {
     *fem_reply.mutable_setup_reply()->mutable_interface() = dies;
   }
 
+  if (!dem_) {
+    writer_->write_setup(fem_reply.setup_reply(), v1::SetupReply{});
+    set_up_ = true;
+    return;
+  }
   stage_ = "dem_setup (packing the grains)";
   v1::Envelope dem_req;
   *dem_req.mutable_dem_setup() = make_dem_setup(case_);
@@ -151,6 +176,16 @@ void StrokeRun::stroke() {
       *iface.mutable_interface_state() = rigid_dies(k);
     }
     const double fem_time = since(t0);
+    if (!dem_) {
+      results::IncrementTimes times;
+      times.fem = times.total = fem_time;
+      stage_ = "writing results";
+      writer_->append_increment(iface.interface_state(), no_dem_report(iface.interface_state()),
+                                times);
+      total_wall_ += fem_time;
+      progress_.increment(k, n, iface.interface_state().reduction(), std::nan(""), 0, 0.0);
+      continue;
+    }
 
     stage_ = "dem_advance";
     const auto t1 = Clock::now();

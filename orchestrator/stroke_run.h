@@ -1,7 +1,8 @@
 #pragma once
 // A run over the stroke, increment by increment, in one of two modes:
 //   one-way (the thesis's method): each FEM increment's interface drives the DEM;
-//   none: no capsule and no FEM; the orchestrator moves two flat dies and the DEM follows.
+//   none: no capsule and no FEM; the orchestrator moves two flat dies and the DEM follows;
+//   fem-only: the capsule FEM alone (no grains, no DEM service).
 //
 //   run():  start_services → set_up → for each increment { interface → dem advance → record }
 //           → finish (status, XDMF, plots, summary)
@@ -37,7 +38,10 @@ class StrokeRun {
   bool wants_frame(std::uint32_t increment) const;
   // mode none: the flat dies at increment k (the billet's outline at k = 0).
   v1::InterfaceState rigid_dies(std::uint32_t k) const;
-  bool with_fem() const { return settings_.mode == CouplingMode::kOneWay; }
+  bool with_fem() const { return settings_.mode != CouplingMode::kNone; }
+  bool with_dem() const { return settings_.mode != CouplingMode::kFemOnly; }
+  // mode fem-only: what stands for the DEM's report (every measured value NaN: "not computed").
+  static v1::DemReport no_dem_report(const v1::InterfaceState& iface);
 
   const Case& case_;
   RunSettings settings_;

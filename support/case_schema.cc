@@ -225,18 +225,22 @@ std::vector<KeySpec> build_schema() {
   }
   k.push_back(integer("run", "seed", "1", ">= 0",
                       "Seed of the random grain packing; the same seed gives the same grains."));
-  k.push_back(enumeration("run", "mode", {"one-way", "none"},
+  k.push_back(enumeration("run", "mode", {"one-way", "none", "fem-only"},
                           "Coupling mode. one-way: the FEM drives and the DEM follows the "
                           "recorded interface (the thesis's method). none: no capsule, a billet "
                           "of geometry.magnet_width x magnet_height upset directly between flat "
-                          "dies at stroke.die_speed; only the DEM runs (thesis ch. 5)."));
+                          "dies at stroke.die_speed; only the DEM runs (thesis ch. 5). fem-only: "
+                          "the capsule FEM alone (no grains), e.g. to design a capsule."));
   k.push_back(
       string("run", "output_dir", "results",
              "Folder in which the run's folder is made (relative to the working directory).",
              check_not_empty));
   // ---------------------------------------------------------------- geometry
-  k.push_back(enumeration("geometry", "dimension", {"plane-strain"},
-                          "Dimension of the scene. plane-strain: a 2D slice of given thickness."));
+  k.push_back(enumeration("geometry", "dimension", {"plane-strain", "axisymmetric"},
+                          "Dimension of the scene. plane-strain: a 2D slice of given thickness; "
+                          "axisymmetric: a cylindrical capsule and magnet (magnet_width is the "
+                          "diameter; fem.backend = dealii and, until the 3D grains reach the DEM "
+                          "service, run.mode = fem-only)."));
   k.push_back(quantity("geometry", "magnet_width", kLength, "mm", "10 mm", "> 0",
                        "Initial width w of the magnet (the capsule's cavity), written in mm. "
                        "Unstated in the thesis (models.md section 9); h/w = 1 there."));

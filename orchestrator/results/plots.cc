@@ -261,8 +261,12 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
                                                const std::filesystem::path& out_dir) {
   const ResultsFile f(h5);
   std::filesystem::create_directories(out_dir);
-  std::vector<std::filesystem::path> written{alignment_plot(f, out_dir)};
-  if (auto p = pressure_plot(f, out_dir)) written.push_back(*p);
+  // Grain plots only when there are grains (run.mode = fem-only has none).
+  std::vector<std::filesystem::path> written;
+  if (f.number_attribute("/setup", "grain_count") > 0) {
+    written.push_back(alignment_plot(f, out_dir));
+    if (auto p = pressure_plot(f, out_dir)) written.push_back(*p);
+  }
   if (auto p = liquid_plot(f, out_dir)) written.push_back(*p);
   if (auto p = volume_plot(f, out_dir)) written.push_back(*p);
   if (auto p = load_stroke_plot(f, out_dir)) written.push_back(*p);

@@ -97,42 +97,49 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   line("increments       " + std::to_string(f.rows() > 0 ? f.rows() - 1 : 0));
   line("");
 
-  const std::string pk = "/setup/packing";
-  auto pa = [&](const char* name) { return f.number_attribute(pk, name); };
-  line("Packing (0 % reduction)");
-  line("  converged             " + std::string(pa("converged") > 0 ? "yes" : "NO"));
-  line("  relaxation steps      " + value("%.0f", pa("steps"), 0));
-  line("  wall time             " + value("%.3g s", pa("wall_time"), 0));
-  line("  solid fraction        " + value("%.4f", pa("solid_fraction"), 0));
-  line("  alignment A [2.8]     " + value("%.4f", pa("alignment"), 0) +
-       format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi));
-  line("  max / mean overlap    " + value("%.4g", pa("max_overlap"), 0) + " / " +
-       value("%.4g", pa("mean_overlap"), 0) + " of the minor semi-axis");
-  line("  residual force        " + value("%.3g", pa("residual_force"), 0) + " (max |F| / K_n r)");
-  line("  minor semi-axis       " + value("%.4g mm", 1e3 * pa("grain_minor_semi_axis"), 0));
-  line("  time step             " + value("%.3g s", pa("time_step"), 0) + " (critical " +
-       value("%.3g s", pa("critical_time_step"), 0) + ")");
-  line("");
-
   const auto r = f.metric("reduction");
-  const auto a = f.metric("alignment");
-  const auto ac = f.metric("alignment_cropped");
-  const auto c = f.metric("crop_loss");
-  const auto p = f.metric("mean_interface_pressure");
   const double final_reduction = r.empty() ? 0.0 : r.back();
-  line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
-              100.0 * every, 100.0 * final_reduction));
-  line("  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
-  for (int k = 0;; ++k) {
-    const double t = k * every;
-    if (t > final_reduction + 1e-9) break;
-    // Snap to the final value so the last step is not lost to rounding.
-    const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
-    line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
-         value("%.4f", interpolate(r, ac, at), 12) + value("%.4f", interpolate(r, c, at), 11) +
-         value("%.4f", 1e-6 * interpolate(r, p, at), 20));
+  if (grains > 0) {
+    const std::string pk = "/setup/packing";
+    auto pa = [&](const char* name) { return f.number_attribute(pk, name); };
+    line("Packing (0 % reduction)");
+    line("  converged             " + std::string(pa("converged") > 0 ? "yes" : "NO"));
+    line("  relaxation steps      " + value("%.0f", pa("steps"), 0));
+    line("  wall time             " + value("%.3g s", pa("wall_time"), 0));
+    line("  solid fraction        " + value("%.4f", pa("solid_fraction"), 0));
+    line("  alignment A [2.8]     " + value("%.4f", pa("alignment"), 0) +
+         format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi));
+    line("  max / mean overlap    " + value("%.4g", pa("max_overlap"), 0) + " / " +
+         value("%.4g", pa("mean_overlap"), 0) + " of the minor semi-axis");
+    line("  residual force        " + value("%.3g", pa("residual_force"), 0) +
+         " (max |F| / K_n r)");
+    line("  minor semi-axis       " + value("%.4g mm", 1e3 * pa("grain_minor_semi_axis"), 0));
+    line("  time step             " + value("%.3g s", pa("time_step"), 0) + " (critical " +
+         value("%.3g s", pa("critical_time_step"), 0) + ")");
+    line("");
+
+    const auto a = f.metric("alignment");
+    const auto ac = f.metric("alignment_cropped");
+    const auto c = f.metric("crop_loss");
+    const auto p = f.metric("mean_interface_pressure");
+    line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
+                100.0 * every, 100.0 * final_reduction));
+    line("  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
+    for (int k = 0;; ++k) {
+      const double t = k * every;
+      if (t > final_reduction + 1e-9) break;
+      // Snap to the final value so the last step is not lost to rounding.
+      const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
+      line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
+           value("%.4f", interpolate(r, ac, at), 12) + value("%.4f", interpolate(r, c, at), 11) +
+           value("%.4f", 1e-6 * interpolate(r, p, at), 20));
+    }
+    line("");
+
+  } else {
+    line("Grains: none (run.mode = fem-only: the capsule FEM alone)");
+    line("");
   }
-  line("");
 
   const auto active = f.metric("liquid_active_cells");
   if (std::any_of(active.begin(), active.end(), [](double v) { return std::isfinite(v); })) {

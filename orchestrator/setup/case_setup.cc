@@ -36,8 +36,9 @@ ServiceLocation location(const Case& c, const std::string& service) {
 }  // namespace
 
 v1::Dimension to_proto_dimension(const std::string& value) {
-  return lookup<v1::Dimension>("geometry.dimension", value,
-                               {{"plane-strain", v1::DIMENSION_PLANE_STRAIN}});
+  return lookup<v1::Dimension>(
+      "geometry.dimension", value,
+      {{"plane-strain", v1::DIMENSION_PLANE_STRAIN}, {"axisymmetric", v1::DIMENSION_AXISYMMETRIC}});
 }
 
 v1::GrainShape to_proto_grain_shape(const std::string& value) {
@@ -62,7 +63,9 @@ v1::LiquidModel to_proto_liquid_model(const std::string& value) {
 
 CouplingMode to_coupling_mode(const std::string& value) {
   return lookup<CouplingMode>("run.mode", value,
-                              {{"one-way", CouplingMode::kOneWay}, {"none", CouplingMode::kNone}});
+                              {{"one-way", CouplingMode::kOneWay},
+                               {"none", CouplingMode::kNone},
+                               {"fem-only", CouplingMode::kFemOnly}});
 }
 
 v1::FemSetup make_fem_setup(const Case& c) {
@@ -197,6 +200,16 @@ RunSettings make_run_settings(const Case& c) {
   r.dem = location(c, "dem");
   r.final_reduction = c.quantity("stroke.final_reduction");
   r.increments = u32(c, "stroke.increments");
+  if (c.string("geometry.dimension") == "axisymmetric") {
+    if (r.mode != CouplingMode::kFemOnly)
+      throw std::invalid_argument(
+          "geometry.dimension = axisymmetric needs run.mode = fem-only: the DEM service has no "
+          "3D grains yet (allowed with one-way/none: plane-strain)");
+    if (c.string("fem.backend") != "dealii")
+      throw std::invalid_argument(
+          "geometry.dimension = axisymmetric needs fem.backend = dealii (the kinematic backend "
+          "is plane strain only)");
+  }
   return r;
 }
 

@@ -15,7 +15,8 @@
 namespace mushy::orchestrator {
 
 // one-way: FEM increments drive the DEM; none: no FEM, the orchestrator moves flat dies.
-enum class CouplingMode { kOneWay, kNone };
+// kFemOnly: the capsule FEM alone, no grains.
+enum class CouplingMode { kOneWay, kNone, kFemOnly };
 
 // Where a service comes from: an executable to start, or an endpoint to connect to. Both unset:
 // start the service executable that sits next to the orchestrator.

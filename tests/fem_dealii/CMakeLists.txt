@@ -10,7 +10,8 @@ gtest_discover_tests(fem_dealii_test DISCOVERY_TIMEOUT 60)
 
 # The shipped case through the orchestrator (real processes), shortened.
 add_executable(fem_dealii_case_test dealii_case_test.cc)
-target_link_libraries(fem_dealii_case_test PRIVATE GTest::gtest_main)
+target_link_libraries(fem_dealii_case_test PRIVATE GTest::gtest_main ${HDF5_LIBRARIES})
+target_include_directories(fem_dealii_case_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(fem_dealii_case_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                         MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(fem_dealii_case_test mushy dem_service fem_dealii)

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/e2e/run_command.h"
+#include "tests/results/h5_read.h"
 
 namespace mushy::e2e {
 namespace {
@@ -23,6 +24,41 @@ TEST(DealiiCase, PlaneStrainCapsuleRunsShortened) {
   const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(summary.find("FEM dealii"), std::string::npos) << summary;
   EXPECT_NE(summary.find("completed"), std::string::npos) << summary;
+}
+
+// The axisymmetric capsule alone (run.mode = fem-only): no DEM service starts, the magnet keeps
+// its volume over the 50 % stroke, meshes and fields land in results.h5 with the load curve.
+TEST(DealiiCase, AxisymmetricCapsuleRunsTheFemAlone) {
+  const auto dir = scratch("dealii_axisymmetric");
+  const Outcome o = run("run " + (kSource / "cases/axisymmetric_capsule_fem.toml").string() +
+                        " --set run.output_dir=" + dir.string() +
+                        " --set fem.element_size=1mm --set output.progress=false");
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto run_dir = dir / "axisymmetric_capsule_fem";
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "dem_service.log"));
+  EXPECT_TRUE(std::filesystem::exists(run_dir / "load_stroke.png"));
+  EXPECT_TRUE(std::filesystem::exists(run_dir / "fem_mesh_050.png"));
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "alignment.png"));
+  const hid_t f = H5Fopen((run_dir / "results.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(results::testing::string_attr(f, "/", "status"), "completed");
+  EXPECT_EQ(results::testing::number_attr(f, "/fem/mesh_0025", "axisymmetric"), 1.0);
+  const auto volume = results::testing::read_all(f, "/metrics/magnet_volume");
+  ASSERT_EQ(volume.size(), 26u);
+  // Magnet volume of a 10 mm x 10 mm cylinder, held to 1e-4 over the stroke [spec 2].
+  const double v0 = 3.14159265358979 * 25e-6 * 10e-3;
+  for (const double v : volume) EXPECT_NEAR(v / v0, 1.0, 1e-4);
+  const auto load = results::testing::read_all(f, "/metrics/die_load");
+  EXPECT_GT(load.back(), load[1]);  // the load rises as the capsule spreads and hardens
+  H5Fclose(f);
+}
+
+// An axisymmetric scene with grains is refused before anything starts, naming what is allowed.
+TEST(DealiiCase, AxisymmetricWithGrainsIsRefusedClearly) {
+  const Outcome o = run("validate " + (kSource / "cases/axisymmetric_capsule_fem.toml").string() +
+                        " --set run.mode=one-way");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.output.find("run.mode = fem-only"), std::string::npos) << o.output;
 }
 
 }  // namespace
