@@ -1,10 +1,16 @@
-# The 3D distinct element engine (spheres; spheroids plug in as another shape kernel). It uses
-# the 2D engine's scalar normal laws, which are header-only, so it needs no 2D library.
+# The 3D distinct element engine (spheres and prolate spheroids, each a shape kernel). It uses
+# the 2D engine's scalar normal laws, which are header-only, so it needs no 2D library; the
+# spheroid kernel calls the 3D contact geometry (mushy_shapes3d).
 add_library(mushy_dem_engine3d STATIC
+  billet3d.cc
   engine3d.cc
   hcp_lattice.cc
   law_registry3d.cc
   metrics3d.cc
   neighbour_list3d.cc
   revolved_profile.cc
+  spheroid_engine3d.cc
   time_step3d.cc)
+target_link_libraries(mushy_dem_engine3d PUBLIC mushy_shapes3d)
+# The mushy billet of thesis chapter 6 couples the liquid cells through the external-load hook.
+target_link_libraries(mushy_dem_engine3d PUBLIC mushy_liquid_cells)

@@ -24,6 +24,11 @@ void validate(const Engine3DParams& p) {
   require(p.aspect_ratio >= 1.0, "grains.aspect_ratio = " + fmt(p.aspect_ratio) + ": must be >= 1");
   require(p.density > 0.0, "grains.density = " + fmt(p.density) + ": must be positive");
   require(p.friction >= 0.0 && p.wall_friction >= 0.0, "contact friction must be >= 0");
+  require(p.contact_max_iterations >= 1 && p.contact_max_iterations <= 10000,
+          "contact.max_iterations = " + std::to_string(p.contact_max_iterations) +
+              ": must be in [1, 10000]");
+  require(p.contact_tolerance > 0.0 && p.contact_tolerance < 0.1,
+          "contact.tolerance = " + fmt(p.contact_tolerance) + ": must be in (0, 0.1)");
   require(p.liquid == LiquidKind3D::kNone || p.liquid_viscosity > 0.0,
           "liquid.viscosity = " + fmt(p.liquid_viscosity) +
               ": must be positive when liquid.model = drag");

@@ -1,6 +1,6 @@
 #pragma once
-// The 3D distinct element engine [4.1–4.25] for grains of one shape kernel (sphere_kernel.h;
-// a spheroid kernel plugs in the same way): m v̇ + F_c + F_ℓ = m g, I ω̇ + ω × Iω + M_c = 0.
+// The 3D distinct element engine [4.1–4.25] for grains of one shape kernel (sphere_kernel.h,
+// spheroid_kernel.h): m v̇ + F_c + F_ℓ = m g, I ω̇ + ω × Iω + M_c = 0.
 //
 //   set_dies(lo, hi), set_profile(nodes)   the walls: flat dies, revolved FEM interface
 //   pack_cylinder(R, H)                    initial disposition (spec section 5), relaxed
@@ -19,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem_service/engine3d/die_planes3d.h"
@@ -28,6 +29,7 @@
 #include "dem_service/engine3d/particles3d.h"
 #include "dem_service/engine3d/revolved_profile.h"
 #include "dem_service/engine3d/sphere_kernel.h"
+#include "dem_service/engine3d/spheroid_kernel.h"
 #include "dem_service/engine3d/stokes_drag.h"
 
 namespace mushy::dem3d {
@@ -40,6 +42,12 @@ class NumericalError : public std::runtime_error {
 };
 
 using ProgressFn = std::function<void(const std::string& activity, double fraction)>;
+
+// A load from outside the engine (e.g. the liquid cells of billet3d.h), called once per step
+// after the contact, drag and body forces with the step's time and dt: it adds to the grains'
+// force and torque fields (add_force / add_torque) and returns the power it dissipates (W).
+// Also called during packing if set before it. Not part of save() / restore().
+using ExternalLoadFn = std::function<double(Particles3D& grains, double time, double dt)>;
 
 struct PackingResult3D {
   std::uint64_t steps = 0;
@@ -54,6 +62,7 @@ struct PackingResult3D {
   double solid_fraction = 0.0;
   double alignment = 0.0;
   double time_step = 0.0, critical_time_step = 0.0;
+  GeometryCounters3D geometry;  // of the relaxation
 };
 
 struct Timings3D {
@@ -67,7 +76,8 @@ struct IncrementStats3D {
   double dissipated = 0.0;       // J, by dashpots, sliding and drag
   double mean_die_force = 0.0;   // N, time average of the normal force on the upper die
   double mean_wall_force = 0.0;  // N, time average of Σ normal forces on all walls
-  std::uint64_t contact_evaluations = 0, contact_failures = 0;
+  std::uint64_t contact_evaluations = 0, contact_failures = 0;  // = geometry's, kept for callers
+  GeometryCounters3D geometry;
   Timings3D timings;
 };
 
@@ -82,6 +92,7 @@ struct Measures3D {
   double cavity_volume = 0.0;                    // NaN when no wall encloses the grains
   double solid_fraction = 0.0;                   // NaN with the cavity
   double die_force[2] = {0.0, 0.0};  // N, elastic normal force on the lower and upper die
+  GeometryCounters3D geometry;       // every step since place() / pack (packing excluded)
 };
 
 template <class Kernel>
@@ -125,6 +136,7 @@ class Engine3D {
   const RevolvedProfile& profile() const { return profile_; }
   const NeighbourList3D& neighbours() const { return neighbours_; }
   const Engine3DParams& params() const { return params_; }
+  const Kernel& kernel() const { return kernel_; }
   double time() const { return time_; }
   std::uint64_t step_count() const { return steps_; }
   double time_step() const { return dt_; }
@@ -134,6 +146,8 @@ class Engine3D {
   std::size_t memory_bytes() const;  // heap bytes of the particle state and neighbour lists
   // Rebuild the neighbour lists now (normally done on displacement).
   void rebuild_neighbours();
+  // The external load (an empty function removes it); its time counts as Timings3D::liquid.
+  void set_external_load(ExternalLoadFn fn) { external_load_ = std::move(fn); }
 
  private:
   struct StepTotals;
@@ -159,6 +173,8 @@ class Engine3D {
   const RevolvedProfile* profile_ptr() const { return profile_.empty() ? nullptr : &profile_; }
 
   Engine3DParams params_;
+  Kernel kernel_;
+  GeometryCounters3D geometry_;  // since place()
   ContactModel3DVariant model_;
   PackingModel3D packing_model_;
   StokesDrag drag_;
@@ -172,9 +188,12 @@ class Engine3D {
   double dissipated_ = 0.0;
   double dt_ = 0.0, dt_critical_ = 0.0;
   double r_min_ = 0.0;  // smallest minor semi-axis
+  ExternalLoadFn external_load_;
 };
 
 extern template class Engine3D<SphereKernel>;
 using SphereEngine = Engine3D<SphereKernel>;
+extern template class Engine3D<SpheroidKernel>;  // spheroid_engine3d.cc
+using SpheroidEngine = Engine3D<SpheroidKernel>;
 
 }  // namespace mushy::dem3d

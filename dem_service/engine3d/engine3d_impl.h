@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
 
 #include "dem_service/engine3d/engine3d.h"
 #include "dem_service/engine3d/hcp_lattice.h"
@@ -19,6 +20,14 @@ namespace internal {
 using Clock = std::chrono::steady_clock;
 inline double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+// A kernel with options is built from the params; one without is default-constructed.
+template <class Kernel>
+Kernel make_kernel(const Engine3DParams& p) {
+  if constexpr (std::is_constructible_v<Kernel, const Engine3DParams&>)
+    return Kernel(p);
+  else
+    return Kernel{};
 }
 }  // namespace internal
 
@@ -36,6 +45,7 @@ struct Engine3D<Kernel>::StepTotals {
 template <class Kernel>
 Engine3D<Kernel>::Engine3D(const Engine3DParams& params)
     : params_(params),
+      kernel_(internal::make_kernel<Kernel>(params)),
       model_(make_contact_model_3d(params.normal_law, params.tangential_law, params.laws)),
       packing_model_(make_packing_model_3d(params.normal_law, params.laws)) {
   validate(params_);
@@ -108,12 +118,12 @@ template <class Kernel>
 Contact3D Engine3D<Kernel>::wall_geometry(const WallEntry3D& w) const {
   switch (w.kind) {
     case WallKind3D::kPlane:
-      return Kernel::plane(particles_, w.grain, dies_.point(w.feature),
+      return kernel_.plane(particles_, w.grain, dies_.point(w.feature),
                            dies_.inward_normal(w.feature));
     case WallKind3D::kSegment:
-      return Kernel::segment(particles_, w.grain, profile_, w.feature);
+      return kernel_.segment(particles_, w.grain, profile_, w.feature);
     case WallKind3D::kRing:
-      return Kernel::ring(particles_, w.grain, profile_, w.feature);
+      return kernel_.ring(particles_, w.grain, profile_, w.feature);
   }
   return {};
 }
@@ -122,7 +132,7 @@ template <class Kernel>
 Contact3D Engine3D<Kernel>::pair_geometry(const PairEntry3D& e) const {
   GeometryCounters3D unused;
   double warm = e.warm;
-  return Kernel::pair(particles_, e.i, e.j, &warm, unused);
+  return kernel_.pair(particles_, e.i, e.j, &warm, unused);
 }
 
 template <class Kernel>
@@ -140,7 +150,7 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
       e.warm = std::nan("");
       continue;
     }
-    const Contact3D c = Kernel::pair(p, i, j, &e.warm, t.geometry);
+    const Contact3D c = kernel_.pair(p, i, j, &e.warm, t.geometry);
     if (!c.touching) {
       e.touching = false;
       e.gamma = {};
@@ -165,6 +175,7 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
   for (WallEntry3D& w : neighbours_.walls()) {
     const std::size_t g = w.grain;
     const Contact3D c = wall_geometry(w);
+    if (!c.converged) ++t.geometry.wall_failures;
     if (!c.touching) {
       w.touching = false;
       w.gamma = {};
@@ -252,6 +263,11 @@ void Engine3D<Kernel>::step(const Model& model, double dt, StepTotals& t, bool c
   t.die_force = t.wall_force = t.dissipation = 0.0;
   forces(model, dt, t, check_overlap);
   liquid_and_body_forces(t);
+  if (external_load_) {
+    const auto t1 = internal::Clock::now();
+    t.dissipation += external_load_(particles_, time_, dt);
+    t.timings.liquid += internal::seconds_since(t1);
+  }
   integrate(dt, t);
   dissipated_ += t.dissipation * dt;
 }
@@ -338,6 +354,7 @@ void Engine3D<Kernel>::place(const Particles3D& grains) {
   time_ = 0.0;
   steps_ = 0;
   dissipated_ = 0.0;
+  geometry_ = {};
 }
 
 // ---------------------------------------------------------------- packing
@@ -370,6 +387,7 @@ std::uint64_t Engine3D<Kernel>::relax_quench(std::uint64_t max_steps, double& re
         std::fill(f->begin(), f->end(), 0.0);
     }
   }
+  geometry_ += t.geometry;
   return n;
 }
 
@@ -427,6 +445,7 @@ std::uint64_t Engine3D<Kernel>::relax_fire(double scale, double tolerance, std::
         std::fill(f->begin(), f->end(), 0.0);
     }
   }
+  geometry_ += t.geometry;
   return n;
 }
 
@@ -501,6 +520,8 @@ PackingResult3D Engine3D<Kernel>::pack_cylinder(double radius, double height,
   time_ = 0.0;
   steps_ = 0;
   dissipated_ = 0.0;
+  result.geometry = geometry_;
+  geometry_ = {};
   // A relaxation that went unstable can throw grains through the walls without a NaN.
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::hypot(p.x[i], p.y[i]) > radius || p.z[i] < 0.0 || p.z[i] > height) {
@@ -590,6 +611,8 @@ IncrementStats3D Engine3D<Kernel>::run_steps(std::uint64_t n, double dt, bool mo
   s.mean_wall_force = n ? wall_sum / static_cast<double>(n) : 0.0;
   s.contact_evaluations = t.geometry.evaluations;
   s.contact_failures = t.geometry.failures;
+  s.geometry = t.geometry;
+  geometry_ += t.geometry;
   s.timings = t.timings;
   s.timings.total = internal::seconds_since(t0);
   return s;
@@ -651,6 +674,7 @@ Measures3D Engine3D<Kernel>::measure() const {
   for (std::size_t i = 0; i < p.size(); ++i)
     m.potential_energy -= p.mass[i] * dot(params_.gravity, p.position(i));
   m.dissipated = dissipated_;
+  m.geometry = geometry_;
   double grains = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) grains += Kernel::volume(p.a[i], p.b[i]);
   if (!profile_.empty())

@@ -18,6 +18,11 @@ enum class LiquidKind3D { kNone, kDrag };
 //   (the lattice imposes none of its order, and grown grains do not have to squeeze past each
 //   other at full size).
 enum class PackingMethod3D { kHcpQuench, kGrowRelax };
+// Spheroid-spheroid geometry (spheroid kernel; spheres take the closed form):
+// kCommonNormal: the thesis's alternating normals [4.9–4.15], Perram–Wertheim as its fallback;
+// kPerramWertheim: the contact function maximised by safeguarded Newton (robust, cheaper).
+// Both keep their per-contact warm start in the contact history; failures are counted.
+enum class PairMethod3D { kCommonNormal, kPerramWertheim };
 
 struct Engine3DParams {
   std::uint64_t seed = 1;
@@ -32,6 +37,11 @@ struct Engine3DParams {
   LawParams laws;
   double friction = 0.1;       // μ between grains [4.19]
   double wall_friction = 0.1;  // μ between grains and walls
+
+  PairMethod3D pair_method = PairMethod3D::kPerramWertheim;
+  int contact_max_iterations = 50;  // of the iterative pair and wall methods
+  double contact_tolerance = 1e-10;  // angle (common normal), λ (Perram–Wertheim), azimuth (walls)
+  bool contact_secant_acceleration = true;  // common normal: secant steps on the alternation
 
   LiquidKind3D liquid = LiquidKind3D::kNone;
   double liquid_viscosity = 0.0;                     // η (Pa s)

@@ -1,62 +1,23 @@
 #pragma once
-// The small 3D vector and unit-quaternion math the 3D engine needs, kept inside engine3d/ so the
-// engine builds independently of support/vec3.h and support/quaternion.h (to be unified later:
-// the names and operators follow support/vec2.h so a `using` can replace them).
+// The 3D math of the engine: support/vec3.h's Vec3, and the unit quaternion Quat with the member
+// operations the integrator uses (support/quaternion.h's Quaternion has the same layout and
+// convention, body → space; the shape kernels convert with to_quaternion()).
 #include <cmath>
+
+#include "support/quaternion.h"
+#include "support/vec3.h"
 
 namespace mushy::dem3d {
 
-struct Vec3 {
-  double x = 0.0, y = 0.0, z = 0.0;
+// The vector type is support/vec3.h's, so the engine hands its vectors to the contact geometry
+// (shapes3d/) without conversion; the free functions come along for unqualified use here.
+using Vec3 = ::mushy::Vec3;
+using ::mushy::cross;
+using ::mushy::dot;
+using ::mushy::norm;
+using ::mushy::norm2;
+using ::mushy::normalized;
 
-  constexpr Vec3() = default;
-  constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
-
-  constexpr bool operator==(const Vec3&) const = default;
-  constexpr Vec3 operator+(Vec3 o) const { return {x + o.x, y + o.y, z + o.z}; }
-  constexpr Vec3 operator-(Vec3 o) const { return {x - o.x, y - o.y, z - o.z}; }
-  constexpr Vec3 operator-() const { return {-x, -y, -z}; }
-  constexpr Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
-  constexpr Vec3 operator/(double s) const { return {x / s, y / s, z / s}; }
-  constexpr Vec3& operator+=(Vec3 o) {
-    x += o.x;
-    y += o.y;
-    z += o.z;
-    return *this;
-  }
-  constexpr Vec3& operator-=(Vec3 o) {
-    x -= o.x;
-    y -= o.y;
-    z -= o.z;
-    return *this;
-  }
-  constexpr Vec3& operator*=(double s) {
-    x *= s;
-    y *= s;
-    z *= s;
-    return *this;
-  }
-};
-
-constexpr Vec3 operator*(double s, Vec3 v) {
-  return {s * v.x, s * v.y, s * v.z};
-}
-constexpr double dot(Vec3 a, Vec3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-constexpr Vec3 cross(Vec3 a, Vec3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-constexpr double norm2(Vec3 a) {
-  return dot(a, a);
-}
-inline double norm(Vec3 a) {
-  return std::sqrt(norm2(a));
-}
-inline Vec3 normalized(Vec3 a) {
-  const double n = norm(a);
-  return n > 0.0 ? a / n : Vec3{};
-}
 // Component-wise product (principal inertia times a body-frame vector).
 constexpr Vec3 hadamard(Vec3 a, Vec3 b) {
   return {a.x * b.x, a.y * b.y, a.z * b.z};
@@ -109,5 +70,9 @@ struct Quat {
     return from_axis_angle(theta / angle, angle);
   }
 };
+
+inline ::mushy::Quaternion to_quaternion(const Quat& q) {
+  return {q.w, q.x, q.y, q.z};
+}
 
 }  // namespace mushy::dem3d

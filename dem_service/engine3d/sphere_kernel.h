@@ -9,7 +9,10 @@
 //   ring(p, i, profile, k)              grain against the ring edge of reflex node k,
 //   width_across(p, i, dir)             ℓ, the projected length across a unit direction [4.24].
 // `warm` is per-contact state an iterative method may keep (NaN = cold); spheres ignore it.
-// A SpheroidKernel (shapes3d/) plugs in with the same members.
+// The engine holds one kernel object, constructed from its Engine3DParams when the kernel has
+// such a constructor (a kernel with options, as spheroid_kernel.h's; its members may then be
+// non-static), else default-constructed.
+// SpheroidKernel (spheroid_kernel.h) plugs in with the same members.
 #include <cmath>
 #include <cstddef>
 #include <string_view>

@@ -4,6 +4,12 @@ add_executable(dem3d_engine_test
   neighbour3d_test.cc
   packing3d_test.cc
   rigid_body_test.cc
+  spheroid3d_test.cc
   walls3d_test.cc)
 target_link_libraries(dem3d_engine_test PRIVATE mushy_dem_engine3d GTest::gtest_main)
 gtest_discover_tests(dem3d_engine_test DISCOVERY_TIMEOUT 60)
+
+# The mushy billet of thesis chapter 6 (liquid cells through the engine's external-load hook).
+add_executable(dem3d_billet_test billet3d_test.cc)
+target_link_libraries(dem3d_billet_test PRIVATE mushy_dem_engine3d GTest::gtest_main)
+gtest_discover_tests(dem3d_billet_test DISCOVERY_TIMEOUT 60)

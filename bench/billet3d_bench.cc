@@ -1,0 +1,193 @@
+// The thesis's chapter-6 billet (357 spheres at 57 %, upset between flat dies to 50 %) with both
+// pressure models, thesis [6.1]–[6.3] and volume constancy: the billet's volume against the
+// reduction, the number of liquid cells, the grains scattered off the billet, and the time per
+// step split into triangulation, pressure and the rest (the triangulation's share); then a
+// billet of 10⁴ spheres for a few increments (the cost at scale). A whole run per case, so a
+// plain program printing tables (no Google Benchmark loop); wall-clock seconds on a shared
+// machine: compare the columns of one run, not runs.
+//
+//   build-billet3d/bin/billet3d_bench                    both models, 357 spheres, then 10⁴
+//   build-billet3d/bin/billet3d_bench --count 357 --models thesis --interval 1 --large 0
+// Options: --count N (357), --increments N (10), --interval k (cell update every k steps, 1),
+// --models thesis|volume|both, --large N (10⁴; 0 = skip), --large-increments N (2),
+// --speed m/s (0.1), --bulk Pa (1e10).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "dem_service/engine3d/billet3d.h"
+
+namespace mushy::dem3d {
+namespace {
+
+namespace lq = mushy::dem::liquid;
+
+struct Options {
+  std::uint32_t count = 357, increments = 10, interval = 1, large = 10000, large_increments = 2;
+  std::string models = "both";
+  double speed = 0.1, bulk = 1e10, mass = 0.0;  // mass 0: the case's scaling
+};
+
+const char* name(lq::PressureModel m) {
+  return m == lq::PressureModel::kThesis ? "thesis [6.1-6.3]" : "volume constancy";
+}
+
+void print_history(const Billet3D& b) {
+  const auto& h = b.history();
+  const double v0 = h.front().billet_volume, hull0 = h.front().hull_volume,
+               i0 = h.front().interior_volume;
+  std::printf(
+      "  reduction  steps  cells liquid  free removed  V/V0 (liquid cells)  interior/I0  "
+      "hull/hull0  "
+      "liquid/V  mean P (kPa)  detached  die F (N)  tri ms/step  press ms/step  rest ms/step  "
+      "tri share\n");
+  for (const BilletRecord3D& r : h) {
+    const double n = r.steps > 0 ? static_cast<double>(r.steps) : 1.0;
+    const double share = r.total_seconds > 0.0 ? r.triangulation_seconds / r.total_seconds : 0.0;
+    std::printf(
+        "  %8.3f %6llu %6zu %6zu %5zu %7zu %20.4f %12.4f %11.4f %9.4f %13.3f %9zu %10.3g %12.4f "
+        "%14.4f %13.4f %9.3f\n",
+        r.reduction, static_cast<unsigned long long>(r.steps), r.cells, r.liquid_cells,
+        r.free_surface, r.removed, r.billet_volume / v0, r.interior_volume / i0,
+        r.hull_volume / hull0, r.billet_volume > 0.0 ? r.liquid_volume / r.billet_volume : 0.0,
+        r.mean_pressure * 1e-3, r.detached, r.die_force, 1e3 * r.triangulation_seconds / n,
+        1e3 * r.pressure_seconds / n, 1e3 * r.rest_seconds / n, share);
+  }
+}
+
+struct Summary {
+  double steps = 0, tri = 0, press = 0, coupling = 0, rest = 0, total = 0;
+  std::uint64_t updates = 0, rebuilds = 0;
+};
+
+Summary summarise(const Billet3D& b) {
+  Summary s;
+  for (std::size_t k = 1; k < b.history().size(); ++k) {
+    const BilletRecord3D& r = b.history()[k];
+    s.steps += static_cast<double>(r.steps);
+    s.tri += r.triangulation_seconds;
+    s.press += r.pressure_seconds;
+    s.coupling += r.coupling_seconds;
+    s.rest += r.rest_seconds;
+    s.total += r.total_seconds;
+    s.updates += r.updates;
+    s.rebuilds += r.rebuilds;
+  }
+  return s;
+}
+
+void print_summary(const char* label, const Summary& s) {
+  const double n = s.steps > 0 ? s.steps : 1.0;
+  std::printf(
+      "  %s: %.0f steps in %.2f s = %.4f ms/step: triangulation %.4f, pressure %.4f, coupling "
+      "%.4f, rest %.4f ms/step; triangulation share %.3f; %llu cell updates, %llu rebuilds\n",
+      label, s.steps, s.total, 1e3 * s.total / n, 1e3 * s.tri / n, 1e3 * s.press / n,
+      1e3 * s.coupling / n, 1e3 * s.rest / n, s.total > 0 ? s.tri / s.total : 0.0,
+      static_cast<unsigned long long>(s.updates), static_cast<unsigned long long>(s.rebuilds));
+}
+
+void run_case(lq::PressureModel model, const Options& o) {
+  Billet3DParams p = thesis_billet_3d(model, o.count, 0.57);
+  const double scale = std::cbrt(o.count / 357.0);  // other counts: the grain size kept
+  p.radius *= scale;
+  p.height *= scale;
+  p.increments = o.increments;
+  p.update_interval = o.interval;
+  p.die_speed = o.speed;
+  if (model == lq::PressureModel::kVolumeConstancy) p.liquid.bulk_modulus = o.bulk;
+  if (o.mass > 0.0) p.engine.mass_scaling = o.mass;
+  Billet3D b(p);
+  const PackingResult3D pr = b.pack();
+  std::printf(
+      "\n%s: %u spheres at %.2f, r = %.4g mm, cylinder R = %.3g mm, H = %.3g mm, to %.0f %% at "
+      "%.3g m/s, dt = %.3g s, cells every %u step(s)%s\n  packing: %llu steps, %.2f s, max "
+      "overlap %.2e r, converged %d\n",
+      name(model), o.count, pr.solid_fraction, pr.minor_semi_axis * 1e3, p.radius * 1e3,
+      p.height * 1e3, 100 * p.final_reduction, p.die_speed, b.engine().time_step(), o.interval,
+      model == lq::PressureModel::kVolumeConstancy
+          ? (", K = " + std::to_string(p.liquid.bulk_modulus) + " Pa").c_str()
+          : "",
+      static_cast<unsigned long long>(pr.steps), pr.wall_time, pr.max_overlap, pr.converged);
+  std::fflush(stdout);
+  b.upset();
+  print_history(b);
+  print_summary("time", summarise(b));
+  std::printf("  last rebuild reason: %s\n", b.cells().stats().rebuild_reason);
+  std::fflush(stdout);
+}
+
+// 10⁴ spheres: the same billet scaled (the grain size kept), a few increments of the stroke.
+void run_large(lq::PressureModel model, const Options& o) {
+  Billet3DParams p = thesis_billet_3d(model, o.large, 0.57);
+  const double scale = std::cbrt(static_cast<double>(o.large) / 357.0);
+  p.radius *= scale;
+  p.height *= scale;
+  p.final_reduction = 0.5 * o.large_increments / 50.0;  // the first increments of 50 to 50 %
+  p.increments = o.large_increments;
+  p.update_interval = o.interval;
+  p.die_speed = o.speed * scale;  // the same strain rate
+  p.engine.packing_max_steps = 20000;
+  if (model == lq::PressureModel::kVolumeConstancy) p.liquid.bulk_modulus = o.bulk;
+  if (o.mass > 0.0) p.engine.mass_scaling = o.mass;
+  Billet3D b(p);
+  const PackingResult3D pr = b.pack();
+  std::printf(
+      "\n%s, %u spheres: R = %.3g mm, H = %.3g mm, to %.1f %% in %u increments, dt = %.3g s\n  "
+      "packing: %llu steps, %.1f s, max overlap %.2e r, residual %.1e\n",
+      name(model), o.large, p.radius * 1e3, p.height * 1e3, 100 * p.final_reduction, p.increments,
+      b.engine().time_step(), static_cast<unsigned long long>(pr.steps), pr.wall_time,
+      pr.max_overlap, pr.residual_force);
+  std::fflush(stdout);
+  b.upset();
+  print_history(b);
+  print_summary("time", summarise(b));
+}
+
+}  // namespace
+}  // namespace mushy::dem3d
+
+int main(int argc, char** argv) {
+  using namespace mushy::dem3d;
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i];
+    const char* v = argv[i + 1];
+    if (k == "--count")
+      o.count = static_cast<std::uint32_t>(std::atoi(v));
+    else if (k == "--increments")
+      o.increments = static_cast<std::uint32_t>(std::atoi(v));
+    else if (k == "--interval")
+      o.interval = static_cast<std::uint32_t>(std::atoi(v));
+    else if (k == "--large")
+      o.large = static_cast<std::uint32_t>(std::atoi(v));
+    else if (k == "--large-increments")
+      o.large_increments = static_cast<std::uint32_t>(std::atoi(v));
+    else if (k == "--models")
+      o.models = v;
+    else if (k == "--speed")
+      o.speed = std::atof(v);
+    else if (k == "--mass")
+      o.mass = std::atof(v);
+    else if (k == "--bulk")
+      o.bulk = std::atof(v);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  std::vector<mushy::dem::liquid::PressureModel> models;
+  if (o.models != "volume") models.push_back(mushy::dem::liquid::PressureModel::kThesis);
+  if (o.models != "thesis") models.push_back(mushy::dem::liquid::PressureModel::kVolumeConstancy);
+  try {
+    for (auto m : models) run_case(m, o);
+    if (o.large > 0)
+      for (auto m : models) run_large(m, o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "billet3d_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

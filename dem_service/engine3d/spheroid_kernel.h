@@ -1,0 +1,94 @@
+#pragma once
+// The prolate-spheroid shape kernel [4.1–4.17]: the 3D engine's state handed to the contact
+// geometry of shapes3d/ (same members as SphereKernel, see sphere_kernel.h). Grain i is the
+// spheroid with semi-axis a[i] along its body z axis and b[i] across it.
+//   pair     contact_spheroid_pair: separating pre-test along the centre line, then the method of
+//            Engine3DParams::pair_method (common normal [4.9–4.15] with a Perram–Wertheim
+//            fallback, or Perram–Wertheim), warm-started from the contact's history (*warm:
+//            s / a_i of the axis point for the common normal, λ for Perram–Wertheim);
+//            failures of the method and of its fallback are counted, the record still used.
+//   plane    contact_spheroid_plane: the deepest point, δ of [4.2–4.8] (closed form).
+//   segment  contact_frustum: the deepest point against the revolved segment (fixed point in
+//            the azimuth, converged within contact_tolerance, else converged = false).
+//   ring     contact_ring: the deepest ring point (scan + golden section).
+//   width_across  ℓ of the drag [4.24]: the projected length across the motion.
+// Vectors pass unchanged (math3d.h's Vec3 is support/vec3.h's); the orientation is converted to
+// support/quaternion.h's Quaternion (the same four numbers).
+#include <cstddef>
+#include <string_view>
+
+#include "dem_service/engine/shapes3d/frustum.h"
+#include "dem_service/engine/shapes3d/spheroid.h"
+#include "dem_service/engine/shapes3d/spheroid_contact.h"
+#include "dem_service/engine/shapes3d/spheroid_plane.h"
+#include "dem_service/engine3d/contact3d.h"
+#include "dem_service/engine3d/engine3d_params.h"
+#include "dem_service/engine3d/particles3d.h"
+#include "dem_service/engine3d/revolved_profile.h"
+#include "dem_service/engine3d/rigid_body.h"
+
+namespace mushy::dem3d {
+
+class SpheroidKernel {
+ public:
+  static constexpr std::string_view name = "spheroid";
+
+  SpheroidKernel() = default;
+  explicit SpheroidKernel(const Engine3DParams& p)
+      : method_(p.pair_method == PairMethod3D::kCommonNormal
+                    ? dem::SpheroidPairMethod::kCommonNormal
+                    : dem::SpheroidPairMethod::kPerramWertheim) {
+    options_.max_iterations = p.contact_max_iterations;
+    options_.tolerance = p.contact_tolerance;
+    options_.secant_acceleration = p.contact_secant_acceleration;
+  }
+
+  static double volume(double a, double b) { return spheroid_volume(a, b); }
+  static Vec3 inertia(double mass, double a, double b) { return spheroid_inertia(mass, a, b); }
+
+  static dem::Spheroid spheroid(const Particles3D& p, std::size_t i) {
+    return {p.position(i), to_quaternion(p.orientation(i)), p.a[i], p.b[i]};
+  }
+
+  Contact3D pair(const Particles3D& p, std::size_t i, std::size_t j, double* warm,
+                 GeometryCounters3D& count) const {
+    dem::SpheroidPairCounters c;
+    const Contact3D r =
+        dem::contact_spheroid_pair(spheroid(p, i), spheroid(p, j), method_, options_, warm, c);
+    count.evaluations += c.evaluations;
+    count.failures += c.failures;
+    count.fallback_failures += c.fallback_failures;
+    return r;
+  }
+
+  static Contact3D plane(const Particles3D& p, std::size_t i, Vec3 point, Vec3 normal) {
+    return dem::contact_spheroid_plane(spheroid(p, i), point, normal);
+  }
+
+  // The profile's segments are validated (distinct nodes, r ≥ 0) and its normals unit, so the
+  // frustum is built directly rather than through make_frustum's checks.
+  Contact3D segment(const Particles3D& p, std::size_t i, const RevolvedProfile& w,
+                    std::size_t s) const {
+    const dem::FrustumSegment f{w.node(s), w.node(s + 1), w.inward_normal(s)};
+    return dem::contact_frustum(spheroid(p, i), f, options_);
+  }
+
+  Contact3D ring(const Particles3D& p, std::size_t i, const RevolvedProfile& w,
+                 std::size_t k) const {
+    const Vec2 n = w.node(k);
+    return dem::contact_ring(spheroid(p, i), dem::RingEdge{n.x, n.y}, options_);
+  }
+
+  static double width_across(const Particles3D& p, std::size_t i, Vec3 dir) {
+    return dem::projected_length(spheroid(p, i), dir);  // [4.24]
+  }
+
+  dem::SpheroidPairMethod method() const { return method_; }
+  const dem::GeometryOptions& options() const { return options_; }
+
+ private:
+  dem::SpheroidPairMethod method_ = dem::SpheroidPairMethod::kPerramWertheim;
+  dem::GeometryOptions options_;
+};
+
+}  // namespace mushy::dem3d
