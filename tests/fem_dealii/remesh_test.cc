@@ -3,6 +3,7 @@
 // that need remeshing to finish, with volumes held across every transfer.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -182,15 +183,18 @@ TEST(CapsuleRemeshing, AForcedRemeshLeavesTheSolutionAlmostUnchanged) {
   const auto before = b.save();
   const std::size_t cells = b.n_cells();
   const double strain = b.strain_integral();
+  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_LT(b.remesh(), 1e-12);
+  const double remesh_ms =
+      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double transfer = b.strain_integral() / strain - 1.0;
   EXPECT_NE(b.n_cells(), cells);
   EXPECT_EQ(b.remeshes(), 1u);
   const auto ra = a.advance_to(0.30), rb = b.advance_to(0.30);
   std::printf(
-      "forced remesh at 16 %%: %zu -> %zu cells, strain integral %+.2e; at 30 %% load %+.2e, "
+      "forced remesh at 16 %%: %zu -> %zu cells in %.0f ms (gmsh + transfer), strain integral %+.2e; at 30 %% load %+.2e, "
       "magnet pressure %+.2e relative to no remesh\n",
-      cells, b.n_cells(), transfer, rb.die_load / ra.die_load - 1,
+      cells, b.n_cells(), remesh_ms, transfer, rb.die_load / ra.die_load - 1,
       rb.magnet_pressure / ra.magnet_pressure - 1);
   EXPECT_LT(std::abs(transfer), 0.01);
   EXPECT_NEAR(rb.die_load / ra.die_load, 1.0, 0.015);
