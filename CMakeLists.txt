@@ -41,6 +41,13 @@ find_package(GTest REQUIRED)
 find_package(CGAL REQUIRED)
 # deal.II backs the capsule FEM (a later backend); found here so the build reports it.
 find_package(deal.II 9.4 QUIET HINTS /usr/share/cmake/deal.II)
+# scripts/build (and so CI) installs deal.II and sets this: a missing deal.II must not silently
+# skip the capsule FEM's tests there.
+option(MUSHY_REQUIRE_DEALII "Fail the configure step when deal.II is not found" OFF)
+if(MUSHY_REQUIRE_DEALII AND NOT deal.II_FOUND)
+  message(FATAL_ERROR "deal.II 9.4 not found (Debian package libdeal.ii-dev): the capsule FEM "
+                      "backend and its tests need it")
+endif()
 message(STATUS "CGAL: ${CGAL_FOUND}, deal.II: ${deal.II_FOUND}")
 
 include_directories(${PROJECT_SOURCE_DIR})

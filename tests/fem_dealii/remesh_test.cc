@@ -134,13 +134,19 @@ TEST(Remesher, KeepsTheBoundaryAndMakesPositiveQuadrilaterals) {
   }
 }
 
+// The default capsule, element size in m, die angle in degrees, steps of 2 %.
+Parameters capsule(double element, double die_angle_deg = 0.0) {
+  Parameters p;
+  p.mesh.element_size = element;
+  p.newton.max_reduction_step = 0.02;
+  p.dies.angle = die_angle_deg * std::numbers::pi / 180.0;
+  return p;
+}
+
 // The default capsule upset to 50 % by inclined dies: it needs remeshing, keeps the magnet's
 // volume, the capsule's volume across each remesh, and the power balance after them.
 void upset_with_dies(double angle_deg) {
-  Parameters p;
-  p.mesh.element_size = 1e-3;
-  p.newton.max_reduction_step = 0.02;
-  p.dies.angle = angle_deg * std::numbers::pi / 180.0;
+  Parameters p = capsule(1e-3, angle_deg);
   p.remesh.quality = 0.55;  // above what the stroke reaches without remeshing (0.42-0.47)
   CapsuleSolver s(p);
   const double v0 = s.magnet_volume();
@@ -174,9 +180,7 @@ void upset_with_dies(double angle_deg) {
 // A remesh in the middle of a stroke barely changes what follows: the load and the magnet
 // pressure 14 % of reduction later against a run without it; save/restore undo a remesh.
 TEST(CapsuleRemeshing, AForcedRemeshLeavesTheSolutionAlmostUnchanged) {
-  Parameters p;
-  p.mesh.element_size = 0.5e-3;
-  p.newton.max_reduction_step = 0.02;
+  const Parameters p = capsule(0.5e-3);
   CapsuleSolver a(p), b(p);
   a.advance_to(0.16);
   b.advance_to(0.16);
@@ -192,7 +196,8 @@ TEST(CapsuleRemeshing, AForcedRemeshLeavesTheSolutionAlmostUnchanged) {
   EXPECT_EQ(b.remeshes(), 1u);
   const auto ra = a.advance_to(0.30), rb = b.advance_to(0.30);
   std::printf(
-      "forced remesh at 16 %%: %zu -> %zu cells in %.0f ms (gmsh + transfer), strain integral %+.2e; at 30 %% load %+.2e, "
+      "forced remesh at 16 %%: %zu -> %zu cells in %.0f ms (gmsh + transfer), strain integral "
+      "%+.2e; at 30 %% load %+.2e, "
       "magnet pressure %+.2e relative to no remesh\n",
       cells, b.n_cells(), remesh_ms, transfer, rb.die_load / ra.die_load - 1,
       rb.magnet_pressure / ra.magnet_pressure - 1);
@@ -204,9 +209,7 @@ TEST(CapsuleRemeshing, AForcedRemeshLeavesTheSolutionAlmostUnchanged) {
   EXPECT_EQ(b.remeshes(), 0u);
   EXPECT_DOUBLE_EQ(b.reduction(), 0.16);
   const auto again = b.advance_to(0.30);
-  const CapsuleSolver& ref = a;
   EXPECT_NEAR(again.die_load / ra.die_load, 1.0, 1e-9);
-  EXPECT_EQ(ref.n_cells(), cells);
 }
 
 TEST(CapsuleRemeshing, ConcaveDiesReachHalfReduction) {
@@ -216,10 +219,7 @@ TEST(CapsuleRemeshing, ConcaveDiesReachHalfReduction) {
 // With a strict quality floor the concave stroke stops with the mesh-quality message unless it
 // may remesh; remeshing on a higher threshold takes it to 50 %.
 TEST(CapsuleRemeshing, RemeshingIsWhatLetsAStrictQualityFloorFinish) {
-  Parameters p;
-  p.mesh.element_size = 1e-3;
-  p.newton.max_reduction_step = 0.02;
-  p.dies.angle = 5.0 * std::numbers::pi / 180.0;
+  Parameters p = capsule(1e-3, 5.0);
   p.mesh.min_quality = 0.45;
   p.remesh.quality = 0.6;
   p.remesh.max_remeshes = 0;

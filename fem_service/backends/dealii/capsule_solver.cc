@@ -39,6 +39,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -194,6 +195,13 @@ class CapsuleSolver::Impl {
   unsigned newton_iterations = 0;
 
   bool has_cavity() const { return !chain.empty(); }
+  // Volume per unit area of the modelled section at radius r: 2 pi r, or the slice's thickness.
+  double section_weight(double r) const {
+    return axisymmetric ? 2 * std::numbers::pi * r : weight_thickness;
+  }
+  // sym * the integral over the capsule of f(cell index, quadrature point).
+  template <class F>
+  double integrate(F f) const;
 
   // ---- dies
   double x_ref = 0.0;  // where both dies first touch the capsule (axis or outer edge)
@@ -545,7 +553,7 @@ void CapsuleSolver::Impl::assemble(double dt, std::optional<double> pressure, Mo
     double vol = 0.0;
     for (unsigned q = 0; q < internal::kQ; ++q) {
       const double r = fev.quadrature_point(q)[0];
-      dv[q] = fev.JxW(q) * (axisymmetric ? 2 * std::numbers::pi * r : weight_thickness);
+      dv[q] = fev.JxW(q) * section_weight(r);
       vol += dv[q];
       for (unsigned i = 0; i < nd; ++i) {
         const unsigned comp = fe.system_to_component_index(i).first;
@@ -981,7 +989,7 @@ double CapsuleSolver::Impl::remesh() {
   std::vector<unsigned> loop = boundary_loop();
   std::vector<Vec2> boundary;
   for (const unsigned i : loop) boundary.push_back(xs[i]);
-  std::vector<int> split_after;  // loop position k: a new node between loop[k] and loop[k+1]
+  std::optional<std::size_t> split;  // boundary position of a node added to make the count even
   if (loop.size() % 2 != 0) {
     std::size_t best = loop.size();
     double longest = -1.0;
@@ -996,7 +1004,7 @@ double CapsuleSolver::Impl::remesh() {
     }
     boundary.insert(boundary.begin() + static_cast<long>(best) + 1,
                     0.5 * (xs[loop[best]] + xs[loop[(best + 1) % loop.size()]]));
-    split_after.push_back(static_cast<int>(best));
+    split = best + 1;
   }
   RemeshRequest request;
   request.boundary = boundary;
@@ -1007,48 +1015,36 @@ double CapsuleSolver::Impl::remesh() {
                       std::to_string(internal::remesh_serial.fetch_add(1)));
   const RemeshResult fresh = remesh_with_gmsh(request);
 
-  // Old index of each new boundary vertex (-1 for the split node and inner nodes).
-  std::vector<int> from(fresh.vertices.size(), -1);
-  std::vector<std::array<int, 2>> split_of(fresh.vertices.size(), {-1, -1});
-  {
-    std::size_t b = 0;
-    for (std::size_t k = 0; k < loop.size(); ++k) {
-      from[b++] = static_cast<int>(loop[k]);
-      if (!split_after.empty() && static_cast<int>(k) == split_after[0])
-        split_of[b++] = {static_cast<int>(loop[k]), static_cast<int>(loop[(k + 1) % loop.size()])};
-    }
-  }
-  const std::size_t nv = fresh.vertices.size();
+  // Old index of each boundary vertex (a boundary vertex's new index is its place in the loop);
+  // -1 for the split node and the inner nodes.
+  const std::size_t nv = fresh.vertices.size(), nb = boundary.size();
+  std::vector<int> from(nv, -1);
+  for (std::size_t b = 0, k = 0; b < nb; ++b)
+    if (b != split) from[b] = static_cast<int>(loop[k++]);
   std::vector<char> axis(nv, 0), iface(nv, 0), rep(nv, 0);
   std::vector<int> die(nv, internal::kNoDie);
   std::vector<int> new_of_old(xs.size(), -1);
-  for (std::size_t i = 0; i < nv; ++i) {
-    if (from[i] >= 0) {
-      const auto o = static_cast<unsigned>(from[i]);
-      new_of_old[o] = static_cast<int>(i);
-      axis[i] = on_axis[o];
-      iface[i] = on_interface[o];
-      rep[i] = reported[o];
-      die[i] = contact[o];
-    } else if (split_of[i][0] >= 0) {
-      const auto a = static_cast<unsigned>(split_of[i][0]),
-                 c = static_cast<unsigned>(split_of[i][1]);
-      axis[i] = on_axis[a] && on_axis[c];
-      die[i] = contact[a] == contact[c] ? contact[a] : internal::kNoDie;
-    }
+  for (std::size_t i = 0; i < nb; ++i) {
+    if (from[i] < 0) continue;
+    const auto o = static_cast<unsigned>(from[i]);
+    new_of_old[o] = static_cast<int>(i);
+    axis[i] = on_axis[o];
+    iface[i] = on_interface[o];
+    rep[i] = reported[o];
+    die[i] = contact[o];
   }
-  // The subdivision fall-back's midpoints take what both ends of their edge share.
-  const std::size_t nb = boundary.size();
-  for (std::size_t k = 0; k < nb && !fresh.edge_midpoint.empty(); ++k) {
-    const int m = fresh.edge_midpoint[k];
-    if (m < 0) continue;
-    const auto i = static_cast<std::size_t>(m), a = k, c = (k + 1) % nb;
+  // A node added on the edge between boundary vertices a and c (the split node, the subdivision
+  // fall-back's midpoints) takes what both ends share; it is never reported to the DEM.
+  const auto on_edge = [&](std::size_t i, std::size_t a, std::size_t c) {
     axis[i] = axis[a] && axis[c];
     iface[i] = iface[a] && iface[c];
     die[i] = die[a] == die[c] ? die[a] : internal::kNoDie;
-  }
-  // The chain in new indices (a boundary vertex's new index is its place in the loop), with the
-  // midpoints of its edges when there are any.
+  };
+  if (split) on_edge(*split, *split - 1, (*split + 1) % nb);
+  for (std::size_t k = 0; k < nb && !fresh.edge_midpoint.empty(); ++k)
+    if (fresh.edge_midpoint[k] >= 0)
+      on_edge(static_cast<std::size_t>(fresh.edge_midpoint[k]), k, (k + 1) % nb);
+  // The chain in new indices, with the midpoints of its edges when there are any.
   std::vector<unsigned> new_chain;
   for (std::size_t k = 0; k < chain.size(); ++k) {
     const auto c = static_cast<unsigned>(new_of_old[chain[k]]);
@@ -1116,17 +1112,22 @@ double CapsuleSolver::Impl::remesh() {
   return change;
 }
 
-double CapsuleSolver::Impl::strain_integral() const {
+template <class F>
+double CapsuleSolver::Impl::integrate(F f) const {
   dealii::FEValues<2> fev(fe, quadrature,
                           dealii::update_quadrature_points | dealii::update_JxW_values);
   double s = 0.0;
   for (const auto& cell : dof.active_cell_iterators()) {
     fev.reinit(cell);
     for (unsigned q = 0; q < internal::kQ; ++q)
-      s += strain[cell->active_cell_index() * internal::kQ + q] * fev.JxW(q) *
-           (axisymmetric ? 2 * std::numbers::pi * fev.quadrature_point(q)[0] : weight_thickness);
+      s +=
+          f(cell->active_cell_index(), q) * fev.JxW(q) * section_weight(fev.quadrature_point(q)[0]);
   }
   return sym * s;
+}
+
+double CapsuleSolver::Impl::strain_integral() const {
+  return integrate([this](unsigned c, unsigned q) { return strain[c * internal::kQ + q]; });
 }
 
 // The smallest interior angle over all cells' corners.
@@ -1163,16 +1164,7 @@ double CapsuleSolver::Impl::magnet_volume() const {
 }
 
 double CapsuleSolver::Impl::capsule_volume() const {
-  dealii::FEValues<2> fev(fe, quadrature,
-                          dealii::update_quadrature_points | dealii::update_JxW_values);
-  double vol = 0.0;
-  for (const auto& cell : dof.active_cell_iterators()) {
-    fev.reinit(cell);
-    for (unsigned q = 0; q < internal::kQ; ++q)
-      vol += fev.JxW(q) *
-             (axisymmetric ? 2 * std::numbers::pi * fev.quadrature_point(q)[0] : weight_thickness);
-  }
-  return sym * vol;
+  return integrate([](unsigned, unsigned) { return 1.0; });
 }
 
 // The worst cell's smallest Jacobian at a quadrature point over its mean: 1 for
@@ -1346,18 +1338,7 @@ double CapsuleSolver::min_inner_x() const {
 }
 
 double CapsuleSolver::mean_effective_strain() const {
-  dealii::FEValues<2> fev(impl_->fe, impl_->quadrature,
-                          dealii::update_quadrature_points | dealii::update_JxW_values);
-  double s = 0.0, w = 0.0;
-  for (const auto& cell : impl_->dof.active_cell_iterators()) {
-    fev.reinit(cell);
-    for (unsigned q = 0; q < internal::kQ; ++q) {
-      const double dv = fev.JxW(q) * (impl_->axisymmetric ? fev.quadrature_point(q)[0] : 1.0);
-      s += impl_->strain[cell->active_cell_index() * internal::kQ + q] * dv;
-      w += dv;
-    }
-  }
-  return s / w;
+  return impl_->strain_integral() / impl_->capsule_volume();
 }
 
 CapsuleSolver::MeshFields CapsuleSolver::mesh_fields() const {
