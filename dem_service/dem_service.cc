@@ -12,6 +12,17 @@ namespace {
 
 using wire::ServiceError;
 
+// The liquid of the cavity: its area less the grains' (solid fraction phi), times the thickness.
+double cavity_liquid_volume(const v1::InterfaceState& s, double phi, double thickness) {
+  double a2 = 0.0;
+  const int n = s.coords_size() / 2;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    a2 += s.coords(2 * i) * s.coords(2 * j + 1) - s.coords(2 * j) * s.coords(2 * i + 1);
+  }
+  return 0.5 * a2 * (1.0 - phi) * thickness;
+}
+
 std::vector<Vec2> polygon_of(const v1::InterfaceState& s) {
   if (s.coords_size() < 6 || s.coords_size() % 2 != 0)
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
@@ -212,6 +223,17 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
     throw ServiceError(v1::ERROR_CODE_NUMERICAL, e.what());
   }
   interface_ = s.initial_interface();
+  if (s.liquid().has_cavity_bulk_modulus()) {
+    const double k = s.liquid().cavity_bulk_modulus();
+    if (!(k > 0.0) || s.scene() == v1::SCENE_BILLET) {
+      engine_.reset();
+      throw ServiceError(v1::ERROR_CODE_INVALID_SETUP,
+                         "liquid.cavity_bulk_modulus must be positive and needs a capsule scene "
+                         "(the billet's liquid has a free surface)");
+    }
+    cavity_bulk_modulus_ = k;
+    liquid_volume0_ = cavity_liquid_volume(interface_, r.solid_fraction, params.thickness);
+  }
   v1::Envelope reply;
   auto* out = reply.mutable_setup_reply();
   auto* k = out->mutable_packing();
@@ -291,6 +313,15 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
   const double wall_area = m.perimeter * p.thickness;
   const double pressure = s.mean_interface_force / wall_area;
   r.set_mean_interface_pressure(pressure);
+  if (cavity_bulk_modulus_) {
+    // p = K (1 - V/V0): compression positive, uniform on the wall (no net force on a grain).
+    const double v = cavity_liquid_volume(interface_, m.solid_fraction, p.thickness);
+    const double p_liquid = *cavity_bulk_modulus_ * (1.0 - v / liquid_volume0_);
+    r.set_contact_pressure(pressure);
+    r.set_liquid_pressure(p_liquid);
+    r.set_liquid_volume(v);
+    r.set_mean_interface_pressure(pressure + p_liquid);
+  }
   r.set_interface_force(s.mean_interface_force);
   r.set_kinetic_energy(m.kinetic_energy);
   r.set_elastic_energy(m.elastic_energy);

@@ -3,6 +3,7 @@
 // requests into calls on the engine (see proto/mushy/v1/mushy.proto for the call order).
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "dem_service/engine/core/engine.h"
@@ -31,6 +32,10 @@ class DemService {
   };
   std::unique_ptr<Engine> engine_;
   v1::InterfaceState interface_;  // where the engine's wall is now
+  // The cavity liquid's bulk response (LiquidParams.cavity_bulk_modulus): K and the liquid
+  // volume after packing. Constant over the run, so not part of a checkpoint.
+  std::optional<double> cavity_bulk_modulus_;
+  double liquid_volume0_ = 0.0;
   wire::Checkpoints<Saved> saved_;
 };
 

@@ -414,6 +414,11 @@ std::vector<KeySpec> build_schema() {
                        "cells-volume: bulk modulus K of the liquid cells, P += -K dV/V, written in "
                        "MPa. Our choice (the thesis has no volume constancy); a stiffer liquid "
                        "keeps the volume better and needs a smaller time step."));
+  k.push_back(optional_quantity(
+      "liquid", "cavity_bulk_modulus", kPressure, "MPa", "2000 MPa", "> 0",
+      "Capsule scenes: the magnet's liquid as one body resisting volume change, p = K (1 - V/V0) "
+      "with V the cavity minus the grains, added to the grains' contact pressure on the "
+      "interface (what two-way coupling feeds the FEM). Unset: no bulk response."));
   k.push_back(quantity("liquid", "min_angle", kAngle, "deg", "10 deg", "[0, 60]",
                        "Liquid cells: triangles with an angle below this are dropped. Thesis: 10 "
                        "deg."));

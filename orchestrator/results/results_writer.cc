@@ -431,6 +431,11 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
   row.lower_die = iface.lower_die();
   row.mean_interface_pressure = report.mean_interface_pressure();
   row.interface_force = report.interface_force();
+  if (report.has_liquid_pressure()) {
+    row.contact_pressure = report.contact_pressure();
+    row.cavity_liquid_pressure = report.liquid_pressure();
+    row.cavity_liquid_volume = report.liquid_volume();
+  }
   row.kinetic_energy = report.kinetic_energy();
   row.elastic_energy = report.elastic_energy();
   row.energy_ratio = report.energy_ratio();

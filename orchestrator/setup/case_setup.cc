@@ -149,6 +149,8 @@ v1::DemSetup make_dem_setup(const Case& c) {
   l->set_viscosity(c.quantity("liquid.viscosity"));
   l->set_reynolds_limit(c.number("liquid.reynolds_limit"));
   l->set_bulk_modulus(c.quantity("liquid.bulk_modulus"));
+  if (c.has("liquid.cavity_bulk_modulus"))
+    l->set_cavity_bulk_modulus(c.quantity("liquid.cavity_bulk_modulus"));
   l->set_min_angle(c.quantity("liquid.min_angle"));
   l->set_max_angle(c.quantity("liquid.max_angle"));
   l->set_free_surface(c.string("liquid.free_surface"));

@@ -206,6 +206,45 @@ TEST(DemServiceHarness, PacksAdvancesAndRedoesAnIncrementIdentically) {
   EXPECT_EQ(first.alignment(), again.alignment());
 }
 
+// The cavity liquid's bulk response: a cavity that keeps its area gives no liquid pressure; one
+// that loses 1 % of its area gives K (1 - V/V0) with V = area x (1 - phi) x thickness, and the
+// reported interface pressure is the sum of the contact and liquid parts.
+TEST(DemServiceHarness, CavityLiquidPressureFollowsItsVolume) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  const double k = 2e9, side = 2e-3, t = 1e-3;
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  setup.mutable_dem_setup()->mutable_liquid()->set_cavity_bulk_modulus(k);
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(side, 0.0, 0);
+  const v1::SetupReply reply = dem.ask(setup).setup_reply();
+  const double phi0 = reply.packing().solid_fraction();
+  const double v0 = side * side * (1 - phi0) * t;
+
+  v1::Envelope a1;
+  a1.mutable_dem_advance()->set_increment(1);
+  *a1.mutable_dem_advance()->mutable_target() = square(side, 0.05, 1);
+  const v1::DemReport r1 = dem.ask(a1).dem_report();
+  ASSERT_TRUE(r1.has_liquid_pressure());
+  EXPECT_NEAR(r1.liquid_volume() / v0, 1.0, 1e-9);
+  EXPECT_NEAR(r1.liquid_pressure(), 0.0, 1e-9 * k);
+  EXPECT_DOUBLE_EQ(r1.mean_interface_pressure(), r1.contact_pressure() + r1.liquid_pressure());
+
+  // Shrink the cavity by 1 % of its area (the grains keep theirs).
+  v1::InterfaceState smaller = square(side, 0.10, 2);
+  for (int i = 0; i < smaller.coords_size(); ++i)
+    smaller.set_coords(i, smaller.coords(i) * std::sqrt(0.99));
+  v1::Envelope a2;
+  a2.mutable_dem_advance()->set_increment(2);
+  *a2.mutable_dem_advance()->mutable_target() = smaller;
+  const v1::DemReport r2 = dem.ask(a2).dem_report();
+  const double v = area(smaller) * (1 - r2.solid_fraction()) * t;
+  EXPECT_NEAR(r2.liquid_volume() / v, 1.0, 1e-9);
+  EXPECT_NEAR(r2.liquid_pressure(), k * (1 - v / v0), 1e-6 * k);
+  EXPECT_GT(r2.liquid_pressure(), 0.0);  // compression positive
+  EXPECT_DOUBLE_EQ(r2.mean_interface_pressure(), r2.contact_pressure() + r2.liquid_pressure());
+}
+
 TEST(DemServiceHarness, InvalidSetupIsRefusedWithTheReason) {
   Service dem("dem_service", "dem_service");
   dem.client.hello(v1::ROLE_DEM);

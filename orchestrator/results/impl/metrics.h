@@ -15,6 +15,8 @@ struct MetricRow {
   double magnet_pressure = kNaN, die_load = kNaN, magnet_volume = kNaN;
   double upper_die = kNaN, lower_die = kNaN, mesh_quality = kNaN, remeshes = kNaN;
   double mean_interface_pressure = kNaN, interface_force = kNaN;
+  // With the cavity liquid's bulk response: the two parts of mean_interface_pressure.
+  double contact_pressure = kNaN, cavity_liquid_pressure = kNaN, cavity_liquid_volume = kNaN;
   double kinetic_energy = kNaN, elastic_energy = kNaN, energy_ratio = kNaN;
   double inertial_number = kNaN;
   double contacts = kNaN, wall_contacts = kNaN, max_overlap = kNaN, mean_overlap = kNaN;
@@ -54,6 +56,9 @@ inline constexpr std::array kMetricColumns = {
     MetricColumn{"remeshes", "1", &MetricRow::remeshes},
     MetricColumn{"mean_interface_pressure", "Pa", &MetricRow::mean_interface_pressure},
     MetricColumn{"interface_force", "N", &MetricRow::interface_force},
+    MetricColumn{"contact_pressure", "Pa", &MetricRow::contact_pressure},
+    MetricColumn{"cavity_liquid_pressure", "Pa", &MetricRow::cavity_liquid_pressure},
+    MetricColumn{"cavity_liquid_volume", "m^3", &MetricRow::cavity_liquid_volume},
     MetricColumn{"kinetic_energy", "J", &MetricRow::kinetic_energy},
     MetricColumn{"elastic_energy", "J", &MetricRow::elastic_energy},
     MetricColumn{"energy_ratio", "1", &MetricRow::energy_ratio},
