@@ -10,7 +10,7 @@
 //   build-billet3d/bin/billet3d_bench --count 357 --models thesis --interval 1 --large 0
 // Options: --count N (357), --increments N (10), --interval k (cell update every k steps, 1),
 // --models thesis|volume|both, --large N (10⁴; 0 = skip), --large-increments N (2),
-// --speed m/s (0.1), --bulk Pa (1e10).
+// --speed m/s (0.1), --bulk Pa (1e10), --free-bulk 0|1 (bulk term in free-surface cells, 0).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -29,6 +29,7 @@ struct Options {
   std::uint32_t count = 357, increments = 10, interval = 1, large = 10000, large_increments = 2;
   std::string models = "both";
   double speed = 0.1, bulk = 1e10, mass = 0.0;  // mass 0: the case's scaling
+  int free_bulk = 0;                            // 1: the free-surface cells feel the bulk term
 };
 
 const char* name(lq::PressureModel m) {
@@ -42,17 +43,20 @@ void print_history(const Billet3D& b) {
   std::printf(
       "  reduction  steps  cells liquid  free removed  V/V0 (liquid cells)  interior/I0  "
       "hull/hull0  "
-      "liquid/V  mean P (kPa)  detached  die F (N)  tri ms/step  press ms/step  rest ms/step  "
+      "liquid/V  liquid/ref  mean P (kPa)  detached  die F (N)  tri ms/step  press ms/step  rest "
+      "ms/step  "
       "tri share\n");
   for (const BilletRecord3D& r : h) {
     const double n = r.steps > 0 ? static_cast<double>(r.steps) : 1.0;
     const double share = r.total_seconds > 0.0 ? r.triangulation_seconds / r.total_seconds : 0.0;
     std::printf(
-        "  %8.3f %6llu %6zu %6zu %5zu %7zu %20.4f %12.4f %11.4f %9.4f %13.3f %9zu %10.3g %12.4f "
+        "  %8.3f %6llu %6zu %6zu %5zu %7zu %20.4f %12.4f %11.4f %9.4f %11.4f %13.3f %9zu %10.3g "
+        "%12.4f "
         "%14.4f %13.4f %9.3f\n",
         r.reduction, static_cast<unsigned long long>(r.steps), r.cells, r.liquid_cells,
         r.free_surface, r.removed, r.billet_volume / v0, r.interior_volume / i0,
         r.hull_volume / hull0, r.billet_volume > 0.0 ? r.liquid_volume / r.billet_volume : 0.0,
+        r.reference_volume > 0.0 ? r.liquid_volume / r.reference_volume : 0.0,
         r.mean_pressure * 1e-3, r.detached, r.die_force, 1e3 * r.triangulation_seconds / n,
         1e3 * r.pressure_seconds / n, 1e3 * r.rest_seconds / n, share);
   }
@@ -99,6 +103,7 @@ void run_case(lq::PressureModel model, const Options& o) {
   p.die_speed = o.speed;
   if (model == lq::PressureModel::kVolumeConstancy) p.liquid.bulk_modulus = o.bulk;
   if (o.mass > 0.0) p.engine.mass_scaling = o.mass;
+  p.liquid.bulk_on_free_surface = o.free_bulk != 0;
   Billet3D b(p);
   const PackingResult3D pr = b.pack();
   std::printf(
@@ -171,6 +176,8 @@ int main(int argc, char** argv) {
       o.speed = std::atof(v);
     else if (k == "--mass")
       o.mass = std::atof(v);
+    else if (k == "--free-bulk")
+      o.free_bulk = std::atoi(v);
     else if (k == "--bulk")
       o.bulk = std::atof(v);
     else {

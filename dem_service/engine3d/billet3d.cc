@@ -250,6 +250,7 @@ BilletRecord3D Billet3D::record(const IncrementStats3D* stats, double seconds) c
   r.removed = tot.holes + tot.exterior;
   r.billet_volume = tot.billet_volume;
   r.liquid_volume = tot.liquid_volume;
+  r.reference_volume = tot.reference_volume;
   const Particles3D& p = engine_.particles();
   std::vector<char> wetted(p.size(), 0);
   double weighted = 0.0, weight = 0.0;

@@ -69,11 +69,12 @@ struct BilletRecord3D {
   double gap = 0.0;                                    // m
   std::uint64_t steps = 0, updates = 0, rebuilds = 0;  // in this increment
   std::size_t cells = 0, liquid_cells = 0, interior = 0, free_surface = 0, removed = 0;
-  double hull_volume = 0.0;      // m³, Σ all cells (the centres' convex hull)
-  double billet_volume = 0.0;    // m³, Σ liquid (active) cells
-  double liquid_volume = 0.0;    // m³, Σ liquid in the active cells
-  double interior_volume = 0.0;  // m³, Σ interior cells (the free-surface layer left out)
-  double mean_pressure = 0.0;    // Pa, volume-weighted over the interior cells (gauge)
+  double hull_volume = 0.0;       // m³, Σ all cells (the centres' convex hull)
+  double billet_volume = 0.0;     // m³, Σ liquid (active) cells
+  double liquid_volume = 0.0;     // m³, Σ liquid in the active cells
+  double reference_volume = 0.0;  // m³, Σ V_ref of the active cells (volume constancy)
+  double interior_volume = 0.0;   // m³, Σ interior cells (the free-surface layer left out)
+  double mean_pressure = 0.0;     // Pa, volume-weighted over the interior cells (gauge)
   double min_pressure = 0.0, max_pressure = 0.0;
   std::size_t detached = 0;  // grains in no liquid cell: scattered off the billet
   double die_force = 0.0;    // N, mean normal force on the upper die over the increment

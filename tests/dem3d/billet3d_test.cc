@@ -30,9 +30,11 @@ constexpr bool kSanitized = false;
 
 constexpr std::uint32_t kGrains = 80;
 // Largest |V/V0 − 1| of the liquid cells' volume over the stroke that volume constancy must keep.
-// Measured (Release, 80 grains, K = 10 GPa): 0.27 with volume constancy, 0.52 with the thesis's
-// model. Volume constancy acts per interior cell with references carried over topology changes
-// (cell_pressure.h), so the free-surface layer and re-triangulations still let the total drift.
+// Measured (Release, 80 grains, K = 10 GPa): 0.29 with volume constancy, 0.60 with the thesis's
+// model. Σ V_ref is now conserved across re-triangulations (ReferenceCarry::kConserveTotal), yet
+// the cells' liquid still grows ~1.3-1.5x against a tensile mean pressure of −6 GPa; neither
+// K up to 1e12 Pa nor the bulk term in free-surface cells helps (bench/billet3d_bench), so the
+// tolerance is not tightened: the growth is not a bookkeeping drift of the references.
 constexpr double kVolumeTolerance = 0.35;
 
 // The thesis case with 80 grains in a cylinder scaled to keep the grain size; to 50 % (30 %

@@ -129,6 +129,8 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
   open_.resize(n);
   masked_.resize(n);
   increment_.assign(n, 0.0);
+  fresh_.assign(n, 0);
+  used_.assign(prev_ref_.size(), 0);
   for (std::size_t c = 0; c < n; ++c) {
     Key key = mesh.vertices[c];
     std::sort(key.begin(), key.end());
@@ -143,12 +145,13 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
     }
     // A nearly full cell's liquid would make the bulk term singular (and stiffer than any
     // time step): its reference is floored at a fraction of the cell.
-    const double floor = p.min_reference_fraction * s.size;
     const int prev = find_previous(key, mesh.previous[c], search_by_key);
     if (prev >= 0 && prev_ref_[prev] > 0.0) {
       flow_[c] = prev_flow_[prev];
       ref_[c] = prev_ref_[prev];
+      if (is_active(mesh.status[c])) used_[prev] = 1;
     } else {
+      fresh_[c] = is_active(mesh.status[c]) ? 1 : 0;
       double flow = 0.0, strain = 0.0;
       int nf = 0, ns = 0;
       for (int g : mesh.vertices[c]) {
@@ -165,8 +168,27 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       strain = ns > 0 ? std::max(strain / ns, -0.95) : 0.0;
       ref_[c] = s.liquid / (1.0 + strain);
     }
-    if (ref_[c] <= floor) ref_[c] = std::max(s.liquid, floor);
     if (held_[c]) flow_[c] = p_atm;
+  }
+  // The reference released by the cells that are gone (or no longer liquid) goes to the new
+  // liquid cells, in proportion to their liquid volume: Σ V_ref is conserved.
+  totals.new_reference_cells = 0;
+  if (p.reference_carry == ReferenceCarry::kConserveTotal && !prev_ref_.empty()) {
+    double released = 0.0, fresh_liquid = 0.0;
+    for (std::size_t i = 0; i < prev_ref_.size(); ++i)
+      if (!used_[i]) released += prev_ref_[i];
+    for (std::size_t c = 0; c < n; ++c)
+      if (fresh_[c]) fresh_liquid += mesh.shape[c].liquid;
+    if (released > 0.0 && fresh_liquid > 0.0) {
+      const double ratio = released / fresh_liquid;
+      for (std::size_t c = 0; c < n; ++c)
+        if (fresh_[c]) ref_[c] = ratio * mesh.shape[c].liquid;
+    }
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    const double floor = p.min_reference_fraction * mesh.shape[c].size;
+    if (ref_[c] <= floor) ref_[c] = std::max(mesh.shape[c].liquid, floor);
+    totals.new_reference_cells += fresh_[c];
   }
 
   // 2. [5.1]/[6.1] from each moving grain at the centroids of the interior cells around it.
@@ -193,17 +215,21 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
   mesh.pressure.resize(n);
   mesh.solid_fraction.resize(n);
   mesh.volume_strain.resize(n);
-  totals.liquid_volume = totals.billet_volume = 0.0;
+  totals.liquid_volume = totals.billet_volume = totals.reference_volume = 0.0;
   for (std::size_t c = 0; c < n; ++c) {
     const auto& s = mesh.shape[c];
     const bool active = is_active(mesh.status[c]);
     const double strain = active ? (s.liquid - ref_[c]) / ref_[c] : 0.0;
     mesh.volume_strain[c] = strain;
     mesh.solid_fraction[c] = s.size > 0.0 ? 1.0 - s.liquid / s.size : 1.0;
-    mesh.pressure[c] = held_[c] ? p_atm : flow_[c] - (bulk ? p.bulk_modulus * strain : 0.0);
+    const bool bulk_here =
+        bulk &&
+        (!held_[c] || (p.bulk_on_free_surface && mesh.status[c] == CellStatus::kFreeSurface));
+    mesh.pressure[c] = (held_[c] ? p_atm : flow_[c]) - (bulk_here ? p.bulk_modulus * strain : 0.0);
     if (active) {
       totals.liquid_volume += s.liquid;
       totals.billet_volume += s.size;
+      totals.reference_volume += ref_[c];
     }
   }
 

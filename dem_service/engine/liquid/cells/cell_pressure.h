@@ -17,8 +17,11 @@
 // liquid volume; a new cell (after a flip or a rebuild) takes the mean, over its vertex grains,
 // of the grains' previous mean flow pressure (over their interior cells) and volumetric strain
 // (V − V_ref)/V_ref (over their active cells), so neither the pressure nor the compression
-// history is lost when the topology changes. On the first update every cell starts at the
-// atmospheric pressure with V_ref = its liquid volume then.
+// history is lost when the topology changes. With ReferenceCarry::kConserveTotal (default) the
+// new liquid cells' references are then replaced by the released reference of the cells that
+// vanished or left the liquid, shared in proportion to their liquid volume, so Σ V_ref is
+// conserved (the grain-strain rule stays the fallback when nothing was released). On the first
+// update every cell starts at the atmospheric pressure with V_ref = its liquid volume then.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -76,6 +79,10 @@ struct LiquidTotals {
   std::size_t cells = 0, interior = 0, free_surface = 0, holes = 0, exterior = 0;
   double liquid_volume = 0.0;  // Σ liquid area / volume of the active cells
   double billet_volume = 0.0;  // Σ size of the active cells (their union)
+  // Volume constancy's Σ V_ref over the active cells, and how many active cells took their
+  // reference from the carry-over rule (not from the same cell last update) this update.
+  double reference_volume = 0.0;
+  std::size_t new_reference_cells = 0;
   std::size_t active() const { return interior + free_surface; }
 };
 
@@ -121,7 +128,7 @@ class CellPressureModel {
   std::vector<Key> key_, masked_;
   std::vector<std::array<double, N>> open_;
   std::vector<double> flow_, ref_, size_, increment_, scratch_;
-  std::vector<char> held_;
+  std::vector<char> held_, fresh_, used_;
 };
 
 }  // namespace mushy::dem::liquid

@@ -33,6 +33,19 @@ enum class PressureModel {
   kVolumeConstancy,
 };
 
+// How a cell made by a topology change (flip, relocation, rebuild) gets its reference liquid
+// volume V_ref (volume constancy; models.md section 7).
+enum class ReferenceCarry {
+  // The mean volumetric strain of its vertex grains' previous cells: local, but each new cell
+  // forgives part of the strain of the cells it replaces, so the total reference drifts with
+  // the liquid when cells are remade often (our first version).
+  kGrainStrain,
+  // The reference of the cells that vanished (or left the liquid) is handed to the new liquid
+  // cells in proportion to their liquid volume: Σ V_ref over the liquid cells is conserved
+  // across topology changes (the floor min_reference_fraction aside). Default.
+  kConserveTotal,
+};
+
 struct LiquidParameters {
   double viscosity = 8.0e-3;    // η, Pa s (models.md section 8: 8 mPa s)
   double density = 6900.0;      // ρ_ℓ, kg/m³ (0.0069 g/mm³)
@@ -59,6 +72,10 @@ struct LiquidParameters {
   // bulk stiffness a grain feels at about K · thickness / (2 · fraction) in 2D (a full cell
   // would otherwise be infinitely stiff and blow the time step up).
   double min_reference_fraction = 0.05;
+  ReferenceCarry reference_carry = ReferenceCarry::kConserveTotal;
+  // Volume constancy: the free-surface cells feel the bulk term too (their flow pressure stays
+  // atmospheric). false: they are held at atmospheric pressure entirely (the thesis's rule).
+  bool bulk_on_free_surface = false;
 
   double drag_coefficient_3d = 6.0;  // [6.5] F = −c π η r v; scan reads 4, Stokes is 6
   double thickness = 1.0;            // 2D: forces per unit length × this slice thickness (m)
