@@ -31,6 +31,9 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
     p += "  dem_service: not started (run.mode = fem-only: the capsule FEM alone)\n";
   if (s.mode == orchestrator::CouplingMode::kNone)
     p += "  fem_service: not started (run.mode = none: a billet between flat dies)\n";
+  else if (s.mode == orchestrator::CouplingMode::kReplay)
+    p += "  fem_service: not started (run.mode = replay: the interfaces of " +
+         s.replay_from.string() + ")\n";
   else
     p += "  fem_service: backend " + c.string("fem.backend") + ", " +
          where(s.fem,

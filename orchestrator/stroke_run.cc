@@ -88,6 +88,15 @@ void StrokeRun::start_services() {
       throw std::runtime_error("fem_service runs backend '" + fem_->hello().backend() +
                                "' but the case asks for fem.backend = '" + backend + "'");
     progress_.message("  " + fem_->describe());
+  } else if (replay()) {
+    stage_ = "reading the recorded interfaces";
+    history_ = std::make_unique<results::InterfaceHistory>(settings_.replay_from);
+    if (history_->increments() != settings_.increments)
+      throw std::invalid_argument("run.replay_from has " + std::to_string(history_->increments()) +
+                                  " increments but stroke.increments = " +
+                                  std::to_string(settings_.increments) + ": they must agree");
+    progress_.message("  no FEM (run.mode = replay): the interfaces of " +
+                      settings_.replay_from.string() + " (status " + history_->run_status() + ")");
   } else {
     progress_.message("  no FEM (run.mode = none): a billet between flat dies");
   }
@@ -104,7 +113,7 @@ void StrokeRun::start_services() {
   results::RunInfo info;
   info.run_name = settings_.name;
   info.mode = case_.string("run.mode");
-  info.fem_backend = fem_ ? fem_->hello().backend() : "none";
+  info.fem_backend = fem_ ? fem_->hello().backend() : replay() ? "replay" : "none";
   info.dem_backend = dem_ ? dem_->hello().backend() : "none";
   info.case_text = case_.text();
   info.resolved_case = case_.resolved_toml();
@@ -122,6 +131,8 @@ void StrokeRun::set_up() {
     *fem_req.mutable_fem_setup() = make_fem_setup(case_);
     fem_reply = fem_->client().request_expecting(fem_req, v1::Envelope::kSetupReply,
                                                  wire::Idempotent::kYes);
+  } else if (history_) {
+    *fem_reply.mutable_setup_reply()->mutable_interface() = history_->at(0);
   } else {
     // No capsule: the dies' starting positions stand for the interface at 0 %.
     v1::InterfaceState dies = rigid_dies(0);
@@ -138,7 +149,7 @@ void StrokeRun::set_up() {
   v1::Envelope dem_req;
   *dem_req.mutable_dem_setup() = make_dem_setup(case_);
   *dem_req.mutable_dem_setup()->mutable_initial_interface() =
-      fem_ ? fem_reply.setup_reply().interface() : rigid_dies(0);
+      (fem_ || history_) ? fem_reply.setup_reply().interface() : rigid_dies(0);
   const auto t0 = Clock::now();
   const v1::Envelope dem_reply = dem_->client().request_expecting(
       dem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes, [&](const v1::Heartbeat& h) {
@@ -172,6 +183,8 @@ void StrokeRun::stroke() {
       fem_req.mutable_fem_advance()->set_want_mesh(wants_frame(k));
       iface = fem_->client().request_expecting(fem_req, v1::Envelope::kInterfaceState,
                                                wire::Idempotent::kYes);
+    } else if (history_) {
+      *iface.mutable_interface_state() = history_->at(k);
     } else {
       *iface.mutable_interface_state() = rigid_dies(k);
     }

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "orchestrator/progress_line.h"
+#include "orchestrator/results/interface_history.h"
 #include "orchestrator/results/results.h"
 #include "orchestrator/service_handle.h"
 #include "orchestrator/setup/case_setup.h"
@@ -38,7 +39,10 @@ class StrokeRun {
   bool wants_frame(std::uint32_t increment) const;
   // mode none: the flat dies at increment k (the billet's outline at k = 0).
   v1::InterfaceState rigid_dies(std::uint32_t k) const;
-  bool with_fem() const { return settings_.mode != CouplingMode::kNone; }
+  bool with_fem() const {
+    return settings_.mode == CouplingMode::kOneWay || settings_.mode == CouplingMode::kFemOnly;
+  }
+  bool replay() const { return settings_.mode == CouplingMode::kReplay; }
   bool with_dem() const { return settings_.mode != CouplingMode::kFemOnly; }
   // mode fem-only: what stands for the DEM's report (every measured value NaN: "not computed").
   static v1::DemReport no_dem_report(const v1::InterfaceState& iface);
@@ -49,6 +53,7 @@ class StrokeRun {
   ProgressLine progress_;
   std::unique_ptr<ServiceHandle> fem_, dem_;
   std::unique_ptr<results::ResultsWriter> writer_;
+  std::unique_ptr<results::InterfaceHistory> history_;  // run.mode = replay
   std::string stage_ = "starting the services";
   std::uint32_t increment_ = 0;
   bool set_up_ = false;

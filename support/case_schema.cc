@@ -225,12 +225,18 @@ std::vector<KeySpec> build_schema() {
   }
   k.push_back(integer("run", "seed", "1", ">= 0",
                       "Seed of the random grain packing; the same seed gives the same grains."));
-  k.push_back(enumeration("run", "mode", {"one-way", "none", "fem-only"},
-                          "Coupling mode. one-way: the FEM drives and the DEM follows the "
-                          "recorded interface (the thesis's method). none: no capsule, a billet "
-                          "of geometry.magnet_width x magnet_height upset directly between flat "
-                          "dies at stroke.die_speed; only the DEM runs (thesis ch. 5). fem-only: "
-                          "the capsule FEM alone (no grains), e.g. to design a capsule."));
+  k.push_back(enumeration(
+      "run", "mode", {"one-way", "none", "fem-only", "replay"},
+      "Coupling mode. one-way: the FEM drives and the DEM follows the "
+      "recorded interface (the thesis's method). none: no capsule, a billet "
+      "of geometry.magnet_width x magnet_height upset directly between flat "
+      "dies at stroke.die_speed; only the DEM runs (thesis ch. 5). fem-only: "
+      "the capsule FEM alone (no grains), e.g. to design a capsule. replay: the DEM follows the "
+      "interfaces recorded in run.replay_from (no FEM is started)."));
+  k.push_back(optional_string("run", "replay_from", "results/plane_strain_capsule/results.h5",
+                              "run.mode = replay: the results.h5 of an earlier one-way run whose "
+                              "interfaces the DEM follows (same stroke.increments).",
+                              check_not_empty));
   k.push_back(
       string("run", "output_dir", "results",
              "Folder in which the run's folder is made (relative to the working directory).",

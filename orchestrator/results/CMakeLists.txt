@@ -2,6 +2,7 @@
 # Layout of the file: docs/results_layout.md.
 add_library(mushy_results STATIC
   results_writer.cc
+  interface_history.cc
   xdmf.cc
   plots.cc
   summary.cc

@@ -65,7 +65,8 @@ CouplingMode to_coupling_mode(const std::string& value) {
   return lookup<CouplingMode>("run.mode", value,
                               {{"one-way", CouplingMode::kOneWay},
                                {"none", CouplingMode::kNone},
-                               {"fem-only", CouplingMode::kFemOnly}});
+                               {"fem-only", CouplingMode::kFemOnly},
+                               {"replay", CouplingMode::kReplay}});
 }
 
 v1::FemSetup make_fem_setup(const Case& c) {
@@ -202,6 +203,13 @@ RunSettings make_run_settings(const Case& c) {
   r.dem = location(c, "dem");
   r.final_reduction = c.quantity("stroke.final_reduction");
   r.increments = u32(c, "stroke.increments");
+  if (r.mode == CouplingMode::kReplay) {
+    if (!c.has("run.replay_from"))
+      throw std::invalid_argument(
+          "run.mode = replay needs run.replay_from (an earlier run's "
+          "results.h5)");
+    r.replay_from = c.string("run.replay_from");
+  }
   if (c.string("geometry.dimension") == "axisymmetric") {
     if (r.mode != CouplingMode::kFemOnly)
       throw std::invalid_argument(

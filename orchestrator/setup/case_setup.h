@@ -16,7 +16,7 @@ namespace mushy::orchestrator {
 
 // one-way: FEM increments drive the DEM; none: no FEM, the orchestrator moves flat dies.
 // kFemOnly: the capsule FEM alone, no grains.
-enum class CouplingMode { kOneWay, kNone, kFemOnly };
+enum class CouplingMode { kOneWay, kNone, kFemOnly, kReplay };
 
 // Where a service comes from: an executable to start, or an endpoint to connect to. Both unset:
 // start the service executable that sits next to the orchestrator.
@@ -46,6 +46,7 @@ struct RunSettings {
   ServiceLocation dem;
   double final_reduction = 0.0;  // fraction
   std::uint32_t increments = 0;
+  std::filesystem::path replay_from;  // run.mode = replay: the recorded run's results.h5
 };
 
 v1::FemSetup make_fem_setup(const Case& c);

@@ -94,6 +94,40 @@ TEST(EndToEnd, SameSeedSameResult) {
             read_all(c.id(), "/frames/frame_0000/position"));
 }
 
+// Replay: the DEM follows the interfaces an earlier one-way run recorded, no FEM is started,
+// and the DEM's results are bit for bit those of the live run.
+TEST(EndToEnd, ReplayGivesTheLiveOneWayResult) {
+  const auto live = scratch("replay_live"), again = scratch("replay_again");
+  ASSERT_EQ(run("run " + kSmall + out_flag(live)).status, 0);
+  const auto recorded = live / "small_capsule/results.h5";
+  const Outcome o = run("run " + kSmall + out_flag(again) +
+                        " --set run.mode=replay --set run.replay_from=" + recorded.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_FALSE(std::filesystem::exists(again / "small_capsule/fem_service.log"));
+  H5File a(recorded.string());
+  H5File b((again / "small_capsule/results.h5").string());
+  EXPECT_EQ(string_attr(b.id(), "/", "fem_backend"), "replay");
+  // Bit for bit, NaN (row 0 of the DEM's series) matching NaN.
+  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
+    return true;
+  };
+  for (const char* series : {"/metrics/alignment", "/metrics/mean_interface_pressure",
+                             "/metrics/kinetic_energy", "/interface/coords"})
+    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+  EXPECT_EQ(read_all(a.id(), "/frames/frame_0002/position"),
+            read_all(b.id(), "/frames/frame_0002/position"));
+  // A recording with another increment count is refused, naming both keys.
+  const Outcome bad =
+      run("run " + kSmall + out_flag(scratch("replay_bad")) +
+          " --set run.mode=replay --set stroke.increments=7 --set run.replay_from=" +
+          recorded.string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("stroke.increments"), std::string::npos) << bad.output;
+}
+
 // A service that dies mid-run: the orchestrator names it, the increment and the cause, and
 // results.h5 holds every finished increment.
 void expect_clean_failure(const std::string& fault, const std::string& service,
