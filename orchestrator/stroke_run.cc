@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <set>
 
 #include "proto/wire/errors.h"
@@ -170,19 +171,31 @@ void StrokeRun::set_up() {
   set_up_ = true;
 }
 
+// One FEM increment. Touches only the FEM's client, so it may run on another thread while the
+// DEM works (pipelined one-way); the caller orders the calls.
+v1::Envelope StrokeRun::fem_advance(std::uint32_t k) {
+  v1::Envelope fem_req;
+  fem_req.mutable_fem_advance()->set_increment(k);
+  fem_req.mutable_fem_advance()->set_want_mesh(wants_frame(k));
+  return fem_->client().request_expecting(fem_req, v1::Envelope::kInterfaceState,
+                                          wire::Idempotent::kYes);
+}
+
 void StrokeRun::stroke() {
   const std::uint32_t n = settings_.increments;
+  // Pipelined one-way: FEM increment k+1 is solved while the DEM follows increment k. The DEM
+  // sees the same interfaces in the same order, so its results are those of the sequential run.
+  const bool pipeline = settings_.pipeline && fem_ && dem_;
+  std::future<v1::Envelope> ahead;
   for (std::uint32_t k = 1; k <= n; ++k) {
     increment_ = k;
     const auto t0 = Clock::now();
     v1::Envelope iface;
     if (fem_) {
       stage_ = "fem_advance";
-      v1::Envelope fem_req;
-      fem_req.mutable_fem_advance()->set_increment(k);
-      fem_req.mutable_fem_advance()->set_want_mesh(wants_frame(k));
-      iface = fem_->client().request_expecting(fem_req, v1::Envelope::kInterfaceState,
-                                               wire::Idempotent::kYes);
+      iface = ahead.valid() ? ahead.get() : fem_advance(k);
+      if (pipeline && k < n)
+        ahead = std::async(std::launch::async, [this, k] { return fem_advance(k + 1); });
     } else if (history_) {
       *iface.mutable_interface_state() = history_->at(k);
     } else {

@@ -36,6 +36,7 @@ class StrokeRun {
   void set_up();
   void stroke();
   void finish(const std::string& status);
+  v1::Envelope fem_advance(std::uint32_t k);
   bool wants_frame(std::uint32_t increment) const;
   // mode none: the flat dies at increment k (the billet's outline at k = 0).
   v1::InterfaceState rigid_dies(std::uint32_t k) const;

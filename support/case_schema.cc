@@ -233,6 +233,9 @@ std::vector<KeySpec> build_schema() {
       "dies at stroke.die_speed; only the DEM runs (thesis ch. 5). fem-only: "
       "the capsule FEM alone (no grains), e.g. to design a capsule. replay: the DEM follows the "
       "interfaces recorded in run.replay_from (no FEM is started)."));
+  k.push_back(boolean("run", "pipeline", true,
+                      "one-way: solve FEM increment k+1 while the DEM follows increment k (both "
+                      "processes busy on two cores); the DEM's results are those of false."));
   k.push_back(optional_string("run", "replay_from", "results/plane_strain_capsule/results.h5",
                               "run.mode = replay: the results.h5 of an earlier one-way run whose "
                               "interfaces the DEM follows (same stroke.increments).",

@@ -192,6 +192,7 @@ RunSettings make_run_settings(const Case& c) {
   r.output_dir = c.string("run.output_dir");
   r.frames_at = c.quantity_list("output.frames_at");
   r.plots = c.boolean("output.plots");
+  r.pipeline = c.boolean("run.pipeline");
   r.progress = c.boolean("output.progress");
   r.transport.liveness = millis(c, "transport.liveness");
   r.transport.heartbeat = millis(c, "transport.heartbeat");

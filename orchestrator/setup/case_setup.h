@@ -47,6 +47,7 @@ struct RunSettings {
   double final_reduction = 0.0;  // fraction
   std::uint32_t increments = 0;
   std::filesystem::path replay_from;  // run.mode = replay: the recorded run's results.h5
+  bool pipeline = true;               // one-way: the FEM runs one increment ahead of the DEM
 };
 
 v1::FemSetup make_fem_setup(const Case& c);

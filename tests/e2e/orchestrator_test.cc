@@ -128,6 +128,24 @@ TEST(EndToEnd, ReplayGivesTheLiveOneWayResult) {
   EXPECT_NE(bad.output.find("stroke.increments"), std::string::npos) << bad.output;
 }
 
+// Pipelined one-way (the FEM one increment ahead) gives the sequential run's results bit for bit.
+TEST(EndToEnd, PipelinedAndSequentialOneWayAgree) {
+  const auto seq = scratch("pipeline_off"), pip = scratch("pipeline_on");
+  ASSERT_EQ(run("run " + kSmall + out_flag(seq) + " --set run.pipeline=false").status, 0);
+  ASSERT_EQ(run("run " + kSmall + out_flag(pip) + " --set run.pipeline=true").status, 0);
+  H5File a((seq / "small_capsule/results.h5").string());
+  H5File b((pip / "small_capsule/results.h5").string());
+  EXPECT_EQ(read_all(a.id(), "/interface/coords"), read_all(b.id(), "/interface/coords"));
+  EXPECT_EQ(read_all(a.id(), "/frames/frame_0002/position"),
+            read_all(b.id(), "/frames/frame_0002/position"));
+  EXPECT_EQ(read_all(a.id(), "/frames/frame_0002/angle"),
+            read_all(b.id(), "/frames/frame_0002/angle"));
+  const auto alignment_a = read_all(a.id(), "/metrics/alignment");
+  const auto alignment_b = read_all(b.id(), "/metrics/alignment");
+  ASSERT_EQ(alignment_a.size(), alignment_b.size());
+  for (std::size_t i = 1; i < alignment_a.size(); ++i) EXPECT_EQ(alignment_a[i], alignment_b[i]);
+}
+
 // A service that dies mid-run: the orchestrator names it, the increment and the cause, and
 // results.h5 holds every finished increment.
 void expect_clean_failure(const std::string& fault, const std::string& service,
