@@ -23,3 +23,10 @@ if(TARGET mushy_dem_engine3d AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/billet3d_ben
   add_executable(billet3d_bench billet3d_bench.cc)
   target_link_libraries(billet3d_bench PRIVATE mushy_dem_engine3d)
 endif()
+# Cost of a coupling exchange through the wire layer against a bare ZeroMQ round trip; runs the
+# fem_kinematic service executable as one of its peers (hence the dependency).
+if(TARGET fem_kinematic AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling_bench.cc)
+  add_executable(coupling_bench coupling_bench.cc)
+  target_link_libraries(coupling_bench PRIVATE mushy_fem_kinematic mushy_wire benchmark::benchmark)
+  add_dependencies(coupling_bench fem_kinematic)
+endif()

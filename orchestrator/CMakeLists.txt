@@ -1,8 +1,10 @@
 add_subdirectory(setup)
 add_subdirectory(results)
+add_subdirectory(coupling)
 
-add_library(mushy_orchestrator STATIC stroke_run.cc progress_line.cc service_handle.cc)
-target_link_libraries(mushy_orchestrator PUBLIC mushy_setup mushy_results mushy_wire)
+add_library(mushy_orchestrator STATIC stroke_run.cc progress_line.cc service_handle.cc
+                                      checkpoint_log.cc)
+target_link_libraries(mushy_orchestrator PUBLIC mushy_setup mushy_results mushy_coupling mushy_wire)
 target_compile_definitions(mushy_orchestrator PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")
 
 # lsan_suppressions.cc: linked into every executable that draws text with cairo.

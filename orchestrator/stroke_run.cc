@@ -1,5 +1,6 @@
 #include "orchestrator/stroke_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,9 +29,15 @@ std::string percent(double f) {
 
 }  // namespace
 
-StrokeRun::StrokeRun(const Case& c, RunSettings settings)
-    : case_(c), settings_(std::move(settings)), progress_(settings_.progress) {
-  dir_ = settings_.output_dir / settings_.name;
+StrokeRun::StrokeRun(const Case& c, RunSettings settings, std::optional<ResumeFrom> resume)
+    : case_(c),
+      settings_(std::move(settings)),
+      dir_(settings_.output_dir / settings_.name),
+      progress_(settings_.progress),
+      resume_(std::move(resume)),
+      log_(dir_ / "checkpoint.log") {
+  magnet_height_ = case_.quantity("geometry.magnet_height");
+  if (two_way()) update_ = make_pressure_update(settings_.coupling);
 }
 
 v1::DemReport StrokeRun::no_dem_report(const v1::InterfaceState& iface) {
@@ -121,7 +128,36 @@ void StrokeRun::start_services() {
   info.overrides = case_.overrides();
   info.seed = settings_.seed;
   info.software_version = MUSHY_SOFTWARE_VERSION;
-  writer_ = std::make_unique<results::ResultsWriter>(dir_ / "results.h5", info);
+
+  // Checkpoints need the DEM to write its state to a file; the liquid cells are not in it yet.
+  const std::string liquid = case_.string("liquid.model");
+  std::string no_checkpoint;
+  if (dem_) {
+    const auto& caps = dem_->hello().capabilities();
+    if (std::find(caps.begin(), caps.end(), "state-file") == caps.end())
+      no_checkpoint = "the DEM service cannot write its state to a file";
+    else if (liquid == "cells" || liquid == "cells-volume")
+      no_checkpoint = "the liquid cells are not part of the DEM's saved state yet";
+  }
+  checkpoints_ = no_checkpoint.empty();
+  if (!checkpoints_)
+    progress_.message("  note: no checkpoints (" + no_checkpoint +
+                      "): `mushy resume` cannot continue this run");
+
+  const auto h5 = dir_ / "results.h5";
+  if (resume_) {
+    const std::uint32_t kc = resume_->checkpoint.increment;
+    stage_ = "reopening " + h5.string();
+    if (fem_ && kc > 0) {
+      results::InterfaceHistory recorded(h5);
+      for (std::uint32_t k = 1; k <= kc; ++k) recorded_.push_back(recorded.at(k));
+    }
+    writer_ = std::make_unique<results::ResultsWriter>(results::ResultsWriter::reopen(h5, kc));
+    log_.truncate_after(kc);
+  } else {
+    std::filesystem::remove(log_.file());
+    writer_ = std::make_unique<results::ResultsWriter>(h5, info);
+  }
 }
 
 void StrokeRun::set_up() {
@@ -141,9 +177,53 @@ void StrokeRun::set_up() {
     *fem_reply.mutable_setup_reply()->mutable_interface() = dies;
   }
 
+  segments_ = static_cast<std::size_t>(fem_reply.setup_reply().interface().segments_size() / 2);
+  if (two_way()) {
+    // The first increment's pressure: the case's, else the FEM's own at set-up, else 0.
+    const auto& i0 = fem_reply.setup_reply().interface();
+    const double p0 = settings_.coupling.initial_pressure.value_or(
+        i0.has_magnet_pressure() ? i0.magnet_pressure() : 0.0);
+    pressure_.assign(settings_.coupling.per_segment ? segments_ : 1, p0);
+    returned_ = pressure_;
+  }
+  if (resume_) {
+    increment_ = resume_->checkpoint.increment;
+    if (dem_) {
+      stage_ = "dem_setup (from the checkpoint " + resume_->checkpoint.state_file.string() + ")";
+      v1::Envelope dem_req;
+      *dem_req.mutable_dem_setup() = make_dem_setup(case_);
+      *dem_req.mutable_dem_setup()->mutable_initial_interface() =
+          (fem_ || history_) ? fem_reply.setup_reply().interface() : rigid_dies(0);
+      dem_req.mutable_dem_setup()->set_state_file(resume_->checkpoint.state_file.string());
+      const v1::Envelope rep = dem_->client().request_expecting(dem_req, v1::Envelope::kSetupReply,
+                                                                wire::Idempotent::kYes);
+      if (rep.setup_reply().interface().increment() != increment_)
+        throw std::runtime_error("the DEM checkpoint " + resume_->checkpoint.state_file.string() +
+                                 " is at increment " +
+                                 std::to_string(rep.setup_reply().interface().increment()) +
+                                 ", the checkpoint log says " + std::to_string(increment_));
+    }
+    if (fem_) fast_forward_fem();
+    if (two_way() && !resume_->checkpoint.taken.empty()) {
+      // What the next increment starts from: explicit the DEM's last answer, implicit the last
+      // accepted pressure (the predictor).
+      pressure_ = settings_.mode == CouplingMode::kTwoWayExplicit ? resume_->checkpoint.returned
+                                                                  : resume_->checkpoint.taken;
+      returned_ = resume_->checkpoint.returned;
+    }
+    char b[160];
+    std::snprintf(b, sizeof b, " (the FEM re-advanced to it, largest node difference %.3g m)",
+                  resume_worst_);
+    progress_.message("  resumed after increment " + std::to_string(increment_) + " of " +
+                      std::to_string(settings_.increments) + (fem_ ? b : ""));
+    set_up_ = true;
+    return;
+  }
+
   if (!dem_) {
     writer_->write_setup(fem_reply.setup_reply(), v1::SetupReply{});
     set_up_ = true;
+    checkpoint(0, nullptr);
     return;
   }
   stage_ = "dem_setup (packing the grains)";
@@ -169,84 +249,325 @@ void StrokeRun::set_up() {
   progress_.message(line);
   writer_->write_setup(fem_reply.setup_reply(), dem_reply.setup_reply());
   set_up_ = true;
+  checkpoint(0, nullptr);
+}
+
+void StrokeRun::fast_forward_fem() {
+  const std::uint32_t kc = resume_->checkpoint.increment;
+  for (std::uint32_t k = 1; k <= kc; ++k) {
+    increment_ = k;
+    stage_ = "fem_advance (re-advancing the recorded increments)";
+    progress_.status("resume: FEM increment " + std::to_string(k) + "/" + std::to_string(kc));
+    const std::vector<double>* p =
+        two_way() && k <= resume_->pressures.size() && !resume_->pressures[k - 1].empty()
+            ? &resume_->pressures[k - 1]
+            : nullptr;
+    if (two_way() && !p)
+      throw std::runtime_error("resume: results.h5 has no coupling pressure for increment " +
+                               std::to_string(k));
+    const v1::InterfaceState s = fem_advance(k, p).interface_state();
+    const v1::InterfaceState& r = recorded_.at(k - 1);
+    double worst = s.coords_size() == r.coords_size() ? 0.0 : INFINITY;
+    for (int i = 0; i < s.coords_size() && i < r.coords_size(); ++i)
+      worst = std::max(worst, std::abs(s.coords(i) - r.coords(i)));
+    resume_worst_ = std::max(resume_worst_, worst);
+    // The kinematic backend reproduces its increments exactly; the deal.II solver's
+    // save/restore (implicit iterates) reproduces them to round-off.
+    if (!(worst <= 1e-9 * magnet_height_))
+      throw std::runtime_error(
+          "resume: the FEM did not reproduce recorded increment " + std::to_string(k) +
+          " (largest node difference " + std::to_string(worst) +
+          " m): the backend, its build or its inputs changed since the run was started");
+  }
 }
 
 // One FEM increment. Touches only the FEM's client, so it may run on another thread while the
 // DEM works (pipelined one-way); the caller orders the calls.
-v1::Envelope StrokeRun::fem_advance(std::uint32_t k) {
+v1::Envelope StrokeRun::fem_advance(std::uint32_t k, const std::vector<double>* pressure) {
   v1::Envelope fem_req;
-  fem_req.mutable_fem_advance()->set_increment(k);
-  fem_req.mutable_fem_advance()->set_want_mesh(wants_frame(k));
+  auto* a = fem_req.mutable_fem_advance();
+  a->set_increment(k);
+  a->set_want_mesh(wants_frame(k));
+  if (pressure) {
+    if (settings_.coupling.per_segment)
+      *a->mutable_segment_pressure() = {pressure->begin(), pressure->end()};
+    else
+      a->set_prescribed_pressure(pressure->at(0));
+  }
   return fem_->client().request_expecting(fem_req, v1::Envelope::kInterfaceState,
                                           wire::Idempotent::kYes);
 }
 
+v1::DemReport StrokeRun::dem_advance(std::uint32_t k, const v1::InterfaceState& target) {
+  stage_ = "dem_advance";
+  const std::uint32_t n = settings_.increments;
+  v1::Envelope dem_req;
+  auto* adv = dem_req.mutable_dem_advance();
+  adv->set_increment(k);
+  *adv->mutable_target() = target;
+  adv->set_want_frame(wants_frame(k));
+  const auto t = Clock::now();
+  v1::Envelope rep = dem_->client().request_expecting(
+      dem_req, v1::Envelope::kDemReport, wire::Idempotent::kYes, [&](const v1::Heartbeat& h) {
+        char b[160];
+        std::snprintf(b, sizeof b, "increment %u/%u: %s %.0f %%", k, n, h.activity().c_str(),
+                      100.0 * h.progress());
+        progress_.status(b);
+      });
+  dem_time_ += since(t);
+  transport_ += std::max(0.0, since(t) - rep.dem_report().timings().total());
+  return std::move(*rep.mutable_dem_report());
+}
+
+std::vector<double> StrokeRun::returned_pressure(const v1::DemReport& r) const {
+  std::vector<double> y;
+  if (settings_.coupling.per_segment) {
+    if (static_cast<std::size_t>(r.segment_pressure_size()) != segments_)
+      throw std::runtime_error("the DEM returned " + std::to_string(r.segment_pressure_size()) +
+                               " segment pressures for an interface of " +
+                               std::to_string(segments_) +
+                               " segments (coupling.pressure = segments needs one per segment)");
+    y.assign(r.segment_pressure().begin(), r.segment_pressure().end());
+  } else {
+    y.push_back(r.mean_interface_pressure());
+  }
+  for (double v : y)
+    if (!std::isfinite(v))
+      throw std::runtime_error("the DEM returned a pressure that is not finite");
+  return y;
+}
+
+void StrokeRun::save_services(const std::string& tag) {
+  for (ServiceHandle* s : {fem_.get(), dem_.get()}) {
+    v1::Envelope req;
+    req.mutable_save_state()->set_tag(tag);
+    s->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+  }
+}
+
+void StrokeRun::restore_services(const std::string& tag) {
+  for (ServiceHandle* s : {fem_.get(), dem_.get()}) {
+    v1::Envelope req;
+    req.mutable_restore_state()->set_tag(tag);
+    s->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+  }
+}
+
+namespace {
+
+// The size of the DEM's pressure: its net value is the difference of two large parts (the
+// grains' contacts and the liquid's bulk response, each up to ~1 GPa in a fast stroke), and it
+// is resolved only relative to them; a contact made or lost moves it by that much.
+double pressure_size(const v1::DemReport& r, double scale) {
+  return std::max({scale, std::abs(r.contact_pressure()), std::abs(r.liquid_pressure())});
+}
+
+// max_s |y − x| / max(max |y|, scale): the relative change the DEM asks for.
+double pressure_residual(const std::vector<double>& x, const std::vector<double>& y, double scale) {
+  double r = 0.0, m = scale;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    r = std::max(r, std::abs(y[i] - x[i]));
+    m = std::max(m, std::abs(y[i]));
+  }
+  return r / m;
+}
+
+double largest_move(const v1::InterfaceState& a, const v1::InterfaceState& b) {
+  double d = 0.0;
+  for (int i = 0; i + 1 < a.coords_size() && i + 1 < b.coords_size(); i += 2)
+    d = std::max(d, std::hypot(a.coords(i) - b.coords(i), a.coords(i + 1) - b.coords(i + 1)));
+  return d;
+}
+
+std::string history_text(const results::CouplingRecord& r) {
+  std::string s;
+  char b[96];
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    std::snprintf(b, sizeof b, "%s%zu: %.3g / %.3g", i ? ", " : "", i + 1,
+                  r.history[i].pressure_residual, r.history[i].displacement_change);
+    s += b;
+  }
+  return s;
+}
+
+}  // namespace
+
+results::CouplingRecord StrokeRun::explicit_increment(std::uint32_t k, v1::InterfaceState& iface,
+                                                      v1::DemReport& report, double& fem_time) {
+  stage_ = "fem_advance (two-way explicit)";
+  const auto t = Clock::now();
+  iface = fem_advance(k, &pressure_).interface_state();
+  fem_time += since(t);
+  report = dem_advance(k, iface);
+  const std::vector<double> y = returned_pressure(report);
+  results::CouplingRecord r;
+  r.iterations = 1;
+  r.pressure = pressure_;
+  // Not iterated: the residual is the splitting error, what the next increment corrects.
+  r.pressure_residual =
+      pressure_residual(pressure_, y, pressure_size(report, settings_.coupling.pressure_scale));
+  r.displacement_change = std::nan("");
+  r.converged = true;
+  r.history.push_back({r.pressure_residual, r.displacement_change});
+  pressure_ = returned_ = y;
+  return r;
+}
+
+results::CouplingRecord StrokeRun::implicit_increment(std::uint32_t k, v1::InterfaceState& iface,
+                                                      v1::DemReport& report, double& fem_time) {
+  const auto& cs = settings_.coupling;
+  stage_ = "save_state (start of the increment)";
+  save_services("start");
+  update_->begin_increment();
+  results::CouplingRecord r;
+  std::vector<double> x = pressure_, y;
+  if (cs.volume_held_predictor) {
+    // The FEM's own volume-holding pressure: what a stiff liquid converges to.
+    stage_ = "fem_advance (predictor: the volume held)";
+    const auto t = Clock::now();
+    const v1::InterfaceState held = fem_advance(k).interface_state();
+    fem_time += since(t);
+    if (held.has_magnet_pressure()) x.assign(x.size(), held.magnet_pressure());
+    v1::Envelope req;
+    req.mutable_restore_state()->set_tag("start");
+    fem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+  }
+  std::optional<v1::InterfaceState> previous;
+  for (std::uint32_t i = 1;; ++i) {
+    if (i > 1) {
+      stage_ = "restore_state (iterate " + std::to_string(i) + ")";
+      restore_services("start");
+    }
+    stage_ = "fem_advance (iterate " + std::to_string(i) + ")";
+    const auto t = Clock::now();
+    iface = fem_advance(k, &x).interface_state();
+    fem_time += since(t);
+    report = dem_advance(k, iface);
+    y = returned_pressure(report);
+    const double res = pressure_residual(x, y, pressure_size(report, cs.pressure_scale));
+    const double move = previous ? largest_move(*previous, iface) / magnet_height_ : std::nan("");
+    r.history.push_back({res, move});
+    r.iterations = i;
+    r.pressure_residual = res;
+    r.displacement_change = move;
+    // Both measured: the first iterate has no earlier interface to compare with.
+    r.converged = res <= cs.pressure_tolerance && previous && move <= cs.displacement_tolerance;
+    r.pressure = x;
+    if (r.converged || i >= cs.max_iterations) break;
+    previous = iface;
+    x = update_->next(x, y);
+    for (double v : x)
+      if (!std::isfinite(v))
+        throw std::runtime_error("increment " + std::to_string(k) + ": the " + update_->name() +
+                                 " update gave a pressure that is not finite after iterate " +
+                                 std::to_string(i) + " (residuals " + history_text(r) + ")");
+  }
+  iterations_ += r.iterations;
+  pressure_ = r.pressure;
+  returned_ = y;
+  if (!r.converged) {
+    ++unconverged_;
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "increment %u: the implicit coupling did not converge in %u iterates "
+                  "(tolerances: pressure %.3g, displacement %.3g of the magnet height); "
+                  "pressure / displacement residual per iterate: ",
+                  k, r.iterations, cs.pressure_tolerance, cs.displacement_tolerance);
+    const std::string what = b + history_text(r);
+    if (cs.fail_on_no_convergence)
+      throw std::runtime_error(what +
+                               ". Raise coupling.max_iterations, lower coupling.relaxation, use "
+                               "coupling.acceleration = aitken or iqn-ils, or set "
+                               "coupling.on_no_convergence = continue");
+    progress_.message("  note: " + what + " (accepted: coupling.on_no_convergence = continue)");
+  }
+  return r;
+}
+
+void StrokeRun::checkpoint(std::uint32_t k, const results::CouplingRecord* record) {
+  if (!checkpoints_) return;
+  CheckpointLog::Entry e;
+  e.increment = k;
+  if (dem_) {
+    stage_ = "save_state (checkpoint)";
+    // Two files in turn: the one the last complete log line names is never overwritten.
+    e.state_file =
+        std::filesystem::absolute(dir_ / ("dem_state_" + std::to_string(k % 2) + ".bin"));
+    v1::Envelope req;
+    req.mutable_save_state()->set_tag("checkpoint");
+    req.mutable_save_state()->set_path(e.state_file.string());
+    dem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+  }
+  if (record) {
+    e.taken = record->pressure;
+    e.returned = returned_;
+  }
+  log_.append(e);
+}
+
 void StrokeRun::stroke() {
   const std::uint32_t n = settings_.increments;
+  const std::uint32_t first = resume_ ? resume_->checkpoint.increment + 1 : 1;
   // Pipelined one-way: FEM increment k+1 is solved while the DEM follows increment k. The DEM
   // sees the same interfaces in the same order, so its results are those of the sequential run.
-  const bool pipeline = settings_.pipeline && fem_ && dem_;
+  const bool pipeline = settings_.pipeline && fem_ && dem_ && !two_way();
   std::future<v1::Envelope> ahead;
-  for (std::uint32_t k = 1; k <= n; ++k) {
+  for (std::uint32_t k = first; k <= n; ++k) {
     increment_ = k;
     const auto t0 = Clock::now();
-    v1::Envelope iface;
-    if (fem_) {
-      stage_ = "fem_advance";
-      iface = ahead.valid() ? ahead.get() : fem_advance(k);
-      if (pipeline && k < n)
-        ahead = std::async(std::launch::async, [this, k] { return fem_advance(k + 1); });
-    } else if (history_) {
-      *iface.mutable_interface_state() = history_->at(k);
+    const double dem0 = dem_time_, transport0 = transport_;
+    v1::InterfaceState iface;
+    v1::DemReport report;
+    std::optional<results::CouplingRecord> record;
+    double fem_time = 0.0;
+    if (two_way()) {
+      record = settings_.mode == CouplingMode::kTwoWayExplicit
+                   ? explicit_increment(k, iface, report, fem_time)
+                   : implicit_increment(k, iface, report, fem_time);
     } else {
-      *iface.mutable_interface_state() = rigid_dies(k);
+      if (fem_) {
+        stage_ = "fem_advance";
+        iface = (ahead.valid() ? ahead.get() : fem_advance(k)).interface_state();
+        if (pipeline && k < n)
+          ahead = std::async(std::launch::async, [this, k] { return fem_advance(k + 1); });
+      } else if (history_) {
+        iface = history_->at(k);
+      } else {
+        iface = rigid_dies(k);
+      }
+      fem_time = since(t0);
+      if (dem_) report = dem_advance(k, iface);
     }
-    const double fem_time = since(t0);
-    if (!dem_) {
-      results::IncrementTimes times;
-      times.fem = times.total = fem_time;
-      stage_ = "writing results";
-      writer_->append_increment(iface.interface_state(), no_dem_report(iface.interface_state()),
-                                times);
-      total_wall_ += fem_time;
-      progress_.increment(k, n, iface.interface_state().reduction(), std::nan(""), 0, 0.0);
-      continue;
-    }
-
-    stage_ = "dem_advance";
-    const auto t1 = Clock::now();
-    v1::Envelope dem_req;
-    auto* adv = dem_req.mutable_dem_advance();
-    adv->set_increment(k);
-    *adv->mutable_target() = iface.interface_state();
-    adv->set_want_frame(wants_frame(k));
-    const v1::Envelope rep = dem_->client().request_expecting(
-        dem_req, v1::Envelope::kDemReport, wire::Idempotent::kYes, [&](const v1::Heartbeat& h) {
-          char b[160];
-          std::snprintf(b, sizeof b, "increment %u/%u: %s %.0f %%", k, n, h.activity().c_str(),
-                        100.0 * h.progress());
-          progress_.status(b);
-        });
-    const double dem_time = since(t1);
-    const auto& report = rep.dem_report();
 
     results::IncrementTimes times;
     times.fem = fem_time;
-    times.dem = dem_time;
-    times.transport = std::max(0.0, dem_time - report.timings().total());
     times.total = since(t0);
     stage_ = "writing results";
-    writer_->append_increment(iface.interface_state(), report, times);
-    if (report.has_frame())
-      writer_->write_frame(report.frame(), iface.interface_state(), report.reduction());
-    transport_ += times.transport;
+    if (!dem_) {
+      writer_->append_increment(iface, no_dem_report(iface), times);
+      total_wall_ += times.total;
+      progress_.increment(k, n, iface.reduction(), std::nan(""), 0, 0.0);
+      checkpoint(k, nullptr);
+      continue;
+    }
+    times.dem = dem_time_ - dem0;
+    times.transport = transport_ - transport0;
+    writer_->append_increment(iface, report, times, record ? &*record : nullptr);
+    if (report.has_frame()) writer_->write_frame(report.frame(), iface, report.reduction());
+    checkpoint(k, record ? &*record : nullptr);
     dem_wall_ += times.dem;
     total_wall_ += times.total;
-    progress_.increment(k, n, report.reduction(), report.alignment(), report.steps(), dem_time);
+    progress_.increment(k, n, report.reduction(), report.alignment(), report.steps(), times.dem);
     if (report.contact_failures() > 0 && k == n)
       progress_.message("  note: " + std::to_string(report.contact_failures()) +
                         " contact evaluations in the last increment fell back to the robust "
                         "method (see /metrics/contact_failures)");
+  }
+  if (two_way() && settings_.mode == CouplingMode::kTwoWayImplicit) {
+    char b[200];
+    std::snprintf(b, sizeof b, "  coupling (%s): %u iterates over %u increments, %u not converged",
+                  update_->name().c_str(), iterations_, n - first + 1, unconverged_);
+    progress_.message(b);
   }
 }
 
@@ -268,8 +589,13 @@ void StrokeRun::finish(const std::string& status) {
 
 int StrokeRun::run() {
   std::filesystem::create_directories(dir_);
-  progress_.message("mushy: running " + case_.source() + " (mode " + case_.string("run.mode") +
-                    ") into " + dir_.string());
+  progress_.message("mushy: " + std::string(resume_ ? "resuming " : "running ") + case_.source() +
+                    " (mode " + case_.string("run.mode") + ") into " + dir_.string());
+  if (resume_ && resume_->iqn_memory_lost)
+    progress_.message(
+        "  note: coupling.iqn_reuse > 0: the quasi-Newton memory of the increments "
+        "before the checkpoint is not saved, so the continued run agrees with an "
+        "uninterrupted one within the coupling tolerance, not bit for bit");
   const auto t0 = Clock::now();
   try {
     start_services();

@@ -226,9 +226,13 @@ std::vector<KeySpec> build_schema() {
   k.push_back(integer("run", "seed", "1", ">= 0",
                       "Seed of the random grain packing; the same seed gives the same grains."));
   k.push_back(enumeration(
-      "run", "mode", {"one-way", "none", "fem-only", "replay"},
+      "run", "mode",
+      {"one-way", "two-way-explicit", "two-way-implicit", "none", "fem-only", "replay"},
       "Coupling mode. one-way: the FEM drives and the DEM follows the "
-      "recorded interface (the thesis's method). none: no capsule, a billet "
+      "recorded interface (the thesis's method). two-way-explicit: per increment the FEM "
+      "advances under the pressure the DEM last returned, then the DEM follows (needs "
+      "liquid.cavity_bulk_modulus). two-way-implicit: each increment iterated until pressure "
+      "and interface agree (coupling.* keys). none: no capsule, a billet "
       "of geometry.magnet_width x magnet_height upset directly between flat "
       "dies at stroke.die_speed; only the DEM runs (thesis ch. 5). fem-only: "
       "the capsule FEM alone (no grains), e.g. to design a capsule. replay: the DEM follows the "
@@ -285,6 +289,15 @@ std::vector<KeySpec> build_schema() {
                      "spread (0 = straight walls)."));
   k.push_back(integer("fem", "nodes_per_side", "16", "[2, 10000]",
                       "kinematic backend: interface nodes on each side of the cavity."));
+  k.push_back(quantity("fem", "hold_pressure", kPressure, "MPa", "20 MPa", "",
+                       "kinematic backend: the magnet pressure at which the cavity keeps its "
+                       "volume (what a one-way run reports). Stands for the capsule's real "
+                       "resistance, which the dealii backend computes."));
+  k.push_back(quantity("fem", "capsule_viscosity", kViscosity, "MPa*s", "1e4 MPa*s", "> 0",
+                       "kinematic backend, two-way coupling: under a cavity pressure p the "
+                       "cavity's volume changes at dV/dt = V0 (p - hold_pressure) / this. "
+                       "Explicit coupling is stable when K dt / ((1 - phi) this) < 1 (K = "
+                       "liquid.cavity_bulk_modulus, dt the increment's duration)."));
   // dealii backend: the rigid-viscoplastic capsule FEM [2.7].
   k.push_back(quantity("fem", "flow_stress_constant", kPressure, "MPa", "105 MPa", "> 0",
                        "dealii: C of the capsule's flow stress C eps^n rate^m [2.7]. Thesis "
@@ -483,6 +496,48 @@ std::vector<KeySpec> build_schema() {
   k.push_back(
       boolean("output", "plots", true, "Write PNG plots of the curves and grain snapshots."));
   k.push_back(boolean("output", "progress", true, "Show progress on the terminal."));
+  // ---------------------------------------------------------------- coupling
+  k.push_back(enumeration("coupling", "pressure", {"mean", "segments"}, "mean",
+                          "two-way: what the DEM returns to the FEM. mean: the mean interface "
+                          "pressure; segments: a pressure per interface segment."));
+  k.push_back(enumeration("coupling", "acceleration", {"constant", "aitken", "iqn-ils"}, "aitken",
+                          "two-way-implicit: the update of the pressure between iterates. "
+                          "constant: under-relaxation by coupling.relaxation; aitken: dynamic "
+                          "relaxation (Irons-Tuck); iqn-ils: interface quasi-Newton with least "
+                          "squares (Degroote 2009), for a pressure per segment."));
+  k.push_back(enumeration("coupling", "predictor", {"volume-held", "previous"}, "volume-held",
+                          "two-way-implicit: the first pressure of an increment. volume-held: "
+                          "the pressure with which the FEM itself holds the magnet's volume over "
+                          "the increment (one extra FEM solve; the stiff-liquid limit, so the "
+                          "iterates start next to the answer); previous: the last increment's."));
+  k.push_back(number("coupling", "relaxation", "0.5", "(0, 1]",
+                     "two-way-implicit: the constant relaxation factor, and the first step of "
+                     "aitken and iqn-ils in each increment."));
+  k.push_back(integer("coupling", "max_iterations", "30", "[1, 1000]",
+                      "two-way-implicit: iterates per increment before the increment counts as "
+                      "not converged."));
+  k.push_back(number("coupling", "pressure_tolerance", "1e-4", "(0, 1)",
+                     "two-way-implicit: converged when the pressure the DEM returns differs from "
+                     "the one the FEM took (max over segments) by less than this times the size "
+                     "of the DEM's pressure: the largest of |p|, its two parts (contacts, liquid) "
+                     "and coupling.pressure_scale. The net pressure is a difference of the parts "
+                     "and is resolved only relative to them."));
+  k.push_back(quantity("coupling", "pressure_scale", kPressure, "MPa", "1 MPa", "> 0",
+                       "two-way-implicit: the pressure below which pressure_tolerance is taken "
+                       "as absolute (tolerance x scale)."));
+  k.push_back(number("coupling", "displacement_tolerance", "1e-6", "(0, 1)",
+                     "two-way-implicit: ... and the interface moved less than this times "
+                     "geometry.magnet_height between the last two iterates."));
+  k.push_back(enumeration("coupling", "on_no_convergence", {"fail", "continue"}, "fail",
+                          "two-way-implicit: an increment not converged in max_iterations stops "
+                          "the run with its residual history (fail) or is accepted as it is, "
+                          "counted and flagged in the results (continue)."));
+  k.push_back(integer("coupling", "iqn_reuse", "0", "[0, 50]",
+                      "iqn-ils: earlier increments whose secant pairs are kept (0: each "
+                      "increment starts afresh)."));
+  k.push_back(optional_quantity("coupling", "initial_pressure", kPressure, "MPa", "20 MPa", "",
+                                "two-way: the pressure the FEM takes in the first increment. "
+                                "Unset: the FEM's own magnet pressure at set-up, else 0."));
   // ---------------------------------------------------------------- transport
   k.push_back(quantity("transport", "liveness", kTime, "s", "10 s", "> 0",
                        "A service silent for this long (no reply, no heartbeat) is taken for "

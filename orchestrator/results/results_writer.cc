@@ -1,5 +1,6 @@
 #include "orchestrator/results/results_writer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -9,9 +10,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "orchestrator/results/impl/coupling_series.h"
 #include "orchestrator/results/impl/fem_mesh.h"
 #include "orchestrator/results/impl/h5.h"
 #include "orchestrator/results/impl/metrics.h"
+#include "orchestrator/results/impl/stored_run.h"
 
 namespace mushy::results {
 
@@ -141,6 +144,7 @@ struct ResultsWriter::Impl {
   std::optional<AppendableDataset> dist_alignment, dist_count, dist_bounds;
   uint32_t grid_nx = 0, grid_ny = 0;
   std::optional<AppendableDataset> crop;
+  std::optional<internal::CouplingSeries> coupling;
   bool setup_done = false;
   bool setup_dies_known = false;  // the FEM setup reply gave the die positions
   int64_t last_increment = -1;
@@ -204,6 +208,109 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& h5, const RunInfo& inf
   internal::write_string(root, "case_resolved", info.resolved_case);
   internal::write_strings(root, "overrides", info.overrides);
   internal::flush(root);
+}
+
+ResultsWriter::ResultsWriter() : impl_(std::make_unique<Impl>()) {}
+
+ResultsWriter ResultsWriter::reopen(const std::filesystem::path& h5, std::uint32_t keep_through) {
+  ResultsWriter w;
+  Impl& m = *w.impl_;
+  m.uncaught_at_construction = std::uncaught_exceptions();
+  m.file = internal::open_file_readwrite(h5);
+  const hid_t root = m.file.get();
+  internal::check_results_file(root, h5);
+  const auto complete = internal::complete_increments(root);
+  if (keep_through > complete.back()) {
+    throw std::runtime_error(h5.string() + ": cannot resume after increment " +
+                             std::to_string(keep_through) + "; the file is complete only up to " +
+                             std::to_string(complete.back()) +
+                             (complete.back() == 0 ? " (setup only)" : ""));
+  }
+  const auto kept = static_cast<uint64_t>(
+      std::upper_bound(complete.begin(), complete.end(), uint64_t{keep_through}) -
+      complete.begin());
+  internal::remove_after(root, keep_through, kept);
+
+  // The writer's state as append_increment(keep_through) would have left it.
+  m.metrics_group = internal::open_group(root, "metrics");
+  for (const auto& col : internal::kMetricColumns) {
+    if (internal::exists(root, std::string("metrics/") + col.name)) {
+      m.metrics.push_back(
+          AppendableDataset::open(m.metrics_group.get(), col.name, H5T_NATIVE_DOUBLE));
+      continue;
+    }
+    // A series this file predates: NaN in the rows kept (as for a quantity not measured).
+    m.metrics.emplace_back(m.metrics_group.get(), col.name, std::vector<hsize_t>{}, H5T_IEEE_F64LE,
+                           H5T_NATIVE_DOUBLE, 256);
+    internal::write_attribute(m.metrics.back().id(), "unit", std::string(col.unit));
+    for (uint64_t i = 0; i < kept; ++i) m.metrics.back().append(&kNaN);
+  }
+  if (internal::exists(root, "interface/coords")) {
+    m.coords = AppendableDataset::open(root, "interface/coords", H5T_NATIVE_DOUBLE);
+    m.nodes = internal::dataset_dims(root, "interface/coords").at(1);
+    for (double v : internal::read_doubles(root, "interface/segments")) {
+      m.segments.push_back(static_cast<uint32_t>(v));
+    }
+  }
+  if (internal::exists(root, "distribution")) {
+    Handle g = internal::open_group(root, "distribution");
+    m.grid_nx = static_cast<uint32_t>(internal::read_uint64_attribute(g.get(), "nx"));
+    m.grid_ny = static_cast<uint32_t>(internal::read_uint64_attribute(g.get(), "ny"));
+    m.dist_alignment = AppendableDataset::open(g.get(), "alignment", H5T_NATIVE_DOUBLE);
+    m.dist_count = AppendableDataset::open(g.get(), "count", H5T_NATIVE_UINT32);
+    m.dist_bounds = AppendableDataset::open(g.get(), "bounds", H5T_NATIVE_DOUBLE);
+  }
+  if (internal::exists(root, "crop/rectangle")) {
+    m.crop = AppendableDataset::open(root, "crop/rectangle", H5T_NATIVE_DOUBLE);
+  }
+  m.coupling = internal::CouplingSeries::open(root);
+  if (internal::exists(root, "frames")) {
+    for (const auto& name : internal::link_names(root, "frames")) {
+      Handle g = internal::open_group(root, "frames/" + name);
+      const auto k = static_cast<int64_t>(internal::read_uint64_attribute(g.get(), "increment"));
+      m.last_frame_increment = std::max(m.last_frame_increment, k);
+      ++m.frames;
+    }
+  }
+  if (internal::exists(root, "fem")) {
+    for (const auto& name : internal::link_names(root, "fem")) {
+      Handle g = internal::open_group(root, "fem/" + name);
+      m.mesh_increments.insert(internal::read_uint64_attribute(g.get(), "increment"));
+    }
+  }
+  m.setup_done = true;
+  m.last_increment = keep_through;
+  m.increments = kept - 1;
+  w.set_status("running");  // flushes
+  return w;
+}
+
+ResumePoint read_resume_point(const std::filesystem::path& h5) {
+  const Handle file = internal::open_file_readonly(h5);
+  const hid_t root = file.get();
+  internal::check_results_file(root, h5);
+  ResumePoint p;
+  p.info = internal::read_run_info(root);
+  p.status = internal::read_string_attribute(root, "status");
+  const auto complete = internal::complete_increments(root);
+  p.completed = static_cast<std::uint32_t>(complete.back());
+  p.pressures.resize(p.completed);
+  if (internal::exists(root, "coupling/increment")) {
+    std::vector<hsize_t> dims;
+    const auto pressure = internal::read_doubles(root, "coupling/pressure", &dims);
+    const auto increment = internal::read_doubles(root, "coupling/increment");
+    const size_t width = dims.at(1);
+    double previous = 0;
+    for (size_t i = 0; i < increment.size() && (i + 1) * width <= pressure.size(); ++i) {
+      const double k = increment[i];
+      if (!(k > previous && k <= p.completed)) break;  // a record cut short, or after completed
+      previous = k;
+      const auto first = pressure.begin() + static_cast<std::ptrdiff_t>(i * width);
+      p.pressures[static_cast<size_t>(k) - 1].assign(first,
+                                                     first + static_cast<std::ptrdiff_t>(width));
+    }
+  }
+  return p;
 }
 
 ResultsWriter::~ResultsWriter() {
@@ -318,7 +425,8 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
 }
 
 void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
-                                     const mushy::v1::DemReport& report, const IncrementTimes& t) {
+                                     const mushy::v1::DemReport& report, const IncrementTimes& t,
+                                     const CouplingRecord* coupling) {
   Impl& m = *impl_;
   if (!m.setup_done) {
     throw std::logic_error("ResultsWriter::append_increment called before write_setup");
@@ -365,6 +473,10 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
     throw std::invalid_argument("append_increment: the distribution grid changed from " +
                                 std::to_string(m.grid_nx) + " x " + std::to_string(m.grid_ny) +
                                 " to " + std::to_string(d.nx()) + " x " + std::to_string(d.ny()));
+  }
+  if (coupling != nullptr) {
+    internal::CouplingSeries::check(*coupling, static_cast<uint64_t>(k),
+                                    m.coupling ? m.coupling->width() : 0);
   }
 
   // Distribution: created at the first non-empty grid, back-filling earlier increments.
@@ -472,6 +584,17 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
     row.liquid_rebuilds = static_cast<double>(l.rebuilds());
     row.dem_time_triangulation = l.triangulation_time();
     row.dem_time_pressure = l.pressure_time();
+  }
+  if (coupling != nullptr) {
+    row.coupling_iterations = coupling->iterations;
+    row.coupling_pressure_residual = coupling->pressure_residual;
+    row.coupling_displacement_change = coupling->displacement_change;
+    row.coupling_converged = coupling->converged ? 1.0 : 0.0;
+    row.coupling_pressure = internal::mean_pressure(*coupling);
+    if (!m.coupling) {
+      m.coupling = internal::CouplingSeries::create(root, coupling->pressure.size());
+    }
+    m.coupling->append(static_cast<uint64_t>(k), *coupling);
   }
   if (mesh) m.store_mesh(iface);
   m.append_coords(iface);

@@ -4,8 +4,11 @@
 //
 //   ResultsWriter(h5, info)          creates/truncates the file; status "running"
 //   write_setup(fem, dem)            exactly once: increment 0 (interface, packed state,
-//   frame_0000) repeat, increments strictly increasing:
-//     append_increment(iface, report, times)
+//                                    frame_0000)
+//     or instead of both: ResultsWriter::reopen(h5, k)   a file of an interrupted run, cut back
+//                                    to increment k; continues as after append_increment(k)
+//   repeat, increments strictly increasing:
+//     append_increment(iface, report, times[, coupling])
 //     [write_frame(frame, iface, reduction)]   any time after write_setup, increments increasing
 //   set_status("completed" | "failed: <message>")   any time; the last call wins
 //   ~ResultsWriter()                  closes; if destroyed by an exception unwinding while the
@@ -22,11 +25,14 @@
 // Not thread-safe (the HDF5 build is serial): call a writer from one thread at a time.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "mushy/v1/mushy.pb.h"
+#include "orchestrator/results/coupling_record.h"
+#include "orchestrator/results/resume_point.h"
 #include "orchestrator/results/run_info.h"
 
 namespace mushy::results {
@@ -53,8 +59,12 @@ class ResultsWriter {
   // previous increment; the interface keeps its node count and segments. Without an interface
   // at setup (mode "none") iface carries no coords, only increment, time, reduction and the die
   // positions. report.liquid, when set, fills the liquid_* series (NaN otherwise).
+  // coupling (two-way runs): fills the coupling_* series (NaN without) and a row of /coupling;
+  // its pressure keeps the width of the run's first record. A record that cannot be stored
+  // (CouplingSeries::check: no iterate, a history not one per iterate, no pressure, another
+  // width) throws std::invalid_argument before anything is written.
   void append_increment(const mushy::v1::InterfaceState& iface, const mushy::v1::DemReport& report,
-                        const IncrementTimes& t);
+                        const IncrementTimes& t, const CouplingRecord* coupling = nullptr);
 
   // A grain-state snapshot /frames/frame_NNNN at iface.increment (strictly after the previous
   // frame's increment), with the interface polygon (possibly empty) and the die positions at that
@@ -65,7 +75,19 @@ class ResultsWriter {
   // Root attribute "status": "running", "completed" or "failed: <message>".
   void set_status(const std::string& status);
 
+  // Reopens an existing results file to continue a run after `keep_through` (<= the completed
+  // increment of read_resume_point): every row/frame/mesh/coupling row of a later increment is
+  // removed (datasets shrunk, groups of later frames and meshes unlinked), the status set back
+  // to "running", and the writer continues as if append_increment had just been called for
+  // keep_through (write_setup is not called again). Continued with the same calls, the file ends
+  // with the content of a run never interrupted (timings and timestamps aside). Throws
+  // std::runtime_error naming the file and the reason if it is not a mushy results file (with a
+  // setup) or keep_through > completed.
+  static ResultsWriter reopen(const std::filesystem::path& h5, std::uint32_t keep_through);
+
  private:
+  ResultsWriter();
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "orchestrator/results/impl/results_file.h"
 
@@ -68,6 +69,49 @@ double nansum(const std::vector<double>& v) {
     if (std::isfinite(x)) s += x;
   }
   return s;
+}
+
+// The two-way coupling of the increments with a CouplingRecord (none: no block).
+template <typename Line>
+void coupling_block(const internal::ResultsFile& f, Line line) {
+  const auto iterations = f.metric("coupling_iterations");
+  const auto increment = f.metric("increment");
+  const auto converged = f.metric("coupling_converged");
+  const auto residual = f.metric("coupling_pressure_residual");
+  const auto change = f.metric("coupling_displacement_change");
+  std::vector<size_t> coupled, failed;
+  double total = 0;
+  for (size_t i = 0; i < iterations.size(); ++i) {
+    if (!std::isfinite(iterations[i])) continue;
+    coupled.push_back(i);
+    total += iterations[i];
+    if (i < converged.size() && converged[i] == 0) failed.push_back(i);
+  }
+  if (coupled.empty()) return;
+  auto inc = [&increment](size_t i) { return format("%.0f", increment.at(i)); };
+  line(
+      format("Coupling (%s: %zu coupled increments)", f.attribute("mode").c_str(), coupled.size()));
+  const size_t i_max = *extreme(iterations, false);
+  line(format(
+      "  iterations               %.0f in all, %.2f per increment on average, at most "
+      "%.0f at increment %s",
+      total, total / static_cast<double>(coupled.size()), iterations[i_max], inc(i_max).c_str()));
+  std::string list;
+  constexpr size_t kListed = 5;
+  for (size_t j = 0; j < std::min(failed.size(), kListed); ++j) {
+    list += (j ? ", " : ": ") + inc(failed[j]);
+  }
+  if (failed.size() > kListed) list += format(", ... (%zu more)", failed.size() - kListed);
+  line(format("  not converged            %zu", failed.size()) +
+       (failed.empty() ? std::string() : " increments" + list));
+  auto largest = [&](const char* what, const std::vector<double>& v) {
+    const auto i = extreme(v, false);
+    line(format("  %-25s", what) +
+         (i ? format("%.3g at increment %s", v[*i], inc(*i).c_str()) : std::string("-")));
+  };
+  largest("max pressure residual", residual);  // final, per increment
+  largest("max displacement change", change);
+  line("");
 }
 
 }  // namespace
@@ -211,6 +255,8 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
          (meshes.empty() ? std::string() : " (/fem)"));
     line("");
   }
+
+  coupling_block(f, line);
 
   if (const auto d = f.final_distribution()) {
     line(

@@ -64,6 +64,8 @@ v1::LiquidModel to_proto_liquid_model(const std::string& value) {
 CouplingMode to_coupling_mode(const std::string& value) {
   return lookup<CouplingMode>("run.mode", value,
                               {{"one-way", CouplingMode::kOneWay},
+                               {"two-way-explicit", CouplingMode::kTwoWayExplicit},
+                               {"two-way-implicit", CouplingMode::kTwoWayImplicit},
                                {"none", CouplingMode::kNone},
                                {"fem-only", CouplingMode::kFemOnly},
                                {"replay", CouplingMode::kReplay}});
@@ -84,6 +86,8 @@ v1::FemSetup make_fem_setup(const Case& c) {
   auto* k = s.mutable_kinematic();
   k->set_barrelling(c.number("fem.barrelling"));
   k->set_nodes_per_side(u32(c, "fem.nodes_per_side"));
+  k->set_hold_pressure(c.quantity("fem.hold_pressure"));
+  k->set_capsule_viscosity(c.quantity("fem.capsule_viscosity"));
   fill_dealii_params(c, *s.mutable_dealii());
   return s;
 }
@@ -210,6 +214,27 @@ RunSettings make_run_settings(const Case& c) {
           "run.mode = replay needs run.replay_from (an earlier run's "
           "results.h5)");
     r.replay_from = c.string("run.replay_from");
+  }
+  auto& cp = r.coupling;
+  cp.per_segment = c.string("coupling.pressure") == "segments";
+  cp.acceleration = c.string("coupling.acceleration");
+  cp.volume_held_predictor = c.string("coupling.predictor") == "volume-held";
+  cp.relaxation = c.number("coupling.relaxation");
+  cp.max_iterations = u32(c, "coupling.max_iterations");
+  cp.pressure_tolerance = c.number("coupling.pressure_tolerance");
+  cp.pressure_scale = c.quantity("coupling.pressure_scale");
+  cp.displacement_tolerance = c.number("coupling.displacement_tolerance");
+  cp.fail_on_no_convergence = c.string("coupling.on_no_convergence") == "fail";
+  cp.iqn_reuse = static_cast<int>(c.integer("coupling.iqn_reuse"));
+  if (c.has("coupling.initial_pressure"))
+    cp.initial_pressure = c.quantity("coupling.initial_pressure");
+  if (is_two_way(r.mode)) {
+    if (!c.has("liquid.cavity_bulk_modulus"))
+      throw std::invalid_argument(
+          "run.mode = " + c.string("run.mode") +
+          " needs liquid.cavity_bulk_modulus: without the liquid's bulk response the DEM's "
+          "pressure is the grains' contacts alone and the capsule would close on the liquid "
+          "(models.md section 7)");
   }
   if (c.string("geometry.dimension") == "axisymmetric") {
     if (r.mode != CouplingMode::kFemOnly)

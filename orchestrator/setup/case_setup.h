@@ -14,9 +14,26 @@
 
 namespace mushy::orchestrator {
 
-// one-way: FEM increments drive the DEM; none: no FEM, the orchestrator moves flat dies.
-// kFemOnly: the capsule FEM alone, no grains.
-enum class CouplingMode { kOneWay, kNone, kFemOnly, kReplay };
+// one-way: FEM increments drive the DEM; two-way: the DEM's pressure drives the FEM back, once
+// per increment (explicit) or iterated to a fixed point (implicit); none: no FEM, the
+// orchestrator moves flat dies; kFemOnly: the capsule FEM alone, no grains; replay: the DEM
+// follows a recorded interface history.
+enum class CouplingMode { kOneWay, kTwoWayExplicit, kTwoWayImplicit, kNone, kFemOnly, kReplay };
+
+// The coupling.* keys (two-way modes).
+struct CouplingSettings {
+  bool per_segment = false;  // coupling.pressure = segments
+  std::string acceleration = "aitken";
+  bool volume_held_predictor = true;  // coupling.predictor
+  double relaxation = 0.5;
+  std::uint32_t max_iterations = 30;
+  double pressure_tolerance = 1e-4;      // relative
+  double pressure_scale = 1e6;           // Pa
+  double displacement_tolerance = 1e-6;  // of the magnet height
+  bool fail_on_no_convergence = true;
+  int iqn_reuse = 0;
+  std::optional<double> initial_pressure;  // Pa
+};
 
 // Where a service comes from: an executable to start, or an endpoint to connect to. Both unset:
 // start the service executable that sits next to the orchestrator.
@@ -48,7 +65,12 @@ struct RunSettings {
   std::uint32_t increments = 0;
   std::filesystem::path replay_from;  // run.mode = replay: the recorded run's results.h5
   bool pipeline = true;               // one-way: the FEM runs one increment ahead of the DEM
+  CouplingSettings coupling;
 };
+
+inline bool is_two_way(CouplingMode m) {
+  return m == CouplingMode::kTwoWayExplicit || m == CouplingMode::kTwoWayImplicit;
+}
 
 v1::FemSetup make_fem_setup(const Case& c);
 // The dealii backend's block of FemSetup (filled for every case: the keys have defaults).

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "proto/wire/progress.h"
+
 namespace mushy::fem {
 namespace {
 
@@ -58,6 +60,83 @@ TEST(KinematicBackend, BarrellingBulgesTheSidesAndConvergesToTheExactArea) {
   bulged.setup(setup(0.5, 16));
   EXPECT_GT(width_at_mid_height(bulged.state_at(50, 0.5)),
             width_at_mid_height(flat.state_at(50, 0.5)));
+}
+
+double area(const v1::InterfaceState& s) {
+  double a2 = 0.0;
+  const int n = s.coords_size() / 2;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    a2 += s.coords(2 * i) * s.coords(2 * j + 1) - s.coords(2 * j) * s.coords(2 * i + 1);
+  }
+  return 0.5 * a2;
+}
+
+// Two-way: the viscous capsule. At the hold pressure the cavity keeps its volume (the one-way
+// motion exactly); above it the volume grows by Δt (p − p_hold)/μ per increment.
+TEST(KinematicBackend, PrescribedPressureChangesTheVolumeAtTheViscousRate) {
+  auto s = setup(0.3, 16);
+  s.mutable_kinematic()->set_hold_pressure(20e6);
+  s.mutable_kinematic()->set_capsule_viscosity(1e10);
+  KinematicBackend one_way, held, pushed;
+  const double a0 = area(one_way.setup(s));
+  held.setup(s);
+  pushed.setup(s);
+  wire::Progress quiet;
+  const double dt = 0.5 * 10e-3 / 1e-3 / 50;  // s per increment
+  for (std::uint32_t k = 1; k <= 5; ++k) {
+    v1::FemAdvance a;
+    a.set_increment(k);
+    const auto ref = one_way.advance(a, quiet);
+    EXPECT_EQ(ref.magnet_pressure(), 20e6);  // one-way reports the holding pressure
+    a.set_prescribed_pressure(20e6);
+    const auto h = held.advance(a, quiet);
+    for (int i = 0; i < ref.coords_size(); ++i) EXPECT_EQ(h.coords(i), ref.coords(i));
+    a.set_prescribed_pressure(25e6);
+    const auto p = pushed.advance(a, quiet);
+    // x stretched by J: the area is J times the volume-keeping one (the polygon of a barrelled
+    // side is not exactly w0 h0, hence the ratio to it).
+    EXPECT_NEAR(area(p) / area(ref), 1.0 + k * dt * 5e6 / 1e10, 1e-12);
+    EXPECT_NEAR(area(ref) / a0, 1.0, 1e-3);
+    EXPECT_EQ(p.magnet_pressure(), 25e6);
+    EXPECT_EQ(p.upper_die(), ref.upper_die());  // the dies are prescribed either way
+  }
+}
+
+TEST(KinematicBackend, UniformSegmentPressureIsThePrescribedPressureAndStateRestores) {
+  auto s = setup(0.0, 8);
+  s.mutable_kinematic()->set_hold_pressure(10e6);
+  s.mutable_kinematic()->set_capsule_viscosity(1e9);
+  KinematicBackend uniform, segments;
+  const auto s0 = uniform.setup(s);
+  segments.setup(s);
+  wire::Progress quiet;
+  v1::FemAdvance a;
+  a.set_increment(1);
+  a.set_prescribed_pressure(12e6);
+  const auto u = uniform.advance(a, quiet);
+  v1::FemAdvance b;
+  b.set_increment(1);
+  for (int i = 0; i < s0.coords_size() / 2; ++i) b.add_segment_pressure(12e6);
+  const auto saved = segments.save();
+  const auto v = segments.advance(b, quiet);
+  for (int i = 0; i < u.coords_size(); ++i) EXPECT_DOUBLE_EQ(v.coords(i), u.coords(i));
+  // Redo from the saved state: the same interface (the volume ratio is part of the state).
+  segments.restore(*saved);
+  const auto w = segments.advance(b, quiet);
+  for (int i = 0; i < u.coords_size(); ++i) EXPECT_EQ(w.coords(i), v.coords(i));
+  b.add_segment_pressure(1.0);  // one too many
+  segments.restore(*saved);
+  EXPECT_THROW(segments.advance(b, quiet), std::invalid_argument);
+  a.add_segment_pressure(1.0);  // both kinds at once
+  EXPECT_THROW(uniform.advance(a, quiet), std::invalid_argument);
+  // A runaway pressure is a numerical error, not a silently inverted cavity.
+  KinematicBackend runaway;
+  runaway.setup(s);
+  v1::FemAdvance c;
+  c.set_increment(1);
+  c.set_prescribed_pressure(-1e12);
+  EXPECT_THROW(runaway.advance(c, quiet), std::runtime_error);
 }
 
 TEST(KinematicBackend, BadSetupIsRefusedWithTheKey) {

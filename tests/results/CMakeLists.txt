@@ -5,6 +5,7 @@ add_executable(results_test
   xdmf_test.cc
   plots_test.cc
   summary_test.cc
+  resume_test.cc
   ${PROJECT_SOURCE_DIR}/orchestrator/results/lsan_suppressions.cc)
 target_link_libraries(results_test PRIVATE mushy_results ${HDF5_LIBRARIES} PkgConfig::CAIRO
   GTest::gtest_main)

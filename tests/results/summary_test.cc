@@ -214,3 +214,36 @@ TEST(FemSummaryTest, NoCapsuleSectionForABillet) {
 
 }  // namespace
 }  // namespace mushy::results::testing
+
+namespace mushy::results::testing {
+namespace {
+
+TEST(CouplingSummaryTest, IterationsNonConvergedIncrementsAndTheLargestFinalResiduals) {
+  const auto dir = scratch_dir("coupling_summary");
+  SyntheticRun run;
+  run.coupling = true;
+  run.not_converged = {4, 5};
+  write_run(dir / "run.h5", run);
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  const auto lines = lines_of(dir / "summary.txt");
+  const size_t i = find_line(lines, "Coupling (two-way-implicit: 5 coupled increments)");
+  ASSERT_LT(i + 4, lines.size());
+  // Iterates 1 + k % 3 at k = 1, 2, 4, 5, 6 (3 uncoupled): 2 + 3 + 2 + 3 + 1 = 11, the first
+  // maximum at increment 2.
+  EXPECT_EQ(numbers_in(lines[i + 1]), (std::vector<double>{11, 2.2, 3, 2})) << lines[i + 1];
+  EXPECT_NE(lines[i + 2].find("not converged            2 increments: 4, 5"), std::string::npos)
+      << lines[i + 2];
+  // Final residual 1e-2 k / 10^(n-1): largest 0.06 at 6; change 1e-3 k / n: 2e-3 at 4.
+  EXPECT_EQ(numbers_in(lines[i + 3]), (std::vector<double>{0.06, 6})) << lines[i + 3];
+  EXPECT_EQ(numbers_in(lines[i + 4]), (std::vector<double>{0.002, 4})) << lines[i + 4];
+}
+
+TEST(CouplingSummaryTest, NoCouplingBlockWithoutRecords) {
+  const auto dir = scratch_dir("uncoupled_summary");
+  write_run(dir / "run.h5", SyntheticRun{});
+  write_summary(dir / "run.h5", dir / "summary.txt");
+  for (const auto& l : lines_of(dir / "summary.txt")) EXPECT_FALSE(l.starts_with("Coupling"));
+}
+
+}  // namespace
+}  // namespace mushy::results::testing

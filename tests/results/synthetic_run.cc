@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -293,16 +294,46 @@ void write_run(const std::filesystem::path& h5, const SyntheticRun& s, int last,
     info.fem_backend = "none";
     info.dem_backend = "disc-2d";
   }
+  if (s.coupling) info.mode = "two-way-implicit";
   ResultsWriter w(h5, info);
   w.write_setup(fem_setup(s), dem_setup(s));
-  const int n = last < 0 ? s.increments : last;
-  for (int k = 1; k <= n; ++k) {
-    w.append_increment(interface(s, k), report(s, k), times(k));
+  write_increments(w, s, 1, last < 0 ? s.increments : last);
+  if (complete) w.set_status("completed");
+}
+
+void write_increments(ResultsWriter& w, const SyntheticRun& s, int from, int to) {
+  for (int k = from; k <= to; ++k) {
+    const auto record = coupling_record(s, k);
+    w.append_increment(interface(s, k), report(s, k), times(k), record ? &*record : nullptr);
     for (int fk : s.frame_increments) {
       if (fk == k) w.write_frame(frame(s, k), interface(s, k), reduction(s, k));
     }
   }
-  if (complete) w.set_status("completed");
+}
+
+double coupling_residual(int k, int iterate) {
+  return 1e-2 * k / std::pow(10.0, iterate - 1);
+}
+
+double coupling_change(int k, int iterate) {
+  return iterate == 1 ? std::numeric_limits<double>::quiet_NaN() : 1e-3 * k / iterate;
+}
+
+std::optional<CouplingRecord> coupling_record(const SyntheticRun& s, int k) {
+  if (!s.coupling || std::find(s.uncoupled.begin(), s.uncoupled.end(), k) != s.uncoupled.end()) {
+    return std::nullopt;
+  }
+  CouplingRecord r;
+  r.iterations = coupling_iterations(k);
+  for (int i = 1; i <= static_cast<int>(r.iterations); ++i) {
+    r.history.push_back({coupling_residual(k, i), coupling_change(k, i)});
+  }
+  r.pressure_residual = r.history.back().pressure_residual;
+  r.displacement_change = r.history.back().displacement_change;
+  r.converged =
+      std::find(s.not_converged.begin(), s.not_converged.end(), k) == s.not_converged.end();
+  for (int j = 0; j < s.coupling_width; ++j) r.pressure.push_back(coupling_pressure(k, j));
+  return r;
 }
 
 namespace {

@@ -4,9 +4,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "mushy/v1/mushy.pb.h"
+#include "orchestrator/results/coupling_record.h"
+#include "orchestrator/results/results_writer.h"
 #include "orchestrator/results/run_info.h"
 
 namespace mushy::results::testing {
@@ -31,6 +34,12 @@ struct SyntheticRun {
   std::vector<int> mesh_increments = {3, 6};
   int remesh_at = 4;
   double die_angle = 0;  // rad, every InterfaceState's (any backend)
+  // Two-way coupling: a CouplingRecord (coupling_record) at every increment but the uncoupled
+  // ones, with coupling_width pressure values; not converged at the increments in not_converged.
+  bool coupling = false;
+  int coupling_width = 1;
+  std::vector<int> uncoupled = {3};
+  std::vector<int> not_converged = {4};
 };
 
 inline constexpr double kWidth0 = 10e-3;  // m, the undeformed cavity
@@ -108,6 +117,20 @@ inline double die_stroke(const SyntheticRun& s, int k) {
   return (kHeight0 + 2 * kWall) * reduction(s, k);
 }
 
+// Coupling: increment k takes 1 + k % 3 iterates; iterate i (1-based) has pressure residual
+// 1e-2 k / 10^(i-1) and displacement change 1e-3 k / i (NaN at i = 1: nothing to compare with);
+// the final values are those of the last iterate; pressure value j is coupling_pressure(k, j).
+inline double coupling_pressure(int k, int j) {
+  return 1e6 * k + 1e4 * j;
+}
+inline uint32_t coupling_iterations(int k) {
+  return 1 + k % 3;
+}
+double coupling_residual(int k, int iterate);
+double coupling_change(int k, int iterate);
+// The record of increment k; none when the run has no coupling or k is uncoupled.
+std::optional<CouplingRecord> coupling_record(const SyntheticRun& s, int k);
+
 RunInfo run_info();
 // The mesh of a mesh run at increment k (whether or not the state carries it then).
 mushy::v1::FemMesh mesh(const SyntheticRun& s, int k);
@@ -123,6 +146,9 @@ double grain_angle(int grain, int k);
 // "completed" when `complete`.
 void write_run(const std::filesystem::path& h5, const SyntheticRun& s, int last = -1,
                bool complete = true);
+// What write_run does for increments from..to: append_increment (with the coupling record) and
+// the frames among them.
+void write_increments(ResultsWriter& w, const SyntheticRun& s, int from, int to);
 
 // A fresh empty directory for one test.
 std::filesystem::path scratch_dir(const std::string& name);

@@ -1,13 +1,38 @@
 #include "fem_service/backends/kinematic/kinematic_backend.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace mushy::fem {
 
 struct KinematicBackend::Saved : State {
   std::uint32_t increment = 0;
+  double volume_ratio = 1.0;
 };
+
+namespace {
+
+// The mean of per-segment pressures weighted by the segments' lengths.
+double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& a) {
+  const int m = s.coords_size() / 2;
+  if (a.segment_pressure_size() != m)
+    throw std::invalid_argument("fem_advance.segment_pressure has " +
+                                std::to_string(a.segment_pressure_size()) +
+                                " values but the interface has " + std::to_string(m) +
+                                " segments: one per segment is needed");
+  double pl = 0.0, l = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const int j = (i + 1) % m;
+    const double len =
+        std::hypot(s.coords(2 * j) - s.coords(2 * i), s.coords(2 * j + 1) - s.coords(2 * i + 1));
+    pl += a.segment_pressure(i) * len;
+    l += len;
+  }
+  return pl / l;
+}
+
+}  // namespace
 
 v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
   const auto& g = s.geometry();
@@ -26,6 +51,10 @@ v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
   if (!(k.barrelling() >= 0.0 && k.barrelling() <= 1.0))
     throw std::invalid_argument("fem.barrelling must be in [0, 1]");
   if (k.nodes_per_side() < 1) throw std::invalid_argument("fem.nodes_per_side must be >= 1");
+  if (!(k.capsule_viscosity() >= 0.0) || !std::isfinite(k.hold_pressure()))
+    throw std::invalid_argument(
+        "fem.capsule_viscosity must be positive (0: no pressure response) and fem.hold_pressure "
+        "finite");
   setup_ = s;
 
   // Bottom (left to right), right side (up), top (right to left), left side (down).
@@ -39,10 +68,11 @@ v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
       reference_.push_back(corners[side] + (corners[(side + 1) % 4] - corners[side]) * t);
     }
   increment_ = 0;
+  volume_ratio_ = 1.0;
   return state_at(0, 0.0);
 }
 
-v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r) const {
+v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r, double J) const {
   const auto& g = setup_.geometry();
   const double h0 = g.magnet_height();
   const double q = 1.0 / (1.0 - r);
@@ -58,7 +88,7 @@ v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r)
   nodes.reserve(reference_.size());
   for (const Vec2 X : reference_) {
     const double sy = 2.0 * X.y / h0 - 1.0;
-    nodes.push_back({X.x * lambda * (1.0 + c * (1.0 - sy * sy)), X.y / q});
+    nodes.push_back({J * X.x * lambda * (1.0 + c * (1.0 - sy * sy)), X.y / q});
   }
   const auto m = static_cast<std::uint32_t>(nodes.size());
   for (std::uint32_t i = 0; i < m; ++i) {
@@ -70,33 +100,67 @@ v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r)
   }
   s.set_magnet_volume(0.5 * area2 * g.thickness());
   s.set_mesh_quality(1.0);
+  s.set_magnet_pressure(setup_.kinematic().hold_pressure());
   s.set_lower_die(0.0);
   s.set_upper_die(h0 / q);
   return s;
 }
 
 v1::InterfaceState KinematicBackend::advance(const v1::FemAdvance& a, wire::Progress& progress) {
-  if (a.has_prescribed_pressure())
-    throw std::invalid_argument(
-        "the kinematic backend prescribes the cavity's motion and cannot take a prescribed "
-        "pressure (two-way coupling needs a backend with a material model)");
   const auto n = setup_.stroke().increments();
   if (a.increment() > n)
     throw std::invalid_argument("increment " + std::to_string(a.increment()) +
                                 " is past the last one (" + std::to_string(n) + ")");
+  if (a.has_prescribed_pressure() && a.segment_pressure_size() > 0)
+    throw std::invalid_argument(
+        "fem_advance: prescribed_pressure and segment_pressure exclude each other");
+  const auto& st = setup_.stroke();
+  const double r = st.final_reduction() * a.increment() / n;
+  double J = volume_ratio_;
+  std::optional<double> pressure;
+  if (a.has_prescribed_pressure() || a.segment_pressure_size() > 0) {
+    const double p =
+        a.has_prescribed_pressure()
+            ? a.prescribed_pressure()
+            : mean_segment_pressure(
+                  state_at(increment_, st.final_reduction() * increment_ / n, volume_ratio_), a);
+    if (!std::isfinite(p))
+      throw std::invalid_argument("fem_advance: the prescribed cavity pressure is not finite");
+    const double dt = st.final_reduction() * setup_.geometry().magnet_height() / st.die_speed() / n;
+    const auto& k = setup_.kinematic();
+    if (!(k.capsule_viscosity() > 0.0))
+      throw std::invalid_argument(
+          "a prescribed pressure needs fem.capsule_viscosity > 0 (the kinematic capsule's "
+          "response to pressure)");
+    J += dt * (p - k.hold_pressure()) / k.capsule_viscosity();
+    // The viscous capsule is linear; far from J = 1 it is no model of a capsule any more.
+    if (!(J > 0.5 && J < 2.0))
+      throw std::runtime_error(
+          "the cavity's volume ratio reached " + std::to_string(J) + " under a pressure of " +
+          std::to_string(p * 1e-6) +
+          " MPa (the kinematic capsule allows 0.5..2; the coupling is unstable or the pressure "
+          "far from fem.hold_pressure)");
+    pressure = p;
+  }
   progress.set("kinematic", 1.0);
   increment_ = a.increment();
-  return state_at(increment_, setup_.stroke().final_reduction() * increment_ / n);
+  volume_ratio_ = J;
+  v1::InterfaceState s = state_at(increment_, r, J);
+  if (pressure) s.set_magnet_pressure(*pressure);
+  return s;
 }
 
 std::unique_ptr<FemBackend::State> KinematicBackend::save() const {
   auto s = std::make_unique<Saved>();
   s->increment = increment_;
+  s->volume_ratio = volume_ratio_;
   return s;
 }
 
 void KinematicBackend::restore(const State& state) {
-  increment_ = dynamic_cast<const Saved&>(state).increment;
+  const auto& s = dynamic_cast<const Saved&>(state);
+  increment_ = s.increment;
+  volume_ratio_ = s.volume_ratio;
 }
 
 }  // namespace mushy::fem

@@ -7,7 +7,11 @@
 //   y = Y / q,   x = X λ (1 + c (1 − s²)),   s = 2Y/h0 − 1,
 // with the bulge c = β (q − 1) (β = fem.barrelling) and λ = q / (1 + 2c/3), which keeps the
 // cavity's area w0 h0 exactly (∫ width dy = w0 λ h (1 + 2c/3)). β = 0 is homogeneous upsetting.
-// There is no material model: magnet pressure and die load are left unset.
+// Without a prescribed pressure the magnet pressure is fem.hold_pressure and the die load is
+// unset. For two-way coupling the backend is a viscous capsule: under a cavity pressure p the
+// volume ratio J = V/V0 grows by Δt (p − p_hold)/μ per increment (μ = fem.capsule_viscosity),
+// and x is stretched by J on top of the volume-keeping motion above. A pressure per segment acts
+// through its length-weighted mean (this backend has one degree of freedom, the volume).
 #include "fem_service/fem_backend.h"
 #include "support/vec2.h"
 
@@ -17,7 +21,7 @@ class KinematicBackend final : public FemBackend {
  public:
   std::string name() const override { return "kinematic"; }
   std::vector<std::string> capabilities() const override {
-    return {"plane-strain", "save-restore", "barrelling"};
+    return {"plane-strain", "save-restore", "barrelling", "prescribed-pressure"};
   }
   v1::InterfaceState setup(const v1::FemSetup& setup) override;
   v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) override;
@@ -25,13 +29,15 @@ class KinematicBackend final : public FemBackend {
   void restore(const State& state) override;
 
   // The interface at reduction r (exposed for tests).
-  v1::InterfaceState state_at(std::uint32_t increment, double reduction) const;
+  // J is the cavity's volume over its initial volume.
+  v1::InterfaceState state_at(std::uint32_t increment, double reduction, double J = 1.0) const;
 
  private:
   struct Saved;
   v1::FemSetup setup_;
   std::vector<Vec2> reference_;  // nodes of the undeformed cavity, counter-clockwise
   std::uint32_t increment_ = 0;
+  double volume_ratio_ = 1.0;  // J after increment_
 };
 
 }  // namespace mushy::fem

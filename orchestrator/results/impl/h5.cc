@@ -1,5 +1,6 @@
 #include "orchestrator/results/impl/h5.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -125,8 +126,22 @@ Handle open_file_readonly(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error("results file " + path.string() + " does not exist");
   }
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    throw std::runtime_error(path.string() + " is not an HDF5 file (so not a mushy results file)");
+  }
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                 "open " + path.string());
+}
+
+Handle open_file_readwrite(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) {
+    throw std::runtime_error("results file " + path.string() + " does not exist");
+  }
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    throw std::runtime_error(path.string() + " is not an HDF5 file (so not a mushy results file)");
+  }
+  return Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose,
+                "open " + path.string() + " for writing");
 }
 
 Handle create_group(hid_t loc, const std::string& name) {
@@ -156,6 +171,28 @@ bool exists(hid_t loc, const std::string& path) {
     start = end + 1;
   }
   return true;
+}
+
+std::vector<std::string> link_names(hid_t loc, const std::string& group) {
+  Handle g = open_group(loc, group);
+  H5G_info_t info;
+  check(H5Gget_info(g.get(), &info), "list " + group);
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) fail("name in " + group);
+    std::string name(static_cast<size_t>(len), '\0');
+    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
+    names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void delete_link(hid_t loc, const std::string& name) {
+  check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "delete " + name);
 }
 
 void flush(hid_t file) {
@@ -202,6 +239,13 @@ double read_double_attribute(hid_t obj, const std::string& name) {
   Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   double v = std::numeric_limits<double>::quiet_NaN();
   check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  return v;
+}
+
+uint64_t read_uint64_attribute(hid_t obj, const std::string& name) {
+  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  uint64_t v = 0;
+  check(H5Aread(attr.get(), H5T_NATIVE_UINT64, &v), "read attribute " + name);
   return v;
 }
 
@@ -328,6 +372,26 @@ AppendableDataset::AppendableDataset(hid_t loc, const std::string& name,
   dataset_ = Handle(
       H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
       H5Dclose, "create dataset " + name);
+}
+
+AppendableDataset AppendableDataset::open(hid_t loc, const std::string& name, hid_t mem_type) {
+  AppendableDataset d;
+  d.dataset_ = open_dataset(loc, name);
+  d.mem_type_ = mem_type;
+  d.name_ = name;
+  const auto dims = dataset_dims(loc, name);
+  if (dims.empty()) throw std::runtime_error("HDF5: " + name + " is not an extensible dataset");
+  d.rows_ = dims[0];
+  d.row_shape_.assign(dims.begin() + 1, dims.end());
+  return d;
+}
+
+void AppendableDataset::truncate(hsize_t rows) {
+  if (rows >= rows_) return;
+  std::vector<hsize_t> dims{rows};
+  dims.insert(dims.end(), row_shape_.begin(), row_shape_.end());
+  check(H5Dset_extent(dataset_.get(), dims.data()), "shrink " + name_);
+  rows_ = rows;
 }
 
 hsize_t AppendableDataset::row_size() const {

@@ -38,11 +38,17 @@ void check(herr_t status, const std::string& what);
 
 Handle create_file(const std::filesystem::path& path);  // truncates
 Handle open_file_readonly(const std::filesystem::path& path);
+// Throws std::runtime_error naming the file when it is missing or not an HDF5 file.
+Handle open_file_readwrite(const std::filesystem::path& path);
 Handle create_group(hid_t loc, const std::string& name);
 Handle open_group(hid_t loc, const std::string& name);
 Handle open_dataset(hid_t loc, const std::string& name);
 // True if every component of the '/'-separated path exists below loc.
 bool exists(hid_t loc, const std::string& path);
+// The names of the links in a group, sorted.
+std::vector<std::string> link_names(hid_t loc, const std::string& group);
+// Unlinks an object (a group with everything below it, a dataset).
+void delete_link(hid_t loc, const std::string& name);
 void flush(hid_t file);
 
 // Attributes (created or replaced). Strings are variable-length UTF-8.
@@ -53,7 +59,8 @@ void write_attribute(hid_t obj, const std::string& name, uint32_t value);
 void write_attribute(hid_t obj, const std::string& name, bool value);  // stored as uint8 0/1
 bool has_attribute(hid_t obj, const std::string& name);
 std::string read_string_attribute(hid_t obj, const std::string& name);
-double read_double_attribute(hid_t obj, const std::string& name);  // any numeric type
+double read_double_attribute(hid_t obj, const std::string& name);    // any numeric type
+uint64_t read_uint64_attribute(hid_t obj, const std::string& name);  // any integer type, exact
 
 // Fixed datasets.
 void write_string(hid_t loc, const std::string& name, const std::string& value);  // scalar
@@ -78,6 +85,11 @@ class AppendableDataset {
   // mem_type: e.g. H5T_IEEE_F64LE / H5T_NATIVE_DOUBLE. Doubles are filled with NaN.
   AppendableDataset(hid_t loc, const std::string& name, std::vector<hsize_t> row_shape,
                     hid_t file_type, hid_t mem_type, hsize_t chunk_rows);
+  // An existing extensible dataset (written by the constructor above, e.g. in an earlier
+  // process): row shape and rows from its extent; appends continue after the last row.
+  static AppendableDataset open(hid_t loc, const std::string& name, hid_t mem_type);
+  // Shrinks the dataset to its first `rows` rows (no-op when it has no more).
+  void truncate(hsize_t rows);
   // One row of prod(row_shape) elements of mem_type.
   void append(const void* row);
   hsize_t rows() const { return rows_; }
@@ -85,9 +97,10 @@ class AppendableDataset {
   hsize_t row_size() const;
 
  private:
+  AppendableDataset() = default;
   Handle dataset_;
   std::vector<hsize_t> row_shape_;
-  hid_t mem_type_;
+  hid_t mem_type_ = H5I_INVALID_HID;
   hsize_t rows_ = 0;
   std::string name_;
 };

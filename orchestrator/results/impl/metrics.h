@@ -31,6 +31,10 @@ struct MetricRow {
   double liquid_volume = kNaN, billet_volume = kNaN;
   double liquid_mean_pressure = kNaN, liquid_max_pressure = kNaN, liquid_rebuilds = kNaN;
   double dem_time_triangulation = kNaN, dem_time_pressure = kNaN;
+  // CouplingRecord (two-way coupling only): converged is 1/0, pressure the mean of what the FEM
+  // took.
+  double coupling_iterations = kNaN, coupling_pressure_residual = kNaN;
+  double coupling_displacement_change = kNaN, coupling_converged = kNaN, coupling_pressure = kNaN;
 };
 
 struct MetricColumn {
@@ -93,6 +97,11 @@ inline constexpr std::array kMetricColumns = {
     MetricColumn{"liquid_rebuilds", "1", &MetricRow::liquid_rebuilds},
     MetricColumn{"dem_time_triangulation", "s", &MetricRow::dem_time_triangulation},
     MetricColumn{"dem_time_pressure", "s", &MetricRow::dem_time_pressure},
+    MetricColumn{"coupling_iterations", "1", &MetricRow::coupling_iterations},
+    MetricColumn{"coupling_pressure_residual", "1", &MetricRow::coupling_pressure_residual},
+    MetricColumn{"coupling_displacement_change", "1", &MetricRow::coupling_displacement_change},
+    MetricColumn{"coupling_converged", "1", &MetricRow::coupling_converged},
+    MetricColumn{"coupling_pressure", "Pa", &MetricRow::coupling_pressure},
     MetricColumn{"increment", "1", &MetricRow::increment},
 };
 
