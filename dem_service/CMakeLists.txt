@@ -12,6 +12,7 @@ add_library(mushy_dem_engine STATIC
   engine/contact/law_registry.cc
   engine/core/engine.cc
   engine/core/neighbour_list.cc
+  engine/core/state_file.cc
   engine/core/time_step.cc
   engine/metrics/alignment.cc
   engine/metrics/crop.cc

@@ -1,6 +1,7 @@
 #include "dem_service/dem_service.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -182,6 +183,8 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
     case v1::Envelope::kSaveState:
       if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
       try {
+        // The file first: a failed write must not look like a saved state.
+        if (!request.save_state().path().empty()) write_state_file(request.save_state().path());
         return saved_.save(request.save_state().tag(), {engine_->save(), interface_},
                            interface_.increment());
       } catch (const std::invalid_argument& e) {
@@ -189,6 +192,21 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
       }
     case v1::Envelope::kRestoreState: {
       const std::string& tag = request.restore_state().tag();
+      if (const std::string& path = request.restore_state().path(); !path.empty()) {
+        if (!engine_)
+          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                             "restore_state from '" + path +
+                                 "' before dem_setup: set up the run first, or resume it with "
+                                 "dem_setup.state_file");
+        if (!std::filesystem::exists(path))
+          throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no state file '" + path + "'");
+        try {
+          read_state_file(path);
+          return saved_.save(tag, {engine_->save(), interface_}, interface_.increment());
+        } catch (const std::invalid_argument& e) {
+          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+        }
+      }
       const Saved& saved = saved_.find(tag);
       engine_->restore(saved.state);
       interface_ = saved.interface;
@@ -207,11 +225,12 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
   std::vector<Vec2> cavity;
   try {
     params = params_from(s);
-    cavity = polygon_of(s.initial_interface());
+    if (s.state_file().empty()) cavity = polygon_of(s.initial_interface());
     engine_ = std::make_unique<Engine>(params);
   } catch (const std::invalid_argument& e) {
     throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
   }
+  if (!s.state_file().empty()) return resume(s);
   PackingResult r;
   try {
     r = engine_->pack(cavity, [&](const std::string& what, double f) { progress.set(what, f); });
@@ -251,6 +270,64 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
   *out->mutable_frame() = frame_of(engine_->particles(), engine_->liquid_cells());
   *out->mutable_interface() = interface_;
   return reply;
+}
+
+// DemSetup with a state file: the grains, the walls and the clock come from the file.
+v1::Envelope DemService::resume(const v1::DemSetup& s) {
+  try {
+    read_state_file(s.state_file());
+    const bool has_k = s.liquid().has_cavity_bulk_modulus();
+    if (has_k != cavity_bulk_modulus_.has_value() ||
+        (has_k && s.liquid().cavity_bulk_modulus() != *cavity_bulk_modulus_))
+      throw std::invalid_argument(
+          "state file '" + s.state_file() + "' was written " +
+          (cavity_bulk_modulus_ ? "with liquid.cavity_bulk_modulus = " +
+                                      std::to_string(*cavity_bulk_modulus_) + " Pa"
+                                : std::string("without liquid.cavity_bulk_modulus")) +
+          ", but this setup has " +
+          (has_k ? std::to_string(s.liquid().cavity_bulk_modulus()) + " Pa" : "none") +
+          ": resume with the case that wrote it");
+  } catch (const std::invalid_argument& e) {
+    engine_.reset();
+    interface_.Clear();
+    cavity_bulk_modulus_.reset();
+    liquid_volume0_ = 0.0;
+    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
+  }
+  v1::Envelope reply;
+  auto* out = reply.mutable_setup_reply();
+  out->mutable_packing();  // present and empty: nothing was packed
+  *out->mutable_frame() = frame_of(engine_->particles(), engine_->liquid_cells());
+  *out->mutable_interface() = interface_;
+  return reply;
+}
+
+void DemService::write_state_file(const std::string& path) const {
+  StateWriter w;
+  engine_->write_state(w);
+  w.begin_section("dem_service");
+  w.put_string(interface_.SerializeAsString());
+  w.put_bool(cavity_bulk_modulus_.has_value());
+  w.put_f64(cavity_bulk_modulus_.value_or(0.0));
+  w.put_f64(liquid_volume0_);
+  w.end_section();
+  w.write_file(path);
+}
+
+void DemService::read_state_file(const std::string& path) {
+  const StateFile file = StateFile::read(path);
+  StateReader r = file.section("dem_service");
+  v1::InterfaceState interface;
+  if (!interface.ParseFromString(r.get_string("interface")))
+    r.fail("the interface is not a valid InterfaceState message");
+  const bool has_k = r.get_bool("has_cavity_bulk_modulus");
+  const double k = r.get_f64("cavity_bulk_modulus");
+  const double v0 = r.get_f64("liquid_volume0");
+  r.expect_end();
+  engine_->read_state(file);  // leaves the engine as it was when it throws
+  interface_ = std::move(interface);
+  cavity_bulk_modulus_ = has_k ? std::optional<double>(k) : std::nullopt;
+  liquid_volume0_ = v0;
 }
 
 v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progress) {
@@ -322,6 +399,10 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
     r.set_liquid_volume(v);
     r.set_mean_interface_pressure(pressure + p_liquid);
   }
+  // Per segment: the same contact force, per segment area, plus the uniform liquid part, so
+  // that their length-weighted mean is mean_interface_pressure.
+  const double p_liquid = r.has_liquid_pressure() ? r.liquid_pressure() : 0.0;
+  for (const double v : engine_->segment_pressure(s)) r.add_segment_pressure(v + p_liquid);
   r.set_interface_force(s.mean_interface_force);
   r.set_kinetic_energy(m.kinetic_energy);
   r.set_elastic_energy(m.elastic_energy);

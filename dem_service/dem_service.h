@@ -1,6 +1,11 @@
 #pragma once
 // The DEM side of the contract: turns DemSetup / DemAdvance / SaveState / RestoreState
 // requests into calls on the engine (see proto/mushy/v1/mushy.proto for the call order).
+//
+// State files ("state-file" capability): SaveState.path writes the engine's checkpoint and the
+// service's own between-increment state (section "dem_service": the interface, the cavity
+// liquid's K and V0) to one file; RestoreState.path and DemSetup.state_file read it back, and
+// the run then continues bit-identically to the one that wrote it.
 #include <map>
 #include <memory>
 #include <optional>
@@ -23,8 +28,13 @@ class DemService {
 
  private:
   v1::Envelope setup(const v1::DemSetup& s, wire::Progress& progress);
+  v1::Envelope resume(const v1::DemSetup& s);
   v1::Envelope advance(const v1::DemAdvance& a, wire::Progress& progress);
   v1::DemReport report(const IncrementStats& stats) const;
+  // Throw std::invalid_argument naming the path and the problem; read leaves the service as it
+  // was when it throws. Both need the engine.
+  void write_state_file(const std::string& path) const;
+  void read_state_file(const std::string& path);
 
   struct Saved {
     Engine::State state;
@@ -33,7 +43,8 @@ class DemService {
   std::unique_ptr<Engine> engine_;
   v1::InterfaceState interface_;  // where the engine's wall is now
   // The cavity liquid's bulk response (LiquidParams.cavity_bulk_modulus): K and the liquid
-  // volume after packing. Constant over the run, so not part of a checkpoint.
+  // volume after packing. Constant over the run: not part of an in-memory checkpoint, but in
+  // the state file (a resumed service does not pack).
   std::optional<double> cavity_bulk_modulus_;
   double liquid_volume0_ = 0.0;
   wire::Checkpoints<Saved> saved_;

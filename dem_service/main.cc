@@ -5,13 +5,14 @@
 int main(int argc, char** argv) {
   using namespace mushy;
   dem::DemService service;
-  return wire::run_service(argc, argv, "dem_service",
-                           {v1::ROLE_DEM,
-                            "ellipse-2d",
-                            {"plane-strain", "ellipse", "disc", "oseen-drag", "save-restore"},
-                            "dem_service",
-                            ""},
-                           [&](const v1::Envelope& req, wire::Progress& progress) {
-                             return service.handle(req, progress);
-                           });
+  return wire::run_service(
+      argc, argv, "dem_service",
+      {v1::ROLE_DEM,
+       "ellipse-2d",
+       {"plane-strain", "ellipse", "disc", "oseen-drag", "save-restore", "state-file"},
+       "dem_service",
+       ""},
+      [&](const v1::Envelope& req, wire::Progress& progress) {
+        return service.handle(req, progress);
+      });
 }

@@ -516,12 +516,14 @@ std::vector<KeySpec> build_schema() {
   k.push_back(integer("coupling", "max_iterations", "30", "[1, 1000]",
                       "two-way-implicit: iterates per increment before the increment counts as "
                       "not converged."));
-  k.push_back(number("coupling", "pressure_tolerance", "1e-4", "(0, 1)",
+  k.push_back(number("coupling", "pressure_tolerance", "1e-2", "(0, 1)",
                      "two-way-implicit: converged when the pressure the DEM returns differs from "
                      "the one the FEM took (max over segments) by less than this times the size "
                      "of the DEM's pressure: the largest of |p|, its two parts (contacts, liquid) "
                      "and coupling.pressure_scale. The net pressure is a difference of the parts "
-                     "and is resolved only relative to them."));
+                     "and is resolved only relative to them; the DEM's response to sub-micrometre "
+                     "changes of the wall is chaotic, which leaves a floor of 1e-3 to 1e-2 in "
+                     "the quasi-static cases (bench/coupling_runs.py)."));
   k.push_back(quantity("coupling", "pressure_scale", kPressure, "MPa", "1 MPa", "> 0",
                        "two-way-implicit: the pressure below which pressure_tolerance is taken "
                        "as absolute (tolerance x scale)."));

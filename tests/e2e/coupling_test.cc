@@ -103,7 +103,9 @@ TEST(TwoWayCoupling, AcceleratedUpdatesNeedFewerIteratesThanConstantRelaxation) 
   for (const char* acc : {"constant", "aitken", "iqn-ils"}) {
     const auto dir = scratch(std::string("tw_acc_") + acc);
     const Outcome o = run(small(dir, "two-way-implicit", 1.8e6) +
-                          " --set coupling.relaxation=0.2 --set coupling.acceleration=" + acc);
+                          " --set coupling.relaxation=0.2 --set coupling.pressure_tolerance=1e-4 "
+                          "--set coupling.acceleration=" +
+                          acc);
     ASSERT_EQ(o.status, 0) << acc << "\n" << o.output;
     H5File h((dir / "small_capsule/results.h5").string());
     iterates[acc] = sum_from_row1(read_all(h.id(), "/metrics/coupling_iterations"));

@@ -1,7 +1,9 @@
 // Each service alone, as its own process, driven by a test client over the real contract.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "proto/wire/child_process.h"
 #include "proto/wire/client.h"
@@ -66,6 +68,7 @@ TEST(FemServiceHarness, KinematicBackendKeepsTheCavityVolumeAndFollowsTheDie) {
   EXPECT_EQ(hello.backend(), "kinematic");
   v1::Envelope setup;
   *setup.mutable_fem_setup() = fem_setup();
+  setup.mutable_fem_setup()->mutable_kinematic()->set_hold_pressure(3e7);
   const v1::InterfaceState s0 = fem.ask(setup).setup_reply().interface();
   EXPECT_EQ(s0.coords_size(), 2 * 4 * 8);
   EXPECT_NEAR(area(s0), 8e-6, 1e-18);
@@ -78,7 +81,7 @@ TEST(FemServiceHarness, KinematicBackendKeepsTheCavityVolumeAndFollowsTheDie) {
     EXPECT_NEAR(s.upper_die(), 2e-3 * (1 - s.reduction()), 1e-15);  // h = h0 (1 − r)
     EXPECT_NEAR(s.time(), s.reduction() * 2e-3 / 1e-3, 1e-12);      // constant die speed
     EXPECT_NEAR(s.magnet_volume(), area(s) * 1e-3, 1e-20);
-    EXPECT_FALSE(s.has_magnet_pressure());  // no material model: nothing to report
+    EXPECT_EQ(s.magnet_pressure(), 3e7);  // one-way: the pressure that holds the volume
   }
 }
 
@@ -243,6 +246,199 @@ TEST(DemServiceHarness, CavityLiquidPressureFollowsItsVolume) {
   EXPECT_NEAR(r2.liquid_pressure(), k * (1 - v / v0), 1e-6 * k);
   EXPECT_GT(r2.liquid_pressure(), 0.0);  // compression positive
   EXPECT_DOUBLE_EQ(r2.mean_interface_pressure(), r2.contact_pressure() + r2.liquid_pressure());
+}
+
+// A square of `side` squeezed by `reduction` at constant area, `per_side` nodes on each side,
+// then scaled in area by `area_factor` (a cavity that loses liquid).
+v1::InterfaceState squeezed(double side, double reduction, std::uint32_t increment, int per_side,
+                            double area_factor = 1.0) {
+  v1::InterfaceState s;
+  s.set_increment(increment);
+  s.set_reduction(reduction);
+  s.set_time(reduction * side / 20e-3);
+  const double h = side * (1 - reduction), w = side * side / h, f = std::sqrt(area_factor);
+  const double corners[5][2] = {{-w / 2, 0}, {w / 2, 0}, {w / 2, h}, {-w / 2, h}, {-w / 2, 0}};
+  for (int c = 0; c < 4; ++c)
+    for (int k = 0; k < per_side; ++k) {
+      const double t = static_cast<double>(k) / per_side;
+      s.add_coords(f * (corners[c][0] + t * (corners[c + 1][0] - corners[c][0])));
+      s.add_coords(f * (corners[c][1] + t * (corners[c + 1][1] - corners[c][1])));
+    }
+  const int n = s.coords_size() / 2;
+  for (int i = 0; i < n; ++i) {
+    s.add_segments(static_cast<std::uint32_t>(i));
+    s.add_segments(static_cast<std::uint32_t>((i + 1) % n));
+  }
+  return s;
+}
+
+v1::InterfaceState increment_target(std::uint32_t k) {
+  return squeezed(2e-3, 0.05 * k, k, 3, std::pow(0.997, k));
+}
+
+v1::DemSetup dem_setup_with_liquid() {
+  v1::DemSetup s = dem_setup();
+  s.mutable_liquid()->set_cavity_bulk_modulus(2e9);
+  *s.mutable_initial_interface() = squeezed(2e-3, 0.0, 0, 3);
+  return s;
+}
+
+v1::Envelope advance_to(std::uint32_t k) {
+  v1::Envelope a;
+  a.mutable_dem_advance()->set_increment(k);
+  *a.mutable_dem_advance()->mutable_target() = increment_target(k);
+  a.mutable_dem_advance()->set_want_frame(true);
+  return a;
+}
+
+// A report without its wall-clock timings: what must repeat exactly.
+std::string repeatable(v1::DemReport r) {
+  r.clear_timings();
+  return r.SerializeAsString();
+}
+
+// Kill after increment k, resume from the state file: the same run.
+TEST(DemServiceHarness, ResumesFromAStateFileIdentically) {
+  const auto path = (scratch("dem_state_file") / "k2.state").string();
+  std::vector<v1::DemReport> uninterrupted;
+  v1::Frame frame2;
+  {
+    Service dem("dem_service", "dem_service");
+    dem.client.hello(v1::ROLE_DEM);
+    v1::Envelope setup;
+    *setup.mutable_dem_setup() = dem_setup_with_liquid();
+    dem.ask(setup);
+    for (std::uint32_t k = 1; k <= 2; ++k) frame2 = dem.ask(advance_to(k)).dem_report().frame();
+    v1::Envelope save;
+    save.mutable_save_state()->set_tag("k2");
+    save.mutable_save_state()->set_path(path);
+    EXPECT_EQ(dem.ask(save).state_ack().increment(), 2u);
+    for (std::uint32_t k = 3; k <= 4; ++k)
+      uninterrupted.push_back(dem.ask(advance_to(k)).dem_report());
+
+    // The same service goes back to the file (and then knows it by its tag too).
+    v1::Envelope restore;
+    restore.mutable_restore_state()->set_tag("from file");
+    restore.mutable_restore_state()->set_path(path);
+    EXPECT_EQ(dem.ask(restore).state_ack().increment(), 2u);
+    EXPECT_EQ(repeatable(dem.ask(advance_to(3)).dem_report()), repeatable(uninterrupted[0]));
+    restore.mutable_restore_state()->clear_path();
+    EXPECT_EQ(dem.ask(restore).state_ack().increment(), 2u);
+    EXPECT_EQ(repeatable(dem.ask(advance_to(3)).dem_report()), repeatable(uninterrupted[0]));
+  }
+  ASSERT_EQ(uninterrupted.size(), 2u);
+  EXPECT_GT(uninterrupted[1].liquid_pressure(), 0.0);  // the service's own state matters
+  EXPECT_GT(uninterrupted[1].contact_pressure(), 0.0);
+
+  Service dem("dem_service", "dem_service");
+  const v1::HelloReply hello = dem.client.hello(v1::ROLE_DEM);
+  EXPECT_NE(std::find(hello.capabilities().begin(), hello.capabilities().end(), "state-file"),
+            hello.capabilities().end());
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup_with_liquid();
+  setup.mutable_dem_setup()->set_state_file(path);
+  const v1::SetupReply reply = dem.ask(setup).setup_reply();
+  EXPECT_EQ(reply.packing().steps(), 0u);  // nothing packed
+  EXPECT_EQ(reply.interface().SerializeAsString(), increment_target(2).SerializeAsString());
+  EXPECT_EQ(reply.frame().SerializeAsString(), frame2.SerializeAsString());
+  for (std::uint32_t k = 3; k <= 4; ++k) {
+    const v1::DemReport r = dem.ask(advance_to(k)).dem_report();
+    EXPECT_EQ(repeatable(r), repeatable(uninterrupted[k - 3])) << "increment " << k;
+    EXPECT_EQ(r.mean_interface_pressure(), uninterrupted[k - 3].mean_interface_pressure());
+    EXPECT_EQ(r.frame().SerializeAsString(), uninterrupted[k - 3].frame().SerializeAsString());
+  }
+}
+
+TEST(DemServiceHarness, MissingOrBadStateFilesAreRefusedWithThePath) {
+  const auto dir = scratch("dem_bad_state_file");
+  const std::string missing = (dir / "missing.state").string();
+  const std::string bad = (dir / "bad.state").string();
+  {
+    std::FILE* f = std::fopen(bad.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fputs("not a checkpoint", f);
+    std::fclose(f);
+  }
+  auto expect_error = [](Service& dem, const v1::Envelope& e, v1::ErrorCode code,
+                         const std::string& path) {
+    try {
+      dem.ask(e);
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const wire::RemoteError& x) {
+      EXPECT_EQ(x.code(), code) << x.what();
+      EXPECT_NE(x.remote_message().find(path), std::string::npos) << x.what();
+    }
+  };
+  {
+    Service dem("dem_service", "dem_service");
+    dem.client.hello(v1::ROLE_DEM);
+    v1::Envelope setup;
+    *setup.mutable_dem_setup() = dem_setup();
+    setup.mutable_dem_setup()->set_state_file(missing);
+    expect_error(dem, setup, v1::ERROR_CODE_INVALID_SETUP, missing);
+    setup.mutable_dem_setup()->set_state_file(bad);
+    expect_error(dem, setup, v1::ERROR_CODE_INVALID_SETUP, bad);
+  }
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  dem.ask(setup);
+  v1::Envelope restore;
+  restore.mutable_restore_state()->set_tag("t");
+  restore.mutable_restore_state()->set_path(missing);
+  expect_error(dem, restore, v1::ERROR_CODE_UNKNOWN_STATE, missing);
+  restore.mutable_restore_state()->set_path(bad);
+  expect_error(dem, restore, v1::ERROR_CODE_BAD_REQUEST, bad);
+  v1::Envelope save;
+  save.mutable_save_state()->set_tag("t");
+  save.mutable_save_state()->set_path((dir / "no-such-dir" / "x.state").string());
+  expect_error(dem, save, v1::ERROR_CODE_BAD_REQUEST, (dir / "no-such-dir" / "x.state").string());
+}
+
+// The per-segment pressures of a real run average, weighted by segment length, to the mean
+// interface pressure (contact and liquid parts alike).
+TEST(DemServiceHarness, SegmentPressuresAverageToTheInterfacePressure) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup_with_liquid();
+  dem.ask(setup);
+  for (std::uint32_t k = 1; k <= 3; ++k) {
+    const v1::DemReport r = dem.ask(advance_to(k)).dem_report();
+    const v1::InterfaceState s = increment_target(k);
+    const int n = s.coords_size() / 2;
+    ASSERT_EQ(r.segment_pressure_size(), n);
+    double weighted = 0.0, length = 0.0, lo = r.segment_pressure(0), hi = lo;
+    for (int e = 0; e < n; ++e) {
+      const int f = (e + 1) % n;
+      const double l =
+          std::hypot(s.coords(2 * f) - s.coords(2 * e), s.coords(2 * f + 1) - s.coords(2 * e + 1));
+      weighted += r.segment_pressure(e) * l;
+      length += l;
+      lo = std::min(lo, r.segment_pressure(e));
+      hi = std::max(hi, r.segment_pressure(e));
+      EXPECT_GE(r.segment_pressure(e), r.liquid_pressure());  // contact forces push, never pull
+    }
+    EXPECT_GT(r.mean_interface_pressure(), r.liquid_pressure());
+    EXPECT_NEAR(weighted / length, r.mean_interface_pressure(),
+                1e-12 * std::abs(r.mean_interface_pressure()))
+        << "increment " << k;
+    EXPECT_GT(hi, lo);  // the grains do not press evenly
+    const std::string at = "increment_" + std::to_string(k);
+    auto sci = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6e", v);
+      return std::string(b);
+    };
+    RecordProperty(at + "_mean_interface_pressure", sci(r.mean_interface_pressure()));
+    RecordProperty(at + "_liquid_pressure", sci(r.liquid_pressure()));
+    RecordProperty(at + "_segment_pressure_min", sci(lo));
+    RecordProperty(at + "_segment_pressure_max", sci(hi));
+    RecordProperty(at + "_weighted_mean_relative_error",
+                   sci(weighted / length / r.mean_interface_pressure() - 1.0));
+  }
 }
 
 TEST(DemServiceHarness, InvalidSetupIsRefusedWithTheReason) {

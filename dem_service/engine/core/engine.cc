@@ -1,6 +1,7 @@
 #include "dem_service/engine/core/engine.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -26,6 +27,51 @@ std::string fmt(double v) {
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
+}
+
+// Shortest text that reads back as the same double: checkpoints compare parameters exactly.
+std::string exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The parameters a run's continuation depends on, by their case-file keys. A checkpoint
+// restored into an engine with other values would not continue the run that wrote it. The
+// packing's parameters and the seed are not here: a restored engine does not pack.
+std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& p) {
+  static constexpr const char* kLiquid[] = {"none", "drag", "cells", "cells-volume"};
+  return {
+      {"scene", p.scene == Scene::kBillet ? "billet" : "capsule"},
+      {"grains.shape", p.shape == GrainShape::kDisc ? "disc" : "ellipse"},
+      {"grains.count", std::to_string(p.count)},
+      {"grains.aspect_ratio", exact(p.aspect_ratio)},
+      {"grains.density", exact(p.density)},
+      {"geometry.thickness", exact(p.thickness)},
+      {"contact.method",
+       p.method == PairMethod::kPerramWertheim ? "perram-wertheim" : "common-normal"},
+      {"contact.max_iterations", std::to_string(p.geometry.max_iterations)},
+      {"contact.tolerance", exact(p.geometry.tolerance)},
+      {"contact.secant_acceleration", p.geometry.secant_acceleration ? "true" : "false"},
+      {"contact.normal_law", p.normal_law},
+      {"contact.tangential_law", p.tangential_law},
+      {"contact.normal_stiffness", exact(p.laws.normal_stiffness)},
+      {"contact.tangential_stiffness", exact(p.laws.tangential_stiffness)},
+      {"contact.normal_damping_ratio", exact(p.laws.normal_damping_ratio)},
+      {"contact.tangential_damping_ratio", exact(p.laws.tangential_damping_ratio)},
+      {"contact.friction", exact(p.friction)},
+      {"contact.wall_friction", exact(p.wall_friction)},
+      {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
+      {"liquid.density", exact(p.liquid_density)},
+      {"liquid.viscosity", exact(p.liquid_viscosity)},
+      {"liquid.reynolds_limit", exact(p.reynolds_limit)},
+      {"time.safety", exact(p.safety)},
+      {"time.time_step", p.time_step ? exact(*p.time_step) : "unset"},
+      {"time.mass_scaling", exact(p.mass_scaling)},
+      {"time.time_scaling", exact(p.time_scaling)},
+      {"time.neighbour_skin", exact(p.neighbour_skin)},
+      {"time.max_overlap", exact(p.max_overlap)},
+  };
 }
 
 }  // namespace
@@ -70,6 +116,9 @@ struct Engine::StepTotals {
   std::uint64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
   double wall_force = 0.0;
+  // Per interface segment, summed over the steps (null: not wanted, e.g. while packing).
+  double* segment_force = nullptr;
+  std::size_t segments = 0;
   double dissipation = 0.0;  // W
   std::uint64_t drag_hits = 0;
   GeometryCounters geometry;
@@ -189,6 +238,16 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
     p.torque[g] += cross(r, load.force);
     ++t.wall_contacts;
     t.wall_force += load.normal_force;
+    if (double* f = t.segment_force) {
+      if (w.kind == WallKind::kEdge) {
+        f[w.feature] += load.normal_force;
+      } else if (w.kind == WallKind::kVertex) {
+        // Corner s ends segment s − 1 and starts segment s: half to each.
+        const double half = 0.5 * load.normal_force;
+        f[w.feature] += half;
+        f[(w.feature + t.segments - 1) % t.segments] += half;
+      }
+    }
     t.dissipation += load.dissipation;
     const double ratio = c.overlap / p.b[g];
     t.max_overlap = std::max(t.max_overlap, ratio);
@@ -592,6 +651,11 @@ IncrementStats Engine::run_motion(double span, const ProgressFn& progress) {
   s.time_step = dt;
   StepTotals t;
   double wall_force_sum = 0.0;
+  if (polygon_active_) {
+    segment_force_.assign(wall_.size(), 0.0);
+    t.segment_force = segment_force_.data();
+    t.segments = segment_force_.size();
+  }
   with_kernels([&](auto kernel, const auto& model) {
     using Shape = decltype(kernel);
     for (std::uint64_t k = 0; k < steps; ++k) {
@@ -611,6 +675,11 @@ IncrementStats Engine::run_motion(double span, const ProgressFn& progress) {
   check_finite("at the end of an increment");
   s.max_overlap = t.max_overlap;
   s.mean_interface_force = steps ? wall_force_sum / static_cast<double>(steps) : 0.0;
+  if (polygon_active_) {
+    s.segment_force = segment_force_;
+    if (steps)
+      for (double& f : s.segment_force) f /= static_cast<double>(steps);
+  }
   s.contact_failures = t.geometry.failures;
   s.contact_evaluations = t.geometry.evaluations;
   s.drag_guard_hits = t.drag_hits;
@@ -658,6 +727,109 @@ void Engine::restore(const State& s) {
   wall_ = s.wall;
   dies_ = s.dies;
   time_ = s.time;
+}
+
+namespace {
+constexpr const char* kParticleFields[] = {
+    "particles.x",     "particles.y",    "particles.angle",  "particles.vx",     "particles.vy",
+    "particles.omega", "particles.fx",   "particles.fy",     "particles.torque", "particles.a",
+    "particles.b",     "particles.mass", "particles.inertia"};
+}  // namespace
+
+void Engine::write_state(StateWriter& w) const {
+  if (cells_)
+    throw std::invalid_argument(
+        "a state file of the liquid-cell state is not implemented: a run with liquid cells "
+        "(liquid.model = cells / cells-volume) cannot be checkpointed to a file yet");
+  w.begin_section("engine");
+  const auto physics = physics_of(params_);
+  w.put_u64(physics.size());
+  for (const auto& [key, value] : physics) {
+    w.put_string(key);
+    w.put_string(value);
+  }
+  for (const auto* f : particles_.fields()) w.put_doubles(*f);
+  wall_.write(w);
+  dies_.write(w);
+  neighbours_.write(w);  // after the walls: its reader checks features against their sizes
+  w.put_bool(polygon_active_);
+  w.put_f64(time_);
+  w.put_f64(dt_);
+  w.put_f64(dt_critical_);
+  w.put_f64(r_);
+  w.end_section();
+}
+
+void Engine::read_state(const StateFile& file) {
+  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume)
+    throw std::invalid_argument("state file '" + file.path() +
+                                "': restoring a run with liquid cells (liquid.model = cells / "
+                                "cells-volume) from a file is not implemented yet");
+  StateReader r = file.section("engine");
+  const auto physics = physics_of(params_);
+  const std::size_t n = r.get_count("the parameter count", 16);
+  if (n != physics.size())
+    r.fail("it lists " + std::to_string(n) + " parameters, this build " +
+           std::to_string(physics.size()));
+  for (const auto& [key, value] : physics) {
+    const std::string k = r.get_string("a parameter name"), v = r.get_string("a parameter value");
+    if (k != key) r.fail("parameter '" + k + "' where this build expects '" + key + "'");
+    if (v != value)
+      r.fail("written with " + key + " = " + v + ", but this engine has " + key + " = " + value +
+             ": resume with the case that wrote the file");
+  }
+  // Everything into locals first: a failed read leaves the engine as it was.
+  Particles p;
+  {
+    std::size_t k = 0;
+    for (auto* f : p.fields()) *f = r.get_doubles(kParticleFields[k++], params_.count);
+  }
+  WallPolygon wall;
+  wall.read(r);
+  DiePlanes dies;
+  dies.read(r);
+  NeighbourList neighbours;
+  neighbours.read(r, params_.count, wall.size(), dies.size());
+  const bool polygon_active = r.get_bool("polygon_active");
+  const double time = r.get_f64("time"), dt = r.get_f64("time_step"),
+               dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
+  r.expect_end();
+  if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time))
+    r.fail("time_step = " + fmt(dt) + ", critical_time_step = " + fmt(dt_critical) +
+           ", minor_semi_axis = " + fmt(r_min) + ", time = " + fmt(time) +
+           ": needs 0 < time_step <= critical_time_step, a positive semi-axis and a finite time");
+  particles_ = std::move(p);
+  neighbours_ = std::move(neighbours);
+  wall_ = std::move(wall);
+  dies_ = std::move(dies);
+  polygon_active_ = polygon_active;
+  time_ = time;
+  dt_ = dt;
+  dt_critical_ = dt_critical;
+  r_ = r_min;
+  full_a_ = particles_.a;
+  full_b_ = particles_.b;
+  method_ = params_.method;
+}
+
+void Engine::save_file(const std::string& path) const {
+  StateWriter w;
+  write_state(w);
+  w.write_file(path);
+}
+
+void Engine::restore_file(const std::string& path) {
+  read_state(StateFile::read(path));
+}
+
+std::vector<double> Engine::segment_pressure(const IncrementStats& stats) const {
+  std::vector<double> p(stats.segment_force.size(), 0.0);
+  if (!polygon_active_ || p.size() != wall_.size()) return {};
+  for (std::size_t e = 0; e < p.size(); ++e) {
+    const double area = norm(wall_.edge_end(e) - wall_.edge_start(e)) * params_.thickness;
+    p[e] = area > 0.0 ? stats.segment_force[e] / area : 0.0;
+  }
+  return p;
 }
 
 // ---------------------------------------------------------------- measures

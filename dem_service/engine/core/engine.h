@@ -5,6 +5,9 @@
 //   advance(target, T)    steps while the interface moves linearly to `target` over T seconds
 //   measure()             alignment, its distribution, crop loss, energies
 //   save() / restore()    the whole state, for implicit coupling's redo of an increment
+//   write_state() / read_state(), save_file() / restore_file()
+//                         the same as a checkpoint file (state_file.h): a fresh Engine with the
+//                         same params, restored from it, continues bit-identically
 //
 // Each step: neighbour lists (rebuilt on displacement) → contact geometry (shape kernel) →
 // contact law → liquid drag → symplectic Euler. The shape and the contact law are fixed per
@@ -19,6 +22,7 @@
 #include "dem_service/engine/core/engine_params.h"
 #include "dem_service/engine/core/neighbour_list.h"
 #include "dem_service/engine/core/particles.h"
+#include "dem_service/engine/core/state_file.h"
 #include "dem_service/engine/liquid/cells/liquid_cells_2d.h"
 #include "dem_service/engine/liquid/oseen_drag.h"
 #include "dem_service/engine/metrics/alignment.h"
@@ -60,7 +64,11 @@ struct IncrementStats {
   double time_step = 0.0;
   double max_overlap = 0.0;           // largest over the increment, fraction of b
   double mean_interface_force = 0.0;  // N, time average of Σ wall normal forces
-  double dissipated = 0.0;            // J, by dashpots and sliding
+  // N per interface segment (edge e: node e → node e+1), time averaged like
+  // mean_interface_force; a contact at a corner gives half its force to each of its two edges.
+  // Empty without an interface polygon (billet).
+  std::vector<double> segment_force;
+  double dissipated = 0.0;  // J, by dashpots and sliding
   std::uint64_t contact_failures = 0;
   std::uint64_t contact_evaluations = 0;
   std::uint64_t drag_guard_hits = 0;
@@ -108,6 +116,21 @@ class Engine {
   // The liquid-cell state is not part of State yet: save() refuses when cells are in use.
   State save() const;
   void restore(const State& s);
+
+  // The checkpoint: section "engine" of a state file. Everything advance() continues from
+  // (grains, neighbour lists with their contact history, walls, clock, time step, critical step,
+  // minor semi-axis, whether the polygon is a wall). Refuses (std::invalid_argument) when liquid
+  // cells are in use, as save() does. read_state() checks that the file was written with the
+  // same physical parameters and sizes, and leaves the engine unchanged when it throws.
+  void write_state(StateWriter& w) const;
+  void read_state(const StateFile& file);
+  // A file holding only the engine's section, written atomically.
+  void save_file(const std::string& path) const;
+  void restore_file(const std::string& path);
+
+  // Pa per interface segment: stats.segment_force over each segment's length (now) × the
+  // thickness. Empty without a polygon.
+  std::vector<double> segment_pressure(const IncrementStats& stats) const;
 
   // For tests and tools: place grains directly (shape fields and kinematics), then call
   // set_walls(); the masses and the time step are derived as in pack().
@@ -171,6 +194,7 @@ class Engine {
   std::unique_ptr<liquid::LiquidCells2D> cells_;
   std::vector<Vec2> centres_, velocities_;  // buffers for the liquid cells
   std::vector<double> full_a_, full_b_;
+  std::vector<double> segment_force_;  // Σ over the increment's steps, sized once per increment
   double time_ = 0.0;
   double dt_ = 0.0, dt_critical_ = 0.0;
   double r_ = 0.0;  // minor semi-axis of the grains

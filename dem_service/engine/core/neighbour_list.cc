@@ -1,7 +1,9 @@
 #include "dem_service/engine/core/neighbour_list.h"
 
 #include <algorithm>
+#include <string>
 #include <unordered_map>
+#include <utility>
 
 namespace mushy::dem {
 namespace {
@@ -141,6 +143,76 @@ void NeighbourList::build(const Particles& p, const WallPolygon* wall, const Die
 
   x0_ = p.x;
   y0_ = p.y;
+}
+
+void NeighbourList::write(StateWriter& w) const {
+  w.put_u64(pairs_.size());
+  for (const PairEntry& e : pairs_) {
+    w.put_u64(e.i);
+    w.put_u64(e.j);
+    w.put_f64(e.gamma);
+    w.put_f64(e.warm);
+    w.put_bool(e.touching);
+  }
+  w.put_u64(walls_.size());
+  for (const WallEntry& e : walls_) {
+    w.put_u64(e.grain);
+    w.put_u64(e.feature);
+    w.put_u64(static_cast<std::uint64_t>(e.kind));
+    w.put_f64(e.gamma);
+    w.put_bool(e.touching);
+  }
+  w.put_doubles(x0_);
+  w.put_doubles(y0_);
+  w.put_f64(skin_);
+  w.put_u64(builds_);
+}
+
+void NeighbourList::read(StateReader& r, std::size_t grains, std::size_t wall_nodes,
+                         std::size_t dies) {
+  auto index = [&](const char* what, std::size_t limit) {
+    const std::uint64_t v = r.get_u64(what);
+    if (v >= limit)
+      r.fail(std::string(what) + " = " + std::to_string(v) + ": must be below " +
+             std::to_string(limit));
+    return static_cast<std::uint32_t>(v);
+  };
+  NeighbourList l;
+  l.pairs_.resize(r.get_count("neighbours.pairs", 33));
+  for (PairEntry& e : l.pairs_) {
+    e.i = index("a pair's first grain", grains);
+    e.j = index("a pair's second grain", grains);
+    if (e.i >= e.j) r.fail("a pair's grains must be listed in increasing order");
+    e.gamma = r.get_f64("a pair's gamma");
+    e.warm = r.get_f64("a pair's warm start");
+    e.touching = r.get_bool("a pair's touching flag");
+  }
+  l.walls_.resize(r.get_count("neighbours.walls", 33));
+  for (WallEntry& e : l.walls_) {
+    e.grain = index("a wall entry's grain", grains);
+    const std::uint64_t feature = r.get_u64("a wall entry's feature");
+    const std::uint64_t kind = r.get_u64("a wall entry's kind");
+    if (kind > static_cast<std::uint64_t>(WallKind::kPlane))
+      r.fail("a wall entry's kind = " + std::to_string(kind) +
+             ": must be 0 (edge), 1 (vertex) "
+             "or 2 (plane)");
+    e.kind = static_cast<WallKind>(kind);
+    const std::size_t limit = e.kind == WallKind::kPlane ? dies : wall_nodes;
+    if (feature >= limit)
+      r.fail("a wall entry's feature = " + std::to_string(feature) + ": must be below " +
+             std::to_string(limit) + (e.kind == WallKind::kPlane ? " (dies)" : " (wall nodes)"));
+    e.feature = static_cast<std::uint32_t>(feature);
+    e.gamma = r.get_f64("a wall entry's gamma");
+    e.touching = r.get_bool("a wall entry's touching flag");
+  }
+  l.x0_ = r.get_doubles("neighbours.x0");
+  if (!l.x0_.empty() && l.x0_.size() != grains)
+    r.fail("neighbours.x0 has " + std::to_string(l.x0_.size()) + " entries, expected none or " +
+           std::to_string(grains));
+  l.y0_ = r.get_doubles("neighbours.y0", l.x0_.size());
+  l.skin_ = r.get_f64("neighbours.skin");
+  l.builds_ = r.get_u64("neighbours.builds");
+  *this = std::move(l);
 }
 
 }  // namespace mushy::dem

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dem_service/engine/core/particles.h"
+#include "dem_service/engine/core/state_file.h"
 #include "dem_service/engine/walls/die_planes.h"
 #include "dem_service/engine/walls/wall_polygon.h"
 
@@ -47,6 +48,12 @@ class NeighbourList {
   const std::vector<WallEntry>& walls() const { return walls_; }
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
+
+  // Checkpoint: the entries with their history, the build's reference positions, the skin and
+  // the build count. read() checks every index against `grains` and `wall_nodes` (edges and
+  // corners) and `dies`, and leaves the list unchanged when it throws.
+  void write(StateWriter& w) const;
+  void read(StateReader& r, std::size_t grains, std::size_t wall_nodes, std::size_t dies);
 
  private:
   std::vector<PairEntry> pairs_;

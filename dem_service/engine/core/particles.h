@@ -32,6 +32,9 @@ struct Particles {
   std::vector<std::vector<double>*> fields() {
     return {&x, &y, &angle, &vx, &vy, &omega, &fx, &fy, &torque, &a, &b, &mass, &inertia};
   }
+  std::vector<const std::vector<double>*> fields() const {
+    return {&x, &y, &angle, &vx, &vy, &omega, &fx, &fy, &torque, &a, &b, &mass, &inertia};
+  }
 };
 
 }  // namespace mushy::dem

@@ -4,8 +4,10 @@
 // between increments, as the interface polygon does.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
+#include "dem_service/engine/core/state_file.h"
 #include "support/vec2.h"
 
 namespace mushy::dem {
@@ -45,6 +47,27 @@ class DiePlanes {
     return d;
   }
   void mark() { marked_ = y_; }
+
+  // Checkpoint: the planes, their motion and the rebuild mark (none or two of each).
+  void write(StateWriter& w) const {
+    for (const auto* v : {&y_, &start_, &target_, &velocity_, &marked_}) w.put_doubles(*v);
+    w.put_f64(t0_);
+    w.put_f64(duration_);
+  }
+  void read(StateReader& r) {
+    DiePlanes d;
+    d.y_ = r.get_doubles("dies.y");
+    if (!d.y_.empty() && d.y_.size() != 2) r.fail("dies.y must hold 0 or 2 planes");
+    d.start_ = r.get_doubles("dies.start", d.y_.size());
+    d.target_ = r.get_doubles("dies.target", d.y_.size());
+    d.velocity_ = r.get_doubles("dies.velocity");
+    if (!d.velocity_.empty() && d.velocity_.size() != d.y_.size())
+      r.fail("dies.velocity must be empty or one per plane");
+    d.marked_ = r.get_doubles("dies.marked", d.y_.size());
+    d.t0_ = r.get_f64("dies.t0");
+    d.duration_ = r.get_f64("dies.duration");
+    *this = std::move(d);
+  }
 
  private:
   std::vector<double> y_, start_, target_, velocity_, marked_;

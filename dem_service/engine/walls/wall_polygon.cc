@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace mushy::dem {
 
@@ -110,6 +111,33 @@ double WallPolygon::displacement_since_mark() const {
 
 void WallPolygon::mark() {
   marked_ = nodes_;
+}
+
+void WallPolygon::write(StateWriter& w) const {
+  for (const auto* v : {&nodes_, &start_, &target_, &velocity_, &marked_}) w.put_vec2s(*v);
+  w.put_f64(t0_);
+  w.put_f64(duration_);
+}
+
+void WallPolygon::read(StateReader& r) {
+  WallPolygon p;
+  p.nodes_ = r.get_vec2s("wall.nodes");
+  const std::size_t n = p.nodes_.size();
+  // Empty (no polygon, or no motion under way) or one per node.
+  auto optional_per_node = [&](const char* what) {
+    std::vector<Vec2> v = r.get_vec2s(what);
+    if (!v.empty() && v.size() != n)
+      r.fail(std::string(what) + " has " + std::to_string(v.size()) +
+             " entries: expected none or one per node (" + std::to_string(n) + ")");
+    return v;
+  };
+  p.start_ = optional_per_node("wall.start");
+  p.target_ = optional_per_node("wall.target");
+  p.velocity_ = optional_per_node("wall.velocity");
+  p.marked_ = r.get_vec2s("wall.marked", n);
+  p.t0_ = r.get_f64("wall.t0");
+  p.duration_ = r.get_f64("wall.duration");
+  *this = std::move(p);
 }
 
 }  // namespace mushy::dem

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dem_service/engine/core/state_file.h"
 #include "support/vec2.h"
 
 namespace mushy::dem {
@@ -43,6 +44,11 @@ class WallPolygon {
   // Largest node displacement since the last call to mark() (drives neighbour rebuilds).
   double displacement_since_mark() const;
   void mark();
+
+  // Checkpoint: nodes, the motion under way (if any) and the rebuild mark. read() checks the
+  // sizes and leaves the polygon unchanged when it throws.
+  void write(StateWriter& w) const;
+  void read(StateReader& r);
 
  private:
   std::vector<Vec2> nodes_, start_, target_, velocity_, marked_;

@@ -1,0 +1,279 @@
+// The engine's checkpoint file: a fresh engine restored from it continues bit-identically, and
+// a file that is not a checkpoint of this run is refused with the reason.
+#include "dem_service/engine/core/state_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+
+#include "engine_fixture.h"
+
+namespace mushy::dem {
+namespace {
+
+using testing::box;
+namespace fs = std::filesystem;
+
+EngineParams run_params(std::uint32_t count = 40) {
+  EngineParams p = testing::thesis_params();
+  p.count = count;
+  p.solid_fraction = 0.75;
+  p.aspect_ratio = 2.0;
+  p.safety = 0.3;
+  p.laws.normal_damping_ratio = p.laws.tangential_damping_ratio = 0.3;
+  p.liquid = LiquidKind::kDrag;
+  p.packing_stages = 4;
+  return p;
+}
+
+// A square cavity of side 3 mm squeezed to height h at constant area, as the FEM's would be.
+std::vector<Vec2> squeezed(double h) {
+  const double side = 3e-3;
+  return box(side * side / h, h);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "mushy_dem_state_file_test";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
+
+// An engine packed and advanced by one increment.
+std::unique_ptr<Engine> first_increment() {
+  auto e = std::make_unique<Engine>(run_params());
+  e->pack(box(3e-3, 3e-3));
+  e->advance(squeezed(2.85e-3), 5e-3);
+  return e;
+}
+
+// Its checkpoint, written once for the tests that need only a file (packing is the slow part).
+const fs::path& first_increment_file() {
+  static const fs::path path = [] {
+    const fs::path p = scratch("first_increment.state");
+    first_increment()->save_file(p.string());
+    return p;
+  }();
+  return path;
+}
+
+void expect_same_particles(const Particles& a, const Particles& b) {
+  auto fa = a.fields();
+  auto fb = b.fields();
+  for (std::size_t k = 0; k < fa.size(); ++k) EXPECT_EQ(*fa[k], *fb[k]) << "field " << k;
+}
+
+void expect_same_stats(const IncrementStats& a, const IncrementStats& b) {
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.time_step, b.time_step);
+  EXPECT_EQ(a.max_overlap, b.max_overlap);
+  EXPECT_EQ(a.mean_interface_force, b.mean_interface_force);
+  EXPECT_EQ(a.segment_force, b.segment_force);
+  EXPECT_EQ(a.dissipated, b.dissipated);
+  EXPECT_EQ(a.contact_failures, b.contact_failures);
+  EXPECT_EQ(a.contact_evaluations, b.contact_evaluations);
+  EXPECT_EQ(a.drag_guard_hits, b.drag_guard_hits);
+}
+
+void expect_same_measures(const Measures& a, const Measures& b) {
+  EXPECT_EQ(a.alignment, b.alignment);
+  EXPECT_EQ(a.kinetic_energy, b.kinetic_energy);
+  EXPECT_EQ(a.elastic_energy, b.elastic_energy);
+  EXPECT_EQ(a.contacts, b.contacts);
+  EXPECT_EQ(a.wall_contacts, b.wall_contacts);
+  EXPECT_EQ(a.max_overlap, b.max_overlap);
+  EXPECT_EQ(a.mean_overlap, b.mean_overlap);
+  EXPECT_EQ(a.interface_force, b.interface_force);
+  EXPECT_EQ(a.cavity_area, b.cavity_area);
+  // Bit for bit: an empty grid cell's alignment is NaN.
+  ASSERT_EQ(a.grid.alignment.size(), b.grid.alignment.size());
+  EXPECT_EQ(std::memcmp(a.grid.alignment.data(), b.grid.alignment.data(),
+                        a.grid.alignment.size() * sizeof(double)),
+            0);
+}
+
+TEST(StateFile, AFreshEngineRestoredFromTheFileContinuesBitIdentically) {
+  const std::unique_ptr<Engine> run = first_increment();
+  Engine& original = *run;
+  const fs::path path = scratch("continue.state");
+  original.save_file(path.string());
+  EXPECT_FALSE(fs::exists(path.string() + ".tmp"));  // written aside, then renamed
+
+  Engine restored(run_params());
+  restored.restore_file(path.string());
+  expect_same_particles(original.particles(), restored.particles());
+  expect_same_measures(original.measure(), restored.measure());
+  EXPECT_EQ(restored.time(), original.time());
+  EXPECT_EQ(restored.time_step(), original.time_step());
+  EXPECT_EQ(restored.critical_time_step(), original.critical_time_step());
+  EXPECT_EQ(restored.minor_semi_axis(), original.minor_semi_axis());
+  EXPECT_EQ(restored.neighbour_builds(), original.neighbour_builds());
+
+  const std::vector<double> x1 = original.particles().x;
+  for (const double h : {2.7e-3, 2.55e-3}) {
+    const IncrementStats a = original.advance(squeezed(h), 5e-3);
+    const IncrementStats b = restored.advance(squeezed(h), 5e-3);
+    expect_same_stats(a, b);
+    expect_same_particles(original.particles(), restored.particles());
+    expect_same_measures(original.measure(), restored.measure());
+    EXPECT_EQ(restored.time(), original.time());
+    EXPECT_EQ(restored.neighbour_builds(), original.neighbour_builds());
+    EXPECT_EQ(restored.wall().nodes(), original.wall().nodes());
+    EXPECT_GT(a.steps, 100u);
+    EXPECT_GT(a.mean_interface_force, 0.0);  // the grains press on the walls
+  }
+  // The comparison had something to compare: the grains moved, and the walls hold contact
+  // history that the restore had to carry.
+  EXPECT_NE(original.particles().x, x1);
+  EXPECT_GT(original.measure().contacts, 0u);
+}
+
+// Restoring into an engine that has state already (implicit coupling's redo from a file)
+// replaces all of it.
+TEST(StateFile, RestoringOverAnAdvancedEngineGoesBackToTheFile) {
+  Engine e(run_params());
+  const fs::path& path = first_increment_file();
+  e.restore_file(path.string());
+  const double t1 = e.time();
+  const IncrementStats a = e.advance(squeezed(2.7e-3), 5e-3);
+  const Particles after = e.particles();
+  e.restore_file(path.string());
+  EXPECT_EQ(e.time(), t1);
+  const IncrementStats b = e.advance(squeezed(2.7e-3), 5e-3);
+  expect_same_stats(a, b);
+  expect_same_particles(after, e.particles());
+}
+
+void expect_refused(Engine& e, const fs::path& path, const std::string& reason) {
+  const Particles before = e.particles();
+  try {
+    e.restore_file(path.string());
+    ADD_FAILURE() << path << " was accepted";
+  } catch (const std::invalid_argument& x) {
+    const std::string m = x.what();
+    EXPECT_NE(m.find(path.string()), std::string::npos) << m;
+    EXPECT_NE(m.find(reason), std::string::npos) << m;
+  }
+  expect_same_particles(before, e.particles());  // left as it was
+}
+
+TEST(StateFile, BadFilesAreRefusedWithTheReason) {
+  const fs::path& good = first_increment_file();
+  const std::string bytes = slurp(good);
+  Engine e(run_params());
+  e.restore_file(good.string());
+
+  const fs::path truncated = scratch("truncated.state");
+  spit(truncated, bytes.substr(0, bytes.size() / 2));
+  expect_refused(e, truncated, "truncated");
+
+  const fs::path magic = scratch("magic.state");
+  spit(magic, "X" + bytes.substr(1));
+  expect_refused(e, magic, "magic");
+
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  const fs::path corrupted = scratch("corrupted.state");
+  spit(corrupted, flipped);
+  expect_refused(e, corrupted, "checksum");
+
+  std::string later = bytes;
+  later[8] = 99;  // the format version's low byte
+  const fs::path version = scratch("version.state");
+  spit(version, later);
+  expect_refused(e, version, "format version 99");
+
+  expect_refused(e, scratch("never-written.state"), "cannot open");
+
+  // Another run: one more grain, or another stiffness.
+  Engine more(run_params(41));
+  expect_refused(more, good, "grains.count = 40, but this engine has grains.count = 41");
+  EngineParams stiffer = run_params();
+  stiffer.laws.normal_stiffness *= 2;
+  Engine other(stiffer);
+  expect_refused(other, good, "contact.normal_stiffness");
+}
+
+// A file whose framing is sound (size, checksum) but whose engine section ends early: the
+// reader names the field it could not read.
+TEST(StateFile, AShortSectionNamesTheMissingField) {
+  StateWriter w;
+  w.begin_section("engine");
+  w.put_u64(1);
+  w.end_section();
+  const fs::path path = scratch("short.state");
+  w.write_file(path.string());
+  Engine e(run_params());
+  expect_refused(e, path, "the parameter count claims 1 elements");
+
+  StateWriter one;
+  one.begin_section("engine");
+  one.put_u64(1);
+  one.put_string("");
+  one.put_string("");
+  one.end_section();
+  one.write_file(path.string());
+  expect_refused(e, path, "it lists 1 parameters");
+
+  StateWriter none;
+  none.begin_section("something else");
+  none.end_section();
+  none.write_file(path.string());
+  expect_refused(e, path, "has no section 'engine'");
+}
+
+TEST(StateFile, ReaderChecksLengthsAgainstTheSection) {
+  StateWriter w;
+  w.begin_section("s");
+  w.put_doubles({1.0, 2.0, 3.0});
+  w.put_string("abc");
+  w.put_bool(true);
+  w.end_section();
+  const StateFile f = StateFile::parse(w.bytes(), "memory");
+  StateReader r = f.section("s");
+  EXPECT_THROW(r.get_doubles("three", 2), std::invalid_argument);  // not the size wanted
+  StateReader ok = f.section("s");
+  EXPECT_EQ(ok.get_doubles("three", 3), (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(ok.get_string("abc"), "abc");
+  EXPECT_TRUE(ok.get_bool("flag"));
+  ok.expect_end();
+  EXPECT_THROW(ok.get_f64("past the end"), std::invalid_argument);
+  // A length that claims more than the section holds.
+  StateWriter liar;
+  liar.begin_section("s");
+  liar.put_u64(1000);
+  liar.end_section();
+  StateReader l = StateFile::parse(liar.bytes(), "memory").section("s");
+  EXPECT_THROW(l.get_doubles("many"), std::invalid_argument);
+}
+
+TEST(StateFile, LiquidCellsAreNotCoveredYet) {
+  EngineParams p = run_params(12);
+  p.shape = GrainShape::kDisc;
+  p.aspect_ratio = 1.0;
+  p.liquid = LiquidKind::kCells;
+  Engine e(p);
+  e.pack(box(2e-3, 2e-3));
+  try {
+    e.save_file(scratch("cells.state").string());
+    FAIL() << "the liquid cells were silently left out of the file";
+  } catch (const std::invalid_argument& x) {
+    EXPECT_NE(std::string(x.what()).find("liquid cells"), std::string::npos) << x.what();
+  }
+  expect_refused(e, first_increment_file(), "liquid cells");
+}
+
+}  // namespace
+}  // namespace mushy::dem
