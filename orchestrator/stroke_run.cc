@@ -345,6 +345,12 @@ void StrokeRun::save_services(const std::string& tag) {
   }
 }
 
+void StrokeRun::restore_fem(const std::string& tag) {
+  v1::Envelope req;
+  req.mutable_restore_state()->set_tag(tag);
+  fem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+}
+
 void StrokeRun::restore_services(const std::string& tag) {
   for (ServiceHandle* s : {fem_.get(), dem_.get()}) {
     v1::Envelope req;
@@ -428,9 +434,20 @@ results::CouplingRecord StrokeRun::implicit_increment(std::uint32_t k, v1::Inter
     const v1::InterfaceState held = fem_advance(k).interface_state();
     fem_time += since(t);
     if (held.has_magnet_pressure()) x.assign(x.size(), held.magnet_pressure());
-    v1::Envelope req;
-    req.mutable_restore_state()->set_tag("start");
-    fem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+    restore_fem("start");
+  }
+  // The FEM's compliance dV/dp by one probe below the first pressure (toward closing the cavity:
+  // a rigid-plastic capsule runs away above its holding pressure, never below).
+  double probe_dp = 0.0, probe_volume = 0.0;
+  if (cs.compliance_first_step) {
+    stage_ = "fem_advance (probing the capsule's compliance)";
+    probe_dp = -1e-3 * std::max(std::abs(x[0]), cs.pressure_scale);
+    std::vector<double> probe = x;
+    for (double& v : probe) v += probe_dp;
+    const auto t = Clock::now();
+    probe_volume = fem_advance(k, &probe).interface_state().magnet_volume();
+    fem_time += since(t);
+    restore_fem("start");
   }
   std::optional<v1::InterfaceState> previous;
   for (std::uint32_t i = 1;; ++i) {
@@ -454,6 +471,12 @@ results::CouplingRecord StrokeRun::implicit_increment(std::uint32_t k, v1::Inter
     r.converged = res <= cs.pressure_tolerance && previous && move <= cs.displacement_tolerance;
     r.pressure = x;
     if (r.converged || i >= cs.max_iterations) break;
+    if (i == 1 && cs.compliance_first_step && report.has_liquid_volume()) {
+      // y = p_c + K (1 − V_ℓ/V_ℓ0): dy/dV = −K/V_ℓ, so H' = −s with s = K/V_ℓ × dV/dp.
+      const double dvdp = (iface.magnet_volume() - probe_volume) / -probe_dp;
+      const double s = cs.liquid_bulk_modulus / report.liquid_volume() * dvdp;
+      if (std::isfinite(s) && s > 0.0) update_->set_first_step(1.0 / (1.0 + s));
+    }
     previous = iface;
     x = update_->next(x, y);
     for (double v : x)

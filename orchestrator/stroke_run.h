@@ -66,6 +66,7 @@ class StrokeRun {
                                              v1::DemReport& report, double& fem_time);
   void save_services(const std::string& tag);
   void restore_services(const std::string& tag);
+  void restore_fem(const std::string& tag);
   void checkpoint(std::uint32_t k, const results::CouplingRecord* record);
   // mushy resume: the FEM re-advanced through the recorded increments, checked against them.
   void fast_forward_fem();

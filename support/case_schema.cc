@@ -510,6 +510,11 @@ std::vector<KeySpec> build_schema() {
                           "the pressure with which the FEM itself holds the magnet's volume over "
                           "the increment (one extra FEM solve; the stiff-liquid limit, so the "
                           "iterates start next to the answer); previous: the last increment's."));
+  k.push_back(enumeration("coupling", "first_step", {"compliance", "relaxation"}, "compliance",
+                          "two-way-implicit: the first update of an increment. compliance: the "
+                          "Newton step 1/(1 + s) for the map's slope s = K/V_liquid x dV/dp, with "
+                          "dV/dp probed by one extra FEM solve (a stiff liquid makes s huge and "
+                          "any fixed relaxation overshoot); relaxation: coupling.relaxation."));
   k.push_back(number("coupling", "relaxation", "0.5", "(0, 1]",
                      "two-way-implicit: the constant relaxation factor, and the first step of "
                      "aitken and iqn-ils in each increment."));

@@ -9,7 +9,7 @@ std::vector<double> AitkenRelaxation::next(const std::vector<double>& x,
   std::vector<double> r(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) r[i] = y[i] - x[i];
   if (previous_.empty()) {
-    omega_ = omega0_;
+    omega_ = first_;
   } else {
     double num = 0.0, den = 0.0;
     for (std::size_t i = 0; i < r.size(); ++i) {

@@ -10,13 +10,17 @@ namespace mushy::orchestrator {
 class AitkenRelaxation final : public PressureUpdate {
  public:
   explicit AitkenRelaxation(double initial_omega) : omega0_(initial_omega) {}
-  void begin_increment() override { previous_.clear(); }
+  void begin_increment() override {
+    previous_.clear();
+    first_ = omega0_;
+  }
+  void set_first_step(double omega) override { first_ = omega; }
   std::vector<double> next(const std::vector<double>& x, const std::vector<double>& y) override;
   std::string name() const override { return "aitken"; }
   double omega() const { return omega_; }
 
  private:
-  double omega0_, omega_ = 0.0;
+  double omega0_, omega_ = 0.0, first_ = omega0_;
   std::vector<double> previous_;  // r of the previous iterate (empty: first of the increment)
 };
 

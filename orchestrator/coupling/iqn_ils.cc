@@ -19,6 +19,7 @@ void IqnIls::begin_increment() {
     while (static_cast<int>(kept_.size()) > reuse_) kept_.pop_back();
   }
   current_.clear();
+  first_ = omega0_;
   last_r_.clear();
   last_y_.clear();
 }
@@ -70,7 +71,7 @@ std::vector<double> IqnIls::next(const std::vector<double>& x, const std::vector
   columns_ = static_cast<int>(used.size());
   if (used.empty()) {
     std::vector<double> out(n);
-    for (std::size_t i = 0; i < n; ++i) out[i] = x[i] + omega0_ * r[i];
+    for (std::size_t i = 0; i < n; ++i) out[i] = x[i] + first_ * r[i];
     return out;
   }
   // R c = −Qᵀ r by back substitution.

@@ -18,6 +18,7 @@ class IqnIls final : public PressureUpdate {
   IqnIls(double initial_omega, int reuse, double filter = 1e-10)
       : omega0_(initial_omega), reuse_(reuse), filter_(filter) {}
   void begin_increment() override;
+  void set_first_step(double omega) override { first_ = omega; }
   std::vector<double> next(const std::vector<double>& x, const std::vector<double>& y) override;
   std::string name() const override { return "iqn-ils"; }
   // Columns used by the last update (after filtering).
@@ -27,7 +28,7 @@ class IqnIls final : public PressureUpdate {
   struct Column {
     std::vector<double> v, w;
   };
-  double omega0_;
+  double omega0_, first_ = omega0_;
   int reuse_;
   double filter_;
   int columns_ = 0;

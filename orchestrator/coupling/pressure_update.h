@@ -20,6 +20,10 @@ class PressureUpdate {
  public:
   virtual ~PressureUpdate() = default;
   virtual void begin_increment() = 0;
+  // The relaxation of this increment's first update, when the caller knows the map's slope
+  // (the FEM's compliance probed): 1/(1 + s) is the Newton step for a slope −s. Updates without
+  // a first step of their own (constant relaxation) ignore it.
+  virtual void set_first_step(double /*omega*/) {}
   virtual std::vector<double> next(const std::vector<double>& x, const std::vector<double>& y) = 0;
   virtual std::string name() const = 0;
 };

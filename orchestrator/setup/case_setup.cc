@@ -219,6 +219,9 @@ RunSettings make_run_settings(const Case& c) {
   cp.per_segment = c.string("coupling.pressure") == "segments";
   cp.acceleration = c.string("coupling.acceleration");
   cp.volume_held_predictor = c.string("coupling.predictor") == "volume-held";
+  cp.compliance_first_step = c.string("coupling.first_step") == "compliance";
+  if (c.has("liquid.cavity_bulk_modulus"))
+    cp.liquid_bulk_modulus = c.quantity("liquid.cavity_bulk_modulus");
   cp.relaxation = c.number("coupling.relaxation");
   cp.max_iterations = u32(c, "coupling.max_iterations");
   cp.pressure_tolerance = c.number("coupling.pressure_tolerance");

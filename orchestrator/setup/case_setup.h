@@ -25,6 +25,8 @@ struct CouplingSettings {
   bool per_segment = false;  // coupling.pressure = segments
   std::string acceleration = "aitken";
   bool volume_held_predictor = true;  // coupling.predictor
+  bool compliance_first_step = true;  // coupling.first_step
+  double liquid_bulk_modulus = 0.0;   // Pa, liquid.cavity_bulk_modulus
   double relaxation = 0.5;
   std::uint32_t max_iterations = 30;
   double pressure_tolerance = 1e-4;      // relative

@@ -51,6 +51,12 @@ v1::FemSetup default_setup() {
   return s;
 }
 
+// DealiiBackend caps deal.II at one thread for the whole process; the other suites in this
+// binary (run in one process outside ctest) keep deal.II's default.
+struct DefaultThreadsAfterwards {
+  ~DefaultThreadsAfterwards() { capsule::set_thread_limit(0); }
+};
+
 double polygon_area(const v1::InterfaceState& s) {
   double a2 = 0.0;
   const int n = s.coords_size() / 2;
@@ -69,6 +75,7 @@ TEST(DealiiBackend, WallThicknessFollowsTheCapsuleVolumeRate) {
 }
 
 TEST(DealiiBackend, ReportsACounterClockwiseInterfaceOfConstantVolumeAndCount) {
+  const DefaultThreadsAfterwards restore;
   DealiiBackend b;
   const auto s0 = b.setup(default_setup());
   EXPECT_NEAR(polygon_area(s0) * 1e-3, s0.magnet_volume(), 1e-15);
@@ -97,6 +104,7 @@ TEST(DealiiBackend, ReportsACounterClockwiseInterfaceOfConstantVolumeAndCount) {
 }
 
 TEST(DealiiBackend, AxisymmetricReportsTheVolumeOfRevolution) {
+  const DefaultThreadsAfterwards restore;
   auto setup = default_setup();
   setup.mutable_geometry()->set_dimension(v1::DIMENSION_AXISYMMETRIC);
   DealiiBackend b;
@@ -105,6 +113,7 @@ TEST(DealiiBackend, AxisymmetricReportsTheVolumeOfRevolution) {
 }
 
 TEST(DealiiBackend, BadSetupsAreRejectedWithTheKey) {
+  const DefaultThreadsAfterwards restore;
   const auto rejects = [](auto edit, const std::string& key) {
     auto s = default_setup();
     edit(s);
@@ -133,6 +142,73 @@ TEST(DealiiBackend, BadSetupsAreRejectedWithTheKey) {
           "fem.friction_law");
   rejects([](v1::FemSetup& s) { s.mutable_geometry()->set_dimension(v1::DIMENSION_UNSPECIFIED); },
           "geometry.dimension");
+}
+
+// The backend runs deal.II on one thread by default (bit-identical re-runs on any machine).
+TEST(DealiiBackend, RunsOnOneThreadByDefault) {
+  const DefaultThreadsAfterwards restore;
+  { DealiiBackend b; }
+  EXPECT_EQ(capsule::thread_count(), 1u);
+}
+
+// FemAdvance.segment_pressure: equal values reproduce prescribed_pressure, InterfaceState reports
+// their weighted mean; a wrong count and both fields at once are refused without advancing.
+TEST(DealiiBackend, SegmentPressuresDriveTheCavityAndAreChecked) {
+  const DefaultThreadsAfterwards restore;
+  wire::Progress progress;
+  DealiiBackend held, uniform, segments;
+  held.setup(default_setup());
+  uniform.setup(default_setup());
+  const auto s0 = segments.setup(default_setup());
+  const int n = s0.segments_size() / 2;
+  ASSERT_EQ(n, s0.coords_size() / 2);
+  v1::FemAdvance a;
+  a.set_increment(1);
+  const double pressure = held.advance(a, progress).magnet_pressure();
+  a.set_prescribed_pressure(pressure);
+  const auto su = uniform.advance(a, progress);
+  v1::FemAdvance b;
+  b.set_increment(1);
+  for (int i = 0; i < n; ++i) b.add_segment_pressure(pressure);
+  const auto ss = segments.advance(b, progress);
+  EXPECT_NEAR(ss.die_load() / su.die_load(), 1.0, 1e-10);
+  EXPECT_EQ(ss.magnet_pressure(), pressure);
+  for (int i = 0; i < ss.coords_size(); ++i) EXPECT_NEAR(ss.coords(i), su.coords(i), 1e-13);
+
+  // A graded pressure reports its length-weighted mean (plane strain: the thickness cancels).
+  v1::FemAdvance c;
+  c.set_increment(2);
+  double sum = 0.0, length = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const double p = pressure * (1.0 + 0.5 * std::abs(ss.coords(2 * i)) / 5e-3);
+    const double len = std::hypot(ss.coords(2 * j) - ss.coords(2 * i),
+                                  ss.coords(2 * j + 1) - ss.coords(2 * i + 1));
+    c.add_segment_pressure(p);
+    sum += p * len;
+    length += len;
+  }
+  const auto s2 = segments.advance(c, progress);
+  EXPECT_NEAR(s2.magnet_pressure() / (sum / length), 1.0, 1e-12);
+
+  const auto refuses = [&](const v1::FemAdvance& bad, std::vector<std::string> words) {
+    try {
+      segments.advance(bad, progress);
+      ADD_FAILURE() << "accepted a bad FemAdvance";
+    } catch (const std::invalid_argument& e) {
+      for (const auto& w : words)
+        EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+    }
+  };
+  v1::FemAdvance both = c;
+  both.set_increment(3);
+  both.set_prescribed_pressure(pressure);
+  refuses(both, {"prescribed_pressure", "segment_pressure"});
+  v1::FemAdvance short_by_one = c;
+  short_by_one.set_increment(3);
+  short_by_one.mutable_segment_pressure()->RemoveLast();
+  refuses(short_by_one, {std::to_string(n - 1) + " values", std::to_string(n) + " segments"});
+  EXPECT_NEAR(segments.solver().reduction(), 0.04, 1e-12);  // neither advanced
 }
 
 }  // namespace

@@ -14,9 +14,15 @@
 //   G(v) = (V_m(x + v dt) - V_m0) / dt
 // the cavity's volume rate measured at the end of the step, so that holding G = 0 keeps the
 // magnet's volume exactly (no drift to correct afterwards). mu = lambda, the unknown multiplier,
-// or mu = -p for a prescribed cavity pressure p (two-way coupling).
+// or mu = -p for a prescribed cavity pressure p (two-way coupling). With a pressure p_e per
+// cavity wall edge e, the work of the tractions -p_e n is sum_e -p_e S_e(v) / dt, S_e the volume
+// edge e sweeps into the cavity over the step; sum_e S_e = V_m(x + v dt) - V_m(x), so this is
+// -p G + sum_e -(p_e - p) S_e / dt up to a constant: the mean p goes through G like a uniform
+// pressure, and only the deviations through the edges (equal p_e are then exactly the uniform
+// case, and the edges' large telescoping terms cancel to the deviations' round-off only).
 #include "fem_service/backends/dealii/capsule_solver.h"
 
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -132,6 +138,69 @@ std::array<double, 4> apply_d(const std::array<double, 4>& e, double g) {
   return d;
 }
 
+// What the cavity's wall carries: the volume constraint (no pressure), a prescribed uniform
+// pressure, or that plus a deviation per reported interface segment of the modelled half (the
+// chain's edges take their segment's value, so it survives remeshing's subdivision of the chain).
+struct CavityLoad {
+  std::optional<double> pressure;         // Pa, compression positive
+  std::vector<double> segment_deviation;  // Pa per reported segment of the half, from `pressure`
+  bool per_segment() const { return !segment_deviation.empty(); }
+};
+
+// One edge p -> q of a closed chain's volume (cavity_volume's term): c = int P(x) dy along the
+// edge, its gradient and Hessian in (px, py, qx, qy).
+struct EdgeTerm {
+  double value = 0.0;
+  std::array<double, 4> gradient{};
+  std::array<std::array<double, 4>, 4> hessian{};
+};
+
+EdgeTerm edge_term(const Point& p, const Point& q, bool axisymmetric, double thickness) {
+  EdgeTerm e;
+  const double xi = p[0], yi = p[1], xj = q[0], yj = q[1], dy = yj - yi;
+  auto& h = e.hessian;
+  if (axisymmetric) {
+    const double k = std::numbers::pi / 3.0, s = xi * xi + xi * xj + xj * xj;
+    e.value = k * dy * s;
+    e.gradient = {k * dy * (2 * xi + xj), -k * s, k * dy * (xi + 2 * xj), k * s};
+    h[0][0] = h[2][2] = 2 * k * dy;
+    h[0][2] = h[2][0] = k * dy;
+    h[0][1] = h[1][0] = -k * (2 * xi + xj);
+    h[0][3] = h[3][0] = k * (2 * xi + xj);
+    h[2][1] = h[1][2] = -k * (xi + 2 * xj);
+    h[2][3] = h[3][2] = k * (xi + 2 * xj);
+  } else {
+    const double t = thickness;
+    e.value = 0.5 * t * dy * (xi + xj);
+    e.gradient = {0.5 * t * dy, -0.5 * t * (xi + xj), 0.5 * t * dy, 0.5 * t * (xi + xj)};
+    h[0][1] = h[1][0] = h[2][1] = h[1][2] = -0.5 * t;
+    h[0][3] = h[3][0] = h[2][3] = h[3][2] = 0.5 * t;
+  }
+  return e;
+}
+
+// The volume that edge a -> b of the counter-clockwise cavity wall sweeps into the cavity when
+// its ends move to a1, b1 (straight paths): minus Green's integral around the quadrilateral
+// a b b1 a1, S = c(a1, b1) - c(a, b) + c(a, a1) - c(b, b1); exact for linear motion, since the
+// swept region is bounded by those four straight edges. Gradient and Hessian in
+// (a1x, a1y, b1x, b1y).
+EdgeTerm swept_volume(const Point& a, const Point& b, const Point& a1, const Point& b1,
+                      bool axisymmetric, double thickness) {
+  EdgeTerm s = edge_term(a1, b1, axisymmetric, thickness);
+  const EdgeTerm ta = edge_term(a, a1, axisymmetric, thickness);
+  const EdgeTerm tb = edge_term(b, b1, axisymmetric, thickness);
+  s.value += ta.value - tb.value - edge_term(a, b, axisymmetric, thickness).value;
+  for (unsigned u = 0; u < 2; ++u) {
+    s.gradient[u] += ta.gradient[2 + u];
+    s.gradient[2 + u] -= tb.gradient[2 + u];
+    for (unsigned w = 0; w < 2; ++w) {
+      s.hessian[u][w] += ta.hessian[2 + u][2 + w];
+      s.hessian[2 + u][2 + w] -= tb.hessian[2 + u][2 + w];
+    }
+  }
+  return s;
+}
+
 }  // namespace internal
 
 CapsuleSolver::Snapshot::~Snapshot() = default;
@@ -154,7 +223,7 @@ class CapsuleSolver::Impl {
  public:
   explicit Impl(const Parameters& p);
 
-  IncrementReport advance_to(double target, std::optional<double> pressure);
+  IncrementReport advance_to(double target, const internal::CavityLoad& load);
 
   // ---- state
   Parameters prm;
@@ -189,6 +258,7 @@ class CapsuleSolver::Impl {
   dealii::SparseMatrix<double> matrix;
   dealii::AffineConstraints<double> constraints, zero_constraints;
   dealii::Vector<double> residual, residual_full, grad_g, grad_g_full;
+  dealii::Vector<double> cavity_force_full;  // the segment pressures' part of residual_full
   double g_value = 0.0;
   double plastic_power = 0.0, friction_power = 0.0;
   double assembly_seconds = 0.0, solve_seconds = 0.0;
@@ -234,10 +304,13 @@ class CapsuleSolver::Impl {
   void initial_guess();
   void compute_contact_areas();
   enum class Mode { kNewton, kSecant, kResidual };
-  void assemble(double dt, std::optional<double> pressure, Mode mode);
-  bool solve_newton(double dt, std::optional<double> pressure, bool first_guess, std::string& why);
+  void assemble(double dt, const internal::CavityLoad& load, Mode mode);
+  void assemble_segment_deviations(double dt, const std::vector<double>& deviation,
+                                   bool want_matrix);
+  bool solve_newton(double dt, const internal::CavityLoad& load, bool first_guess,
+                    std::string& why);
   unsigned release_tensile_nodes();
-  bool try_step(double dr, std::optional<double> pressure, bool first_guess, std::string& why,
+  bool try_step(double dr, const internal::CavityLoad& load, bool first_guess, std::string& why,
                 IncrementReport& report);
   void move_mesh(double dt);
   unsigned detect_new_contacts();
@@ -254,6 +327,12 @@ class CapsuleSolver::Impl {
   double min_corner_angle() const;
   double die_load() const;
   double cavity_wall_normal_stress() const;
+  // Reported interface nodes in the chain, and the interface's segments (whole width).
+  std::size_t reported_nodes() const;
+  std::size_t interface_segments() const;
+  // The whole width's segment pressures -> the modelled half's (mean of mirror images), checked.
+  std::vector<double> half_segment_pressures(const std::vector<double>& segment_pressure) const;
+  double mean_segment_pressure(const std::vector<double>& half) const;
 
   SnapshotData save() const;
   void restore(const SnapshotData& s);
@@ -405,6 +484,7 @@ void CapsuleSolver::Impl::rebuild(const internal::MeshTopology& mesh) {
   residual_full.reinit(dof.n_dofs());
   grad_g.reinit(dof.n_dofs());
   grad_g_full.reinit(dof.n_dofs());
+  cavity_force_full.reinit(dof.n_dofs());
   find_boundary();
 }
 
@@ -518,7 +598,7 @@ std::vector<Point> CapsuleSolver::Impl::chain_points(double dt) const {
 // Residual R = dPhi/dv (condensed with zero_constraints, and in full for the reactions), the
 // volume constraint's value and gradient, and in the Newton / secant modes the matrix: the
 // consistent tangent, or the secant (sigma/eps_dot) D of the direct iteration.
-void CapsuleSolver::Impl::assemble(double dt, std::optional<double> pressure, Mode mode) {
+void CapsuleSolver::Impl::assemble(double dt, const internal::CavityLoad& load, Mode mode) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool want_matrix = mode != Mode::kResidual;
   if (want_matrix) matrix = 0.0;
@@ -526,6 +606,7 @@ void CapsuleSolver::Impl::assemble(double dt, std::optional<double> pressure, Mo
   residual_full = 0.0;
   grad_g = 0.0;
   grad_g_full = 0.0;
+  cavity_force_full = 0.0;
   plastic_power = 0.0;
   friction_power = 0.0;
   const auto& mat = prm.material;
@@ -681,7 +762,8 @@ void CapsuleSolver::Impl::assemble(double dt, std::optional<double> pressure, Mo
   if (has_cavity()) {
     const auto cv = internal::cavity_volume(chain_points(dt), axisymmetric, weight_thickness);
     g_value = (cv.volume - cavity_volume0) / dt;
-    const double mu = pressure ? -*pressure : lam;
+    if (load.per_segment()) assemble_segment_deviations(dt, load.segment_deviation, want_matrix);
+    const double mu = load.pressure ? -*load.pressure : lam;
     const std::size_t n = chain.size();
     for (std::size_t s = 0; s < n; ++s) {
       const unsigned ni = chain[s], nj = chain[(s + 1) % n];
@@ -707,21 +789,51 @@ void CapsuleSolver::Impl::assemble(double dt, std::optional<double> pressure, Mo
   assembly_seconds += internal::seconds_since(t0);
 }
 
+// The cavity wall's edges with their segment's pressure deviation d: -d S_e / dt in the
+// functional, so -d grad S_e in R and -d dt Hess S_e in K (S_e depends on v through the end
+// positions x + v dt).
+void CapsuleSolver::Impl::assemble_segment_deviations(double dt,
+                                                      const std::vector<double>& deviation,
+                                                      bool want_matrix) {
+  const auto start = chain_points(0.0), end = chain_points(dt);
+  dealii::FullMatrix<double> ke(4, 4);
+  dealii::Vector<double> re(4);
+  std::size_t segment = 0;
+  for (std::size_t e = 0; e + 1 < chain.size(); ++e) {
+    if (e > 0 && reported[chain[e]]) ++segment;
+    const double mu = -deviation[segment];
+    const auto sw = internal::swept_volume(start[e], start[e + 1], end[e], end[e + 1], axisymmetric,
+                                           weight_thickness);
+    const unsigned ni = chain[e], nj = chain[e + 1];
+    const std::vector<global_dof_index> d{vdofs[ni][0], vdofs[ni][1], vdofs[nj][0], vdofs[nj][1]};
+    for (unsigned a = 0; a < 4; ++a) {
+      re(a) = mu * sw.gradient[a];
+      residual_full(d[a]) += re(a);
+      cavity_force_full(d[a]) += re(a);
+      for (unsigned b = 0; b < 4; ++b) ke(a, b) = mu * dt * sw.hessian[a][b];
+    }
+    if (want_matrix)
+      zero_constraints.distribute_local_to_global(ke, re, d, matrix, residual);
+    else
+      zero_constraints.distribute_local_to_global(re, d, residual);
+  }
+}
+
 // ------------------------------------------------------------------------------ Newton
 
 // Newton-Raphson on the bordered system [K c; c^T 0] [dv; dlambda] = -[R; G], solved by two
 // back-substitutions with one factorisation of K. Converged when both the velocity correction
 // and the force residual are small (and the cavity's volume is held).
-bool CapsuleSolver::Impl::solve_newton(double dt, std::optional<double> pressure, bool first_guess,
-                                       std::string& why) {
+bool CapsuleSolver::Impl::solve_newton(double dt, const internal::CavityLoad& load,
+                                       bool first_guess, std::string& why) {
   const auto& np = prm.newton;
-  const bool constrained = has_cavity() && !pressure;
+  const bool constrained = has_cavity() && !load.pressure;
   dealii::SparseDirectUMFPACK solver;
   dealii::Vector<double> a(dof.n_dofs()), bvec(dof.n_dofs()), dv(dof.n_dofs()), v0;
   double dv_rel = 1.0;
   for (unsigned it = 0; it < np.max_iterations; ++it) {
     const bool secant = first_guess && it < np.direct_iterations;
-    assemble(dt, pressure, secant ? Mode::kSecant : Mode::kNewton);
+    assemble(dt, load, secant ? Mode::kSecant : Mode::kNewton);
     const double rnorm = residual.l2_norm(), fnorm = residual_full.l2_norm();
     if (!std::isfinite(rnorm) || !std::isfinite(fnorm)) {
       why = "the residual is not finite";
@@ -774,7 +886,7 @@ bool CapsuleSolver::Impl::solve_newton(double dt, std::optional<double> pressure
       v.add(alpha, dv);
       lam = lam0 + alpha * dlam;
       if (ls == 5 || secant) break;
-      assemble(dt, pressure, Mode::kResidual);
+      assemble(dt, load, Mode::kResidual);
       const double r_try = residual.l2_norm();
       if (std::isfinite(r_try) && r_try < (1.0 - 1e-4 * alpha) * rnorm) break;
       if (rnorm <= np.force_tolerance * fnorm) break;  // already at the noise floor
@@ -804,14 +916,14 @@ unsigned CapsuleSolver::Impl::release_tensile_nodes() {
 
 // ------------------------------------------------------------------------------ a step
 
-bool CapsuleSolver::Impl::try_step(double dr, std::optional<double> pressure, bool first_guess,
+bool CapsuleSolver::Impl::try_step(double dr, const internal::CavityLoad& load, bool first_guess,
                                    std::string& why, IncrementReport& report) {
   const double dt = dr * prm.geometry.height / prm.dies.speed;
   compute_contact_areas();
   for (int round = 0;; ++round) {
     setup_constraints();
     constraints.distribute(v);
-    if (!solve_newton(dt, pressure, first_guess || round > 0 || fresh_mesh, why)) return false;
+    if (!solve_newton(dt, load, first_guess || round > 0 || fresh_mesh, why)) return false;
     const unsigned released = release_tensile_nodes();
     if (released == 0) break;
     report.contact_changes += released;
@@ -822,12 +934,13 @@ bool CapsuleSolver::Impl::try_step(double dr, std::optional<double> pressure, bo
     compute_contact_areas();
   }
   // The converged step's balance of power: die = plastic + friction + magnet.
-  const double mu = pressure ? -*pressure : lam;
+  const double mu = load.pressure ? -*load.pressure : lam;
   report.die_load = die_load();
   report.die_power = report.die_load * prm.dies.speed;
   report.plastic_power = sym * plastic_power;
   report.friction_power = sym * friction_power;
   report.magnet_power = has_cavity() ? sym * mu * (grad_g_full * v) : 0.0;
+  if (has_cavity() && load.per_segment()) report.magnet_power += sym * (cavity_force_full * v);
   report.magnet_pressure = has_cavity() ? -mu : 0.0;
   move_mesh(dt);
   red += dr;
@@ -870,7 +983,7 @@ unsigned CapsuleSolver::Impl::detect_new_contacts() {
   return added;
 }
 
-IncrementReport CapsuleSolver::Impl::advance_to(double target, std::optional<double> pressure) {
+IncrementReport CapsuleSolver::Impl::advance_to(double target, const internal::CavityLoad& load) {
   IncrementReport report;
   assembly_seconds = solve_seconds = 0.0;
   newton_iterations = 0;
@@ -882,7 +995,7 @@ IncrementReport CapsuleSolver::Impl::advance_to(double target, std::optional<dou
     const double dr = std::min(prm.newton.max_reduction_step / std::pow(2.0, cut), target - red);
     const SnapshotData before = save();
     std::string why;
-    if (try_step(dr, pressure, steps == 0 || cut > 0, why, report)) {
+    if (try_step(dr, load, steps == 0 || cut > 0, why, report)) {
       ++report.steps;
       if (cut > 0) --cut;
       if (needs_remesh()) {
@@ -918,7 +1031,7 @@ IncrementReport CapsuleSolver::Impl::advance_to(double target, std::optional<dou
   report.newton_iterations = newton_iterations;
   report.assembly_seconds = assembly_seconds;
   report.solve_seconds = solve_seconds;
-  if (has_cavity() && pressure) report.magnet_pressure = *pressure;
+  if (has_cavity() && load.pressure) report.magnet_pressure = *load.pressure;
   return report;
 }
 
@@ -1205,6 +1318,55 @@ double CapsuleSolver::Impl::cavity_wall_normal_stress() const {
   return area > 0.0 ? sum / area : 0.0;
 }
 
+std::size_t CapsuleSolver::Impl::reported_nodes() const {
+  std::size_t m = 0;
+  for (const unsigned c : chain) m += reported[c] ? 1 : 0;
+  return m;
+}
+
+// interface_polygon(): the m reported nodes, then the m - 2 mirrored ones between the axis nodes.
+std::size_t CapsuleSolver::Impl::interface_segments() const {
+  const std::size_t m = reported_nodes();
+  return m < 2 ? 0 : 2 * m - 2;
+}
+
+// Segment k of the modelled half (reported node k to k + 1) has its mirror image in segment
+// n - 1 - k of the whole width's polygon; the symmetric model carries their mean (an
+// antisymmetric part would need the whole width modelled).
+std::vector<double> CapsuleSolver::Impl::half_segment_pressures(
+    const std::vector<double>& segment_pressure) const {
+  const std::size_t n = interface_segments();
+  if (segment_pressure.size() != n)
+    throw std::invalid_argument("segment_pressure has " + std::to_string(segment_pressure.size()) +
+                                " values but the interface has " + std::to_string(n) +
+                                " segments: give one pressure per InterfaceState segment");
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(segment_pressure[k]))
+      throw std::invalid_argument("segment_pressure[" + std::to_string(k) +
+                                  "] is not finite: pressures must be finite numbers (Pa)");
+  std::vector<double> half(n / 2);
+  for (std::size_t k = 0; k < half.size(); ++k)
+    half[k] = 0.5 * (segment_pressure[k] + segment_pressure[n - 1 - k]);
+  return half;
+}
+
+// Weighted by the reported segments' lengths (axisymmetric: the areas they sweep about the
+// axis), written as p_0 + mean(p - p_0) so that equal pressures give exactly that pressure.
+double CapsuleSolver::Impl::mean_segment_pressure(const std::vector<double>& half) const {
+  const auto all = chain_points(0.0);
+  std::vector<Point> p;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (reported[chain[k]]) p.push_back(all[k]);
+  double sum = 0.0, weight = 0.0;
+  for (std::size_t k = 0; k + 1 < p.size() && k < half.size(); ++k) {
+    const double len = p[k].distance(p[k + 1]);
+    const double w = axisymmetric ? std::numbers::pi * (p[k][0] + p[k + 1][0]) * len : len;
+    sum += (half[k] - half[0]) * w;
+    weight += w;
+  }
+  return weight > 0.0 ? half[0] + sum / weight : half[0];
+}
+
 // ------------------------------------------------------------------------------ save/restore
 
 SnapshotData CapsuleSolver::Impl::save() const {
@@ -1264,12 +1426,35 @@ void CapsuleSolver::Impl::restore(const SnapshotData& s) {
 
 // ------------------------------------------------------------------------------ public face
 
+void set_thread_limit(unsigned threads) {
+  dealii::MultithreadInfo::set_thread_limit(threads == 0 ? dealii::numbers::invalid_unsigned_int
+                                                         : threads);
+}
+unsigned thread_count() {
+  return dealii::MultithreadInfo::n_threads();
+}
+
 CapsuleSolver::CapsuleSolver(const Parameters& parameters)
     : impl_(std::make_unique<Impl>(parameters)) {}
 CapsuleSolver::~CapsuleSolver() = default;
 
 IncrementReport CapsuleSolver::advance_to(double reduction, std::optional<double> pressure) {
-  return impl_->advance_to(reduction, pressure);
+  internal::CavityLoad load;
+  load.pressure = pressure;
+  return impl_->advance_to(reduction, load);
+}
+IncrementReport CapsuleSolver::advance_with_segment_pressures(
+    double reduction, const std::vector<double>& segment_pressure) {
+  const std::vector<double> half = impl_->half_segment_pressures(segment_pressure);
+  if (half.empty()) return impl_->advance_to(reduction, internal::CavityLoad{});  // no cavity
+  // The mean over the interface the pressures were given on, i.e. at the start.
+  internal::CavityLoad load;
+  load.pressure = impl_->mean_segment_pressure(half);
+  for (const double p : half) load.segment_deviation.push_back(p - *load.pressure);
+  return impl_->advance_to(reduction, load);
+}
+std::size_t CapsuleSolver::interface_segments() const {
+  return impl_->interface_segments();
 }
 double CapsuleSolver::reduction() const {
   return impl_->red;

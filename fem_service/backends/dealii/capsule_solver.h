@@ -45,6 +45,12 @@ struct IncrementReport {
   double solve_seconds = 0.0;
 };
 
+// Caps deal.II's worker threads for the whole process (MultithreadInfo::set_thread_limit; 0:
+// deal.II's default, all cores or DEAL_II_NUM_THREADS). The solver's results depend on that
+// count in their last bits, so a fixed count is what makes a re-run bit-identical anywhere.
+void set_thread_limit(unsigned threads);
+unsigned thread_count();  // the worker threads deal.II uses now
+
 class CapsuleSolver {
  public:
   // Validates the parameters (std::invalid_argument) and builds the initial mesh.
@@ -58,6 +64,16 @@ class CapsuleSolver {
   // volume constraint. std::runtime_error when a step still fails after newton.max_cuts cuts;
   // the solver is then left at the start of the failing step.
   IncrementReport advance_to(double reduction, std::optional<double> prescribed_pressure = {});
+  // The same with a pressure per interface segment instead of the volume constraint (two-way
+  // coupling per segment): Pa, compression positive, in the order of interface_polygon()'s
+  // segments (node k to node k + 1, the last back to node 0). The wall under each segment
+  // carries the normal traction -p n (n out of the capsule); the segments of the mirrored half
+  // act through their mean with the modelled one (the model is symmetric). The report's
+  // magnet_pressure is the length- (axisymmetric: area-) weighted mean on the interface at the
+  // start of the call. std::invalid_argument when the count is not interface_segments() or a
+  // value is not finite.
+  IncrementReport advance_with_segment_pressures(double reduction,
+                                                 const std::vector<double>& segment_pressure);
 
   double reduction() const;
   double time() const;
@@ -67,6 +83,7 @@ class CapsuleSolver {
   // The magnet cavity as a closed counter-clockwise polygon over the whole width (the modelled
   // half mirrored); same node count for the whole run. Empty without a cavity.
   std::vector<Vec2> interface_polygon() const;
+  std::size_t interface_segments() const;  // = interface_polygon().size()
   double magnet_volume() const;
   double capsule_volume() const;
   double mesh_quality() const;

@@ -14,7 +14,10 @@ struct DealiiBackend::Saved : State {
   capsule::IncrementReport last;
 };
 
-DealiiBackend::DealiiBackend() : last_(std::make_unique<capsule::IncrementReport>()) {}
+DealiiBackend::DealiiBackend(bool single_thread)
+    : last_(std::make_unique<capsule::IncrementReport>()) {
+  if (single_thread) capsule::set_thread_limit(1);
+}
 DealiiBackend::~DealiiBackend() = default;
 
 double wall_thickness_for(double zeta, double w, double h, bool axisymmetric) {
@@ -183,9 +186,18 @@ v1::InterfaceState DealiiBackend::advance(const v1::FemAdvance& a, wire::Progres
                                 " is past the last one (" + std::to_string(n) + ")");
   progress.set("dealii: increment " + std::to_string(a.increment()), 0.0);
   const double target = setup_.stroke().final_reduction() * a.increment() / n;
-  std::optional<double> pressure;
-  if (a.has_prescribed_pressure()) pressure = a.prescribed_pressure();
-  *last_ = solver_->advance_to(target, pressure);
+  if (a.has_prescribed_pressure() && a.segment_pressure_size() > 0)
+    throw std::invalid_argument(
+        "fem_advance: prescribed_pressure and segment_pressure are both set; they exclude each "
+        "other (give one cavity pressure or one pressure per interface segment)");
+  if (a.segment_pressure_size() > 0) {
+    const std::vector<double> segment(a.segment_pressure().begin(), a.segment_pressure().end());
+    *last_ = solver_->advance_with_segment_pressures(target, segment);
+  } else {
+    std::optional<double> pressure;
+    if (a.has_prescribed_pressure()) pressure = a.prescribed_pressure();
+    *last_ = solver_->advance_to(target, pressure);
+  }
   increment_ = a.increment();
   progress.set("dealii: increment " + std::to_string(a.increment()), 1.0);
   return state(increment_, a.want_mesh());

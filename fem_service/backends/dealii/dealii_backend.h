@@ -10,6 +10,10 @@
 // prescribes here. The node count never changes (the mesh is not rebuilt). Axisymmetric runs
 // report the meridian section (r, z) mirrored about the axis; magnet_volume is then the volume
 // of revolution.
+//
+// Two-way coupling: FemAdvance.prescribed_pressure replaces the cavity's volume constraint by a
+// uniform pressure; FemAdvance.segment_pressure by one pressure per segment of the interface the
+// last reply reported (CapsuleSolver::advance_with_segment_pressures). They exclude each other.
 #include <memory>
 #include <optional>
 
@@ -25,12 +29,16 @@ struct IncrementReport;
 
 class DealiiBackend final : public FemBackend {
  public:
-  DealiiBackend();
+  // single_thread (default on) caps deal.II at one worker thread for the process: the
+  // increments then repeat bit for bit on any machine, which resuming a run by re-advancing the
+  // FEM relies on (with 2 threads instead of 1 the interface moves by ~1e-15 relative and the die
+  // load by ~5e-10; the solver's own loops are serial, so one thread costs nothing).
+  explicit DealiiBackend(bool single_thread = true);
   ~DealiiBackend() override;
   std::string name() const override { return "dealii"; }
   std::vector<std::string> capabilities() const override {
-    return {"plane-strain",        "axisymmetric", "save-restore",
-            "prescribed-pressure", "friction",     "inclined-dies"};
+    return {"plane-strain", "axisymmetric",     "save-restore", "prescribed-pressure",
+            "friction",     "segment-pressure", "inclined-dies"};
   }
   v1::InterfaceState setup(const v1::FemSetup& setup) override;
   v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) override;
