@@ -203,6 +203,21 @@ TEST(TwoWayCoupling, KilledDuringAnIterateResumesToTheUninterruptedResult) {
   EXPECT_NE(again.output.find("has completed"), std::string::npos) << again.output;
 }
 
+// Explicit runs resume from the DEM's last answer, kept in the checkpoint log.
+TEST(TwoWayCoupling, KilledExplicitRunResumesToTheUninterruptedResult) {
+  const auto whole = scratch("te_whole"), broken = scratch("te_broken");
+  ASSERT_EQ(run(small(whole, "two-way-explicit", 2000)).status, 0);
+  ASSERT_EQ(run(small(broken, "two-way-explicit", 2000), "MUSHY_FAULT=fem_advance:3:kill").status,
+            1);
+  const Outcome r = run("resume " + (broken / "small_capsule").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  H5File a((whole / "small_capsule/results.h5").string());
+  H5File b((broken / "small_capsule/results.h5").string());
+  for (const char* series : {"/metrics/alignment", "/metrics/magnet_pressure", "/interface/coords",
+                             "/coupling/pressure"})
+    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+}
+
 // One-way runs resume too (here pipelined, the FEM a step ahead when the DEM died).
 TEST(TwoWayCoupling, KilledOneWayRunResumesToTheUninterruptedResult) {
   const auto whole = scratch("ow_whole"), broken = scratch("ow_broken");

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tests/e2e/run_command.h"
@@ -31,8 +33,9 @@ struct Series {
   std::vector<double> coords, pressure, volume, iterations, converged;
 };
 
-Series read_run(const std::filesystem::path& dir) {
-  const auto h5 = dir / "plane_strain_capsule_dealii/results.h5";
+Series read_run(const std::filesystem::path& dir,
+                const std::string& name = "plane_strain_capsule_dealii") {
+  const auto h5 = dir / name / "results.h5";
   const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_GE(f, 0) << h5;
   Series s{read_all(f, "/interface/coords"), read_all(f, "/metrics/magnet_pressure"),
@@ -81,6 +84,52 @@ TEST(DealiiCoupling, SoftLiquidDepartsFromTheVolumeHoldingResult) {
   EXPECT_LT(e, -1e-4);  // it does depart from the volume-holding one-way result
   std::printf("soft liquid: volume change %.3g, magnet pressure %.3f MPa\n", e,
               1e-6 * s.pressure.back());
+}
+
+// Resume with the deal.II capsule: the FEM re-advanced through the recorded increments (with the
+// recorded pressures) reproduces them exactly, so the resumed run is the uninterrupted one.
+TEST(DealiiCoupling, KilledImplicitRunResumesToTheUninterruptedResult) {
+  const auto whole = scratch("dealii_tw_whole"), broken = scratch("dealii_tw_broken");
+  ASSERT_EQ(run(dealii(whole, "two-way-implicit", 1e10)).status, 0);
+  const Outcome o =
+      run(dealii(broken, "two-way-implicit", 1e10), "MUSHY_FAULT=dem_advance:3:kill:2");
+  ASSERT_EQ(o.status, 1) << o.output;
+  const Outcome r = run("resume " + (broken / "plane_strain_capsule_dealii").string() +
+                        " --set output.progress=true");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed after increment 2 of 3 (the FEM re-advanced to it, largest "
+                          "node difference 0 m)"),
+            std::string::npos)
+      << r.output;
+  const Series a = read_run(whole), b = read_run(broken);
+  // Bit for bit, row 0's NaN (no coupling at the setup) matching NaN.
+  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
+    return true;
+  };
+  EXPECT_TRUE(same(a.coords, b.coords));
+  EXPECT_TRUE(same(a.pressure, b.pressure));
+  EXPECT_TRUE(same(a.iterations, b.iterations));
+}
+
+// The shipped two-way case, shortened: it runs, every increment converges, the summary says how.
+TEST(DealiiCoupling, ShippedTwoWayCaseRunsShortened) {
+  const auto dir = scratch("dealii_tw_shipped");
+  const Outcome o = run("run " + (kSource / "cases/two_way_capsule_dealii.toml").string() +
+                        " --set run.output_dir=" + dir.string() +
+                        " --set grains.count=60 --set stroke.final_reduction=3% "
+                        "--set stroke.increments=3 --set fem.element_size=1mm "
+                        "--set output.frames_at=[0%,3%]");
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto run_dir = dir / "two_way_capsule_dealii";
+  const Series s = read_run(dir, "two_way_capsule_dealii");
+  for (std::size_t k = 1; k < s.converged.size(); ++k) EXPECT_EQ(s.converged[k], 1.0) << k;
+  std::ifstream in(run_dir / "summary.txt");
+  const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("Coupling (two-way-implicit"), std::string::npos) << summary;
+  EXPECT_TRUE(std::filesystem::exists(run_dir / "load_stroke.png"));
 }
 
 }  // namespace
