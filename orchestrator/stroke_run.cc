@@ -519,7 +519,17 @@ void StrokeRun::checkpoint(std::uint32_t k, const results::CouplingRecord* recor
     v1::Envelope req;
     req.mutable_save_state()->set_tag("checkpoint");
     req.mutable_save_state()->set_path(e.state_file.string());
-    dem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+    try {
+      dem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+    } catch (const wire::RemoteError& err) {
+      // A DEM on another machine cannot write into this run's folder: the run goes on, without
+      // checkpoints, and says so (a dead service is not a RemoteError and still ends the run).
+      checkpoints_ = false;
+      progress_.message("  note: no more checkpoints (the DEM could not write " +
+                        e.state_file.string() + ": " + err.remote_message() +
+                        "): `mushy resume` can continue only from those already written");
+      return;
+    }
   }
   if (record) {
     e.taken = record->pressure;
