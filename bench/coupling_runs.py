@@ -24,7 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MUSHY = os.environ.get("MUSHY_BIN", os.path.join(ROOT, "build", "bin", "mushy"))
 
 
-def run(case, name, sets):
+def run(case, name, sets, allow_failure=False):
     out = "/tmp/mushy_bench_coupling"
     args = [MUSHY, "run", os.path.join(ROOT, case), "--set", "run.output_dir=" + out,
             "--set", "run.name=" + name, "--set", "output.plots=false",
@@ -35,8 +35,15 @@ def run(case, name, sets):
     p = subprocess.run(args, capture_output=True, text=True)
     wall = time.monotonic() - t0
     if p.returncode != 0:
-        sys.exit("run %s failed:\n%s%s" % (name, p.stdout, p.stderr))
-    return wall, os.path.join(out, name, "results.h5")
+        if not allow_failure:
+            sys.exit("run %s failed:\n%s%s" % (name, p.stdout, p.stderr))
+        return wall, None, (p.stdout + p.stderr).strip().splitlines()[0]
+    return wall, os.path.join(out, name, "results.h5"), ""
+
+
+def run_ok(case, name, sets):
+    w, h5, _ = run(case, name, sets)
+    return w, h5
 
 
 def series(h5, names):
@@ -48,12 +55,13 @@ def series(h5, names):
 
 def pipeline(repeat):
     case = "cases/plane_strain_capsule_dealii.toml"
-    sets = ["grains.count=100", "stroke.final_reduction=10%", "stroke.increments=10",
-            "fem.element_size=1mm", "output.frames_at=[0%]"]
+    # FEM and DEM of similar cost per increment, so that overlapping them can show.
+    sets = ["grains.count=40", "stroke.final_reduction=10%", "stroke.increments=10",
+            "output.frames_at=[0%]"]
     walls = {"false": [], "true": []}
     for i in range(repeat):
         for p in ("false", "true") if i % 2 == 0 else ("true", "false"):
-            w, h5 = run(case, "pipeline_" + p, sets + ["run.pipeline=" + p])
+            w, h5 = run_ok(case, "pipeline_" + p, sets + ["run.pipeline=" + p])
             walls[p].append(w)
             s = series(h5, ["/metrics/alignment", "/metrics/wall_fem", "/metrics/wall_dem"])
             walls.setdefault("a_" + p, s["/metrics/alignment"])
@@ -61,7 +69,8 @@ def pipeline(repeat):
             walls.setdefault("dem_" + p, sum(x for x in s["/metrics/wall_dem"][1:]))
     seq, pip = statistics.median(walls["false"]), statistics.median(walls["true"])
     same = walls["a_false"] == walls["a_true"]
-    print("pipelined one-way (deal.II, 100 grains, 10 increments, %d runs each)" % repeat)
+    print("pipelined one-way (deal.II, 0.5 mm elements, 40 grains, 10 increments, %d runs each)"
+          % repeat)
     print("  sequential %.2f s, pipelined %.2f s: speed-up %.2f (FEM %.2f s, DEM %.2f s of the "
           "stroke; the bound is (FEM + DEM) / max(FEM, DEM) = %.2f)" %
           (seq, pip, seq / pip, walls["fem_false"], walls["dem_false"],
@@ -74,14 +83,21 @@ def twoway(case, label, base, modes):
     names = ["/metrics/magnet_pressure", "/metrics/magnet_volume", "/metrics/alignment",
              "/metrics/coupling_iterations", "/interface/coords"]
     res = {}
+    failed = {}
     for mode, extra in modes:
-        w, h5 = run(case, "twoway_" + mode.replace("/", "_"), base + extra)
-        res[mode] = (w, series(h5, names))
+        w, h5, why = run(case, "twoway_" + mode.replace("/", "_"), base + extra, True)
+        if h5:
+            res[mode] = (w, series(h5, names))
+        else:
+            failed[mode] = why
     ref = res[modes[-1][0]][1]
     print(label)
     print("  %-26s %8s %10s %12s %12s %12s %10s" % ("mode", "wall s", "iterates", "p end MPa",
                                                   "V/V0 - 1", "max |dx| um", "A end"))
     for mode, _ in modes:
+        if mode in failed:
+            print("  %-26s failed: %s" % (mode, failed[mode][:150]))
+            continue
         w, s = res[mode]
         its = [x for x in s["/metrics/coupling_iterations"][1:] if x == x]
         dx = max(abs(a - b) for a, b in zip(s["/interface/coords"], ref["/interface/coords"]))
@@ -118,6 +134,13 @@ def main():
                "deal.II capsule, 60 grains, 5 increments to 5 %, K = 2000 MPa", base,
                [("one-way", ["run.mode=one-way"]),
                 ("two-way-explicit", ["run.mode=two-way-explicit"]),
+                ("two-way-implicit/iqn-ils", ["run.mode=two-way-implicit",
+                                              "coupling.acceleration=iqn-ils"]),
+                ("two-way-implicit/aitken", ["run.mode=two-way-implicit"])])
+        base[-1] = "liquid.cavity_bulk_modulus=40000MPa"
+        twoway("cases/plane_strain_capsule_dealii.toml",
+               "deal.II capsule, the same with K = 40 GPa (the shipped two-way case's)", base,
+               [("one-way", ["run.mode=one-way"]),
                 ("two-way-implicit/aitken", ["run.mode=two-way-implicit"])])
 
 
