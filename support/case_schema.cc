@@ -252,8 +252,8 @@ std::vector<KeySpec> build_schema() {
   k.push_back(enumeration("geometry", "dimension", {"plane-strain", "axisymmetric"},
                           "Dimension of the scene. plane-strain: a 2D slice of given thickness; "
                           "axisymmetric: a cylindrical capsule and magnet (magnet_width is the "
-                          "diameter; fem.backend = dealii and, until the 3D grains reach the DEM "
-                          "service, run.mode = fem-only)."));
+                          "diameter; until the 3D grains reach the DEM service, run.mode = "
+                          "fem-only)."));
   k.push_back(quantity("geometry", "magnet_width", kLength, "mm", "10 mm", "> 0",
                        "Initial width w of the magnet (the capsule's cavity), written in mm. "
                        "Unstated in the thesis (models.md section 9); h/w = 1 there."));

@@ -244,10 +244,6 @@ RunSettings make_run_settings(const Case& c) {
       throw std::invalid_argument(
           "geometry.dimension = axisymmetric needs run.mode = fem-only: the DEM service has no "
           "3D grains yet (allowed with one-way/none: plane-strain)");
-    if (c.string("fem.backend") != "dealii")
-      throw std::invalid_argument(
-          "geometry.dimension = axisymmetric needs fem.backend = dealii (the kinematic backend "
-          "is plane strain only)");
   }
   return r;
 }

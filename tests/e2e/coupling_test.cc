@@ -269,3 +269,26 @@ TEST(TwoWayCoupling, TwoWayWithoutTheLiquidBulkResponseIsRefused) {
 
 }  // namespace
 }  // namespace mushy::e2e
+
+namespace mushy::e2e {
+namespace {
+
+// The kinematic backend's axisymmetric mode through the orchestrator: the chapter 4 capsule's
+// cavity, FEM alone; the revolved volume of a 10 mm × 10 mm cylinder is held over 50 %.
+TEST(KinematicAxisymmetric, CylinderRunsTheFemAloneAndKeepsItsVolume) {
+  const auto dir = scratch("kinematic_axisymmetric");
+  const Outcome o = run("run " + (kSource / "cases/axisymmetric_capsule_fem.toml").string() +
+                        " --set fem.backend=kinematic --set run.output_dir=" + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto run_dir = dir / "axisymmetric_capsule_fem";
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "dem_service.log"));
+  H5File h((run_dir / "results.h5").string());
+  EXPECT_EQ(string_attr(h.id(), "/", "fem_backend"), "kinematic");
+  const auto v = read_all(h.id(), "/metrics/magnet_volume");
+  ASSERT_EQ(v.size(), 26u);
+  const double v0 = 3.14159265358979 * 25e-6 * 10e-3;
+  for (double x : v) EXPECT_NEAR(x / v0, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace mushy::e2e

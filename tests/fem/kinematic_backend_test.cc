@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "proto/wire/progress.h"
 
@@ -150,8 +151,51 @@ TEST(KinematicBackend, BadSetupIsRefusedWithTheKey) {
     EXPECT_NE(std::string(e.what()).find("fem.barrelling"), std::string::npos);
   }
   s = setup(0.0, 16);
-  s.mutable_geometry()->set_dimension(v1::DIMENSION_AXISYMMETRIC);
+  s.mutable_geometry()->set_dimension(v1::DIMENSION_UNSPECIFIED);
   EXPECT_THROW(b.setup(s), std::invalid_argument);
+}
+
+double revolved(const v1::InterfaceState& s) {
+  // Independent of the backend's clipping: the right half's nodes (x >= 0, the axis points are
+  // nodes when nodes_per_side is even), frusta between consecutive ones.
+  double v = 0.0;
+  const int n = s.coords_size() / 2;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const double r0 = s.coords(2 * i), r1 = s.coords(2 * j), z0 = s.coords(2 * i + 1),
+                 z1 = s.coords(2 * j + 1);
+    if (r0 < 0.0 || r1 < 0.0) continue;
+    // −π (r0² + r0 r1 + r1²)/3 × dz: counter-clockwise, the outer wall goes up, the axis is r = 0.
+    v -= std::numbers::pi * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0 * (z1 - z0);
+  }
+  return -v;
+}
+
+// Axisymmetric compression of a cylindrical cavity: the revolved volume is kept exactly when the
+// sides are straight and converges with the nodes when they barrel; the radius grows as √q.
+TEST(KinematicBackend, AxisymmetricCylinderKeepsItsVolume) {
+  auto s = setup(0.0, 16);
+  s.mutable_geometry()->set_dimension(v1::DIMENSION_AXISYMMETRIC);
+  KinematicBackend b;
+  const auto s0 = b.setup(s);
+  const double v0 = std::numbers::pi * 25e-6 * 10e-3;
+  EXPECT_NEAR(s0.magnet_volume() / v0, 1.0, 1e-12);
+  EXPECT_NEAR(revolved(s0) / v0, 1.0, 1e-12);
+  const auto st = b.state_at(50, 0.5);
+  EXPECT_NEAR(st.magnet_volume() / v0, 1.0, 1e-12);
+  EXPECT_NEAR(width_at_mid_height(st), 10e-3 * std::sqrt(2.0), 1e-12);
+  double err_coarse = 0.0, err_fine = 0.0;
+  for (std::uint32_t nodes : {8u, 64u}) {
+    auto sb = setup(0.6, nodes);
+    sb.mutable_geometry()->set_dimension(v1::DIMENSION_AXISYMMETRIC);
+    KinematicBackend k;
+    k.setup(sb);
+    const auto bulged = k.state_at(50, 0.5);
+    EXPECT_NEAR(bulged.magnet_volume() / revolved(bulged), 1.0, 1e-12);
+    (nodes == 8 ? err_coarse : err_fine) = std::abs(bulged.magnet_volume() / v0 - 1.0);
+  }
+  EXPECT_LT(err_fine, err_coarse / 30.0);  // second order in the node spacing (64 = 8 × 8)
+  EXPECT_LT(err_fine, 1e-3);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "fem_service/backends/kinematic/kinematic_backend.h"
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 
@@ -13,8 +14,27 @@ struct KinematicBackend::Saved : State {
 
 namespace {
 
-// The mean of per-segment pressures weighted by the segments' lengths.
-double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& a) {
+// The volume the part x >= 0 of a closed polygon (x = r, y = z) sweeps about the axis: the
+// polygon clipped to the half-plane, then Pappus, V = 2π ∫∫ r dA, exact for straight edges.
+double revolved_volume(const std::vector<Vec2>& poly) {
+  std::vector<Vec2> half;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = poly[i], b = poly[(i + 1) % n];
+    if (a.x >= 0.0) half.push_back(a);
+    if ((a.x >= 0.0) != (b.x >= 0.0)) half.push_back({0.0, a.y + (b.y - a.y) * a.x / (a.x - b.x)});
+  }
+  double m = 0.0;  // 6 ∫∫ r dA
+  for (std::size_t i = 0; i < half.size(); ++i) {
+    const Vec2 a = half[i], b = half[(i + 1) % half.size()];
+    m += (a.x + b.x) * cross(a, b);
+  }
+  return 2.0 * std::numbers::pi * m / 6.0;
+}
+
+// The mean of per-segment pressures weighted by the segments' lengths (axisymmetric: by the
+// areas of the frusta they sweep, length × mean radius; the mirrored half counts like the other).
+double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& a, bool axi) {
   const int m = s.coords_size() / 2;
   if (a.segment_pressure_size() != m)
     throw std::invalid_argument("fem_advance.segment_pressure has " +
@@ -25,7 +45,8 @@ double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& 
   for (int i = 0; i < m; ++i) {
     const int j = (i + 1) % m;
     const double len =
-        std::hypot(s.coords(2 * j) - s.coords(2 * i), s.coords(2 * j + 1) - s.coords(2 * i + 1));
+        std::hypot(s.coords(2 * j) - s.coords(2 * i), s.coords(2 * j + 1) - s.coords(2 * i + 1)) *
+        (axi ? 0.5 * (std::abs(s.coords(2 * i)) + std::abs(s.coords(2 * j))) : 1.0);
     pl += a.segment_pressure(i) * len;
     l += len;
   }
@@ -38,10 +59,11 @@ v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
   const auto& g = s.geometry();
   const auto& k = s.kinematic();
   const auto& st = s.stroke();
-  if (g.dimension() != v1::DIMENSION_PLANE_STRAIN)
+  if (g.dimension() != v1::DIMENSION_PLANE_STRAIN && g.dimension() != v1::DIMENSION_AXISYMMETRIC)
     throw std::invalid_argument(
-        "geometry.dimension: the kinematic backend supports plane-strain only");
-  if (!(g.magnet_width() > 0.0) || !(g.magnet_height() > 0.0) || !(g.thickness() > 0.0))
+        "geometry.dimension: the kinematic backend supports plane-strain and axisymmetric");
+  const bool axi = g.dimension() == v1::DIMENSION_AXISYMMETRIC;
+  if (!(g.magnet_width() > 0.0) || !(g.magnet_height() > 0.0) || !(axi || g.thickness() > 0.0))
     throw std::invalid_argument(
         "geometry.magnet_width, magnet_height and thickness must be positive");
   if (!(st.final_reduction() > 0.0 && st.final_reduction() <= 0.9))
@@ -77,7 +99,13 @@ v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r,
   const double h0 = g.magnet_height();
   const double q = 1.0 / (1.0 - r);
   const double c = setup_.kinematic().barrelling() * (q - 1.0);
-  const double lambda = q / (1.0 + 2.0 * c / 3.0);
+  // Constant volume: plane strain ∫ width dy = w0 λ h (1 + 2c/3); axisymmetric ∫ π r² dz =
+  // π R0² λ² h (1 + 4c/3 + 8c²/15) (the means of (1 − s²) and (1 − s²)² over s are 2/3, 8/15).
+  const bool axi = g.dimension() == v1::DIMENSION_AXISYMMETRIC;
+  const double lambda =
+      axi ? std::sqrt(q / (1.0 + 4.0 * c / 3.0 + 8.0 * c * c / 15.0)) : q / (1.0 + 2.0 * c / 3.0);
+  // The volume ratio J stretches the radius by √J in axisymmetry.
+  const double stretch = axi ? std::sqrt(J) : J;
   v1::InterfaceState s;
   s.set_increment(increment);
   s.set_reduction(r);
@@ -88,7 +116,7 @@ v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r,
   nodes.reserve(reference_.size());
   for (const Vec2 X : reference_) {
     const double sy = 2.0 * X.y / h0 - 1.0;
-    nodes.push_back({J * X.x * lambda * (1.0 + c * (1.0 - sy * sy)), X.y / q});
+    nodes.push_back({stretch * X.x * lambda * (1.0 + c * (1.0 - sy * sy)), X.y / q});
   }
   const auto m = static_cast<std::uint32_t>(nodes.size());
   for (std::uint32_t i = 0; i < m; ++i) {
@@ -98,7 +126,7 @@ v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r,
     s.add_segments((i + 1) % m);
     area2 += cross(nodes[i], nodes[(i + 1) % m]);
   }
-  s.set_magnet_volume(0.5 * area2 * g.thickness());
+  s.set_magnet_volume(axi ? revolved_volume(nodes) : 0.5 * area2 * g.thickness());
   s.set_mesh_quality(1.0);
   s.set_magnet_pressure(setup_.kinematic().hold_pressure());
   s.set_lower_die(0.0);
@@ -123,7 +151,8 @@ v1::InterfaceState KinematicBackend::advance(const v1::FemAdvance& a, wire::Prog
         a.has_prescribed_pressure()
             ? a.prescribed_pressure()
             : mean_segment_pressure(
-                  state_at(increment_, st.final_reduction() * increment_ / n, volume_ratio_), a);
+                  state_at(increment_, st.final_reduction() * increment_ / n, volume_ratio_), a,
+                  setup_.geometry().dimension() == v1::DIMENSION_AXISYMMETRIC);
     if (!std::isfinite(p))
       throw std::invalid_argument("fem_advance: the prescribed cavity pressure is not finite");
     const double dt = st.final_reduction() * setup_.geometry().magnet_height() / st.die_speed() / n;

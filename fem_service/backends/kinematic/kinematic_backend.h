@@ -1,12 +1,16 @@
 #pragma once
 // The light analytic FEM backend: the magnet cavity (width w0, height h0) upset between flat
-// dies at constant volume in plane strain, optionally barrelled. It reports the interface the
+// dies at constant volume in plane strain, or a cylinder (diameter w0) in axisymmetry,
+// optionally barrelled. It reports the interface the
 // way a real FEM would: node positions per increment, moving with the material.
 //
 // At reduction r the height is h = h0 (1 − r), q = h0/h; a reference point (X, Y) maps to
 //   y = Y / q,   x = X λ (1 + c (1 − s²)),   s = 2Y/h0 − 1,
 // with the bulge c = β (q − 1) (β = fem.barrelling) and λ = q / (1 + 2c/3), which keeps the
 // cavity's area w0 h0 exactly (∫ width dy = w0 λ h (1 + 2c/3)). β = 0 is homogeneous upsetting.
+// Axisymmetric: x is the radius (the section through the axis is reported, both halves, as the
+// deal.II backend does), λ = √(q / (1 + 4c/3 + 8c²/15)) keeps π ∫ r² dz, and magnet_volume is
+// the polygon's half x >= 0 revolved about the axis.
 // Without a prescribed pressure the magnet pressure is fem.hold_pressure and the die load is
 // unset. For two-way coupling the backend is a viscous capsule: under a cavity pressure p the
 // volume ratio J = V/V0 grows by Δt (p − p_hold)/μ per increment (μ = fem.capsule_viscosity),
@@ -21,7 +25,7 @@ class KinematicBackend final : public FemBackend {
  public:
   std::string name() const override { return "kinematic"; }
   std::vector<std::string> capabilities() const override {
-    return {"plane-strain", "save-restore", "barrelling", "prescribed-pressure"};
+    return {"plane-strain", "axisymmetric", "save-restore", "barrelling", "prescribed-pressure"};
   }
   v1::InterfaceState setup(const v1::FemSetup& setup) override;
   v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) override;
