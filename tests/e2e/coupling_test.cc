@@ -256,6 +256,31 @@ TEST(TwoWayCoupling, BackendGivenAsAnEndpointWorksAsAChildWould) {
     EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
 }
 
+// Implicit coupling converges on the default case (shortened like
+// EndToEnd.DefaultCaseRunsShortened) with a liquid-metal bulk modulus and the default coupling
+// settings.
+TEST(TwoWayCoupling, ImplicitCouplingConvergesOnTheDefaultCase) {
+  const auto dir = scratch("tw_default");
+  const Outcome o =
+      run("run " + (kSource / "cases/plane_strain_capsule.toml").string() +
+          " --set run.output_dir=" + dir.string() +
+          " --set grains.count=60 --set stroke.final_reduction=4% --set stroke.increments=4 "
+          "--set output.frames_at=[0%,4%] --set run.mode=two-way-implicit "
+          "--set liquid.cavity_bulk_modulus=40000MPa");
+  ASSERT_EQ(o.status, 0) << o.output;
+  H5File h((dir / "plane_strain_capsule/results.h5").string());
+  const auto conv = read_all(h.id(), "/metrics/coupling_converged");
+  const auto its = read_all(h.id(), "/metrics/coupling_iterations");
+  ASSERT_EQ(conv.size(), 5u);
+  for (std::size_t k = 1; k < conv.size(); ++k) {
+    EXPECT_EQ(conv[k], 1.0) << k;
+    EXPECT_LE(its[k], 6.0) << k;
+  }
+  // The liquid carries the capsule's holding pressure (20 MPa) with a volume loss of ~p/K.
+  const auto v = read_all(h.id(), "/metrics/magnet_volume");
+  EXPECT_NEAR(v.back() / v.front(), 1.0, 1e-3);
+}
+
 TEST(TwoWayCoupling, TwoWayWithoutTheLiquidBulkResponseIsRefused) {
   const Outcome o = run("validate " + kSmall + " --set run.mode=two-way-implicit");
   EXPECT_EQ(o.status, 2);
