@@ -20,6 +20,7 @@ namespace {
 constexpr Rgb kBlue{0.12, 0.35, 0.70};
 constexpr Rgb kOrange{0.90, 0.45, 0.05};
 constexpr Rgb kGrey{0.45, 0.45, 0.45};
+constexpr Rgb kRed{0.80, 0.10, 0.10};
 
 std::vector<double> scaled(std::vector<double> v, double factor) {
   for (double& x : v) x *= factor;
@@ -167,6 +168,41 @@ std::optional<std::filesystem::path> volume_plot(const ResultsFile& f,
   return path;
 }
 
+// Two-way implicit coupling: iterates per increment against reduction; the increments that did
+// not converge (coupling.on_no_convergence = continue) marked in red.
+std::optional<std::filesystem::path> coupling_plot(const ResultsFile& f,
+                                                   const std::filesystem::path& dir) {
+  const auto r = scaled(f.metric("reduction"), 100.0);
+  const auto its = f.metric("coupling_iterations");
+  const auto conv = f.metric("coupling_converged");
+  if (!any_finite(its)) return std::nullopt;
+  std::vector<double> all = its;
+  all.push_back(0.0);
+  std::vector<double> rx, fail;
+  for (std::size_t k = 0; k < its.size() && k < conv.size() && k < r.size(); ++k)
+    if (conv[k] == 0.0) {
+      rx.push_back(r[k]);
+      fail.push_back(its[k]);
+    }
+  PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
+  c.set_range(reduction_range(r), internal::data_range(all, 0.08));
+  c.draw_axes("Coupling iterates per increment" + run_label(f), "reduction in height (%)",
+              "iterates (FEM + DEM exchanges)", true);
+  c.clip_to_area();
+  c.polyline(r, its, kBlue, 2.2, false);
+  c.markers(r, its, kBlue, 3.5);
+  std::vector<PlotCanvas::LegendEntry> legend{{"iterates", kBlue, false, true}};
+  if (!fail.empty()) {
+    c.markers(rx, fail, kRed, 6.0);
+    legend.push_back({"not converged (accepted)", kRed, false, true});
+  }
+  c.reset_clip();
+  c.legend(legend, false);
+  const auto path = dir / "coupling.png";
+  c.write_png(path);
+  return path;
+}
+
 // y at x by linear interpolation over the rows where both are finite (x increasing).
 double interpolate_finite(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
   double x0 = NAN, y0 = NAN;
@@ -270,6 +306,7 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& h5,
   if (auto p = liquid_plot(f, out_dir)) written.push_back(*p);
   if (auto p = volume_plot(f, out_dir)) written.push_back(*p);
   if (auto p = load_stroke_plot(f, out_dir)) written.push_back(*p);
+  if (auto p = coupling_plot(f, out_dir)) written.push_back(*p);
 
   std::set<std::string> used;
   std::vector<internal::FrameData> frames;

@@ -104,6 +104,18 @@ TEST_F(PlotsTest, WritesTheCurvesAndASnapshotPerFrameAtTheExpectedSize) {
   expect_colour(pixel_at(dir_ / "plots" / "alignment.png", 3, 3), {1, 1, 1});
 }
 
+// Two-way runs add coupling.png (iterates per increment); one-way runs have none.
+TEST_F(PlotsTest, CouplingPlotOnlyForTwoWayRuns) {
+  run_.coupling = true;
+  write("coupling_plot");
+  EXPECT_TRUE(was_written("coupling.png"));
+  const PngSize size = png_size(dir_ / "plots" / "coupling.png");
+  EXPECT_EQ(size.width, 900u);
+  run_.coupling = false;
+  write("no_coupling_plot");
+  EXPECT_FALSE(was_written("coupling.png"));
+}
+
 TEST_F(PlotsTest, NoPressurePlotWithoutAnyFinitePressure) {
   run_.magnet_pressure = false;
   run_.interface_pressure = false;
