@@ -21,6 +21,22 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+enum class Checkpoint { kSave, kRestore };
+
+// SaveState / RestoreState under `tag` (and with `path`, to or from that file).
+void state_request(ServiceHandle& s, Checkpoint what, const std::string& tag,
+                   const std::string& path = "") {
+  v1::Envelope req;
+  if (what == Checkpoint::kSave) {
+    req.mutable_save_state()->set_tag(tag);
+    req.mutable_save_state()->set_path(path);
+  } else {
+    req.mutable_restore_state()->set_tag(tag);
+    req.mutable_restore_state()->set_path(path);
+  }
+  s.client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+}
+
 std::string percent(double f) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f %%", 100.0 * f);
@@ -160,6 +176,15 @@ void StrokeRun::start_services() {
   }
 }
 
+v1::Envelope StrokeRun::dem_setup_request(const v1::InterfaceState& fem_interface) const {
+  v1::Envelope req;
+  *req.mutable_dem_setup() = make_dem_setup(case_);
+  // No capsule: the billet's outline at 0 % is what the grains are packed in.
+  *req.mutable_dem_setup()->mutable_initial_interface() =
+      (fem_ || history_) ? fem_interface : rigid_dies(0);
+  return req;
+}
+
 void StrokeRun::set_up() {
   v1::Envelope fem_reply;
   if (fem_) {
@@ -190,10 +215,7 @@ void StrokeRun::set_up() {
     increment_ = resume_->checkpoint.increment;
     if (dem_) {
       stage_ = "dem_setup (from the checkpoint " + resume_->checkpoint.state_file.string() + ")";
-      v1::Envelope dem_req;
-      *dem_req.mutable_dem_setup() = make_dem_setup(case_);
-      *dem_req.mutable_dem_setup()->mutable_initial_interface() =
-          (fem_ || history_) ? fem_reply.setup_reply().interface() : rigid_dies(0);
+      v1::Envelope dem_req = dem_setup_request(fem_reply.setup_reply().interface());
       dem_req.mutable_dem_setup()->set_state_file(resume_->checkpoint.state_file.string());
       const v1::Envelope rep = dem_->client().request_expecting(dem_req, v1::Envelope::kSetupReply,
                                                                 wire::Idempotent::kYes);
@@ -227,10 +249,7 @@ void StrokeRun::set_up() {
     return;
   }
   stage_ = "dem_setup (packing the grains)";
-  v1::Envelope dem_req;
-  *dem_req.mutable_dem_setup() = make_dem_setup(case_);
-  *dem_req.mutable_dem_setup()->mutable_initial_interface() =
-      (fem_ || history_) ? fem_reply.setup_reply().interface() : rigid_dies(0);
+  const v1::Envelope dem_req = dem_setup_request(fem_reply.setup_reply().interface());
   const auto t0 = Clock::now();
   const v1::Envelope dem_reply = dem_->client().request_expecting(
       dem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes, [&](const v1::Heartbeat& h) {
@@ -338,25 +357,15 @@ std::vector<double> StrokeRun::returned_pressure(const v1::DemReport& r) const {
 }
 
 void StrokeRun::save_services(const std::string& tag) {
-  for (ServiceHandle* s : {fem_.get(), dem_.get()}) {
-    v1::Envelope req;
-    req.mutable_save_state()->set_tag(tag);
-    s->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
-  }
+  for (ServiceHandle* s : {fem_.get(), dem_.get()}) state_request(*s, Checkpoint::kSave, tag);
 }
 
 void StrokeRun::restore_fem(const std::string& tag) {
-  v1::Envelope req;
-  req.mutable_restore_state()->set_tag(tag);
-  fem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+  state_request(*fem_, Checkpoint::kRestore, tag);
 }
 
 void StrokeRun::restore_services(const std::string& tag) {
-  for (ServiceHandle* s : {fem_.get(), dem_.get()}) {
-    v1::Envelope req;
-    req.mutable_restore_state()->set_tag(tag);
-    s->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
-  }
+  for (ServiceHandle* s : {fem_.get(), dem_.get()}) state_request(*s, Checkpoint::kRestore, tag);
 }
 
 namespace {
@@ -516,11 +525,8 @@ void StrokeRun::checkpoint(std::uint32_t k, const results::CouplingRecord* recor
     // Two files in turn: the one the last complete log line names is never overwritten.
     e.state_file =
         std::filesystem::absolute(dir_ / ("dem_state_" + std::to_string(k % 2) + ".bin"));
-    v1::Envelope req;
-    req.mutable_save_state()->set_tag("checkpoint");
-    req.mutable_save_state()->set_path(e.state_file.string());
     try {
-      dem_->client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
+      state_request(*dem_, Checkpoint::kSave, "checkpoint", e.state_file.string());
     } catch (const wire::RemoteError& err) {
       // A DEM on another machine cannot write into this run's folder: the run goes on, without
       // checkpoints, and says so (a dead service is not a RemoteError and still ends the run).

@@ -52,6 +52,8 @@ class StrokeRun {
  private:
   void start_services();
   void set_up();
+  // DemSetup from the case, with the interface the grains are packed in.
+  v1::Envelope dem_setup_request(const v1::InterfaceState& fem_interface) const;
   void stroke();
   void finish(const std::string& status);
   // pressure: two-way, what the FEM takes (one value or one per segment).

@@ -15,7 +15,9 @@ namespace mushy::e2e {
 namespace {
 
 using results::testing::H5File;
+using results::testing::max_abs_difference;
 using results::testing::read_all;
+using results::testing::same_values;
 using results::testing::string_attr;
 
 const std::string kSmall = (kSource / "cases/tests/small_capsule.toml").string();
@@ -28,13 +30,6 @@ std::string small(const std::filesystem::path& out, const std::string& mode, dou
   std::snprintf(b, sizeof b, " --set liquid.cavity_bulk_modulus=%gMPa --set run.mode=%s", k_mpa,
                 mode.c_str());
   return "run " + kSmall + " --set run.output_dir=" + out.string() + b;
-}
-
-bool same(const std::vector<double>& x, const std::vector<double>& y) {
-  if (x.size() != y.size()) return false;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
-  return true;
 }
 
 double sum_from_row1(const std::vector<double>& v) {
@@ -59,11 +54,8 @@ TEST(TwoWayCoupling, StiffLiquidReproducesTheOneWayResult) {
   ASSERT_EQ(b.status, 0) << b.output;
   H5File h1((one / "small_capsule/results.h5").string());
   H5File h2((two / "small_capsule/results.h5").string());
-  const auto c1 = read_all(h1.id(), "/interface/coords"),
-             c2 = read_all(h2.id(), "/interface/coords");
-  ASSERT_EQ(c1.size(), c2.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < c1.size(); ++i) worst = std::max(worst, std::abs(c1[i] - c2[i]));
+  const double worst = max_abs_difference(read_all(h1.id(), "/interface/coords"),
+                                          read_all(h2.id(), "/interface/coords"));
   EXPECT_LT(worst / 2e-3, 1e-7) << "largest node difference " << worst << " m";
   EXPECT_GT(worst, 0.0);  // the FEM did take the DEM's pressure
   const auto p1 = read_all(h1.id(), "/metrics/magnet_pressure");
@@ -193,7 +185,7 @@ TEST(TwoWayCoupling, KilledDuringAnIterateResumesToTheUninterruptedResult) {
         "/metrics/kinetic_energy", "/metrics/coupling_iterations",
         "/metrics/coupling_pressure_residual", "/interface/coords", "/coupling/pressure",
         "/coupling/history", "/frames/frame_0002/position", "/frames/frame_0002/angle"})
-    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+    EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
   // Keys that would change the result cannot be changed on resume; a finished run is not resumed.
   const Outcome bad = run("resume " + run_dir.string() + " --set coupling.max_iterations=5");
   EXPECT_EQ(bad.status, 2);
@@ -215,7 +207,7 @@ TEST(TwoWayCoupling, KilledExplicitRunResumesToTheUninterruptedResult) {
   H5File b((broken / "small_capsule/results.h5").string());
   for (const char* series : {"/metrics/alignment", "/metrics/magnet_pressure", "/interface/coords",
                              "/coupling/pressure"})
-    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+    EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
 }
 
 // One-way runs resume too (here pipelined, the FEM a step ahead when the DEM died).
@@ -231,7 +223,7 @@ TEST(TwoWayCoupling, KilledOneWayRunResumesToTheUninterruptedResult) {
   H5File b((broken / "small_capsule/results.h5").string());
   for (const char* series :
        {"/metrics/alignment", "/interface/coords", "/frames/frame_0002/position"})
-    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+    EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
 }
 
 // An FEM backend given as an endpoint of a process the test started: the run connects instead of
@@ -253,7 +245,7 @@ TEST(TwoWayCoupling, BackendGivenAsAnEndpointWorksAsAChildWould) {
   H5File a((child / "small_capsule/results.h5").string());
   H5File b((remote / "small_capsule/results.h5").string());
   for (const char* series : {"/metrics/alignment", "/interface/coords", "/coupling/pressure"})
-    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+    EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
 }
 
 // Implicit coupling converges on the default case (shortened like

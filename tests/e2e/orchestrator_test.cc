@@ -108,15 +108,10 @@ TEST(EndToEnd, ReplayGivesTheLiveOneWayResult) {
   H5File b((again / "small_capsule/results.h5").string());
   EXPECT_EQ(string_attr(b.id(), "/", "fem_backend"), "replay");
   // Bit for bit, NaN (row 0 of the DEM's series) matching NaN.
-  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
-    if (x.size() != y.size()) return false;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
-    return true;
-  };
   for (const char* series : {"/metrics/alignment", "/metrics/mean_interface_pressure",
                              "/metrics/kinetic_energy", "/interface/coords"})
-    EXPECT_TRUE(same(read_all(a.id(), series), read_all(b.id(), series))) << series;
+    EXPECT_TRUE(results::testing::same_values(read_all(a.id(), series), read_all(b.id(), series)))
+        << series;
   EXPECT_EQ(read_all(a.id(), "/frames/frame_0002/position"),
             read_all(b.id(), "/frames/frame_0002/position"));
   // A recording with another increment count is refused, naming both keys.

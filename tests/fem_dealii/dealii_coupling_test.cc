@@ -15,6 +15,7 @@
 namespace mushy::e2e {
 namespace {
 
+using results::testing::max_abs_difference;
 using results::testing::read_all;
 
 // The deal.II case shortened: 60 grains, 3 increments to 3 %, 1 mm elements.
@@ -48,9 +49,8 @@ Series read_run(const std::filesystem::path& dir,
 // Converged, the volume error is e = (p_c − p)(1 − φ)/K (the DEM's pressure p_c − K e/(1 − φ)
 // meets the capsule's p). With K = 1e16 Pa, |p_c − p| < 1 GPa (the fast grains' contact
 // pressure is mostly inertial) and 1 − φ = 0.2: |e| < 2e-8, so nodes differ from the
-// volume-holding one-way run by less than ~e × w (allowed 2e-6 of h: the FEM holds its own
-// volume only to its compressibility) and the pressure by the capsule's response to that
-// volume error and the coupling tolerance (allowed 1 %).
+// volume-holding one-way run by less than ~e × w = 2e-8 h (allowed 1e-7 h) and the pressure by
+// the capsule's response to that volume error and the coupling tolerance (allowed 1 %).
 TEST(DealiiCoupling, StiffLiquidReproducesTheOneWayResult) {
   const auto one = scratch("dealii_tw_oneway"), two = scratch("dealii_tw_implicit");
   const Outcome a = run(dealii(one, "one-way", 1e10));
@@ -58,11 +58,8 @@ TEST(DealiiCoupling, StiffLiquidReproducesTheOneWayResult) {
   const Outcome b = run(dealii(two, "two-way-implicit", 1e10));
   ASSERT_EQ(b.status, 0) << b.output;
   const Series s1 = read_run(one), s2 = read_run(two);
-  ASSERT_EQ(s1.coords.size(), s2.coords.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < s1.coords.size(); ++i)
-    worst = std::max(worst, std::abs(s1.coords[i] - s2.coords[i]));
-  EXPECT_LT(worst / 10e-3, 2e-6) << "largest node difference " << worst << " m";
+  const double worst = max_abs_difference(s1.coords, s2.coords);
+  EXPECT_LT(worst / 10e-3, 1e-7) << "largest node difference " << worst << " m";
   ASSERT_EQ(s2.pressure.size(), 4u);
   for (std::size_t k = 1; k < 4; ++k) {
     EXPECT_NEAR(s2.pressure[k] / s1.pressure[k], 1.0, 0.01) << "increment " << k;
@@ -103,15 +100,9 @@ TEST(DealiiCoupling, KilledImplicitRunResumesToTheUninterruptedResult) {
       << r.output;
   const Series a = read_run(whole), b = read_run(broken);
   // Bit for bit, row 0's NaN (no coupling at the setup) matching NaN.
-  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
-    if (x.size() != y.size()) return false;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
-    return true;
-  };
-  EXPECT_TRUE(same(a.coords, b.coords));
-  EXPECT_TRUE(same(a.pressure, b.pressure));
-  EXPECT_TRUE(same(a.iterations, b.iterations));
+  EXPECT_TRUE(results::testing::same_values(a.coords, b.coords));
+  EXPECT_TRUE(results::testing::same_values(a.pressure, b.pressure));
+  EXPECT_TRUE(results::testing::same_values(a.iterations, b.iterations));
 }
 
 // The shipped two-way case, shortened: it runs, every increment converges, the summary says how.

@@ -3,7 +3,10 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -107,6 +110,22 @@ inline std::vector<std::string> strings(hid_t file, const std::string& path) {
   H5Tclose(t);
   H5Dclose(ds);
   return out;
+}
+
+// Bit for bit, NaN (a value not computed) matching NaN: two runs that must agree exactly.
+inline bool same_values(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) return false;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
+  return true;
+}
+
+// max_i |x_i − y_i| over two series of one size (infinity when the sizes differ).
+inline double max_abs_difference(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) return std::numeric_limits<double>::infinity();
+  double d = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) d = std::max(d, std::abs(x[i] - y[i]));
+  return d;
 }
 
 }  // namespace mushy::results::testing

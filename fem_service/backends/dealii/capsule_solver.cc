@@ -78,77 +78,8 @@ struct MeshTopology {
   bool operator==(const MeshTopology& o) const { return cells == o.cells; }
 };
 
-// The cavity's volume as sum over the closed chain of int P(x) dy (Green), its gradient and the
-// Hessian of each segment, for the chain's node positions p. Plane strain P = t x (area x t),
-// axisymmetric P = pi x^2 (volume of revolution).
-struct CavityVolume {
-  double volume = 0.0;
-  std::vector<std::array<double, 2>> gradient;                // per chain node
-  std::vector<std::array<std::array<double, 4>, 4>> hessian;  // per segment (xi, yi, xj, yj)
-};
-
-CavityVolume cavity_volume(const std::vector<Point>& p, bool axisymmetric, double thickness) {
-  CavityVolume c;
-  const std::size_t n = p.size();
-  c.gradient.assign(n, {0.0, 0.0});
-  c.hessian.resize(n);
-  const double k = std::numbers::pi / 3.0;
-  for (std::size_t s = 0; s < n; ++s) {
-    const std::size_t i = s, j = (s + 1) % n;
-    const double xi = p[i][0], yi = p[i][1], xj = p[j][0], yj = p[j][1], dy = yj - yi;
-    auto& h = c.hessian[s];
-    for (auto& row : h) row.fill(0.0);
-    if (axisymmetric) {
-      const double q = xi * xi + xi * xj + xj * xj;
-      c.volume += k * dy * q;
-      c.gradient[i][0] += k * dy * (2 * xi + xj);
-      c.gradient[j][0] += k * dy * (xi + 2 * xj);
-      c.gradient[i][1] -= k * q;
-      c.gradient[j][1] += k * q;
-      h[0][0] = 2 * k * dy;
-      h[2][2] = 2 * k * dy;
-      h[0][2] = h[2][0] = k * dy;
-      h[0][1] = h[1][0] = -k * (2 * xi + xj);
-      h[0][3] = h[3][0] = k * (2 * xi + xj);
-      h[2][1] = h[1][2] = -k * (xi + 2 * xj);
-      h[2][3] = h[3][2] = k * (xi + 2 * xj);
-    } else {
-      const double t = thickness;
-      c.volume += 0.5 * t * dy * (xi + xj);
-      c.gradient[i][0] += 0.5 * t * dy;
-      c.gradient[j][0] += 0.5 * t * dy;
-      c.gradient[i][1] -= 0.5 * t * (xi + xj);
-      c.gradient[j][1] += 0.5 * t * (xi + xj);
-      h[0][1] = h[1][0] = -0.5 * t;
-      h[0][3] = h[3][0] = 0.5 * t;
-      h[2][1] = h[1][2] = -0.5 * t;
-      h[2][3] = h[3][2] = 0.5 * t;
-    }
-  }
-  return c;
-}
-
-// D of eps_bar^2 = e^T D e for e = (xx, yy, zz or hoop, engineering shear) [2.7]:
-// (2/3) eps'_ij eps'_ij + eps_v^2 / g.
-std::array<double, 4> apply_d(const std::array<double, 4>& e, double g) {
-  const double ev = e[0] + e[1] + e[2];
-  std::array<double, 4> d{};
-  for (int k = 0; k < 3; ++k) d[k] = (2.0 / 3.0) * (e[k] - ev / 3.0) + ev / g;
-  d[3] = e[3] / 3.0;
-  return d;
-}
-
-// What the cavity's wall carries: the volume constraint (no pressure), a prescribed uniform
-// pressure, or that plus a deviation per reported interface segment of the modelled half (the
-// chain's edges take their segment's value, so it survives remeshing's subdivision of the chain).
-struct CavityLoad {
-  std::optional<double> pressure;         // Pa, compression positive
-  std::vector<double> segment_deviation;  // Pa per reported segment of the half, from `pressure`
-  bool per_segment() const { return !segment_deviation.empty(); }
-};
-
-// One edge p -> q of a closed chain's volume (cavity_volume's term): c = int P(x) dy along the
-// edge, its gradient and Hessian in (px, py, qx, qy).
+// One edge p -> q of a closed chain's volume: c = int P(x) dy along the edge, its gradient and
+// Hessian in (px, py, qx, qy).
 struct EdgeTerm {
   double value = 0.0;
   std::array<double, 4> gradient{};
@@ -178,6 +109,52 @@ EdgeTerm edge_term(const Point& p, const Point& q, bool axisymmetric, double thi
   }
   return e;
 }
+
+// The cavity's volume as sum over the closed chain of int P(x) dy (Green), its gradient and the
+// Hessian of each segment, for the chain's node positions p. Plane strain P = t x (area x t),
+// axisymmetric P = pi x^2 (volume of revolution).
+struct CavityVolume {
+  double volume = 0.0;
+  std::vector<std::array<double, 2>> gradient;                // per chain node
+  std::vector<std::array<std::array<double, 4>, 4>> hessian;  // per segment (xi, yi, xj, yj)
+};
+
+CavityVolume cavity_volume(const std::vector<Point>& p, bool axisymmetric, double thickness) {
+  CavityVolume c;
+  const std::size_t n = p.size();
+  c.gradient.assign(n, {0.0, 0.0});
+  c.hessian.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::size_t i = s, j = (s + 1) % n;
+    const EdgeTerm e = edge_term(p[i], p[j], axisymmetric, thickness);
+    c.volume += e.value;
+    c.gradient[i][0] += e.gradient[0];
+    c.gradient[i][1] += e.gradient[1];
+    c.gradient[j][0] += e.gradient[2];
+    c.gradient[j][1] += e.gradient[3];
+    c.hessian[s] = e.hessian;
+  }
+  return c;
+}
+
+// D of eps_bar^2 = e^T D e for e = (xx, yy, zz or hoop, engineering shear) [2.7]:
+// (2/3) eps'_ij eps'_ij + eps_v^2 / g.
+std::array<double, 4> apply_d(const std::array<double, 4>& e, double g) {
+  const double ev = e[0] + e[1] + e[2];
+  std::array<double, 4> d{};
+  for (int k = 0; k < 3; ++k) d[k] = (2.0 / 3.0) * (e[k] - ev / 3.0) + ev / g;
+  d[3] = e[3] / 3.0;
+  return d;
+}
+
+// What the cavity's wall carries: the volume constraint (no pressure), a prescribed uniform
+// pressure, or that plus a deviation per reported interface segment of the modelled half (the
+// chain's edges take their segment's value, so it survives remeshing's subdivision of the chain).
+struct CavityLoad {
+  std::optional<double> pressure;         // Pa, compression positive
+  std::vector<double> segment_deviation;  // Pa per reported segment of the half, from `pressure`
+  bool per_segment() const { return !segment_deviation.empty(); }
+};
 
 // The volume that edge a -> b of the counter-clockwise cavity wall sweeps into the cavity when
 // its ends move to a1, b1 (straight paths): minus Green's integral around the quadrilateral

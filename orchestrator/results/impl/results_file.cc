@@ -48,22 +48,8 @@ std::vector<double> ResultsFile::metric(const std::string& name) const {
 }
 
 std::vector<std::string> ResultsFile::frame_names() const {
-  std::vector<std::string> names;
-  if (!exists(id(), "frames")) return names;
-  Handle g = open_group(id(), "frames");
-  H5G_info_t info;
-  check(H5Gget_info(g.get(), &info), "list /frames");
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t len =
-        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    check(static_cast<herr_t>(len < 0 ? -1 : 0), "name in /frames");
-    std::string name(static_cast<size_t>(len), '\0');
-    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
-                       H5P_DEFAULT);
-    names.push_back(name);
-  }
-  std::sort(names.begin(), names.end());
-  return names;
+  if (!exists(id(), "frames")) return {};
+  return link_names(id(), "frames");
 }
 
 FrameData ResultsFile::frame(const std::string& name) const {
@@ -118,15 +104,7 @@ std::vector<std::string> ResultsFile::mesh_names() const {
   std::vector<std::pair<uint64_t, std::string>> found;
   if (!exists(id(), "fem")) return {};
   Handle g = open_group(id(), "fem");
-  H5G_info_t info;
-  check(H5Gget_info(g.get(), &info), "list /fem");
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t len =
-        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    check(static_cast<herr_t>(len < 0 ? -1 : 0), "name in /fem");
-    std::string name(static_cast<size_t>(len), '\0');
-    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
-                       H5P_DEFAULT);
+  for (const auto& name : link_names(id(), "fem")) {
     if (!name.starts_with("mesh_")) continue;
     Handle m = open_group(g.get(), name);
     found.emplace_back(static_cast<uint64_t>(read_double_attribute(m.get(), "increment")), name);
