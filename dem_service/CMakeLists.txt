@@ -19,8 +19,11 @@ add_library(mushy_dem_engine STATIC
   engine/walls/wall_polygon.cc)
 target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes mushy_liquid_cells)
 
+add_subdirectory(service3d)
+
 add_library(mushy_dem_service STATIC dem_service.cc)
-target_link_libraries(mushy_dem_service PUBLIC mushy_dem_engine mushy_wire mushy_proto)
+target_link_libraries(mushy_dem_service PUBLIC mushy_dem_engine mushy_dem_service3d mushy_wire
+                                               mushy_proto)
 
 add_executable(dem_service main.cc)
 target_link_libraries(dem_service PRIVATE mushy_dem_service)

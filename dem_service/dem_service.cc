@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "dem_service/engine3d/engine3d.h"
 #include "proto/wire/errors.h"
 #include "support/fault_injection.h"
 
@@ -181,6 +182,14 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
     case v1::Envelope::kDemAdvance:
       return advance(request.dem_advance(), progress);
     case v1::Envelope::kSaveState:
+      if (scene3d_) {
+        if (!request.save_state().path().empty())
+          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                             "save_state to a file: the 3D scenes keep their state in memory "
+                             "only (no state file yet); save without a path");
+        scene3d_->save(request.save_state().tag());
+        return saved3d_.save(request.save_state().tag(), interface_, interface_.increment());
+      }
       if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
       try {
         // The file first: a failed write must not look like a saved state.
@@ -192,6 +201,15 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
       }
     case v1::Envelope::kRestoreState: {
       const std::string& tag = request.restore_state().tag();
+      if (scene3d_) {
+        if (!request.restore_state().path().empty())
+          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
+                             "restore_state from a file: the 3D scenes have no state file yet");
+        const v1::InterfaceState& saved = saved3d_.find(tag);
+        scene3d_->restore(tag);
+        interface_ = saved;
+        return saved3d_.ack(tag, interface_.increment());
+      }
       if (const std::string& path = request.restore_state().path(); !path.empty()) {
         if (!engine_)
           throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
@@ -220,7 +238,9 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
 }
 
 v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) {
-  if (engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_setup was already served");
+  if (engine_ || scene3d_)
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_setup was already served");
+  if (s.dimension() == v1::DIMENSION_AXISYMMETRIC) return setup_3d(s, progress);
   EngineParams params;
   std::vector<Vec2> cavity;
   try {
@@ -269,6 +289,28 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
   k->set_critical_time_step(r.critical_time_step);
   *out->mutable_frame() = frame_of(engine_->particles(), engine_->liquid_cells());
   *out->mutable_interface() = interface_;
+  return reply;
+}
+
+v1::Envelope DemService::setup_3d(const v1::DemSetup& s, wire::Progress& progress) {
+  if (!s.state_file().empty())
+    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP,
+                       "dem_setup.state_file: the 3D scenes have no state file yet, so an "
+                       "axisymmetric run cannot be resumed");
+  std::unique_ptr<Scene3D> scene;
+  v1::Envelope reply;
+  try {
+    scene = make_scene_3d(s);
+    *reply.mutable_setup_reply() =
+        scene->pack(s, [&](const std::string& what, double f) { progress.set(what, f); });
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
+  } catch (const dem3d::NumericalError& e) {
+    throw ServiceError(v1::ERROR_CODE_NUMERICAL, e.what());
+  }
+  scene3d_ = std::move(scene);
+  interface_ = s.initial_interface();
+  *reply.mutable_setup_reply()->mutable_interface() = interface_;
   return reply;
 }
 
@@ -331,7 +373,8 @@ void DemService::read_state_file(const std::string& path) {
 }
 
 v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progress) {
-  if (!engine_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_advance before dem_setup");
+  if (!engine_ && !scene3d_)
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_advance before dem_setup");
   if (a.increment() != interface_.increment() + 1)
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
                        "dem_advance for increment " + std::to_string(a.increment()) +
@@ -342,6 +385,22 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
                        "interface time must increase between increments (got a step of " +
                            std::to_string(duration) + " s)");
+  if (scene3d_) {
+    v1::Envelope reply;
+    try {
+      *reply.mutable_dem_report() =
+          scene3d_->advance(interface_, a.target(), duration,
+                            [&](const std::string& what, double f) { progress.set(what, f); });
+    } catch (const dem3d::NumericalError& e) {
+      throw ServiceError(v1::ERROR_CODE_NUMERICAL,
+                         "increment " + std::to_string(a.increment()) + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+    }
+    interface_ = a.target();
+    if (a.want_frame()) *reply.mutable_dem_report()->mutable_frame() = scene3d_->frame();
+    return reply;
+  }
   IncrementStats stats;
   try {
     const ProgressFn report = [&](const std::string& what, double f) { progress.set(what, f); };

@@ -6,12 +6,17 @@
 // service's own between-increment state (section "dem_service": the interface, the cavity
 // liquid's K and V0) to one file; RestoreState.path and DemSetup.state_file read it back, and
 // the run then continues bit-identically to the one that wrote it.
+//
+// DemSetup.dimension = axisymmetric runs a 3D scene (service3d/scene3d.h) instead of the 2D
+// engine: spheroids or spheres in the revolved interface, or a billet of spheres with liquid
+// tetrahedra. Its state lives in memory only (no state file yet).
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "dem_service/engine/core/engine.h"
+#include "dem_service/service3d/scene3d.h"
 #include "mushy/v1/mushy.pb.h"
 #include "proto/wire/checkpoints.h"
 #include "proto/wire/progress.h"
@@ -40,8 +45,12 @@ class DemService {
     Engine::State state;
     v1::InterfaceState interface;
   };
+  v1::Envelope setup_3d(const v1::DemSetup& s, wire::Progress& progress);
+
   std::unique_ptr<Engine> engine_;
-  v1::InterfaceState interface_;  // where the engine's wall is now
+  std::unique_ptr<Scene3D> scene3d_;               // axisymmetric runs, instead of engine_
+  wire::Checkpoints<v1::InterfaceState> saved3d_;  // their interfaces per tag
+  v1::InterfaceState interface_;                   // where the engine's wall is now
   // The cavity liquid's bulk response (LiquidParams.cavity_bulk_modulus): K and the liquid
   // volume after packing. Constant over the run: not part of an in-memory checkpoint, but in
   // the state file (a resumed service does not pack).

@@ -8,8 +8,9 @@ int main(int argc, char** argv) {
   return wire::run_service(
       argc, argv, "dem_service",
       {v1::ROLE_DEM,
-       "ellipse-2d",
-       {"plane-strain", "ellipse", "disc", "oseen-drag", "save-restore", "state-file"},
+       "grains-2d-3d",
+       {"plane-strain", "ellipse", "disc", "oseen-drag", "save-restore", "state-file",
+        "axisymmetric", "spheroid", "sphere", "stokes-drag", "liquid-cells-3d"},
        "dem_service",
        ""},
       [&](const v1::Envelope& req, wire::Progress& progress) {

@@ -377,9 +377,11 @@ std::vector<KeySpec> build_schema() {
                               "connects instead of starting a process. Excludes dem.executable.",
                               check_endpoint));
   // ---------------------------------------------------------------- grains
-  k.push_back(enumeration("grains", "shape", {"ellipse", "disc"},
-                          "Grain shape. ellipse: the thesis's elliptical grains [2.1]; disc: "
-                          "circles (requires grains.aspect_ratio = 1)."));
+  k.push_back(enumeration("grains", "shape", {"ellipse", "disc", "spheroid", "sphere"},
+                          "Grain shape. Plane strain: ellipse (the thesis's elliptical grains "
+                          "[2.1]) or disc (circles, grains.aspect_ratio = 1). Axisymmetric (3D "
+                          "grains): spheroid (prolate, [4.1]) or sphere (grains.aspect_ratio = "
+                          "1)."));
   k.push_back(integer("grains", "count", "500", "[1, 10000000]",
                       "Number of grains n. Thesis: 500 (ch. 2, 3)."));
   k.push_back(percent("grains", "solid_fraction", "80 %", "(0, 95]",
@@ -453,6 +455,15 @@ std::vector<KeySpec> build_schema() {
                           "whose circumradius exceeds liquid.alpha_radius_factor grain radii."));
   k.push_back(number("liquid", "alpha_radius_factor", "2.0", "(0, 100]",
                      "alpha-shape: the alpha radius in mean grain radii."));
+  k.push_back(number("liquid", "drag_coefficient", "18.84955592153876", "(0, 100]",
+                     "3D drag [4.25], [6.5]: F = -c eta r v. 6 pi = 18.85 (Stokes, the default) "
+                     "or 4 pi = 12.57 as the scan of the thesis reads."));
+  k.push_back(enumeration("liquid", "viscous_moment", {"auto", "on", "off"},
+                          "3D viscous moment [6.6] M = -8 pi eta r^3 omega. auto: on for the "
+                          "billet (thesis ch. 6), off in a capsule (ch. 4 has none)."));
+  k.push_back(integer("liquid", "update_interval", "1", "[1, 100000]",
+                      "3D billet: DEM steps per liquid-cell update. 1: every step (the "
+                      "thesis); larger is faster, the pressure held between updates."));
   k.push_back(quantity("liquid", "atmospheric_pressure", kPressure, "MPa", "0 MPa", "",
                        "Gauge pressure held by the cells on the free surface, written in MPa."));
   // ---------------------------------------------------------------- time
@@ -471,10 +482,13 @@ std::vector<KeySpec> build_schema() {
                      "Largest overlap allowed, as a fraction of the minor semi-axis; beyond it "
                      "the run stops."));
   // ---------------------------------------------------------------- packing
-  k.push_back(enumeration("packing", "method", {"grow-relax", "random-relax"},
+  k.push_back(enumeration("packing", "method", {"grow-relax", "random-relax", "hcp-quench"},
                           "Initial packing. grow-relax: grains grow in stages with relaxation "
-                          "(robust at high psi and alpha); random-relax: the thesis's random "
-                          "placement and relaxation."));
+                          "(robust at high psi and alpha; in 3D random orientation at higher "
+                          "psi); random-relax: the thesis's 2D random placement and relaxation; "
+                          "hcp-quench (3D): the thesis's chapter 4 disposition, hexagonal "
+                          "close-packed centres, random orientations, velocities zeroed every "
+                          "packing.quench_interval steps (spec section 5)."));
   k.push_back(integer("packing", "max_steps", "2000000", "[1, 1e9]",
                       "Bound on the relaxation steps of the packing."));
   k.push_back(number("packing", "force_tolerance", "1e-3", "(0, 1]",
@@ -483,6 +497,12 @@ std::vector<KeySpec> build_schema() {
                      "grow-relax: grains start at this fraction of their size."));
   k.push_back(integer("packing", "growth_stages", "10", "[1, 1000]",
                       "grow-relax: stages from packing.initial_scale to full size."));
+  k.push_back(integer("packing", "quench_interval", "50", "[1, 1000000]",
+                      "hcp-quench: steps between the velocity resets. Thesis: 50."));
+  k.push_back(integer("packing", "settle_steps", "1000", "[0, 1000000000]",
+                      "3D billet: steps with the dies fixed after the packing's side wall is "
+                      "removed, velocities zeroed every packing.quench_interval steps, before "
+                      "the liquid cells take their reference volumes (our addition; 0 = none)."));
   // ---------------------------------------------------------------- metrics
   k.push_back(integer_list("metrics", "grid", "[4, 4]", 2, "[1, 1000]",
                            "Cells [nx, ny] of the alignment distribution over the magnet."));

@@ -1,6 +1,7 @@
 #include "orchestrator/setup/case_setup.h"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace mushy::orchestrator {
@@ -42,9 +43,11 @@ v1::Dimension to_proto_dimension(const std::string& value) {
 }
 
 v1::GrainShape to_proto_grain_shape(const std::string& value) {
-  return lookup<v1::GrainShape>(
-      "grains.shape", value,
-      {{"ellipse", v1::GRAIN_SHAPE_ELLIPSE}, {"disc", v1::GRAIN_SHAPE_DISC}});
+  return lookup<v1::GrainShape>("grains.shape", value,
+                                {{"ellipse", v1::GRAIN_SHAPE_ELLIPSE},
+                                 {"disc", v1::GRAIN_SHAPE_DISC},
+                                 {"spheroid", v1::GRAIN_SHAPE_SPHEROID},
+                                 {"sphere", v1::GRAIN_SHAPE_SPHERE}});
 }
 
 v1::ContactMethod to_proto_contact_method(const std::string& value) {
@@ -161,6 +164,10 @@ v1::DemSetup make_dem_setup(const Case& c) {
   l->set_free_surface(c.string("liquid.free_surface"));
   l->set_alpha_radius_factor(c.number("liquid.alpha_radius_factor"));
   l->set_atmospheric_pressure(c.quantity("liquid.atmospheric_pressure"));
+  l->set_drag_coefficient(c.number("liquid.drag_coefficient"));
+  if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
+    l->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi : 0.0);  // [6.6]
+  l->set_update_interval(u32(c, "liquid.update_interval"));
   // Without a capsule the grains are a billet between flat dies.
   s.set_scene(to_coupling_mode(c.string("run.mode")) == CouplingMode::kNone ? v1::SCENE_BILLET
                                                                             : v1::SCENE_CAPSULE);
@@ -179,6 +186,8 @@ v1::DemSetup make_dem_setup(const Case& c) {
   p->set_force_tolerance(c.number("packing.force_tolerance"));
   p->set_initial_scale(c.number("packing.initial_scale"));
   p->set_growth_stages(u32(c, "packing.growth_stages"));
+  p->set_quench_interval(u32(c, "packing.quench_interval"));
+  p->set_settle_steps(static_cast<std::uint64_t>(c.integer("packing.settle_steps")));
 
   auto* m = s.mutable_metrics();
   const auto grid = c.integer_list("metrics.grid");
@@ -239,11 +248,18 @@ RunSettings make_run_settings(const Case& c) {
           "pressure is the grains' contacts alone and the capsule would close on the liquid "
           "(models.md section 7)");
   }
-  if (c.string("geometry.dimension") == "axisymmetric") {
-    if (r.mode != CouplingMode::kFemOnly)
+  // The grains' shape follows the dimension: a clear message before any service starts.
+  if (r.mode != CouplingMode::kFemOnly) {
+    const std::string shape = c.string("grains.shape");
+    const bool three_d = shape == "spheroid" || shape == "sphere";
+    if (c.string("geometry.dimension") == "axisymmetric" && !three_d)
       throw std::invalid_argument(
-          "geometry.dimension = axisymmetric needs run.mode = fem-only: the DEM service has no "
-          "3D grains yet (allowed with one-way/none: plane-strain)");
+          "geometry.dimension = axisymmetric has 3D grains: grains.shape = " + shape +
+          " is a plane-strain shape; allowed: spheroid, sphere");
+    if (c.string("geometry.dimension") == "plane-strain" && three_d)
+      throw std::invalid_argument("grains.shape = " + shape +
+                                  " is a 3D grain: it needs geometry.dimension = axisymmetric "
+                                  "(plane strain allows ellipse, disc)");
   }
   return r;
 }

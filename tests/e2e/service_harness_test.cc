@@ -175,7 +175,7 @@ v1::InterfaceState square(double side, double reduction, std::uint32_t increment
 
 TEST(DemServiceHarness, PacksAdvancesAndRedoesAnIncrementIdentically) {
   Service dem("dem_service", "dem_service");
-  EXPECT_EQ(dem.client.hello(v1::ROLE_DEM).backend(), "ellipse-2d");
+  EXPECT_EQ(dem.client.hello(v1::ROLE_DEM).backend(), "grains-2d-3d");
   v1::Envelope setup;
   *setup.mutable_dem_setup() = dem_setup();
   *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);

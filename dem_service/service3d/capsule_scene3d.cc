@@ -1,0 +1,201 @@
+#include "dem_service/service3d/capsule_scene3d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "dem_service/engine3d/metrics3d.h"
+#include "dem_service/engine3d/rigid_body.h"
+#include "dem_service/service3d/frame3d.h"
+#include "dem_service/service3d/meridian_profile.h"
+#include "dem_service/service3d/params3d.h"
+
+namespace mushy::dem {
+namespace {
+
+double nan() {
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+double grains_volume(const dem3d::Particles3D& p) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) v += dem3d::spheroid_volume(p.a[i], p.b[i]);
+  return v;
+}
+
+}  // namespace
+
+template <class Kernel>
+CapsuleScene3D<Kernel>::CapsuleScene3D(const v1::DemSetup& setup)
+    : engine_(engine3d_params_from(setup)) {
+  if (setup.metrics().grid_nx() > 0) grid_nr_ = setup.metrics().grid_nx();
+  if (setup.metrics().grid_ny() > 0) grid_nz_ = setup.metrics().grid_ny();
+  if (setup.time().time_scaling() > 0.0) time_scaling_ = setup.time().time_scaling();
+  if (setup.liquid().has_cavity_bulk_modulus()) {
+    if (!(setup.liquid().cavity_bulk_modulus() > 0.0))
+      throw std::invalid_argument("liquid.cavity_bulk_modulus must be positive");
+    cavity_bulk_modulus_ = setup.liquid().cavity_bulk_modulus();
+  }
+}
+
+template <class Kernel>
+double CapsuleScene3D<Kernel>::liquid_volume() const {
+  return engine_.profile().volume() - grains_volume(engine_.particles());
+}
+
+template <class Kernel>
+v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup,
+                                            const Progress3DFn& progress) {
+  const std::vector<Vec2> profile = meridian_profile(setup.initial_interface());
+  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  for (const Vec2 p : profile)
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)},
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  const double radius = hi.x, height = hi.y - lo.y;
+  // The packing fills a cylinder: the FEM's cavity must be one at 0 %.
+  const double cylinder = std::numbers::pi * radius * radius * height;
+  const double revolved = dem3d::RevolvedProfile(profile).volume();
+  if (!(radius > 0.0 && height > 0.0) || std::abs(revolved - cylinder) > 1e-6 * cylinder)
+    throw std::invalid_argument(
+        "the 3D packing fills a cylinder: the initial axisymmetric interface must be one "
+        "(revolved volume " +
+        std::to_string(revolved) + " m^3 against " + std::to_string(cylinder) +
+        " m^3 of its bounding cylinder)");
+  const dem3d::PackingResult3D r = engine_.pack_cylinder(radius, height, progress);
+  // The packing's cylinder starts at z = 0; the cavity at lo.y. Then the wall is the FEM's.
+  dem3d::Particles3D grains = engine_.particles();
+  for (double& z : grains.z) z += lo.y;
+  engine_.clear_walls();
+  engine_.set_profile(profile);
+  engine_.place(grains);
+  if (cavity_bulk_modulus_) liquid_volume0_ = liquid_volume();
+
+  v1::SetupReply reply;
+  auto* k = reply.mutable_packing();
+  k->set_steps(r.steps);
+  k->set_wall_time(r.wall_time);
+  k->set_max_overlap(r.max_overlap);
+  k->set_mean_overlap(r.mean_overlap);
+  k->set_residual_force(r.residual_force);
+  k->set_solid_fraction(r.solid_fraction);
+  k->set_alignment(r.alignment);
+  k->set_converged(r.converged);
+  k->set_grain_minor_semi_axis(r.minor_semi_axis);
+  k->set_time_step(engine_.time_step());
+  k->set_critical_time_step(engine_.critical_time_step());
+  *reply.mutable_frame() = frame();
+  return reply;
+}
+
+template <class Kernel>
+v1::DemReport CapsuleScene3D<Kernel>::advance(const v1::InterfaceState&,
+                                              const v1::InterfaceState& to, double duration,
+                                              const Progress3DFn& progress) {
+  const std::vector<Vec2> target = meridian_profile(to);
+  if (target.size() != engine_.profile().nodes())
+    throw std::invalid_argument("the interface's half x >= 0 has " + std::to_string(target.size()) +
+                                " nodes, the wall has " +
+                                std::to_string(engine_.profile().nodes()) +
+                                ": the FEM must keep its interface nodes");
+  if (progress) progress("advancing", 0.0);
+  const dem3d::IncrementStats3D s = engine_.advance_profile(target, duration / time_scaling_);
+  if (progress) progress("advancing", 1.0);
+  return report(s, to);
+}
+
+template <class Kernel>
+v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
+                                             const v1::InterfaceState& at) const {
+  const dem3d::Measures3D m = engine_.measure();
+  const dem3d::Particles3D& p = engine_.particles();
+  const auto& prm = engine_.params();
+  v1::DemReport r;
+  r.set_increment(at.increment());
+  r.set_time(engine_.time());
+  r.set_reduction(at.reduction());
+  r.set_steps(s.steps);
+  r.set_time_step(s.time_step);
+  r.set_alignment(m.alignment);  // [4.26]: mean |sin φ| over all grains
+  r.set_crop_loss(nan());        // the crop of [3.1] is a plane-strain measure
+  r.set_alignment_cropped(nan());
+  Vec2 lo, hi;
+  engine_.profile().bounds(lo, hi);
+  const dem3d::GridRZ g = dem3d::alignment_grid_rz(p, grid_nr_, grid_nz_, hi.x, lo.y, hi.y);
+  auto* d = r.mutable_distribution();
+  d->set_nx(static_cast<std::uint32_t>(g.nr));
+  d->set_ny(static_cast<std::uint32_t>(g.nz));
+  for (double v : g.alignment) d->add_alignment(v);
+  for (unsigned c : g.count) d->add_count(c);
+  for (double v : g.solid_fraction) d->add_solid_fraction(v);
+  d->set_x0(0.0);
+  d->set_y0(g.z_lo);
+  d->set_x1(g.r_max);
+  d->set_y1(g.z_hi);
+
+  // The grains' mean normal force on the wall per unit of its revolved area.
+  const double area = revolved_area(engine_.profile().node_list());
+  const double pressure = s.mean_wall_force / area;
+  r.set_mean_interface_pressure(pressure);
+  double p_liquid = 0.0;
+  if (cavity_bulk_modulus_) {
+    const double v = liquid_volume();
+    p_liquid = *cavity_bulk_modulus_ * (1.0 - v / liquid_volume0_);
+    r.set_contact_pressure(pressure);
+    r.set_liquid_pressure(p_liquid);
+    r.set_liquid_volume(v);
+    r.set_mean_interface_pressure(pressure + p_liquid);
+  }
+  // Per segment: the mean over the whole wall (the 3D engine does not split the wall force by
+  // segment yet), so per-segment two-way coupling sees a uniform pressure.
+  for (int k = 0; k < at.segments_size() / 2; ++k) r.add_segment_pressure(pressure + p_liquid);
+  r.set_interface_force(s.mean_wall_force);
+  r.set_kinetic_energy(m.kinetic_energy);
+  r.set_elastic_energy(m.elastic_energy);
+  r.set_energy_ratio(m.elastic_energy > 0.0 ? m.kinetic_energy / m.elastic_energy : nan());
+  // Inertial number I = γ̇ d √(ρ/P), as in 2D, d the volume-equivalent diameter.
+  const double rate = time_scaling_ * (at.time() > 0.0 ? at.reduction() / at.time() : 0.0) /
+                      std::max(1e-12, 1.0 - at.reduction());
+  const double b = p.size() ? p.b[0] : 0.0;
+  const double diameter = 2.0 * b * std::cbrt(prm.aspect_ratio);
+  r.set_inertial_number(pressure > 0.0
+                            ? rate * diameter * std::sqrt(prm.density * prm.mass_scaling / pressure)
+                            : nan());
+  r.set_contacts(m.contacts);
+  r.set_wall_contacts(m.wall_contacts);
+  r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));
+  r.set_mean_overlap(m.mean_overlap);
+  // Every geometry failure counts: the pair method's, its fallback's and the walls'.
+  r.set_contact_failures(s.geometry.failures + s.geometry.fallback_failures +
+                         s.geometry.wall_failures);
+  r.set_contact_evaluations(s.geometry.evaluations);
+  auto* t = r.mutable_timings();
+  t->set_neighbour(s.timings.neighbour);
+  t->set_contact(s.timings.contact);
+  t->set_liquid(s.timings.liquid);
+  t->set_integrate(s.timings.integrate);
+  t->set_total(s.timings.total);
+  r.set_solid_fraction(m.solid_fraction);
+  return r;
+}
+
+template <class Kernel>
+v1::Frame CapsuleScene3D<Kernel>::frame() const {
+  return frame_of_3d(engine_.particles());
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::save(const std::string& tag) {
+  saved_.save(tag, engine_.save(), 0);
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::restore(const std::string& tag) {
+  engine_.restore(saved_.find(tag));
+}
+
+template class CapsuleScene3D<dem3d::SphereKernel>;
+template class CapsuleScene3D<dem3d::SpheroidKernel>;
+
+}  // namespace mushy::dem
