@@ -14,6 +14,7 @@ add_library(mushy_results STATIC
   impl/fem_mesh.cc
   impl/fem_plot.cc
   impl/coupling_series.cc
-  impl/stored_run.cc)
+  impl/stored_run.cc
+  impl/section.cc)
 target_link_libraries(mushy_results PUBLIC mushy_proto PRIVATE ${HDF5_LIBRARIES} PkgConfig::CAIRO)
 target_include_directories(mushy_results SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -52,7 +52,9 @@ std::filesystem::path alignment_plot(const ResultsFile& f, const std::filesystem
   const auto r = scaled(f.metric("reduction"), 100.0);
   const auto a = f.metric("alignment");
   const auto ac = f.metric("alignment_cropped");
-  const double random = 2.0 / std::numbers::pi;  // [4.26]
+  // Random orientation: 2/π in plane strain [4.26], π/4 for spheroids in 3D [4.27].
+  const bool three_d = f.dimension() == 3;
+  const double random = three_d ? std::numbers::pi / 4 : 2.0 / std::numbers::pi;
   std::vector<double> all = a;
   all.insert(all.end(), ac.begin(), ac.end());
   all.push_back(random);
@@ -71,7 +73,8 @@ std::filesystem::path alignment_plot(const ResultsFile& f, const std::filesystem
     c.markers(r, ac, kOrange, 3.5);
     legend.push_back({"A, cropped rectangle [3.3]", kOrange, false, true});
   }
-  legend.push_back({"2/\u03c0, random orientation", kGrey, true, false});
+  legend.push_back({three_d ? "\u03c0/4, random orientation (3D)" : "2/\u03c0, random orientation",
+                    kGrey, true, false});
   c.reset_clip();
   c.legend(legend, false);
   const auto path = dir / "alignment.png";

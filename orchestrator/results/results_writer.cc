@@ -14,6 +14,7 @@
 #include "orchestrator/results/impl/fem_mesh.h"
 #include "orchestrator/results/impl/h5.h"
 #include "orchestrator/results/impl/metrics.h"
+#include "orchestrator/results/impl/section.h"
 #include "orchestrator/results/impl/stored_run.h"
 
 namespace mushy::results {
@@ -64,38 +65,191 @@ size_t interface_nodes(const mushy::v1::InterfaceState& iface, const std::string
 
 // A repeated field holding `per` values per grain: its size must be count × per, or 0 (absent,
 // stored as NaN).
+// note: appended inside the parentheses of the message (", dimension 3" for 3D frames).
 std::vector<double> per_grain(const google::protobuf::RepeatedField<double>& field, size_t count,
-                              size_t per, const char* name) {
+                              size_t per, const char* name, const std::string& note = "") {
   if (field.empty()) return std::vector<double>(count * per, kNaN);
   if (static_cast<size_t>(field.size()) != count * per) {
     throw std::invalid_argument("Frame." + std::string(name) + " has " +
                                 std::to_string(field.size()) + " values; expected " +
                                 std::to_string(count * per) + " (" + std::to_string(per) +
-                                " per grain, count " + std::to_string(count) + ") or none");
+                                " per grain, count " + std::to_string(count) + note + ") or none");
   }
   return {field.begin(), field.end()};
 }
 
-// The liquid cells of a frame, checked: three grain indices per cell (each < grains), pressure
-// and solid fraction per cell or absent (NaN), a status 0..3 per cell.
+// Frame.dimension: 2 (also 0) plane strain, 3 axisymmetric.
+uint32_t frame_dimension(const mushy::v1::Frame& frame) {
+  if (frame.dimension() == 0 || frame.dimension() == 2) return 2;
+  if (frame.dimension() == 3) return 3;
+  throw std::invalid_argument("write_frame: Frame.dimension is " +
+                              std::to_string(frame.dimension()) +
+                              "; allowed: 2 (or 0) for plane strain, 3 for axisymmetric");
+}
+
+// One dataset of a frame group: name, shape, values.
+struct FrameDataset {
+  const char* name;
+  std::vector<hsize_t> dims;
+  std::vector<double> data;
+};
+
+// The grain datasets of a plane-strain frame (validated): position, angle, ... major_axis.
+std::vector<FrameDataset> grains_2d(const mushy::v1::Frame& frame) {
+  const size_t n = frame.count();
+  auto position = per_grain(frame.position(), n, 2, "position");
+  auto angle = per_grain(frame.angle(), n, 1, "angle");
+  auto velocity = per_grain(frame.velocity(), n, 2, "velocity");
+  auto omega = per_grain(frame.omega(), n, 1, "omega");
+  auto force = per_grain(frame.force(), n, 2, "force");
+  auto semi_axes = per_grain(frame.semi_axes(), n, 2, "semi_axes");
+  if (n > 0 && (frame.position().empty() || frame.angle().empty() || frame.semi_axes().empty())) {
+    throw std::invalid_argument("write_frame: Frame needs position, angle and semi_axes for its " +
+                                std::to_string(n) +
+                                " grains (velocity, omega and force may be absent)");
+  }
+  for (const auto& [field, name] :
+       {std::pair{&frame.quaternion(), "quaternion"}, std::pair{&frame.axis(), "axis"}}) {
+    if (!field->empty()) {
+      throw std::invalid_argument(
+          "write_frame: Frame." + std::string(name) + " has " + std::to_string(field->size()) +
+          " values but Frame.dimension is " + std::to_string(frame.dimension()) +
+          " (plane strain); a 3D frame needs dimension = 3");
+    }
+  }
+  // φ is measured from the upsetting direction (y), so |sin φ| = |cos angle| [2.8].
+  std::vector<double> sin_phi(n), major_axis(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    sin_phi[i] = std::abs(std::cos(angle[i]));
+    const double a = semi_axes[2 * i];
+    major_axis[3 * i] = a * std::cos(angle[i]);
+    major_axis[3 * i + 1] = a * std::sin(angle[i]);
+    major_axis[3 * i + 2] = 0.0;
+  }
+  std::vector<FrameDataset> d;
+  d.push_back({"position", {n, 2}, std::move(position)});
+  d.push_back({"angle", {n}, std::move(angle)});
+  d.push_back({"velocity", {n, 2}, std::move(velocity)});
+  d.push_back({"omega", {n}, std::move(omega)});
+  d.push_back({"force", {n, 2}, std::move(force)});
+  d.push_back({"semi_axes", {n, 2}, std::move(semi_axes)});
+  d.push_back({"sin_phi", {n}, std::move(sin_phi)});
+  d.push_back({"major_axis", {n, 3}, std::move(major_axis)});
+  return d;
+}
+
+// The grain datasets of an axisymmetric (3D) frame (validated): vectors x, y, z, the orientation
+// as quaternion and unit axis (either may be absent: derived from the other), sin_phi and the
+// ParaView glyph scale (2a, 2b, 2b).
+std::vector<FrameDataset> grains_3d(const mushy::v1::Frame& frame) {
+  const size_t n = frame.count();
+  const std::string note = ", dimension 3";
+  auto position = per_grain(frame.position(), n, 3, "position", note);
+  auto velocity = per_grain(frame.velocity(), n, 3, "velocity", note);
+  auto omega = per_grain(frame.omega(), n, 3, "omega", note);
+  auto force = per_grain(frame.force(), n, 3, "force", note);
+  auto semi_axes = per_grain(frame.semi_axes(), n, 2, "semi_axes", note);
+  auto quaternion = per_grain(frame.quaternion(), n, 4, "quaternion", note);
+  auto axis = per_grain(frame.axis(), n, 3, "axis", note);
+  if (!frame.angle().empty()) {
+    throw std::invalid_argument("write_frame: Frame.angle has " +
+                                std::to_string(frame.angle_size()) +
+                                " values but a 3D frame (dimension 3) carries its orientation in "
+                                "quaternion and axis; angle must be empty");
+  }
+  if (n > 0 && (frame.position().empty() || frame.semi_axes().empty() ||
+                (frame.quaternion().empty() && frame.axis().empty()))) {
+    throw std::invalid_argument(
+        "write_frame: a 3D Frame needs position, semi_axes and quaternion or axis (or both) for "
+        "its " +
+        std::to_string(n) + " grains (velocity, omega and force may be absent)");
+  }
+  std::vector<double> sin_phi(n), glyph_scale(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    internal::Vec3 u;
+    if (frame.axis().empty()) {
+      const internal::Quaternion q{quaternion[4 * i], quaternion[4 * i + 1], quaternion[4 * i + 2],
+                                   quaternion[4 * i + 3]};
+      const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (!(len > 0) || !std::isfinite(len)) {
+        throw std::invalid_argument("write_frame: Frame.quaternion of grain " + std::to_string(i) +
+                                    " has length " + std::to_string(len) +
+                                    "; expected a unit quaternion w, x, y, z");
+      }
+      u = internal::axis_from_quaternion(q);
+    } else {
+      u = {axis[3 * i], axis[3 * i + 1], axis[3 * i + 2]};
+    }
+    const double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(len > 0) || !std::isfinite(len)) {
+      throw std::invalid_argument("write_frame: Frame.axis of grain " + std::to_string(i) +
+                                  " has length " + std::to_string(len) +
+                                  "; expected a unit vector ex, ey, ez");
+    }
+    for (int c = 0; c < 3; ++c) axis[3 * i + c] = u[c] / len;  // stored unit
+    if (frame.quaternion().empty()) {
+      const auto q = internal::quaternion_from_axis(u);
+      std::copy(q.begin(), q.end(), quaternion.begin() + static_cast<std::ptrdiff_t>(4 * i));
+    }
+    sin_phi[i] = internal::sin_phi_3d(u);  // |sin φ| = sqrt(1 − n_z²) [2.8]
+    const double a = semi_axes[2 * i], b = semi_axes[2 * i + 1];
+    glyph_scale[3 * i] = 2 * a;  // the glyph's x axis is turned onto `axis`
+    glyph_scale[3 * i + 1] = 2 * b;
+    glyph_scale[3 * i + 2] = 2 * b;
+  }
+  std::vector<FrameDataset> d;
+  d.push_back({"position", {n, 3}, std::move(position)});
+  d.push_back({"quaternion", {n, 4}, std::move(quaternion)});
+  d.push_back({"axis", {n, 3}, std::move(axis)});
+  d.push_back({"velocity", {n, 3}, std::move(velocity)});
+  d.push_back({"omega", {n, 3}, std::move(omega)});
+  d.push_back({"force", {n, 3}, std::move(force)});
+  d.push_back({"semi_axes", {n, 2}, std::move(semi_axes)});
+  d.push_back({"sin_phi", {n}, std::move(sin_phi)});
+  d.push_back({"glyph_scale", {n, 3}, std::move(glyph_scale)});
+  return d;
+}
+
+// The liquid cells of a frame, checked: three (2D triangles) or four (3D tetrahedra) grain
+// indices per cell (each < grains), pressure and solid fraction per cell or absent (NaN), a
+// status 0..3 per cell.
 struct LiquidCells {
-  size_t count = 0, active = 0;
+  size_t count = 0, active = 0, vertices = 3;
   std::vector<double> pressure, solid_fraction;
   std::vector<uint8_t> status;
 };
 
-LiquidCells liquid_cells(const mushy::v1::LiquidField& field, size_t grains) {
+LiquidCells liquid_cells(const mushy::v1::LiquidField& field, size_t grains, uint32_t dimension) {
   LiquidCells c;
   if (field.vertices().empty() && field.pressure().empty() && field.solid_fraction().empty() &&
       field.status().empty()) {
     return c;
   }
-  if (field.vertices_size() % 3 != 0) {
-    throw std::invalid_argument("write_frame: LiquidField.vertices has " +
-                                std::to_string(field.vertices_size()) +
-                                " values; expected three grain indices per cell");
+  const uint32_t per = field.vertices_per_cell() == 0 ? 3 : field.vertices_per_cell();
+  if (per != 3 && per != 4) {
+    throw std::invalid_argument("write_frame: LiquidField.vertices_per_cell is " +
+                                std::to_string(per) +
+                                "; allowed: 3 (triangles, also 0) or 4 (tetrahedra)");
   }
-  c.count = static_cast<size_t>(field.vertices_size()) / 3;
+  if (per == 4 && dimension != 3) {
+    throw std::invalid_argument(
+        "write_frame: LiquidField has tetrahedra (vertices_per_cell 4) but the Frame is plane "
+        "strain (dimension " +
+        std::to_string(dimension) + "); tetrahedra need Frame.dimension = 3");
+  }
+  if (per == 3 && dimension == 3) {
+    throw std::invalid_argument(
+        "write_frame: a 3D Frame (dimension 3) has triangle liquid cells (vertices_per_cell " +
+        std::to_string(field.vertices_per_cell()) +
+        "); its cells must be tetrahedra: vertices_per_cell = 4");
+  }
+  c.vertices = per;
+  if (field.vertices_size() % per != 0) {
+    throw std::invalid_argument("write_frame: LiquidField.vertices has " +
+                                std::to_string(field.vertices_size()) + " values; expected " +
+                                (per == 3 ? "three" : "four") + " grain indices per cell");
+  }
+  c.count = static_cast<size_t>(field.vertices_size()) / per;
   for (uint32_t v : field.vertices()) {
     if (v >= grains) {
       throw std::invalid_argument("write_frame: LiquidField.vertices names grain " +
@@ -141,7 +295,7 @@ struct ResultsWriter::Impl {
   std::optional<AppendableDataset> coords;
   size_t nodes = 0;
   std::vector<uint32_t> segments;
-  std::optional<AppendableDataset> dist_alignment, dist_count, dist_bounds;
+  std::optional<AppendableDataset> dist_alignment, dist_count, dist_bounds, dist_solid_fraction;
   uint32_t grid_nx = 0, grid_ny = 0;
   std::optional<AppendableDataset> crop;
   std::optional<internal::CouplingSeries> coupling;
@@ -259,6 +413,9 @@ ResultsWriter ResultsWriter::reopen(const std::filesystem::path& h5, std::uint32
     m.dist_alignment = AppendableDataset::open(g.get(), "alignment", H5T_NATIVE_DOUBLE);
     m.dist_count = AppendableDataset::open(g.get(), "count", H5T_NATIVE_UINT32);
     m.dist_bounds = AppendableDataset::open(g.get(), "bounds", H5T_NATIVE_DOUBLE);
+    if (internal::exists(g.get(), "solid_fraction")) {
+      m.dist_solid_fraction = AppendableDataset::open(g.get(), "solid_fraction", H5T_NATIVE_DOUBLE);
+    }
   }
   if (internal::exists(root, "crop/rectangle")) {
     m.crop = AppendableDataset::open(root, "crop/rectangle", H5T_NATIVE_DOUBLE);
@@ -333,6 +490,12 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   Impl& m = *impl_;
   if (m.setup_done) throw std::logic_error("ResultsWriter::write_setup called twice");
   const hid_t root = m.file.get();
+  // The packed frame is written last; check it first so a bad one leaves the file untouched.
+  if (dem.frame().count() > 0) {
+    const uint32_t dimension = frame_dimension(dem.frame());
+    (void)(dimension == 3 ? grains_3d(dem.frame()) : grains_2d(dem.frame()));
+    (void)liquid_cells(dem.frame().liquid(), dem.frame().count(), dimension);
+  }
 
   // Interface: row 0 of the history; segments fixed for the run.
   const auto& iface = fem.interface();
@@ -363,6 +526,10 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   const auto& p = dem.packing();
   Handle setup = internal::create_group(root, "setup");
   internal::write_attribute(setup.get(), "grain_count", uint64_t{dem.frame().count()});
+  // Axisymmetric (3D) runs say so; absent means plane strain (2D files stay as they were).
+  if (dem.frame().dimension() == 3) {
+    internal::write_attribute(setup.get(), "dimension", uint32_t{3});
+  }
   {
     Handle g = internal::create_group(setup.get(), "packing");
     const hid_t id = g.get();
@@ -469,6 +636,13 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
                                 std::to_string(d.alignment_size()) + " alignment and " +
                                 std::to_string(d.count_size()) + " count values");
   }
+  if (cells > 0 && !d.solid_fraction().empty() &&
+      static_cast<size_t>(d.solid_fraction_size()) != cells) {
+    throw std::invalid_argument(
+        "append_increment: Distribution is " + std::to_string(d.nx()) + " x " +
+        std::to_string(d.ny()) + " but has " + std::to_string(d.solid_fraction_size()) +
+        " solid_fraction values; expected one per cell (" + std::to_string(cells) + ") or none");
+  }
   if (m.dist_alignment && cells > 0 && (d.nx() != m.grid_nx || d.ny() != m.grid_ny)) {
     throw std::invalid_argument("append_increment: the distribution grid changed from " +
                                 std::to_string(m.grid_nx) + " x " + std::to_string(m.grid_ny) +
@@ -499,6 +673,25 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
       m.dist_alignment->append(nan_grid.data());
       m.dist_count->append(zero_grid.data());
       m.dist_bounds->append(nan_bounds.data());
+    }
+  }
+  // Solid fraction per cell: created at the first distribution that has it, earlier rows NaN.
+  if (m.dist_alignment && !m.dist_solid_fraction && cells > 0 && !d.solid_fraction().empty()) {
+    Handle g = internal::open_group(root, "distribution");
+    m.dist_solid_fraction.emplace(g.get(), "solid_fraction",
+                                  std::vector<hsize_t>{m.grid_ny, m.grid_nx}, H5T_IEEE_F64LE,
+                                  H5T_NATIVE_DOUBLE, 16);
+    const std::vector<double> nan_grid(cells, kNaN);
+    for (hsize_t i = 0; i < m.dist_alignment->rows(); ++i) {
+      m.dist_solid_fraction->append(nan_grid.data());
+    }
+  }
+  if (m.dist_solid_fraction) {
+    if (cells > 0 && !d.solid_fraction().empty()) {
+      m.dist_solid_fraction->append(d.solid_fraction().data());
+    } else {
+      const std::vector<double> nan_grid(m.dist_solid_fraction->row_size(), kNaN);
+      m.dist_solid_fraction->append(nan_grid.data());
     }
   }
   if (m.dist_alignment) {
@@ -626,30 +819,11 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
                 : " (frames must have increasing increments)"));
   }
   const size_t n = frame.count();
-  const auto position = per_grain(frame.position(), n, 2, "position");
-  const auto angle = per_grain(frame.angle(), n, 1, "angle");
-  const auto velocity = per_grain(frame.velocity(), n, 2, "velocity");
-  const auto omega = per_grain(frame.omega(), n, 1, "omega");
-  const auto force = per_grain(frame.force(), n, 2, "force");
-  const auto semi_axes = per_grain(frame.semi_axes(), n, 2, "semi_axes");
-  if (n > 0 && (frame.position().empty() || frame.angle().empty() || frame.semi_axes().empty())) {
-    throw std::invalid_argument("write_frame: Frame needs position, angle and semi_axes for its " +
-                                std::to_string(n) +
-                                " grains (velocity, omega and force may be absent)");
-  }
+  const uint32_t dimension = frame_dimension(frame);
+  const auto grains = dimension == 3 ? grains_3d(frame) : grains_2d(frame);
   const size_t m = interface_nodes(iface, "write_frame");
-  const LiquidCells liquid = liquid_cells(frame.liquid(), n);
+  const LiquidCells liquid = liquid_cells(frame.liquid(), n, dimension);
   const bool mesh = new_mesh(iface, "write_frame");
-
-  // φ is measured from the upsetting direction (y), so |sin φ| = |cos angle| [2.8].
-  std::vector<double> sin_phi(n), major_axis(3 * n);
-  for (size_t i = 0; i < n; ++i) {
-    sin_phi[i] = std::abs(std::cos(angle[i]));
-    const double a = semi_axes[2 * i];
-    major_axis[3 * i] = a * std::cos(angle[i]);
-    major_axis[3 * i + 1] = a * std::sin(angle[i]);
-    major_axis[3 * i + 2] = 0.0;
-  }
 
   const hid_t root = file.get();
   if (frames == 0) internal::create_group(root, "frames");
@@ -661,14 +835,18 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
   internal::write_attribute(id, "increment", static_cast<uint64_t>(k));
   internal::write_attribute(id, "time", iface.time());
   internal::write_attribute(id, "count", uint64_t{n});
-  internal::write_doubles(id, "position", {n, 2}, position.data());
-  internal::write_doubles(id, "angle", {n}, angle.data());
-  internal::write_doubles(id, "velocity", {n, 2}, velocity.data());
-  internal::write_doubles(id, "omega", {n}, omega.data());
-  internal::write_doubles(id, "force", {n, 2}, force.data());
-  internal::write_doubles(id, "semi_axes", {n, 2}, semi_axes.data());
-  internal::write_doubles(id, "sin_phi", {n}, sin_phi.data());
-  internal::write_doubles(id, "major_axis", {n, 3}, major_axis.data());
+  if (dimension == 3) internal::write_attribute(id, "dimension", dimension);  // 2D: absent
+  for (const auto& d : grains) internal::write_doubles(id, d.name, d.dims, d.data.data());
+  if (dimension == 3) {
+    // The section through the axis placed in space, in the plane y = 0: (x, 0, z), for ParaView.
+    std::vector<double> xyz(3 * m);
+    for (size_t i = 0; i < m; ++i) {
+      xyz[3 * i] = iface.coords(static_cast<int>(2 * i));
+      xyz[3 * i + 1] = 0.0;
+      xyz[3 * i + 2] = iface.coords(static_cast<int>(2 * i + 1));
+    }
+    internal::write_doubles(id, "interface_xyz", {m, 3}, xyz.data());
+  }
   internal::write_doubles(id, "interface", {m, 2}, iface.coords().data());
   internal::write_attribute(id, "upper_die", dies_known ? iface.upper_die() : kNaN);
   internal::write_attribute(id, "lower_die", dies_known ? iface.lower_die() : kNaN);
@@ -677,7 +855,8 @@ void ResultsWriter::Impl::write_frame(const mushy::v1::Frame& frame,
     const hid_t l = lg.get();
     internal::write_attribute(l, "count", uint64_t{liquid.count});
     internal::write_attribute(l, "active", uint64_t{liquid.active});
-    internal::write_uint32(l, "cells", {liquid.count, 3}, frame.liquid().vertices().data());
+    internal::write_uint32(l, "cells", {liquid.count, liquid.vertices},
+                           frame.liquid().vertices().data());
     internal::write_doubles(l, "pressure", {liquid.count}, liquid.pressure.data());
     internal::write_doubles(l, "solid_fraction", {liquid.count}, liquid.solid_fraction.data());
     internal::write_uint8(l, "status", {liquid.count}, liquid.status.data());

@@ -55,7 +55,8 @@ class ResultsWriter {
   void write_setup(const mushy::v1::SetupReply& fem, const mushy::v1::SetupReply& dem);
 
   // One coupled increment: a row of every /metrics series, of /interface/coords, of
-  // /distribution and /crop. iface.increment and report.increment must agree and exceed the
+  // /distribution (with /distribution/solid_fraction once a Distribution carries one per cell)
+  // and /crop. iface.increment and report.increment must agree and exceed the
   // previous increment; the interface keeps its node count and segments. Without an interface
   // at setup (mode "none") iface carries no coords, only increment, time, reduction and the die
   // positions. report.liquid, when set, fills the liquid_* series (NaN otherwise).
@@ -69,6 +70,13 @@ class ResultsWriter {
   // A grain-state snapshot /frames/frame_NNNN at iface.increment (strictly after the previous
   // frame's increment), with the interface polygon (possibly empty) and the die positions at that
   // moment, and frame.liquid's cells under /frames/frame_NNNN/liquid when it has any.
+  // frame.dimension 2 (or 0): plane strain (position/velocity/force 2 per grain, angle, omega 1).
+  // frame.dimension 3 (axisymmetric): position, velocity, omega, force 3 per grain, no angle, the
+  // orientation as quaternion (4 per grain) and/or axis (3 per grain; the missing one is derived),
+  // liquid cells as tetrahedra (vertices_per_cell 4). A field of the wrong size, a 3D field in a
+  // 2D frame (or angle in a 3D one), or cells that do not fit the dimension throw
+  // std::invalid_argument naming the field, the count found and the count expected, before
+  // anything is written. write_setup checks its packed frame the same way, before it writes.
   void write_frame(const mushy::v1::Frame& frame, const mushy::v1::InterfaceState& iface,
                    double reduction);
 

@@ -137,7 +137,18 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   line("created          " + f.attribute("created"));
   line("status           " + f.attribute("status"));
   const double grains = f.number_attribute("/setup", "grain_count");
-  line("grains           " + value("%.0f", grains, 0));
+  const bool three_d = f.dimension() == 3;
+  std::string shape;
+  if (three_d) {  // what the grains are, from the packed state when it is stored
+    shape = " (axisymmetric";
+    const auto names = f.frame_names();
+    if (!names.empty()) {
+      const auto first = f.frame(names.front());
+      shape += format(", %zu %s", first.count, first.all_discs() ? "spheres" : "spheroids");
+    }
+    shape += ")";
+  }
+  line("grains           " + value("%.0f", grains, 0) + shape);
   line("increments       " + std::to_string(f.rows() > 0 ? f.rows() - 1 : 0));
   line("");
 
@@ -151,8 +162,10 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
     line("  relaxation steps      " + value("%.0f", pa("steps"), 0));
     line("  wall time             " + value("%.3g s", pa("wall_time"), 0));
     line("  solid fraction        " + value("%.4f", pa("solid_fraction"), 0));
+    // Random orientation: 2/π in plane strain [4.26], π/4 for spheroids in 3D [4.27].
     line("  alignment A [2.8]     " + value("%.4f", pa("alignment"), 0) +
-         format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi));
+         (three_d ? format("   (random orientation in 3D: pi/4 = %.4f)", std::numbers::pi / 4)
+                  : format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi)));
     line("  max / mean overlap    " + value("%.4g", pa("max_overlap"), 0) + " / " +
          value("%.4g", pa("mean_overlap"), 0) + " of the minor semi-axis");
     line("  residual force        " + value("%.3g", pa("residual_force"), 0) +
@@ -168,16 +181,20 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
     const auto p = f.metric("mean_interface_pressure");
     line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
                 100.0 * every, 100.0 * final_reduction));
-    line("  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
+    // The crop loss C [3.1] is a plane-strain measure (NaN in 3D): no column for it there.
+    line(three_d ? "  reduction %         A   A cropped   p interface (MPa)"
+                 : "  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
     for (int k = 0;; ++k) {
       const double t = k * every;
       if (t > final_reduction + 1e-9) break;
       // Snap to the final value so the last step is not lost to rounding.
       const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
       line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
-           value("%.4f", interpolate(r, ac, at), 12) + value("%.4f", interpolate(r, c, at), 11) +
+           value("%.4f", interpolate(r, ac, at), 12) +
+           (three_d ? std::string() : value("%.4f", interpolate(r, c, at), 11)) +
            value("%.4f", 1e-6 * interpolate(r, p, at), 20));
     }
+    if (three_d) line("  (axisymmetric: the crop loss C [3.1] is not defined in 3D)");
     line("");
 
   } else {
@@ -259,10 +276,12 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   coupling_block(f, line);
 
   if (const auto d = f.final_distribution()) {
-    line(
-        format("Distribution of A at the end (%u x %u cells, top row first; x %.3f..%.3f mm, "
-               "y %.3f..%.3f mm)",
-               d->nx, d->ny, 1e3 * d->x0, 1e3 * d->x1, 1e3 * d->y0, 1e3 * d->y1));
+    // In 3D the grid is over rings (r, z) of the meridian half-plane.
+    line(format(
+        "Distribution of A at the end (%u x %u cells%s, top row first; %s %.3f..%.3f mm, "
+        "%s %.3f..%.3f mm)",
+        d->nx, d->ny, three_d ? ", rings of the meridian half-plane" : "", three_d ? "r" : "x",
+        1e3 * d->x0, 1e3 * d->x1, three_d ? "z" : "y", 1e3 * d->y0, 1e3 * d->y1));
     for (uint32_t row = d->ny; row-- > 0;) {
       std::string s = " ";
       for (uint32_t col = 0; col < d->nx; ++col) {
@@ -277,6 +296,16 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
         s += value("%.0f", d->count[size_t{row} * d->nx + col], 7);
       }
       line(s);
+    }
+    if (!d->solid_fraction.empty()) {
+      line("solid fraction per cell:");
+      for (uint32_t row = d->ny; row-- > 0;) {
+        std::string s = " ";
+        for (uint32_t col = 0; col < d->nx; ++col) {
+          s += value("%.3f", d->solid_fraction[size_t{row} * d->nx + col], 7);
+        }
+        line(s);
+      }
     }
   } else {
     line("Distribution of A: none recorded");

@@ -1,6 +1,7 @@
 #include "orchestrator/results/xdmf.h"
 
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -98,6 +99,8 @@ void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xd
     const auto pos = internal::dataset_dims(f.id(), base + "/position");
     const auto iface = internal::dataset_dims(f.id(), base + "/interface");
     const hsize_t n = pos.at(0), m = iface.at(0);
+    // Axisymmetric frames (attribute dimension 3): x, y, z grain centres, tetrahedra.
+    const bool three_d = f.number_attribute(base, "dimension") == 3;
     out << "      <Grid Name=\"" << name << "\" GridType=\"Collection\" "
         << "CollectionType=\"Spatial\">\n"
         << "        <Time Value=\"" << reduction << "\"/>\n";
@@ -105,15 +108,25 @@ void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xd
       out << "        <Grid Name=\"grains\" GridType=\"Uniform\">\n"
           << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
           << "\" NodesPerElement=\"1\"/>\n"
-          << "          <Geometry GeometryType=\"XY\">\n";
+          << "          <Geometry GeometryType=\"" << (three_d ? "XYZ" : "XY") << "\">\n";
       hdf_item(out, "            ", file, base + "/position", pos);
       out << "          </Geometry>\n";
-      const struct {
+      struct GrainAttribute {
         const char* name;
         const char* type;
-      } attributes[] = {{"sin_phi", "Scalar"},   {"angle", "Scalar"}, {"omega", "Scalar"},
-                        {"velocity", "Vector"},  {"force", "Vector"}, {"semi_axes", "Vector"},
-                        {"major_axis", "Vector"}};
+      };
+      static constexpr GrainAttribute attributes_2d[] = {
+          {"sin_phi", "Scalar"},   {"angle", "Scalar"}, {"omega", "Scalar"},
+          {"velocity", "Vector"},  {"force", "Vector"}, {"semi_axes", "Vector"},
+          {"major_axis", "Vector"}};
+      // 3D: oriented glyphs from axis (the glyph's x turned onto it) and glyph_scale (2a, 2b, 2b,
+      // scaled by components); the quaternion as a 4-component "Matrix" attribute.
+      static constexpr GrainAttribute attributes_3d[] = {
+          {"sin_phi", "Scalar"},   {"axis", "Vector"},        {"quaternion", "Matrix"},
+          {"semi_axes", "Vector"}, {"glyph_scale", "Vector"}, {"velocity", "Vector"},
+          {"omega", "Vector"},     {"force", "Vector"}};
+      const auto attributes = three_d ? std::span<const GrainAttribute>(attributes_3d)
+                                      : std::span<const GrainAttribute>(attributes_2d);
       for (const auto& a : attributes) {
         const std::string path = base + "/" + a.name;
         out << "          <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.type
@@ -129,11 +142,12 @@ void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xd
       // status 0..1 for the liquid itself).
       const auto dims = internal::dataset_dims(f.id(), cells);
       out << "        <Grid Name=\"liquid\" GridType=\"Uniform\">\n"
-          << "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << dims.at(0)
-          << "\" NodesPerElement=\"3\">\n";
+          << "          <Topology TopologyType=\"" << (three_d ? "Tetrahedron" : "Triangle")
+          << "\" NumberOfElements=\"" << dims.at(0) << "\" NodesPerElement=\"" << (three_d ? 4 : 3)
+          << "\">\n";
       hdf_item(out, "            ", file, cells, dims, "UInt", 4);
       out << "          </Topology>\n"
-          << "          <Geometry GeometryType=\"XY\">\n";
+          << "          <Geometry GeometryType=\"" << (three_d ? "XYZ" : "XY") << "\">\n";
       hdf_item(out, "            ", file, base + "/position", pos);
       out << "          </Geometry>\n";
       const struct {
@@ -162,8 +176,10 @@ void write_xdmf(const std::filesystem::path& h5, const std::filesystem::path& xd
       for (hsize_t i = 0; i < m; ++i) out << i << ' ';
       out << "0</DataItem>\n"
           << "          </Topology>\n"
-          << "          <Geometry GeometryType=\"XY\">\n";
-      hdf_item(out, "            ", file, base + "/interface", iface);
+          << "          <Geometry GeometryType=\"" << (three_d ? "XYZ" : "XY") << "\">\n";
+      // 3D: the section through the axis in the plane y = 0 of space.
+      const std::string path = base + (three_d ? "/interface_xyz" : "/interface");
+      hdf_item(out, "            ", file, path, internal::dataset_dims(f.id(), path));
       out << "          </Geometry>\n"
           << "        </Grid>\n";
     }

@@ -8,10 +8,12 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "tests/results/h5_read.h"
 #include "tests/results/synthetic_run.h"
+#include "tests/results/synthetic_run_3d.h"
 
 namespace mushy::results::testing {
 namespace {
@@ -332,6 +334,119 @@ TEST_F(FemXdmfTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
   }
   // Frames as without meshes; per mesh: cells, coords and 4 fields.
   EXPECT_EQ(hdf_items, 3 * (1 + 7 + 1) + 3 * (2 + 4));
+}
+
+// ------------------------------------------------------------------ an axisymmetric (3D) run
+
+class Xdmf3dTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir("xdmf3d");
+    write_run_3d(dir_ / "run.h5");
+    write_xdmf(dir_ / "run.h5", dir_ / "run.xdmf");
+    std::ifstream in(dir_ / "run.xdmf");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    doc_ = parse_xml(ss.str());
+  }
+  // The frames' spatial collections, in order.
+  std::vector<const Element*> frames() const {
+    const Element* temporal = doc_->find_all("Domain").at(0)->child("Grid");
+    std::vector<const Element*> out;
+    for (const auto& c : temporal->children) {
+      if (c->name == "Grid") out.push_back(c.get());
+    }
+    return out;
+  }
+  static std::map<std::string, const Element*> grids(const Element* frame) {
+    std::map<std::string, const Element*> g;
+    for (const auto& c : frame->children) {
+      if (c->name == "Grid") g[c->attrs.at("Name")] = c.get();
+    }
+    return g;
+  }
+  std::filesystem::path dir_;
+  std::unique_ptr<Element> doc_;
+};
+
+TEST_F(Xdmf3dTest, GrainsArePolyvertexOnXyzWithTheGlyphAttributes) {
+  const auto fs = frames();
+  ASSERT_EQ(fs.size(), 3u);
+  const char* names[] = {"frame_0000", "frame_0001", "frame_0002"};
+  for (size_t i = 0; i < fs.size(); ++i) {
+    SCOPED_TRACE(names[i]);
+    const std::string base = std::string("run.h5:/frames/") + names[i] + "/";
+    auto g = grids(fs[i]);
+    ASSERT_EQ(g.count("grains"), 1u);
+    const Element* grains = g["grains"];
+    EXPECT_EQ(grains->child("Topology")->attrs.at("TopologyType"), "Polyvertex");
+    EXPECT_EQ(grains->child("Topology")->attrs.at("NumberOfElements"), std::to_string(kGrains3d));
+    const Element* geometry = grains->child("Geometry");
+    EXPECT_EQ(geometry->attrs.at("GeometryType"), "XYZ");
+    EXPECT_EQ(trim(geometry->child("DataItem")->text), base + "position");
+    EXPECT_EQ(parse_dims(geometry->child("DataItem")->attrs.at("Dimensions")),
+              (std::vector<hsize_t>{kGrains3d, 3}));
+    std::map<std::string, const Element*> a;
+    for (const auto* at : grains->find_all("Attribute")) a[at->attrs.at("Name")] = at;
+    const struct {
+      const char* name;
+      const char* type;
+      std::vector<hsize_t> dims;
+    } expected[] = {
+        {"axis", "Vector", {kGrains3d, 3}},        {"quaternion", "Matrix", {kGrains3d, 4}},
+        {"sin_phi", "Scalar", {kGrains3d}},        {"semi_axes", "Vector", {kGrains3d, 2}},
+        {"glyph_scale", "Vector", {kGrains3d, 3}}, {"velocity", "Vector", {kGrains3d, 3}},
+        {"omega", "Vector", {kGrains3d, 3}},       {"force", "Vector", {kGrains3d, 3}}};
+    for (const auto& e : expected) {
+      ASSERT_EQ(a.count(e.name), 1u) << e.name;
+      EXPECT_EQ(a[e.name]->attrs.at("AttributeType"), e.type) << e.name;
+      EXPECT_EQ(a[e.name]->attrs.at("Center"), "Node") << e.name;
+      const Element* item = a[e.name]->child("DataItem");
+      EXPECT_EQ(trim(item->text), base + e.name);
+      EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), e.dims) << e.name;
+    }
+    EXPECT_EQ(a.count("angle"), 0u);
+    EXPECT_EQ(a.count("major_axis"), 0u);
+    // The interface: the section through the axis, placed in the plane y = 0.
+    ASSERT_EQ(g.count("interface"), 1u);
+    EXPECT_EQ(g["interface"]->child("Geometry")->attrs.at("GeometryType"), "XYZ");
+    EXPECT_EQ(trim(g["interface"]->child("Geometry")->child("DataItem")->text),
+              base + "interface_xyz");
+    // Tetrahedra at increment 3 (frame_0002) only.
+    EXPECT_EQ(g.count("liquid"), i == 2 ? 1u : 0u);
+  }
+  const Element* liquid = grids(fs[2])["liquid"];
+  const Element* topology = liquid->child("Topology");
+  EXPECT_EQ(topology->attrs.at("TopologyType"), "Tetrahedron");
+  EXPECT_EQ(topology->attrs.at("NodesPerElement"), "4");
+  EXPECT_EQ(topology->attrs.at("NumberOfElements"), std::to_string(kTets));
+  EXPECT_EQ(trim(topology->child("DataItem")->text), "run.h5:/frames/frame_0002/liquid/cells");
+  EXPECT_EQ(liquid->child("Geometry")->attrs.at("GeometryType"), "XYZ");
+  EXPECT_EQ(trim(liquid->child("Geometry")->child("DataItem")->text),
+            "run.h5:/frames/frame_0002/position");
+  std::set<std::string> cell_attributes;
+  for (const auto* at : liquid->find_all("Attribute")) {
+    EXPECT_EQ(at->attrs.at("Center"), "Cell");
+    cell_attributes.insert(at->attrs.at("Name"));
+  }
+  EXPECT_EQ(cell_attributes, (std::set<std::string>{"pressure", "solid_fraction", "status"}));
+}
+
+TEST_F(Xdmf3dTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
+  H5File f((dir_ / "run.h5").string());
+  int hdf_items = 0;
+  for (const auto* item : doc_->find_all("DataItem")) {
+    if (item->attrs.at("Format") != "HDF") continue;
+    ++hdf_items;
+    const std::string ref = trim(item->text);
+    EXPECT_EQ(ref.substr(0, ref.find(':')), "run.h5");
+    const std::string path = ref.substr(ref.find(':') + 1);
+    ASSERT_TRUE(link_exists(f.id(), path)) << path;
+    EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
+  }
+  // Per frame: position, 8 grain attributes, the interface; frame_0002's liquid: cells,
+  // position, 3 cell fields; two meshes (increments 0 and 3) of cells, coords and 4 fields.
+  EXPECT_EQ(hdf_items, 3 * (1 + 8 + 1) + (2 + 3) + 2 * (2 + 4));
 }
 
 TEST_F(XdmfTest, NoFemCollectionWithoutMeshes) {

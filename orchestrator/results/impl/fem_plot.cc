@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "orchestrator/results/impl/snapshot.h"
 
@@ -33,9 +32,10 @@ PlotCanvas fem_mesh_canvas(const FemMeshData& m, const FrameData* frame) {
     ys.push_back(kMm * m.coords[2 * i + 1]);
   }
   if (frame != nullptr) {
+    const size_t vertical = vertical_coord(*frame);  // a 3D frame is drawn as its section y = 0
     for (size_t i = 0; i < frame->count; ++i) {
       const double a = kMm * std::max(frame->semi_axes[2 * i], frame->semi_axes[2 * i + 1]);
-      const double x = kMm * frame->position[2 * i], y = kMm * frame->position[2 * i + 1];
+      const double x = kMm * frame->coord(i, 0), y = kMm * frame->coord(i, vertical);
       xs.insert(xs.end(), {x - a, x + a});
       ys.insert(ys.end(), {y - a, y + a});
     }
@@ -51,7 +51,6 @@ PlotCanvas fem_mesh_canvas(const FemMeshData& m, const FrameData* frame) {
 void render_fem_mesh(PlotCanvas& c, const FemMeshData& m, const FrameData* frame, double die_angle,
                      const StrainScale& scale) {
   cairo_t* cr = c.cr();
-  const double s = (c.right() - c.left()) / (c.x_range().hi - c.x_range().lo);
   c.clip_to_area();
   // Cells, both halves: the stored half and its mirror image x -> -x.
   for (double side : {1.0, -1.0}) {
@@ -80,16 +79,7 @@ void render_fem_mesh(PlotCanvas& c, const FemMeshData& m, const FrameData* frame
 
   if (frame != nullptr) {
     for (size_t i = 0; i < frame->count; ++i) {
-      const double a = kMm * frame->semi_axes[2 * i], b = kMm * frame->semi_axes[2 * i + 1];
-      if (!(a > 0) || !(b > 0)) continue;
-      cairo_save(cr);
-      cairo_translate(cr, c.px(kMm * frame->position[2 * i]),
-                      c.py(kMm * frame->position[2 * i + 1]));
-      cairo_rotate(cr, -frame->angle[i]);  // pixel y points down
-      cairo_scale(cr, a * s, b * s);
-      cairo_new_path(cr);
-      cairo_arc(cr, 0, 0, 1, 0, 2 * std::numbers::pi);
-      cairo_restore(cr);
+      if (!grain_path(c, *frame, i)) continue;  // its ellipse, or in 3D its section y = 0
       set_colour(cr, kGrainNeutral);
       cairo_fill_preserve(cr);
       cairo_set_source_rgba(cr, 0, 0, 0, 0.7);
@@ -114,8 +104,9 @@ void render_fem_mesh(PlotCanvas& c, const FemMeshData& m, const FrameData* frame
   c.reset_clip();
 
   char title[200];
-  std::snprintf(title, sizeof title, "FEM mesh at %.1f %% reduction (generation %u, %zu cells)",
-                100.0 * m.reduction, m.generation, m.cell_count());
+  std::snprintf(title, sizeof title, "FEM mesh at %.1f %% reduction (generation %u, %zu cells%s)",
+                100.0 * m.reduction, m.generation, m.cell_count(),
+                frame != nullptr && frame->three_d() ? "; grains: section y = 0" : "");
   c.draw_axes(title,
               m.axisymmetric ? "r (mm), axisymmetric section mirrored about the axis"
                              : "x (mm), plane strain, the half mirrored about x = 0",

@@ -58,15 +58,30 @@ FrameData ResultsFile::frame(const std::string& name) const {
   Handle g = open_group(id(), "frames/" + name);
   f.reduction = read_double_attribute(g.get(), "reduction");
   f.increment = static_cast<uint64_t>(read_double_attribute(g.get(), "increment"));
+  if (has_attribute(g.get(), "dimension")) {
+    f.dimension = static_cast<uint32_t>(read_uint64_attribute(g.get(), "dimension"));
+  }
+  if (f.dimension != 2 && f.dimension != 3) {
+    throw std::runtime_error(path_.string() + ": /frames/" + name + " has dimension " +
+                             std::to_string(f.dimension) + "; this mushy reads 2 and 3");
+  }
   std::vector<hsize_t> dims;
   f.position = read_doubles(g.get(), "position", &dims);
   f.count = dims.empty() ? 0 : dims[0];
-  f.angle = read_doubles(g.get(), "angle");
   f.semi_axes = read_doubles(g.get(), "semi_axes");
   f.sin_phi = read_doubles(g.get(), "sin_phi");
   f.interface = read_doubles(g.get(), "interface");
-  if (f.angle.size() != f.count || f.semi_axes.size() != 2 * f.count ||
-      f.sin_phi.size() != f.count) {
+  bool consistent = f.position.size() == f.dimension * f.count &&
+                    f.semi_axes.size() == 2 * f.count && f.sin_phi.size() == f.count;
+  if (f.three_d()) {
+    f.axis = read_doubles(g.get(), "axis");
+    f.quaternion = read_doubles(g.get(), "quaternion");
+    consistent = consistent && f.axis.size() == 3 * f.count && f.quaternion.size() == 4 * f.count;
+  } else {
+    f.angle = read_doubles(g.get(), "angle");
+    consistent = consistent && f.angle.size() == f.count;
+  }
+  if (!consistent) {
     throw std::runtime_error(path_.string() + ": /frames/" + name +
                              " has datasets of inconsistent lengths");
   }
@@ -77,13 +92,15 @@ FrameData ResultsFile::frame(const std::string& name) const {
   f.die_angle = die_angle();
   if (exists(g.get(), "liquid/cells")) {
     Handle l = open_group(g.get(), "liquid");
-    const auto cells = read_doubles(l.get(), "cells");
+    std::vector<hsize_t> cell_dims;
+    const auto cells = read_doubles(l.get(), "cells", &cell_dims);
     const auto status = read_doubles(l.get(), "status");
     f.liquid_pressure = read_doubles(l.get(), "pressure");
     f.liquid_solid_fraction = read_doubles(l.get(), "solid_fraction");
+    f.vertices_per_cell = cell_dims.size() == 2 ? static_cast<uint32_t>(cell_dims[1]) : 0;
     const size_t m = status.size();
-    if (cells.size() != 3 * m || f.liquid_pressure.size() != m ||
-        f.liquid_solid_fraction.size() != m) {
+    if (f.vertices_per_cell != (f.three_d() ? 4u : 3u) || cells.size() != f.vertices_per_cell * m ||
+        f.liquid_pressure.size() != m || f.liquid_solid_fraction.size() != m) {
       throw std::runtime_error(path_.string() + ": /frames/" + name +
                                "/liquid has datasets of inconsistent lengths");
     }
@@ -152,6 +169,21 @@ double ResultsFile::die_angle() const {
   return has_attribute(id(), "die_angle") ? read_double_attribute(id(), "die_angle") : 0.0;
 }
 
+uint32_t ResultsFile::dimension() const {
+  if (exists(id(), "setup")) {
+    Handle g = open_group(id(), "setup");
+    if (has_attribute(g.get(), "dimension")) {
+      return static_cast<uint32_t>(read_uint64_attribute(g.get(), "dimension"));
+    }
+  }
+  const auto names = frame_names();
+  if (names.empty()) return 2;
+  Handle g = open_group(id(), "frames/" + names.front());
+  return has_attribute(g.get(), "dimension")
+             ? static_cast<uint32_t>(read_uint64_attribute(g.get(), "dimension"))
+             : 2;
+}
+
 bool FrameData::all_discs() const {
   if (count == 0) return false;
   for (size_t i = 0; i < count; ++i) {
@@ -183,6 +215,13 @@ std::optional<Distribution> ResultsFile::final_distribution() const {
     d.alignment.assign(first, first + static_cast<std::ptrdiff_t>(cells));
     d.count.assign(count.begin() + static_cast<std::ptrdiff_t>(j * cells),
                    count.begin() + static_cast<std::ptrdiff_t>((j + 1) * cells));
+    if (exists(g.get(), "solid_fraction")) {
+      const auto sf = read_doubles(g.get(), "solid_fraction");
+      if (sf.size() >= (j + 1) * cells) {
+        d.solid_fraction.assign(sf.begin() + static_cast<std::ptrdiff_t>(j * cells),
+                                sf.begin() + static_cast<std::ptrdiff_t>((j + 1) * cells));
+      }
+    }
     d.x0 = bounds[4 * j];
     d.y0 = bounds[4 * j + 1];
     d.x1 = bounds[4 * j + 2];

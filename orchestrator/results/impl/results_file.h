@@ -12,23 +12,33 @@
 
 namespace mushy::results::internal {
 
+// One /frames/frame_NNNN. Plane strain (dimension 2): position [n,2], angle [n]. Axisymmetric
+// (dimension 3): position [n,3] (x, y, z; z the axis), axis [n,3] (unit), quaternion [n,4],
+// angle empty. semi_axes [n,2] (a, b) and sin_phi [n] in both.
 struct FrameData {
   std::string name;  // "frame_0000"
   double reduction = 0;
   uint64_t increment = 0;
   size_t count = 0;
-  std::vector<double> position, angle, semi_axes, sin_phi;  // [n,2], [n], [n,2], [n]
-  std::vector<double> interface;                            // [m,2]
-  double upper_die = 0, lower_die = 0;  // m; NaN when not recorded (no dies, older files)
-  double die_angle = 0;                 // rad, the run's (root attribute; 0 when absent)
-  // Liquid cells (empty without): three grain indices per cell, pressure (Pa), solid fraction,
-  // status 0 interior, 1 free surface, 2 hole, 3 exterior.
+  uint32_t dimension = 2;  // the frame attribute; absent (older and 2D files) = 2
+  std::vector<double> position, angle, semi_axes, sin_phi;
+  std::vector<double> axis, quaternion;  // 3D only
+  std::vector<double> interface;         // [m,2]; in 3D the section through the axis (x, z)
+  double upper_die = 0, lower_die = 0;   // m; NaN when not recorded (no dies, older files)
+  double die_angle = 0;                  // rad, the run's (root attribute; 0 when absent)
+  // Liquid cells (empty without): vertices_per_cell grain indices per cell (3 triangles in 2D,
+  // 4 tetrahedra in 3D), pressure (Pa), solid fraction, status 0 interior, 1 free surface,
+  // 2 hole, 3 exterior.
   std::vector<uint32_t> liquid_cells;
+  uint32_t vertices_per_cell = 3;
   std::vector<double> liquid_pressure, liquid_solid_fraction;
   std::vector<uint32_t> liquid_status;
   size_t interface_nodes() const { return interface.size() / 2; }
   size_t liquid_count() const { return liquid_status.size(); }
-  // Every grain is a disc (a == b): |sin φ| means nothing then.
+  bool three_d() const { return dimension == 3; }
+  // Coordinate c (0 x, 1 y, 2 z) of grain i's centre.
+  double coord(size_t i, size_t c) const { return position[dimension * i + c]; }
+  // Every grain is a disc (2D) or a sphere (3D), a == b: |sin φ| means nothing then.
   bool all_discs() const;
 };
 
@@ -47,10 +57,12 @@ struct FemMeshData {
   size_t cell_count() const { return cells.size() / 4; }
 };
 
+// In 3D the grid is over (r, z) of the meridian half-plane: x is r, y is z.
 struct Distribution {
   uint32_t nx = 0, ny = 0;
   std::vector<double> alignment;  // row-major [ny][nx], row 0 at the bottom
   std::vector<double> count;
+  std::vector<double> solid_fraction;  // as alignment; empty when the file has none
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
@@ -77,6 +89,8 @@ class ResultsFile {
   FemMeshData mesh(const std::string& name) const;
   // Root attribute die_angle (rad); 0 when absent.
   double die_angle() const;
+  // 3 for an axisymmetric run (/setup@dimension, else the first frame's), else 2.
+  uint32_t dimension() const;
 
   // The distribution of the last complete increment that has one.
   std::optional<Distribution> final_distribution() const;

@@ -73,6 +73,56 @@ std::optional<PressureScale> pressure_scale(const FrameData& f) {
   return s;
 }
 
+std::optional<Ellipse> grain_section(const FrameData& f, size_t i) {
+  const double a = f.semi_axes[2 * i], b = f.semi_axes[2 * i + 1];
+  const Vec3 n{f.axis[3 * i], f.axis[3 * i + 1], f.axis[3 * i + 2]};
+  if (!(a > 0) || !(b > 0) || !std::isfinite(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) ||
+      !(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0)) {
+    return std::nullopt;
+  }
+  return spheroid_section_y0({f.coord(i, 0), f.coord(i, 1), f.coord(i, 2)}, n, a, b);
+}
+
+bool grain_path(const PlotCanvas& c, const FrameData& f, size_t i) {
+  cairo_t* cr = c.cr();
+  // Pixels per plot unit, equal on both axes.
+  const double s = (c.right() - c.left()) / (c.x_range().hi - c.x_range().lo);
+  double x = 0, y = 0, a = 0, b = 0, angle = 0;
+  if (f.three_d()) {
+    const auto e = grain_section(f, i);
+    if (!e) return false;
+    x = kMm * e->cu;
+    y = kMm * e->cv;
+    a = kMm * e->a;
+    b = kMm * e->b;
+    angle = e->angle;
+  } else {
+    x = kMm * f.position[2 * i];
+    y = kMm * f.position[2 * i + 1];
+    a = kMm * f.semi_axes[2 * i];
+    b = kMm * f.semi_axes[2 * i + 1];
+    angle = f.angle[i];
+  }
+  if (!(a > 0) || !(b > 0)) return false;
+  cairo_save(cr);
+  cairo_translate(cr, c.px(x), c.py(y));
+  cairo_rotate(cr, -angle);  // pixel y points down: a counter-clockwise angle turns back
+  cairo_scale(cr, a * s, b * s);
+  cairo_new_path(cr);
+  cairo_arc(cr, 0, 0, 1, 0, 2 * std::numbers::pi);
+  cairo_restore(cr);  // stroke in pixel space so the outline width does not scale
+  return true;
+}
+
+std::vector<std::array<double, 2>> cell_section(const FrameData& f, size_t i) {
+  std::array<Vec3, 4> p;
+  for (size_t v = 0; v < 4; ++v) {
+    const uint32_t g = f.liquid_cells[4 * i + v];
+    p[v] = {f.coord(g, 0), f.coord(g, 1), f.coord(g, 2)};
+  }
+  return tetrahedron_section_y0(p);
+}
+
 PlotCanvas snapshot_canvas(const FrameData& f) {
   std::vector<double> xs, ys;
   for (size_t i = 0; i < f.interface_nodes(); ++i) {
@@ -80,6 +130,14 @@ PlotCanvas snapshot_canvas(const FrameData& f) {
     ys.push_back(kMm * f.interface[2 * i + 1]);
   }
   for (size_t i = 0; i < f.count; ++i) {
+    if (f.three_d()) {  // the grains the section cuts
+      const auto e = grain_section(f, i);
+      if (!e) continue;
+      const double a = kMm * std::max(e->a, e->b);
+      xs.insert(xs.end(), {kMm * e->cu - a, kMm * e->cu + a});
+      ys.insert(ys.end(), {kMm * e->cv - a, kMm * e->cv + a});
+      continue;
+    }
     const double a = kMm * std::max(f.semi_axes[2 * i], f.semi_axes[2 * i + 1]);
     const double x = kMm * f.position[2 * i], y = kMm * f.position[2 * i + 1];
     xs.insert(xs.end(), {x - a, x + a});
@@ -105,12 +163,18 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
   if (scale) {
     for (size_t i = 0; i < f.liquid_count(); ++i) {
       if (!is_active(f.liquid_status[i])) continue;
-      ++active;
       cairo_new_path(cr);
-      for (int v = 0; v < 3; ++v) {
-        const uint32_t g = f.liquid_cells[3 * i + static_cast<size_t>(v)];
-        cairo_line_to(cr, c.px(kMm * f.position[2 * g]), c.py(kMm * f.position[2 * g + 1]));
+      if (f.three_d()) {  // the polygon the plane y = 0 cuts from the tetrahedron
+        const auto poly = cell_section(f, i);
+        if (poly.empty()) continue;
+        for (const auto& p : poly) cairo_line_to(cr, c.px(kMm * p[0]), c.py(kMm * p[1]));
+      } else {
+        for (int v = 0; v < 3; ++v) {
+          const uint32_t g = f.liquid_cells[3 * i + static_cast<size_t>(v)];
+          cairo_line_to(cr, c.px(kMm * f.position[2 * g]), c.py(kMm * f.position[2 * g + 1]));
+        }
       }
+      ++active;
       cairo_close_path(cr);
       set_colour(cr, scale->colour(f.liquid_pressure[i]));
       cairo_fill_preserve(cr);
@@ -120,18 +184,11 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
   }
 
   double sum = 0;
+  size_t cut = 0;  // grains drawn (in 3D: those the section cuts)
   for (size_t i = 0; i < f.count; ++i) {
-    const double x = kMm * f.position[2 * i], y = kMm * f.position[2 * i + 1];
-    const double a = kMm * f.semi_axes[2 * i], b = kMm * f.semi_axes[2 * i + 1];
     sum += f.sin_phi[i];
-    if (!(a > 0) || !(b > 0)) continue;
-    cairo_save(cr);
-    cairo_translate(cr, c.px(x), c.py(y));
-    cairo_rotate(cr, -f.angle[i]);  // pixel y points down: a counter-clockwise angle turns back
-    cairo_scale(cr, a * s, b * s);
-    cairo_new_path(cr);
-    cairo_arc(cr, 0, 0, 1, 0, 2 * std::numbers::pi);
-    cairo_restore(cr);  // stroke in pixel space so the outline width does not scale
+    if (!grain_path(c, f, i)) continue;
+    ++cut;
     set_colour(cr, scale || discs ? kGrainNeutral : viridis(f.sin_phi[i]));
     cairo_fill_preserve(cr);
     cairo_set_source_rgba(cr, 0, 0, 0, scale || discs ? 0.7 : 0.45);
@@ -162,10 +219,22 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
   }
   c.reset_clip();
 
-  char title[160];
+  char title[200];
   const std::string liquid =
-      scale ? ", " + std::to_string(active) + " liquid cells" : std::string();
-  if (discs) {
+      scale ? ", " + std::to_string(active) + " liquid cells" + (f.three_d() ? " cut" : "")
+            : std::string();
+  if (f.three_d()) {
+    const double alignment = f.count > 0 ? sum / static_cast<double>(f.count) : std::nan("");
+    if (discs) {
+      std::snprintf(title, sizeof title,
+                    "Section y = 0 at %.1f %% reduction (%zu spheres, %zu cut%s)",
+                    100.0 * f.reduction, f.count, cut, liquid.c_str());
+    } else {
+      std::snprintf(title, sizeof title,
+                    "Section y = 0 at %.1f %% reduction: A = %.3f (%zu spheroids, %zu cut%s)",
+                    100.0 * f.reduction, alignment, f.count, cut, liquid.c_str());
+    }
+  } else if (discs) {
     std::snprintf(title, sizeof title, "Discs at %.1f %% reduction (%zu grains%s)",
                   100.0 * f.reduction, f.count, liquid.c_str());
   } else {
@@ -173,7 +242,11 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
     std::snprintf(title, sizeof title, "Grains at %.1f %% reduction: A = %.3f (%zu grains%s)",
                   100.0 * f.reduction, alignment, f.count, liquid.c_str());
   }
-  c.draw_axes(title, "x (mm)", "y (mm)", false);
+  if (f.three_d()) {
+    c.draw_axes(title, "x (mm), section y = 0 through the axis (r with its sign)", "z (mm)", false);
+  } else {
+    c.draw_axes(title, "x (mm)", "y (mm)", false);
+  }
   if (scale) {
     const PressureScale p = *scale;
     colour_bar(

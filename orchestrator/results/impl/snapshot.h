@@ -1,15 +1,18 @@
 // A grain snapshot: the active liquid cells coloured by pressure, every grain an ellipse (coloured
 // by |sin φ|, or a light neutral fill over liquid cells and for discs), the interface or else the
-// two dies, the crop rectangle. Private to mushy_results; the layout and the pressure scale are
-// exposed so tests can find a grain's pixel and the colour a cell should have.
+// two dies, the crop rectangle; for a 3D frame the same of its section through the axis (y = 0).
+// Private to mushy_results; the layout and the pressure scale are exposed so tests can find a
+// grain's pixel and the colour a cell should have.
 #pragma once
 
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "orchestrator/results/impl/plot_canvas.h"
 #include "orchestrator/results/impl/results_file.h"
+#include "orchestrator/results/impl/section.h"
 
 namespace mushy::results::internal {
 
@@ -37,7 +40,26 @@ PlotCanvas snapshot_canvas(const FrameData& frame);
 // or inclined by die_angle (rad, positive concave): y = lower + |x| tan θ, y = upper − |x| tan θ.
 void draw_dies(PlotCanvas& canvas, double upper_die, double lower_die, double die_angle);
 
-// Draws the frame on a canvas from snapshot_canvas.
+// The coordinate of a frame's grain centres drawn vertically: y in plane strain, z (the axis) in
+// 3D, where the snapshots show the section y = 0 (x horizontal, r with its sign).
+inline size_t vertical_coord(const FrameData& frame) {
+  return frame.three_d() ? 2 : 1;
+}
+
+// The section by y = 0 of grain i of a 3D frame (its exact ellipse); none when the plane misses
+// it or its semi-axes are not positive.
+std::optional<Ellipse> grain_section(const FrameData& frame, size_t i);
+
+// Sets the cairo path (pixel space) of grain i as the snapshots draw it: its ellipse in 2D, its
+// section by y = 0 in 3D. False, with no path, when there is nothing to draw.
+bool grain_path(const PlotCanvas& canvas, const FrameData& frame, size_t i);
+
+// The section by y = 0 of liquid cell i of a 3D frame, (x, z) in m; empty when not cut.
+std::vector<std::array<double, 2>> cell_section(const FrameData& frame, size_t i);
+
+// Draws the frame on a canvas from snapshot_canvas. A 3D frame is drawn as its section y = 0:
+// the grains the plane cuts as their exact ellipses, the liquid cells as the polygons the plane
+// cuts from the tetrahedra.
 void render_snapshot(PlotCanvas& canvas, const FrameData& frame,
                      const std::optional<std::array<double, 4>>& crop);
 

@@ -62,8 +62,8 @@ void remove_groups_after(hid_t file, const std::string& parent, const std::strin
 }
 
 // The rows of /distribution kept: the group is the writer's from the first increment with a
-// grid on, earlier rows back-filled (NaN alignment and bounds, zero counts). Kept rows that are
-// all back-fill mean the grid came later: then the group goes, to be created again.
+// grid on, earlier rows back-filled (NaN alignment, solid fraction and bounds, zero counts). Kept
+// rows that are all back-fill mean the grid came later: then the group goes, to be created again.
 void trim_distribution(hid_t file, hsize_t rows) {
   if (!exists(file, "distribution")) return;
   bool real = false;
@@ -71,12 +71,16 @@ void trim_distribution(hid_t file, hsize_t rows) {
     shrink(file, "distribution/alignment", rows);
     shrink(file, "distribution/count", rows);
     shrink(file, "distribution/bounds", rows);
+    const bool has_sf = exists(file, "distribution/solid_fraction");
+    if (has_sf) shrink(file, "distribution/solid_fraction", rows);
     const auto a = read_doubles(file, "distribution/alignment");
     const auto c = read_doubles(file, "distribution/count");
     const auto b = read_doubles(file, "distribution/bounds");
+    const auto sf = has_sf ? read_doubles(file, "distribution/solid_fraction") : a;
     const auto finite = [](double v) { return std::isfinite(v); };
     real = std::any_of(a.begin(), a.end(), finite) || std::any_of(b.begin(), b.end(), finite) ||
-           std::any_of(c.begin(), c.end(), [](double v) { return v != 0; });
+           std::any_of(c.begin(), c.end(), [](double v) { return v != 0; }) ||
+           std::any_of(sf.begin(), sf.end(), finite);
   }
   if (!real) delete_link(file, "distribution");
 }
