@@ -69,14 +69,14 @@ TEST(DealiiCase, AxisymmetricWithEllipsesIsRefusedClearly) {
 // grain centre stays inside the section the FEM reports.
 TEST(DealiiCase, SpheroidsRunInTheAxisymmetricDealiiCapsule) {
   const auto dir = scratch("dealii_spheroids");
-  const Outcome o = run("run " + (kSource / "cases/axisymmetric_spheroids_293.toml").string() +
+  const Outcome o = run("run " + (kSource / "cases/chapter4/spheroids_3d.toml").string() +
                         " --set run.output_dir=" + dir.string() +
                         " --set fem.backend=dealii --set fem.element_size=1mm"
                         " --set grains.count=30 --set stroke.final_reduction=10%"
                         " --set stroke.increments=2 --set output.progress=false"
                         " --set output.frames_at=[\"0%\",\"10%\"]");
   ASSERT_EQ(o.status, 0) << o.output;
-  const auto h5 = dir / "axisymmetric_spheroids_293/results.h5";
+  const auto h5 = dir / "spheroids_3d/results.h5";
   const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   const auto ab = results::testing::read_all(f, "/frames/frame_0000/semi_axes");

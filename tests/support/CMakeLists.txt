@@ -12,4 +12,6 @@ gtest_discover_tests(case_test)
 
 add_executable(case_setup_test case_setup_test.cc)
 target_link_libraries(case_setup_test PRIVATE mushy_setup GTest::gtest_main)
+target_compile_definitions(case_setup_test
+                           PRIVATE MUSHY_CASES="${CMAKE_CURRENT_SOURCE_DIR}/../../cases")
 gtest_discover_tests(case_setup_test)

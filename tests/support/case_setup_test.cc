@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "support/case.h"
 #include "support/case_schema.h"
@@ -167,6 +168,64 @@ TEST(RunSettings, ServicesAndRounding) {
   EXPECT_EQ(r.transport.max_message_size, 1u << 20);
   EXPECT_EQ(r.output_dir, std::filesystem::path("out/runs"));
   EXPECT_FALSE(r.plots);
+}
+
+}  // namespace
+}  // namespace mushy::orchestrator
+
+namespace mushy::orchestrator {
+namespace {
+
+// Every shipped case (cases/ and its subfolders, not cases/bad) loads and translates into the
+// setups and run settings the services get, so no case rots when a key changes.
+TEST(ShippedCases, EveryOneTranslates) {
+  int n = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(MUSHY_CASES)) {
+    if (f.path().extension() != ".toml" || f.path().parent_path().filename() == "bad") continue;
+    ++n;
+    SCOPED_TRACE(f.path().string());
+    const Case c = Case::load(f.path());
+    EXPECT_NO_THROW(make_fem_setup(c));
+    EXPECT_NO_THROW(make_dem_setup(c));
+    EXPECT_NO_THROW(make_run_settings(c));
+  }
+  EXPECT_GE(n, 9);
+}
+
+// The 3D keys reach the DemSetup: the shape, HCP quench, the drag coefficient, the viscous
+// moment of [6.6] (8π when on, unset in auto), the billet's cell-update interval.
+TEST(DemSetup, ThreeDimensionalKeysConverted) {
+  const Case c = Case::from_string(
+      "[geometry]\ndimension = \"axisymmetric\"\n[grains]\nshape = \"spheroid\"\n"
+      "aspect_ratio = 1.67\n[packing]\nmethod = \"hcp-quench\"\nquench_interval = 40\n"
+      "settle_steps = 7\n[liquid]\ndrag_coefficient = 12.566370614359172\n"
+      "viscous_moment = \"on\"\nupdate_interval = 5\n[output]\nframes_at = [\"0 %\"]\n",
+      "f.toml");
+  const v1::DemSetup s = make_dem_setup(c);
+  EXPECT_EQ(s.dimension(), v1::DIMENSION_AXISYMMETRIC);
+  EXPECT_EQ(s.grains().shape(), v1::GRAIN_SHAPE_SPHEROID);
+  EXPECT_EQ(s.packing().method(), "hcp-quench");
+  EXPECT_EQ(s.packing().quench_interval(), 40u);
+  EXPECT_EQ(s.packing().settle_steps(), 7u);
+  expect_rel(s.liquid().drag_coefficient(), 4.0 * 3.14159265358979323846);
+  expect_rel(s.liquid().drag_moment_coefficient(), 8.0 * 3.14159265358979323846);
+  EXPECT_EQ(s.liquid().update_interval(), 5u);
+  const v1::DemSetup d = make_dem_setup(Case::from_string("", "f.toml"));
+  EXPECT_FALSE(d.liquid().has_drag_moment_coefficient());  // auto: the scene decides
+  expect_rel(d.liquid().drag_coefficient(), 6.0 * 3.14159265358979323846);
+}
+
+TEST(RunSettings, ShapeAndDimensionMustAgree) {
+  try {
+    make_run_settings(Case::from_string(
+        "[grains]\nshape = \"sphere\"\naspect_ratio = 1\n[output]\nframes_at = [\"0 %\"]\n",
+        "f.toml"));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs geometry.dimension = axisymmetric"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
