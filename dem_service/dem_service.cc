@@ -441,6 +441,7 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
   d->set_ny(static_cast<std::uint32_t>(m.grid.ny));
   for (double v : m.grid.alignment) d->add_alignment(v);
   for (unsigned c : m.grid.count) d->add_count(c);
+  for (double v : m.grid.solid_fraction) d->add_solid_fraction(v);
   d->set_x0(m.grid.lo.x);
   d->set_y0(m.grid.lo.y);
   d->set_x1(m.grid.hi.x);

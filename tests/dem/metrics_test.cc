@@ -43,6 +43,25 @@ TEST(Alignment, GridBinsByCentre) {
   EXPECT_TRUE(std::isnan(coarse.alignment[1]));  // empty middle column
 }
 
+// The grid's solid fraction: Σ π a b of the grains binned in a cell over its area, so the
+// area-weighted sum over the grid is the grains' area.
+TEST(Alignment, GridSolidFractionAddsUpToTheGrainArea) {
+  Particles p;
+  p.resize(3);
+  p.x = {0.1, 0.2, 0.9};
+  p.y = {0.1, 0.3, 0.9};
+  p.a = {0.1, 0.05, 0.08};
+  p.b = {0.05, 0.05, 0.02};
+  const Grid g = alignment_grid(p, 2, 2, {0, 0}, {1, 1});
+  const double pi = std::numbers::pi;
+  EXPECT_NEAR(g.solid_fraction[0], (pi * 0.1 * 0.05 + pi * 0.05 * 0.05) / 0.25, 1e-15);
+  EXPECT_EQ(g.solid_fraction[1], 0.0);
+  EXPECT_NEAR(g.solid_fraction[3], pi * 0.08 * 0.02 / 0.25, 1e-15);
+  double area = 0.0;
+  for (double f : g.solid_fraction) area += f * 0.25;
+  EXPECT_NEAR(area, pi * (0.005 + 0.0025 + 0.0016), 1e-15);
+}
+
 TEST(Crop, RectangleIsItsOwnLargestRectangle) {
   const std::vector<Vec2> box{{-2, 0}, {2, 0}, {2, 3}, {-2, 3}};
   const Rectangle r = largest_inscribed_rectangle(box, 400);

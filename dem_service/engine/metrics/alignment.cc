@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace mushy::dem {
 
@@ -13,7 +14,13 @@ double alignment(const Particles& p) {
 }
 
 Grid alignment_grid(const Particles& p, std::size_t nx, std::size_t ny, Vec2 lo, Vec2 hi) {
-  Grid g{nx, ny, lo, hi, std::vector<double>(nx * ny, 0.0), std::vector<unsigned>(nx * ny, 0)};
+  Grid g{nx,
+         ny,
+         lo,
+         hi,
+         std::vector<double>(nx * ny, 0.0),
+         std::vector<unsigned>(nx * ny, 0),
+         std::vector<double>(nx * ny, 0.0)};
   const double wx = (hi.x - lo.x) / static_cast<double>(nx);
   const double wy = (hi.y - lo.y) / static_cast<double>(ny);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -23,9 +30,12 @@ Grid alignment_grid(const Particles& p, std::size_t nx, std::size_t ny, Vec2 lo,
     const auto iy = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(cy, 0, ny - 1));
     g.alignment[iy * nx + ix] += sin_phi(p.angle[i]);
     ++g.count[iy * nx + ix];
+    g.solid_fraction[iy * nx + ix] += std::numbers::pi * p.a[i] * p.b[i];
   }
-  for (std::size_t c = 0; c < nx * ny; ++c)
+  for (std::size_t c = 0; c < nx * ny; ++c) {
     g.alignment[c] = g.count[c] ? g.alignment[c] / g.count[c] : std::nan("");
+    g.solid_fraction[c] /= wx * wy;
+  }
   return g;
 }
 

@@ -18,8 +18,10 @@ struct Grid {
   Vec2 lo, hi;
   std::vector<double> alignment;  // row-major, row 0 at the bottom; NaN in an empty cell
   std::vector<unsigned> count;
+  std::vector<double> solid_fraction;  // Σ π a b of the grains binned there / the cell's area
 };
-// A over the cells of an nx × ny grid spanning [lo, hi], grains binned by their centre.
+// A over the cells of an nx × ny grid spanning [lo, hi], grains binned by their centre (those
+// outside go to the nearest edge cell), and each cell's solid fraction by the same binning.
 Grid alignment_grid(const Particles& p, std::size_t nx, std::size_t ny, Vec2 lo, Vec2 hi);
 
 }  // namespace mushy::dem
