@@ -40,6 +40,30 @@ double nan() {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// The cells' counts, volumes (× the slice thickness) and interior pressures.
+void fill_liquid_report(const liquid::LiquidCells2D& cells, double thickness,
+                        double triangulation_s, double pressure_s, v1::LiquidReport* l) {
+  const auto& t = cells.totals();
+  const auto& mesh = cells.cells();
+  l->set_cells(static_cast<std::uint32_t>(t.cells));
+  l->set_active(static_cast<std::uint32_t>(t.active()));
+  l->set_free_surface(static_cast<std::uint32_t>(t.free_surface));
+  l->set_liquid_volume(t.liquid_volume * thickness);
+  l->set_billet_volume(t.billet_volume * thickness);
+  double sum = 0.0, area = 0.0, peak = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
+    if (mesh.status[c] != liquid::CellStatus::kInterior) continue;
+    sum += mesh.pressure[c] * mesh.shape[c].size;
+    area += mesh.shape[c].size;
+    peak = std::max(peak, mesh.pressure[c]);
+  }
+  l->set_mean_pressure(area > 0.0 ? sum / area : nan());
+  l->set_max_pressure(area > 0.0 ? peak : nan());
+  l->set_rebuilds(cells.stats().rebuilds);
+  l->set_triangulation_time(triangulation_s);
+  l->set_pressure_time(pressure_s);
+}
+
 }  // namespace
 
 EngineParams DemService::params_from(const v1::DemSetup& s) {
@@ -287,6 +311,9 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
   k->set_grain_minor_semi_axis(r.minor_semi_axis);
   k->set_time_step(r.time_step);
   k->set_critical_time_step(r.critical_time_step);
+  // The 2D cells are built at the first step: none to report until then.
+  if (const auto* cells = engine_->liquid_cells(); cells && cells->totals().cells > 0)
+    fill_liquid_report(*cells, params.thickness, 0.0, 0.0, k->mutable_liquid());
   *out->mutable_frame() = frame_of(engine_->particles(), engine_->liquid_cells());
   *out->mutable_interface() = interface_;
   return reply;
@@ -489,28 +516,9 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
   t->set_integrate(s.timings.integrate);
   t->set_total(s.timings.total);
   r.set_solid_fraction(m.solid_fraction);
-  if (const auto* cells = engine_->liquid_cells()) {
-    const auto& t = cells->totals();
-    const auto& mesh = cells->cells();
-    auto* l = r.mutable_liquid();
-    l->set_cells(static_cast<std::uint32_t>(t.cells));
-    l->set_active(static_cast<std::uint32_t>(t.active()));
-    l->set_free_surface(static_cast<std::uint32_t>(t.free_surface));
-    l->set_liquid_volume(t.liquid_volume * p.thickness);
-    l->set_billet_volume(t.billet_volume * p.thickness);
-    double sum = 0.0, area = 0.0, peak = -std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < mesh.size(); ++c) {
-      if (mesh.status[c] != liquid::CellStatus::kInterior) continue;
-      sum += mesh.pressure[c] * mesh.shape[c].size;
-      area += mesh.shape[c].size;
-      peak = std::max(peak, mesh.pressure[c]);
-    }
-    l->set_mean_pressure(area > 0.0 ? sum / area : nan());
-    l->set_max_pressure(area > 0.0 ? peak : nan());
-    l->set_rebuilds(cells->stats().rebuilds);
-    l->set_triangulation_time(s.triangulation_time);
-    l->set_pressure_time(s.timings.liquid - s.triangulation_time);
-  }
+  if (const auto* cells = engine_->liquid_cells())
+    fill_liquid_report(*cells, p.thickness, s.triangulation_time,
+                       s.timings.liquid - s.triangulation_time, r.mutable_liquid());
   return r;
 }
 

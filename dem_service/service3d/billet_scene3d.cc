@@ -20,6 +20,30 @@ double nan() {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// The cells' counts, volumes and volume-weighted interior pressures.
+void fill_liquid_report(const lq::LiquidCells3D& cells, std::uint64_t rebuilds,
+                        double triangulation_s, double pressure_s, v1::LiquidReport* l) {
+  const lq::LiquidTotals& tot = cells.totals();
+  const auto& mesh = cells.cells();
+  l->set_cells(static_cast<std::uint32_t>(tot.cells));
+  l->set_active(static_cast<std::uint32_t>(tot.active()));
+  l->set_free_surface(static_cast<std::uint32_t>(tot.free_surface));
+  l->set_liquid_volume(tot.liquid_volume);
+  l->set_billet_volume(tot.billet_volume);
+  double sum = 0.0, vol = 0.0, peak = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
+    if (mesh.status[c] != lq::CellStatus::kInterior) continue;
+    sum += mesh.pressure[c] * mesh.shape[c].size;
+    vol += mesh.shape[c].size;
+    peak = std::max(peak, mesh.pressure[c]);
+  }
+  l->set_mean_pressure(vol > 0.0 ? sum / vol : nan());
+  l->set_max_pressure(vol > 0.0 ? peak : nan());
+  l->set_rebuilds(rebuilds);
+  l->set_triangulation_time(triangulation_s);
+  l->set_pressure_time(pressure_s);
+}
+
 }  // namespace
 
 dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
@@ -92,6 +116,8 @@ v1::SetupReply BilletScene3D::pack(const v1::DemSetup&, const Progress3DFn& prog
   k->set_grain_minor_semi_axis(r.minor_semi_axis);
   k->set_time_step(e.time_step());
   k->set_critical_time_step(e.critical_time_step());
+  fill_liquid_report(billet_->cells(), billet_->cells().stats().rebuilds, 0.0, 0.0,
+                     k->mutable_liquid());
   *reply.mutable_frame() = frame();
   return reply;
 }
@@ -164,27 +190,7 @@ v1::DemReport BilletScene3D::report(const dem3d::IncrementStats3D& s, const v1::
   t->set_total(s.timings.total);
   r.set_solid_fraction(nan());  // no enclosing wall; the cells' solid fraction is per cell
 
-  const auto& cells = billet_->cells();
-  const lq::LiquidTotals& tot = cells.totals();
-  const auto& mesh = cells.cells();
-  auto* l = r.mutable_liquid();
-  l->set_cells(static_cast<std::uint32_t>(tot.cells));
-  l->set_active(static_cast<std::uint32_t>(tot.active()));
-  l->set_free_surface(static_cast<std::uint32_t>(tot.free_surface));
-  l->set_liquid_volume(tot.liquid_volume);
-  l->set_billet_volume(tot.billet_volume);
-  double sum = 0.0, vol = 0.0, peak = -std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < mesh.size(); ++c) {
-    if (mesh.status[c] != lq::CellStatus::kInterior) continue;
-    sum += mesh.pressure[c] * mesh.shape[c].size;
-    vol += mesh.shape[c].size;
-    peak = std::max(peak, mesh.pressure[c]);
-  }
-  l->set_mean_pressure(vol > 0.0 ? sum / vol : nan());
-  l->set_max_pressure(vol > 0.0 ? peak : nan());
-  l->set_rebuilds(rebuilds);
-  l->set_triangulation_time(triangulation_s);
-  l->set_pressure_time(pressure_s);
+  fill_liquid_report(billet_->cells(), rebuilds, triangulation_s, pressure_s, r.mutable_liquid());
   return r;
 }
 

@@ -286,6 +286,20 @@ LiquidCells liquid_cells(const mushy::v1::LiquidField& field, size_t grains, uin
   return c;
 }
 
+// The liquid cells' columns of a metric row (DemReport.liquid, or PackingReport.liquid at 0 %).
+void set_liquid(MetricRow& row, const mushy::v1::LiquidReport& l) {
+  row.liquid_cells = l.cells();
+  row.liquid_active_cells = l.active();
+  row.liquid_free_surface_cells = l.free_surface();
+  row.liquid_volume = l.liquid_volume();
+  row.billet_volume = l.billet_volume();
+  row.liquid_mean_pressure = l.mean_pressure();
+  row.liquid_max_pressure = l.max_pressure();
+  row.liquid_rebuilds = static_cast<double>(l.rebuilds());
+  row.dem_time_triangulation = l.triangulation_time();
+  row.dem_time_pressure = l.pressure_time();
+}
+
 }  // namespace
 
 struct ResultsWriter::Impl {
@@ -576,6 +590,7 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   row.dem_steps = static_cast<double>(p.steps());
   row.dem_time_step = p.time_step();
   row.solid_fraction = p.solid_fraction();
+  if (p.has_liquid()) set_liquid(row, p.liquid());
   // The dies' angle is the case's, fixed for the run [spec 4]; 0 (flat) without an FEM.
   internal::write_attribute(root, "die_angle", iface.die_angle());
   if (setup_mesh) m.store_mesh(at_increment_zero(iface));
@@ -765,19 +780,7 @@ void ResultsWriter::append_increment(const mushy::v1::InterfaceState& iface,
   row.dem_time_integrate = report.timings().integrate();
   row.dem_time_total = report.timings().total();
   row.dem_time = report.time();
-  if (report.has_liquid()) {
-    const auto& l = report.liquid();
-    row.liquid_cells = l.cells();
-    row.liquid_active_cells = l.active();
-    row.liquid_free_surface_cells = l.free_surface();
-    row.liquid_volume = l.liquid_volume();
-    row.billet_volume = l.billet_volume();
-    row.liquid_mean_pressure = l.mean_pressure();
-    row.liquid_max_pressure = l.max_pressure();
-    row.liquid_rebuilds = static_cast<double>(l.rebuilds());
-    row.dem_time_triangulation = l.triangulation_time();
-    row.dem_time_pressure = l.pressure_time();
-  }
+  if (report.has_liquid()) set_liquid(row, report.liquid());
   if (coupling != nullptr) {
     row.coupling_iterations = coupling->iterations;
     row.coupling_pressure_residual = coupling->pressure_residual;

@@ -200,6 +200,9 @@ TEST(Axisymmetric, BilletOfSpheresWithLiquidTetrahedra) {
   EXPECT_NEAR(gap.back() / gap.front(), 0.9, 1e-12);
   const auto cells = read_all(f.id(), "/metrics/liquid_cells");
   EXPECT_GT(cells.back(), 60.0);  // about 5 tetrahedra per centre inside a packing
+  // The packed state's cells are row 0 (the billet's volume against reduction starts at 0 %).
+  EXPECT_GT(cells.front(), 60.0);
+  EXPECT_GT(read_all(f.id(), "/metrics/billet_volume").front(), 0.0);
   for (int k = 0; k < 2; ++k) {
     const std::string g = frame(k) + "/liquid";
     ASSERT_TRUE(link_exists(f.id(), g + "/cells")) << g;
