@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "dem_service/contract_fields.h"
 #include "dem_service/engine3d/engine3d.h"
 #include "proto/wire/errors.h"
 #include "support/fault_injection.h"
@@ -40,35 +41,11 @@ double nan() {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-// The cells' counts, volumes (× the slice thickness) and interior pressures.
-void fill_liquid_report(const liquid::LiquidCells2D& cells, double thickness,
-                        double triangulation_s, double pressure_s, v1::LiquidReport* l) {
-  const auto& t = cells.totals();
-  const auto& mesh = cells.cells();
-  l->set_cells(static_cast<std::uint32_t>(t.cells));
-  l->set_active(static_cast<std::uint32_t>(t.active()));
-  l->set_free_surface(static_cast<std::uint32_t>(t.free_surface));
-  l->set_liquid_volume(t.liquid_volume * thickness);
-  l->set_billet_volume(t.billet_volume * thickness);
-  double sum = 0.0, area = 0.0, peak = -std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < mesh.size(); ++c) {
-    if (mesh.status[c] != liquid::CellStatus::kInterior) continue;
-    sum += mesh.pressure[c] * mesh.shape[c].size;
-    area += mesh.shape[c].size;
-    peak = std::max(peak, mesh.pressure[c]);
-  }
-  l->set_mean_pressure(area > 0.0 ? sum / area : nan());
-  l->set_max_pressure(area > 0.0 ? peak : nan());
-  l->set_rebuilds(cells.stats().rebuilds);
-  l->set_triangulation_time(triangulation_s);
-  l->set_pressure_time(pressure_s);
-}
-
 }  // namespace
 
 EngineParams DemService::params_from(const v1::DemSetup& s) {
   EngineParams p;
-  p.seed = s.seed();
+  common_params_from(s, p);
   p.scene = s.scene() == v1::SCENE_BILLET ? Scene::kBillet : Scene::kCapsule;
   const auto& g = s.grains();
   switch (g.shape()) {
@@ -85,31 +62,12 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
     throw std::invalid_argument(
         "this DEM engine is two-dimensional: geometry.dimension must be "
         "plane-strain");
-  p.count = g.count();
-  p.solid_fraction = g.solid_fraction();
-  p.aspect_ratio = g.aspect_ratio();
-  p.density = g.density();
   p.thickness = g.thickness();
 
   const auto& c = s.contact();
-  switch (c.method()) {
-    case v1::CONTACT_METHOD_COMMON_NORMAL:
-      p.method = PairMethod::kCommonNormal;
-      break;
-    case v1::CONTACT_METHOD_PERRAM_WERTHEIM:
-      p.method = PairMethod::kPerramWertheim;
-      break;
-    default:
-      throw std::invalid_argument("contact.method must be common-normal or perram-wertheim");
-  }
+  p.method = pair_method_from(c.method(), PairMethod::kCommonNormal, PairMethod::kPerramWertheim);
   p.geometry.max_iterations = static_cast<int>(c.max_iterations());
   p.geometry.tolerance = c.tolerance();
-  p.normal_law = c.normal_law();
-  p.tangential_law = c.tangential_law();
-  p.laws = {c.normal_stiffness(), c.tangential_stiffness(), c.normal_damping_ratio(),
-            c.tangential_damping_ratio()};
-  p.friction = c.friction();
-  p.wall_friction = c.wall_friction();
 
   const auto& l = s.liquid();
   switch (l.model()) {
@@ -143,13 +101,7 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
   p.liquid_viscosity = l.viscosity();
   p.reynolds_limit = l.reynolds_limit();
 
-  const auto& t = s.time();
-  p.safety = t.safety();
-  if (t.has_time_step()) p.time_step = t.time_step();
-  p.mass_scaling = t.mass_scaling();
-  p.time_scaling = t.time_scaling();
-  p.neighbour_skin = t.neighbour_skin();
-  p.max_overlap = t.max_overlap();
+  p.time_scaling = s.time().time_scaling();
 
   const auto& k = s.packing();
   if (k.method() == "grow-relax")
@@ -159,10 +111,6 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
   else
     throw std::invalid_argument("packing.method = '" + k.method() +
                                 "': allowed are grow-relax, random-relax");
-  p.packing_max_steps = k.max_steps();
-  p.packing_force_tolerance = k.force_tolerance();
-  p.packing_initial_scale = k.initial_scale();
-  p.packing_stages = k.growth_stages();
 
   p.grid_nx = s.metrics().grid_nx();
   p.grid_ny = s.metrics().grid_ny();
@@ -300,20 +248,11 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
   v1::Envelope reply;
   auto* out = reply.mutable_setup_reply();
   auto* k = out->mutable_packing();
-  k->set_steps(r.steps);
-  k->set_wall_time(r.wall_time);
-  k->set_max_overlap(r.max_overlap);
-  k->set_mean_overlap(r.mean_overlap);
-  k->set_residual_force(r.residual_force);
-  k->set_solid_fraction(r.solid_fraction);
-  k->set_alignment(r.alignment);
-  k->set_converged(r.converged);
-  k->set_grain_minor_semi_axis(r.minor_semi_axis);
-  k->set_time_step(r.time_step);
-  k->set_critical_time_step(r.critical_time_step);
+  fill_packing(r, k);
   // The 2D cells are built at the first step: none to report until then.
   if (const auto* cells = engine_->liquid_cells(); cells && cells->totals().cells > 0)
-    fill_liquid_report(*cells, params.thickness, 0.0, 0.0, k->mutable_liquid());
+    fill_liquid_report(*cells, params.thickness, cells->stats().rebuilds, 0.0, 0.0,
+                       k->mutable_liquid());
   *out->mutable_frame() = frame_of(engine_->particles(), engine_->liquid_cells());
   *out->mutable_interface() = interface_;
   return reply;
@@ -509,15 +448,10 @@ v1::DemReport DemService::report(const IncrementStats& s) const {
   r.set_contact_failures(s.contact_failures);
   r.set_contact_evaluations(s.contact_evaluations);
   r.set_drag_guard_hits(s.drag_guard_hits);
-  auto* t = r.mutable_timings();
-  t->set_neighbour(s.timings.neighbour);
-  t->set_contact(s.timings.contact);
-  t->set_liquid(s.timings.liquid);
-  t->set_integrate(s.timings.integrate);
-  t->set_total(s.timings.total);
+  fill_timings(s.timings, r.mutable_timings());
   r.set_solid_fraction(m.solid_fraction);
   if (const auto* cells = engine_->liquid_cells())
-    fill_liquid_report(*cells, p.thickness, s.triangulation_time,
+    fill_liquid_report(*cells, p.thickness, cells->stats().rebuilds, s.triangulation_time,
                        s.timings.liquid - s.triangulation_time, r.mutable_liquid());
   return r;
 }

@@ -6,11 +6,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dem_service/contract_fields.h"
 #include "dem_service/engine3d/metrics3d.h"
 #include "dem_service/engine3d/rigid_body.h"
-#include "dem_service/service3d/frame3d.h"
 #include "dem_service/service3d/meridian_profile.h"
 #include "dem_service/service3d/params3d.h"
+#include "dem_service/service3d/report3d.h"
 
 namespace mushy::dem {
 namespace {
@@ -74,17 +75,7 @@ v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup,
 
   v1::SetupReply reply;
   auto* k = reply.mutable_packing();
-  k->set_steps(r.steps);
-  k->set_wall_time(r.wall_time);
-  k->set_max_overlap(r.max_overlap);
-  k->set_mean_overlap(r.mean_overlap);
-  k->set_residual_force(r.residual_force);
-  k->set_solid_fraction(r.solid_fraction);
-  k->set_alignment(r.alignment);
-  k->set_converged(r.converged);
-  k->set_grain_minor_semi_axis(r.minor_semi_axis);
-  k->set_time_step(engine_.time_step());
-  k->set_critical_time_step(engine_.critical_time_step());
+  fill_packing(r, k);
   *reply.mutable_frame() = frame();
   return reply;
 }
@@ -111,28 +102,10 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
   const dem3d::Measures3D m = engine_.measure();
   const dem3d::Particles3D& p = engine_.particles();
   const auto& prm = engine_.params();
-  v1::DemReport r;
-  r.set_increment(at.increment());
-  r.set_time(engine_.time());
-  r.set_reduction(at.reduction());
-  r.set_steps(s.steps);
-  r.set_time_step(s.time_step);
-  r.set_alignment(m.alignment);  // [4.26]: mean |sin φ| over all grains
-  r.set_crop_loss(nan());        // the crop of [3.1] is a plane-strain measure
-  r.set_alignment_cropped(nan());
   Vec2 lo, hi;
   engine_.profile().bounds(lo, hi);
   const dem3d::GridRZ g = dem3d::alignment_grid_rz(p, grid_nr_, grid_nz_, hi.x, lo.y, hi.y);
-  auto* d = r.mutable_distribution();
-  d->set_nx(static_cast<std::uint32_t>(g.nr));
-  d->set_ny(static_cast<std::uint32_t>(g.nz));
-  for (double v : g.alignment) d->add_alignment(v);
-  for (unsigned c : g.count) d->add_count(c);
-  for (double v : g.solid_fraction) d->add_solid_fraction(v);
-  d->set_x0(0.0);
-  d->set_y0(g.z_lo);
-  d->set_x1(g.r_max);
-  d->set_y1(g.z_hi);
+  v1::DemReport r = grains_report_3d(s, m, g, at, engine_.time());
 
   // The grains' mean normal force on the wall per unit of its revolved area.
   const double area = revolved_area(engine_.profile().node_list());
@@ -151,9 +124,6 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
   // segment yet), so per-segment two-way coupling sees a uniform pressure.
   for (int k = 0; k < at.segments_size() / 2; ++k) r.add_segment_pressure(pressure + p_liquid);
   r.set_interface_force(s.mean_wall_force);
-  r.set_kinetic_energy(m.kinetic_energy);
-  r.set_elastic_energy(m.elastic_energy);
-  r.set_energy_ratio(m.elastic_energy > 0.0 ? m.kinetic_energy / m.elastic_energy : nan());
   // Inertial number I = γ̇ d √(ρ/P), as in 2D, d the volume-equivalent diameter.
   const double rate = time_scaling_ * (at.time() > 0.0 ? at.reduction() / at.time() : 0.0) /
                       std::max(1e-12, 1.0 - at.reduction());
@@ -162,21 +132,6 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
   r.set_inertial_number(pressure > 0.0
                             ? rate * diameter * std::sqrt(prm.density * prm.mass_scaling / pressure)
                             : nan());
-  r.set_contacts(m.contacts);
-  r.set_wall_contacts(m.wall_contacts);
-  r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));
-  r.set_mean_overlap(m.mean_overlap);
-  // Every geometry failure counts: the pair method's, its fallback's and the walls'.
-  r.set_contact_failures(s.geometry.failures + s.geometry.fallback_failures +
-                         s.geometry.wall_failures);
-  r.set_contact_evaluations(s.geometry.evaluations);
-  auto* t = r.mutable_timings();
-  t->set_neighbour(s.timings.neighbour);
-  t->set_contact(s.timings.contact);
-  t->set_liquid(s.timings.liquid);
-  t->set_integrate(s.timings.integrate);
-  t->set_total(s.timings.total);
-  r.set_solid_fraction(m.solid_fraction);
   return r;
 }
 

@@ -4,11 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem_service/contract_fields.h"
+
 namespace mushy::dem {
 
 dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
   dem3d::Engine3DParams p;
-  p.seed = s.seed();
+  common_params_from(s, p);
   const auto& g = s.grains();
   if (g.shape() != v1::GRAIN_SHAPE_SPHEROID && g.shape() != v1::GRAIN_SHAPE_SPHERE)
     throw std::invalid_argument(
@@ -17,30 +19,12 @@ dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
   if (g.shape() == v1::GRAIN_SHAPE_SPHERE && g.aspect_ratio() != 1.0)
     throw std::invalid_argument("grains.shape = sphere needs grains.aspect_ratio = 1 (got " +
                                 std::to_string(g.aspect_ratio()) + ")");
-  p.count = g.count();
-  p.solid_fraction = g.solid_fraction();
-  p.aspect_ratio = g.aspect_ratio();
-  p.density = g.density();
 
   const auto& c = s.contact();
-  switch (c.method()) {
-    case v1::CONTACT_METHOD_COMMON_NORMAL:
-      p.pair_method = dem3d::PairMethod3D::kCommonNormal;
-      break;
-    case v1::CONTACT_METHOD_PERRAM_WERTHEIM:
-      p.pair_method = dem3d::PairMethod3D::kPerramWertheim;
-      break;
-    default:
-      throw std::invalid_argument("contact.method must be common-normal or perram-wertheim");
-  }
+  p.pair_method = pair_method_from(c.method(), dem3d::PairMethod3D::kCommonNormal,
+                                   dem3d::PairMethod3D::kPerramWertheim);
   p.contact_max_iterations = static_cast<int>(c.max_iterations());
   p.contact_tolerance = c.tolerance();
-  p.normal_law = c.normal_law();
-  p.tangential_law = c.tangential_law();
-  p.laws = {c.normal_stiffness(), c.tangential_stiffness(), c.normal_damping_ratio(),
-            c.tangential_damping_ratio()};
-  p.friction = c.friction();
-  p.wall_friction = c.wall_friction();
 
   const auto& l = s.liquid();
   switch (l.model()) {
@@ -66,13 +50,6 @@ dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
   if (l.has_drag_coefficient()) p.drag_coefficient = l.drag_coefficient();
   if (l.has_drag_moment_coefficient()) p.drag_moment_coefficient = l.drag_moment_coefficient();
 
-  const auto& t = s.time();
-  p.safety = t.safety();
-  if (t.has_time_step()) p.time_step = t.time_step();
-  p.mass_scaling = t.mass_scaling();
-  p.neighbour_skin = t.neighbour_skin();
-  p.max_overlap = t.max_overlap();
-
   const auto& k = s.packing();
   if (k.method() == "grow-relax")
     p.packing = dem3d::PackingMethod3D::kGrowRelax;
@@ -82,10 +59,6 @@ dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
     throw std::invalid_argument("packing.method = '" + k.method() +
                                 "': 3D grains allow hcp-quench (the thesis's disposition, "
                                 "spec section 5) or grow-relax");
-  p.packing_max_steps = k.max_steps();
-  p.packing_force_tolerance = k.force_tolerance();
-  p.packing_initial_scale = k.initial_scale();
-  p.packing_stages = k.growth_stages();
   if (k.quench_interval() > 0) p.quench_interval = k.quench_interval();
   dem3d::validate(p);
   return p;
