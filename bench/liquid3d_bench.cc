@@ -1,9 +1,11 @@
 // Cost of one LiquidCells3D::update() split into triangulation (maintenance + read-out),
 // geometry (cell shapes, degeneracy, free surface), pressure ([6.1] increments, exchange, bulk
 // term) and loads ([6.7], [6.5]), for 357 spheres (the thesis's 3D billet), 10⁴ and 10⁵, and
-// three ways of keeping the tetrahedralisation:
-//   update   margins + exact checks past them + relocation (the default),
-//   exact    every star checked exactly each update (no margins),
+// four ways of keeping the tetrahedralisation:
+//   verify   every predicate checked exactly, flips, relocations (TopologyUpdate3D::kVerify,
+//            the default),
+//   update   margins + exact checks past them + relocation (kMargins),
+//   exact    kMargins without margins: every star checked exactly each update,
 //   rebuild  rebuilt from scratch every update (the thesis).
 // The grains: a jittered FCC packing (nearest-neighbour spacing s = 0.1 mm, radius 0.45 s,
 // solid fraction ≈ 0.54, jitter ±0.05 s) in a cylinder of height = diameter, upset at a
@@ -72,6 +74,7 @@ void run(benchmark::State& state, int mode) {
   LiquidParameters p;
   p.rebuild_every_step = mode == 2;
   LiquidCells3DOptions o;
+  o.topology = mode == 3 ? TopologyUpdate3D::kVerify : TopologyUpdate3D::kMargins;
   o.use_margins = mode != 1;
   LiquidCells3D cells(p, o);
   const double dt = 1e-7;
@@ -123,6 +126,9 @@ void BM_exact(benchmark::State& s) {
 void BM_rebuild(benchmark::State& s) {
   run(s, 2);
 }
+void BM_verify(benchmark::State& s) {
+  run(s, 3);
+}
 
 void sized(benchmark::internal::Benchmark* b) {
   for (int n : {357, 10000, 100000})
@@ -131,6 +137,7 @@ void sized(benchmark::internal::Benchmark* b) {
   b->MinTime(0.5);
 }
 
+BENCHMARK(BM_verify)->Apply(sized);
 BENCHMARK(BM_update)->Apply(sized);
 BENCHMARK(BM_exact)->Apply(sized);
 BENCHMARK(BM_rebuild)->Apply(sized);

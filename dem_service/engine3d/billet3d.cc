@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -77,7 +78,9 @@ Billet3DParams thesis_billet_3d(dem::liquid::PressureModel model, std::uint32_t 
   b.liquid.viscosity = 8.0e-3;  // 8 mPa s
   b.liquid.density = 6900.0;    // 0.0069 g/mm³
   b.liquid.model = model;
-  b.liquid.bulk_modulus = model == dem::liquid::PressureModel::kVolumeConstancy ? 1e10 : 0.0;
+  const bool vc = model == dem::liquid::PressureModel::kVolumeConstancy;
+  b.liquid.bulk_modulus = vc ? 1e10 : 0.0;
+  b.liquid.global_bulk_modulus = vc ? 1e13 : 0.0;
   b.radius = 2e-3;
   b.height = 4e-3;
   b.die_speed = 0.1;
@@ -96,7 +99,16 @@ double Billet3D::bulk_stiffness_bound() const {
   const double r = p.size() ? *std::max_element(p.b.begin(), p.b.end()) : 0.0;
   // A face of area A ≈ 1.7 r² moved by δ changes a cell's liquid by A δ against the floored
   // reference f S (S ≈ 0.94 r³): k ≈ K A² / (f S) ≈ 3 K r / f per cell.
-  return kCellsPerGrain * 3.0 * lp.bulk_modulus * r / lp.min_reference_fraction;
+  double k = kCellsPerGrain * 3.0 * lp.bulk_modulus * r / lp.min_reference_fraction;
+  // The billet-wide term is a rank-one spring K_g g gᵀ / L0, g_i the vector area through which
+  // grain i's motion changes the liquid (at most π r², a hemisphere's): its largest eigenvalue
+  // is at most K_g N π² r⁴ / L0.
+  const double l0 = cells_ ? cells_->totals().liquid_volume0 : 0.0;
+  if (lp.global_bulk_modulus > 0.0 && l0 > 0.0) {
+    const double a = std::numbers::pi * r * r;
+    k += lp.global_bulk_modulus * static_cast<double>(p.size()) * a * a / l0;
+  }
+  return k;
 }
 
 PackingResult3D Billet3D::pack(const ProgressFn& progress) {
@@ -115,23 +127,6 @@ PackingResult3D Billet3D::pack(const ProgressFn& progress) {
     for (auto* f : {&g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz}) std::fill(f->begin(), f->end(), 0.0);
   }
 
-  // The bulk response is one more spring per grain: the step must stay below the critical one
-  // of contact plus bulk springs.
-  const double k_contact =
-      std::max(params_.engine.laws.normal_stiffness, params_.engine.laws.tangential_stiffness);
-  const double s = engine_.time_step() / engine_.critical_time_step();
-  const double k_bulk = bulk_stiffness_bound();
-  if (s * s * (1.0 + k_bulk / k_contact) > 1.0) {
-    std::ostringstream m;
-    m << "billet3d: liquid.bulk_modulus = " << params_.liquid.bulk_modulus
-      << " Pa makes the cells' bulk spring (up to " << k_bulk << " N/m per grain) too stiff for "
-      << "the time step (" << s << " x the contacts' critical step, spring " << k_contact
-      << " N/m): lower the bulk modulus below "
-      << params_.liquid.bulk_modulus * (1.0 / (s * s) - 1.0) * k_contact / k_bulk
-      << " Pa or lower time.safety";
-    throw std::invalid_argument(m.str());
-  }
-
   lq::LiquidParameters lp = params_.liquid;
   // With an update every k steps the elapsed time is passed and the [6.1] increment scaled
   // by it over the DEM step: the same increments per unit time as the per-step thesis.
@@ -142,6 +137,24 @@ PackingResult3D Billet3D::pack(const ProgressFn& progress) {
   pressure_force_.assign(p.size(), Vec3{});
   const auto t0 = Clock::now();
   update_cells(p, engine_.time_step());  // reference volumes of the packed billet
+
+  // The bulk response is one more spring per grain (the billet-wide part known once the
+  // cells hold L0): the step must stay below the critical one of contact plus bulk springs.
+  const double k_contact =
+      std::max(params_.engine.laws.normal_stiffness, params_.engine.laws.tangential_stiffness);
+  const double s = engine_.time_step() / engine_.critical_time_step();
+  const double k_bulk = bulk_stiffness_bound();
+  if (s * s * (1.0 + k_bulk / k_contact) > 1.0) {
+    std::ostringstream m;
+    m << "billet3d: liquid.bulk_modulus = " << params_.liquid.bulk_modulus
+      << " Pa and liquid.global_bulk_modulus = " << params_.liquid.global_bulk_modulus
+      << " Pa make the cells' bulk spring (up to " << k_bulk << " N/m per grain) too stiff for "
+      << "the time step (" << s << " x the contacts' critical step, spring " << k_contact
+      << " N/m): lower both by a factor above " << k_bulk / ((1.0 / (s * s) - 1.0) * k_contact)
+      << " or lower time.safety";
+    throw std::invalid_argument(m.str());
+  }
+
   since_update_ = 0;
   elapsed_ = 0.0;
   engine_.set_external_load(
@@ -178,6 +191,8 @@ void Billet3D::update_cells(const Particles3D& p, double dt) {
   pressure_s_ += st.geometry_seconds + st.pressure_seconds;
   ++updates_;
   rebuilds_ += st.rebuilt ? 1 : 0;
+  flips_ += st.flips;
+  relocated_ += st.relocated;
 }
 
 double Billet3D::liquid_load(Particles3D& p, double dt) {
@@ -215,7 +230,7 @@ const BilletRecord3D& Billet3D::advance_to(double reduction) {
     throw std::invalid_argument("billet3d: the reduction " + fmt(reduction) +
                                 " must exceed the current one (" + fmt(1.0 - upper / h0) +
                                 ") and stay below 1");
-  updates_ = rebuilds_ = 0;
+  updates_ = rebuilds_ = flips_ = relocated_ = 0;
   triangulation_s_ = pressure_s_ = hook_s_ = 0.0;
   const auto t0 = Clock::now();
   const IncrementStats3D stats =
@@ -241,6 +256,8 @@ BilletRecord3D Billet3D::record(const IncrementStats3D* stats, double seconds) c
   r.reduction = 1.0 - r.gap / h0;
   r.updates = updates_;
   r.rebuilds = rebuilds_;
+  r.flips = flips_;
+  r.relocated = relocated_;
   const auto& mesh = cells_->cells();
   const lq::LiquidTotals& tot = cells_->totals();
   r.cells = tot.cells;
@@ -251,6 +268,8 @@ BilletRecord3D Billet3D::record(const IncrementStats3D* stats, double seconds) c
   r.billet_volume = tot.billet_volume;
   r.liquid_volume = tot.liquid_volume;
   r.reference_volume = tot.reference_volume;
+  r.global_pressure = tot.global_pressure;
+  r.cavitated = tot.cavitated;
   const Particles3D& p = engine_.particles();
   std::vector<char> wetted(p.size(), 0);
   double weighted = 0.0, weight = 0.0;
@@ -273,6 +292,9 @@ BilletRecord3D Billet3D::record(const IncrementStats3D* stats, double seconds) c
   }
   r.mean_pressure = weight > 0.0 ? weighted / weight : 0.0;
   r.detached = static_cast<std::size_t>(std::count(wetted.begin(), wetted.end(), 0));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (wetted[i]) r.grain_volume += 4.0 / 3.0 * std::numbers::pi * std::pow(p.b[i], 3);
+  r.material_volume = r.grain_volume + r.liquid_volume;
   for (std::size_t i = 0; i < p.size(); ++i)
     r.max_speed = std::max(r.max_speed, norm(p.velocity(i)));
   if (stats) {

@@ -16,8 +16,9 @@
 // current velocities, every step), through Engine3D's external-load hook.
 //
 // Pressure models: liquid.model = kThesis ([6.1]–[6.3]) or kVolumeConstancy (plus the bulk
-// response −K ΔV/V_ref of each interior cell; models.md section 7). With update_interval > 1 the
-// cells get the elapsed time and LiquidParameters::increment_reference_dt is set to the DEM
+// response −K ΔV/V_ref of each interior cell, and with liquid.global_bulk_modulus the
+// billet-wide −K_g (L − L0)/L0 in every liquid cell; models.md section 7). With update_interval > 1
+// the cells get the elapsed time and LiquidParameters::increment_reference_dt is set to the DEM
 // step, so the [6.1] increments per unit time stay those of the thesis's per-step update.
 #include <cstdint>
 #include <optional>
@@ -59,7 +60,12 @@ struct Billet3DParams {
 // radius 2 mm and height 4 mm (h/d = 1; the grain radius follows, 0.27 mm), die friction 0.25,
 // damping ratios 0.3, mass scaling 1e8, time safety 0.3, die speed 0.1 m/s (quasi-static
 // under the mass scaling: far below the contact wave speed), 10 increments, bulk modulus
-// 10 GPa for kVolumeConstancy (a liquid metal's order of magnitude).
+// 10 GPa for kVolumeConstancy (a liquid metal's order of magnitude) and a billet-wide bulk
+// modulus of 1e13 Pa. Why so stiff: under the mass scaling the grains' stresses are inertial,
+// ρ (γ̇ d / I)² ~ 1e10 Pa (ρ = 7.9e11 kg/m³ scaled, γ̇ ≈ 40 /s, d = 0.54 mm, inertial number
+// I ~ 0.1), and the liquid must hold the dilatancy against them: −40 GPa of suction then costs
+// 0.4 % of the liquid (1e12: 3.5 %, bench/billet3d_bench.cc), while its spring (below
+// bulk_stiffness_bound()) stays a fraction of the contacts'.
 Billet3DParams thesis_billet_3d(dem::liquid::PressureModel model, std::uint32_t count = 357,
                                 double solid_fraction = 0.57);
 
@@ -68,10 +74,18 @@ struct BilletRecord3D {
   double reduction = 0.0;                              // (h0 − h)/h0 of the die gap
   double gap = 0.0;                                    // m
   std::uint64_t steps = 0, updates = 0, rebuilds = 0;  // in this increment
+  std::uint64_t flips = 0, relocated = 0;              // in this increment: the kept cells' repairs
   std::size_t cells = 0, liquid_cells = 0, interior = 0, free_surface = 0, removed = 0;
-  double hull_volume = 0.0;       // m³, Σ all cells (the centres' convex hull)
-  double billet_volume = 0.0;     // m³, Σ liquid (active) cells
-  double liquid_volume = 0.0;     // m³, Σ liquid in the active cells
+  double hull_volume = 0.0;    // m³, Σ all cells (the centres' convex hull)
+  double billet_volume = 0.0;  // m³, Σ liquid (active) cells
+  double liquid_volume = 0.0;  // m³, Σ liquid in the active cells
+  // The billet's own volume: the grains still in it (in some liquid cell) plus the liquid of
+  // its cells. Unlike billet_volume it does not change when a grain's share inside the
+  // centres' hull does (a grain on the outside is half in the cells, one inside is whole).
+  double grain_volume = 0.0;      // m³, Σ 4/3 π r³ of the grains not detached
+  double material_volume = 0.0;   // m³, grain_volume + liquid_volume
+  double global_pressure = 0.0;   // Pa, the billet-wide bulk term in every active cell
+  std::size_t cavitated = 0;      // active cells held at −cavitation_pressure
   double reference_volume = 0.0;  // m³, Σ V_ref of the active cells (volume constancy)
   double interior_volume = 0.0;   // m³, Σ interior cells (the free-surface layer left out)
   double mean_pressure = 0.0;     // Pa, volume-weighted over the interior cells (gauge)
@@ -110,7 +124,8 @@ class Billet3D {
     return *cells_;
   }
   const Billet3DParams& params() const { return params_; }
-  // The bulk response's spring per grain, bounded above (N/m): 0 for the thesis model.
+  // The bulk response's spring per grain, bounded above (N/m): 0 for the thesis model. The
+  // per-cell term, plus (once pack() has taken the billet's liquid L0) the billet-wide one.
   double bulk_stiffness_bound() const;
 
  private:
@@ -128,7 +143,7 @@ class Billet3D {
   std::vector<double> xyz_, vxyz_;
   std::vector<Vec3> pressure_force_;  // [6.7] of the last update, held between updates
   // This increment's counters.
-  std::uint64_t updates_ = 0, rebuilds_ = 0;
+  std::uint64_t updates_ = 0, rebuilds_ = 0, flips_ = 0, relocated_ = 0;
   double triangulation_s_ = 0.0, pressure_s_ = 0.0, hook_s_ = 0.0;
 };
 

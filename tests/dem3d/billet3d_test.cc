@@ -10,51 +10,51 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace mushy::dem3d {
 namespace {
 
 namespace lq = mushy::dem::liquid;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
+// 80 grains, the full stroke to 50 %, the cells updated every step: ~3 s in Release, ~16 s
+// under ASan+UBSan (the same run there).
 constexpr std::uint32_t kGrains = 80;
-// Largest |V/V0 − 1| of the liquid cells' volume over the stroke that volume constancy must keep.
-// Measured (Release, 80 grains, K = 10 GPa): 0.29 with volume constancy, 0.60 with the thesis's
-// model. Σ V_ref is now conserved across re-triangulations (ReferenceCarry::kConserveTotal), yet
-// the cells' liquid still grows ~1.3-1.5x against a tensile mean pressure of −6 GPa; neither
-// K up to 1e12 Pa nor the bulk term in free-surface cells helps (bench/billet3d_bench), so the
-// tolerance is not tightened: the growth is not a bookkeeping drift of the references.
-constexpr double kVolumeTolerance = 0.35;
 
-// The thesis case with 80 grains in a cylinder scaled to keep the grain size; to 50 % (30 %
-// under the sanitizers, which run ~20x slower).
+// The billet's volume is its material: the grains still in it (in some liquid cell) plus the
+// liquid of its cells (BilletRecord3D::material_volume). Volume constancy must keep it within
+// kVolumeTolerance over the whole stroke to 50 %. Why 2 %: the billet-wide bulk term
+// (K_g = 1e13 Pa) pays for the suction that holds the dilatancy (tens of GPa, the inertial
+// stress level of the mass-scaled upset) with ~0.4 % of the liquid, i.e. ~0.2 % of the
+// material, and one grain leaving the billet is 0.7 % of it; 2 % leaves room for two.
+// Measured (Release, 80 grains): largest |M/M0 − 1| 0.0014 with volume constancy (its liquid
+// within 0.5 %), 0.37 with the thesis's model (its liquid grows to 2.37x); see the printed lines.
+constexpr double kVolumeTolerance = 0.02;
+// The union of the liquid cells (the centres' hull less the trimmed surface cells, the measure
+// of the first version) moves with the share of the surface grains inside the hull even when
+// the material is kept: measured within 4.1 % with volume constancy, 1.60x with the thesis.
+constexpr double kUnionTolerance = 0.06;
+
+// The thesis case with 80 grains in a cylinder scaled to keep the grain size; to 50 %.
 Billet3DParams small_billet(lq::PressureModel model) {
   Billet3DParams p = thesis_billet_3d(model, kGrains, 0.57);
   const double s = std::cbrt(kGrains / 357.0);
   p.radius *= s;
   p.height *= s;
   p.increments = 5;
-  p.final_reduction = kSanitized ? 0.3 : 0.5;
-  p.update_interval = kSanitized ? 4 : 1;
-  p.settle_steps = kSanitized ? 200 : 1000;
+  p.final_reduction = 0.5;
+  p.update_interval = 1;
+  p.settle_steps = 1000;
   p.engine.packing_max_steps = 20000;  // 80 spheres in this cylinder stall near 8 % overlap
   return p;
 }
 
 struct Outcome {
-  double worst = 0.0;  // max |V/V0 − 1| over the records
-  double final_ratio = 0.0;
+  double worst = 0.0;         // max |M/M0 − 1| of the material volume over the records
+  double worst_union = 0.0;   // max |V/V0 − 1| of the cells' union
+  double worst_liquid = 0.0;  // max |L/L0 − 1|
+  double final_ratio = 0.0;   // M/M0 at the end
+  std::uint64_t updates = 0, rebuilds = 0;
 };
 
 Outcome upset_and_check(lq::PressureModel model, const char* label) {
@@ -64,8 +64,13 @@ Outcome upset_and_check(lq::PressureModel model, const char* label) {
   const auto& h = b.upset();
   const Billet3DParams& p = b.params();
   EXPECT_EQ(h.size(), p.increments + 1u);
-  const double v0 = h.front().billet_volume;
-  EXPECT_GT(v0, 0.0);
+  const BilletRecord3D& first = h.front();
+  const double m0 = first.material_volume, v0 = first.billet_volume, l0 = first.liquid_volume;
+  EXPECT_GT(l0, 0.0);
+  EXPECT_EQ(first.detached, 0u);
+  EXPECT_NEAR(first.grain_volume,
+              kGrains * 4.0 / 3.0 * std::numbers::pi * std::pow(b.engine().particles().b[0], 3),
+              1e-9 * first.grain_volume);
   Outcome run;
   for (std::size_t k = 0; k < h.size(); ++k) {
     const BilletRecord3D& r = h[k];
@@ -77,8 +82,12 @@ Outcome upset_and_check(lq::PressureModel model, const char* label) {
     EXPECT_LE(r.interior_volume, r.billet_volume * (1.0 + 1e-12));
     EXPECT_GT(r.liquid_volume, 0.0);
     EXPECT_LT(r.liquid_volume, r.billet_volume);
+    EXPECT_NEAR(r.material_volume, r.grain_volume + r.liquid_volume, 1e-12 * r.material_volume);
+    if (model == lq::PressureModel::kThesis) {
+      EXPECT_EQ(r.global_pressure, 0.0);
+    }
     for (double v : {r.billet_volume, r.mean_pressure, r.min_pressure, r.max_pressure, r.die_force,
-                     r.max_speed})
+                     r.max_speed, r.global_pressure})
       EXPECT_TRUE(std::isfinite(v)) << label << " increment " << k;
     EXPECT_LE(r.min_pressure, r.mean_pressure);
     EXPECT_GE(r.max_pressure, r.mean_pressure);
@@ -88,18 +97,22 @@ Outcome upset_and_check(lq::PressureModel model, const char* label) {
       EXPECT_NEAR(
           r.triangulation_seconds + r.pressure_seconds + r.coupling_seconds + r.rest_seconds,
           r.total_seconds, 1e-9 + 1e-6 * r.total_seconds);
+      run.updates += r.updates;
+      run.rebuilds += r.rebuilds;
     }
-    run.worst = std::max(run.worst, std::abs(r.billet_volume / v0 - 1.0));
+    run.worst = std::max(run.worst, std::abs(r.material_volume / m0 - 1.0));
+    run.worst_union = std::max(run.worst_union, std::abs(r.billet_volume / v0 - 1.0));
+    run.worst_liquid = std::max(run.worst_liquid, std::abs(r.liquid_volume / l0 - 1.0));
     std::printf(
         "[ measured ] %s: reduction %.2f, %zu liquid cells (%zu interior, %zu free surface, %zu "
-        "removed), V/V0 %.4f, interior/I0 %.4f, mean P %.4g Pa, %zu detached, %llu updates, "
-        "%llu rebuilds\n",
+        "removed), M/M0 %.4f, L/L0 %.4f, V/V0 (union) %.4f, global P %.4g Pa, mean P %.4g Pa, "
+        "%zu detached, %llu updates, %llu rebuilds, %llu relocated\n",
         label, r.reduction, r.liquid_cells, r.interior, r.free_surface, r.removed,
-        r.billet_volume / v0, r.interior_volume / h.front().interior_volume, r.mean_pressure,
-        r.detached, static_cast<unsigned long long>(r.updates),
-        static_cast<unsigned long long>(r.rebuilds));
+        r.material_volume / m0, r.liquid_volume / l0, r.billet_volume / v0, r.global_pressure,
+        r.mean_pressure, r.detached, static_cast<unsigned long long>(r.updates),
+        static_cast<unsigned long long>(r.rebuilds), static_cast<unsigned long long>(r.relocated));
   }
-  run.final_ratio = h.back().billet_volume / v0;
+  run.final_ratio = h.back().material_volume / m0;
   for (std::size_t i = 0; i < b.engine().particles().size(); ++i) {
     const Vec3 x = b.engine().particles().position(i);
     EXPECT_TRUE(std::isfinite(x.x + x.y + x.z)) << "grain " << i;
@@ -111,12 +124,22 @@ TEST(Billet3D, VolumeConstancyKeepsTheBilletVolumeAndTheThesisModelDoesNot) {
   const Outcome vc = upset_and_check(lq::PressureModel::kVolumeConstancy, "volume constancy");
   const Outcome th = upset_and_check(lq::PressureModel::kThesis, "thesis");
   std::printf(
-      "[ measured ] largest |V/V0 - 1| over the stroke: volume constancy %.4f (tolerance %.2f), "
-      "thesis %.4f; final V/V0 %.4f and %.4f\n",
-      vc.worst, kVolumeTolerance, th.worst, vc.final_ratio, th.final_ratio);
+      "[ measured ] largest |M/M0 - 1| over the stroke: volume constancy %.4f (tolerance %.2f), "
+      "thesis %.4f; |L/L0 - 1| %.4f and %.4f; union |V/V0 - 1| %.4f and %.4f; final M/M0 %.4f "
+      "and %.4f; rebuilds per update %.4f and %.4f\n",
+      vc.worst, kVolumeTolerance, th.worst, vc.worst_liquid, th.worst_liquid, vc.worst_union,
+      th.worst_union, vc.final_ratio, th.final_ratio,
+      static_cast<double>(vc.rebuilds) / static_cast<double>(vc.updates),
+      static_cast<double>(th.rebuilds) / static_cast<double>(th.updates));
   EXPECT_LT(vc.worst, kVolumeTolerance);
-  EXPECT_GT(th.worst, kVolumeTolerance);
-  EXPECT_GT(th.worst, 1.5 * vc.worst);
+  EXPECT_LT(vc.worst_union, kUnionTolerance);
+  // The thesis's model: the billet grows by more than 5 tolerances (measured 0.37: 18).
+  EXPECT_GT(th.worst, 5.0 * kVolumeTolerance);
+  EXPECT_GT(th.worst_union, kUnionTolerance);
+  // The kept tetrahedralisation (kVerify): flips and relocations, rarely a rebuild (measured
+  // 1.6 % and 0.95 % of the updates; before, with the margins, 99 %).
+  EXPECT_LT(vc.rebuilds, vc.updates / 20);
+  EXPECT_LT(th.rebuilds, th.updates / 20);
 }
 
 TEST(Billet3D, RefusesBadParametersAndUseBeforePacking) {

@@ -501,11 +501,12 @@ TEST(LiquidCells3D, MovingPointsGivesTheSameCellsAsRebuilding) {
   Grains g = jittered_lattice(8, 1.0, 0.3, 0.2, 11);
   LiquidParameters move = quiet(), rebuild = quiet();
   rebuild.rebuild_every_step = true;
-  LiquidCells3DOptions relocate, exact;
+  LiquidCells3DOptions relocate, exact, margins;
+  relocate.topology = exact.topology = margins.topology = TopologyUpdate3D::kMargins;
   relocate.rebuild_fraction = relocate.check_fraction = 1.0;  // never rebuild here
   exact.rebuild_fraction = exact.check_fraction = 1.0;
   exact.use_margins = false;
-  LiquidCells3D a(move, relocate), b(rebuild), c(move, exact);
+  LiquidCells3D a(move, relocate), b(rebuild, margins), c(move, exact);
   a.update(g.x, g.r, g.v, 1e-3);
   b.update(g.x, g.r, g.v, 1e-3);
   c.update(g.x, g.r, g.v, 1e-3);
@@ -545,7 +546,7 @@ TEST(LiquidCells3D, MovingPointsGivesTheSameCellsAsRebuilding) {
   EXPECT_EQ(keys(a.cells()), keys(b.cells()));
   // Moving many grains far: with the default rebuild_fraction it is rebuilt; relocating them all
   // gives the same cells.
-  LiquidCells3D d(move);
+  LiquidCells3D d(move, margins);
   d.update(g.x, g.r, g.v, 1e-3);
   for (auto& x : g.x) x += Vec3{step(rng), step(rng), step(rng)} * 0.2;
   a.update(g.x, g.r, g.v, 1e-3);
@@ -563,9 +564,10 @@ TEST(LiquidCells3D, ARandomWalkKeepsTheDelaunayCellsStepAfterStep) {
   Grains g = jittered_lattice(7, 1.0, 0.3, 0.25, 21);
   LiquidParameters rebuild = quiet();
   rebuild.rebuild_every_step = true;
-  LiquidCells3DOptions relocate;
+  LiquidCells3DOptions relocate, margins;
+  relocate.topology = margins.topology = TopologyUpdate3D::kMargins;
   relocate.rebuild_fraction = relocate.check_fraction = 1.0;  // 0.002 d steps change ~30 cells
-  LiquidCells3D a(quiet(), relocate), b(rebuild), gentle(quiet());
+  LiquidCells3D a(quiet(), relocate), b(rebuild, margins), gentle(quiet(), margins);
   gentle.update(g.x, g.r, g.v, 1e-3);
   std::mt19937 rng(8);
   std::normal_distribution<double> step(0.0, 1.0);
@@ -599,6 +601,138 @@ TEST(LiquidCells3D, ARandomWalkKeepsTheDelaunayCellsStepAfterStep) {
   }
   EXPECT_GT(unchanged, 10);
   EXPECT_EQ(gentle.stats().rebuilds, 1u);
+}
+
+// kVerify's cells: those of a rebuild at every step, except hull slivers whose circumsphere
+// reaches the far bounding points (circumradius ~1e3 × the grains' extent), which must be
+// degenerate (removed) in both.
+std::set<std::array<int, 4>> well_shaped_keys(const LiquidCells3D& cells, double max_radius) {
+  std::set<std::array<int, 4>> s;
+  const auto& m = cells.cells();
+  for (std::size_t c = 0; c < m.size(); ++c) {
+    if (m.shape[c].circumradius > max_radius) {
+      EXPECT_FALSE(is_active(m.status[c]))
+          << "a huge active cell: circumradius " << m.shape[c].circumradius << " size "
+          << m.shape[c].size << " degenerate " << m.shape[c].degenerate;
+      continue;
+    }
+    auto v = m.vertices[c];
+    std::sort(v.begin(), v.end());
+    s.insert(v);
+  }
+  return s;
+}
+
+TEST(LiquidCells3D, VerifiedCellsFollowARandomWalkWithFlipsAndAreTheRebuiltOnes) {
+  Grains g = jittered_lattice(7, 1.0, 0.3, 0.25, 21);
+  LiquidParameters rebuild = quiet();
+  rebuild.rebuild_every_step = true;
+  LiquidCells3DOptions verify, relocate_only;  // kVerify is the default
+  ASSERT_EQ(verify.topology, TopologyUpdate3D::kVerify);
+  verify.rebuild_fraction = relocate_only.rebuild_fraction = 1.0;
+  relocate_only.flip_repair = false;
+  LiquidCells3D a(quiet(), verify), r(quiet(), relocate_only), b(rebuild);
+  a.update(g.x, g.r, g.v, 1e-3);
+  r.update(g.x, g.r, g.v, 1e-3);
+  std::mt19937 rng(8);
+  std::normal_distribution<double> step(0.0, 1.0);
+  // Lattice spacing 1, bounding points ~3500 away: a circumsphere of radius < 1000 cannot reach
+  // them (flat hull cells of radius ~100 exist and pass the height-ratio bounds).
+  const double big = 1000.0;
+  std::uint64_t quiet_steps = 0;
+  for (int i = 0; i < 60; ++i) {
+    const double amplitude = i < 50 ? 2e-3 : 0.05;  // DEM-like steps, then far larger ones
+    for (auto& x : g.x) x += Vec3{step(rng), step(rng), step(rng)} * amplitude;
+    a.update(g.x, g.r, g.v, 1e-3);
+    r.update(g.x, g.r, g.v, 1e-3);
+    b.update(g.x, g.r, g.v, 1e-3);
+    ASSERT_EQ(well_shaped_keys(a, big), well_shaped_keys(b, big)) << "step " << i;
+    ASSERT_EQ(well_shaped_keys(r, big), well_shaped_keys(b, big)) << "step " << i;
+    ASSERT_FALSE(a.stats().rebuilt) << a.stats().rebuild_reason;
+    quiet_steps += a.motion_stats().failed_predicates == 0;
+    EXPECT_GE(a.motion_stats().verify_passes, 1u);
+  }
+  EXPECT_EQ(a.stats().rebuilds, 1u);
+  EXPECT_EQ(r.stats().rebuilds, 1u);
+  EXPECT_GT(a.stats().flips_total, 0u);  // the topology did change, by flips
+  EXPECT_EQ(r.stats().flips_total, 0u);  // ... or by relocations
+  EXPECT_GT(r.motion_stats().relocated_total, 0u);
+  EXPECT_LT(a.motion_stats().relocated_total, r.motion_stats().relocated_total);
+  RecordProperty("steps_without_failed_predicates", static_cast<int>(quiet_steps));
+  // Far moves of one grain (across its neighbours) and of all: still no rebuild.
+  g.x[3 * 49 + 3 * 7 + 3] = g.x[3 * 49 + 3 * 7 + 5] + Vec3{0.1, 0.05, 0.02};
+  a.update(g.x, g.r, g.v, 1e-3);
+  b.update(g.x, g.r, g.v, 1e-3);
+  EXPECT_FALSE(a.stats().rebuilt) << a.stats().rebuild_reason;
+  EXPECT_EQ(well_shaped_keys(a, big), well_shaped_keys(b, big));
+}
+
+TEST(LiquidCells3D, VerifiedCellsOfAnExactLatticeNeedNoRepairWhileItStaysPut) {
+  // A cubic lattice is cospherical everywhere (8 corners per cube): margins are zero there,
+  // the exact predicates (ON_BOUNDARY is not a failure) pass and nothing is redone.
+  Grains g = cubic_lattice(5, 1.0, 0.3);
+  LiquidCells3D a(quiet());
+  for (int i = 0; i < 3; ++i) a.update(g.x, g.r, g.v, 1e-3);
+  EXPECT_EQ(a.stats().rebuilds, 1u);
+  EXPECT_EQ(a.motion_stats().failed_predicates, 0u);
+  EXPECT_EQ(a.stats().flips_total + a.motion_stats().relocated_total, 0u);
+  double volume = 0.0;
+  for (std::size_t c = 0; c < a.cells().size(); ++c) volume += a.cells().shape[c].size;
+  EXPECT_NEAR(volume, 64.0, 1e-9);  // the 4³ cubes, no more (the bounding points' cells are out)
+}
+
+// The billet-wide bulk term: a block stretched by 1 % about its centre gains liquid L > L0, so
+// every active cell gets −K_g (L − L0)/L0; its forces cancel on the grains inside and pull the
+// outer ones inwards. A cavitation bound caps the suction.
+TEST(LiquidCells3D, GlobalBulkTermSucksTheOuterGrainsInAndCavitationBoundsIt) {
+  const int m = 3;
+  const double d = 2e-4;
+  Grains g = bcc_block(m, d, 0.6e-4);
+  LiquidParameters p = quiet();
+  p.model = PressureModel::kVolumeConstancy;
+  p.bulk_modulus = 1.0;  // the per-cell term: negligible here
+  p.global_bulk_modulus = 1e9;
+  LiquidCells3D a(p);
+  a.update(g.x, g.r, g.v, 1e-6);
+  const double l0 = a.totals().liquid_volume;
+  EXPECT_EQ(a.totals().liquid_volume0, l0);
+  EXPECT_EQ(a.totals().global_pressure, 0.0);
+  const Vec3 centre = Vec3{1, 1, 1} * (0.5 * m * d);
+  for (auto& x : g.x) x = centre + (x - centre) * 1.01;
+  a.update(g.x, g.r, g.v, 1e-6);
+  const auto& t = a.totals();
+  ASSERT_GT(t.liquid_volume, l0);
+  const double pg = -p.global_bulk_modulus * (t.liquid_volume - l0) / l0;
+  EXPECT_NEAR(t.global_pressure, pg, 1e-12 * std::abs(pg));
+  const auto& mesh = a.cells();
+  double worst = 0.0;
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
+    if (!is_active(mesh.status[c])) continue;
+    // The per-cell term adds at most K × strain = 1 Pa × O(1).
+    worst = std::max(worst, std::abs(mesh.pressure[c] - pg));
+  }
+  EXPECT_LT(worst, 10.0);
+  const auto& f = a.loads().pressure_force;
+  const double scale = std::abs(pg) * d * d;
+  for (int k = 0; k < m; ++k)  // the cube centres are surrounded by cells: the forces cancel
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) EXPECT_LT(norm(f[bcc_centre(m, i, j, k)]), 1e-9 * scale);
+  int pulled = 0;
+  for (std::size_t i = 0; i < g.x.size(); ++i)
+    if (dot(f[i], g.x[i] - centre) / norm(g.x[i] - centre) < -0.05 * scale) ++pulled;
+  EXPECT_EQ(pulled, (m + 1) * (m + 1) * (m + 1) - (m - 1) * (m - 1) * (m - 1));  // the outside
+  // Cavitation at half the suction: every active cell at −p_cav, none below.
+  p.cavitation_pressure = 0.5 * std::abs(pg);
+  LiquidCells3D b(p);
+  for (auto& x : g.x) x = centre + (x - centre) / 1.01;
+  b.update(g.x, g.r, g.v, 1e-6);
+  for (auto& x : g.x) x = centre + (x - centre) * 1.01;
+  b.update(g.x, g.r, g.v, 1e-6);
+  EXPECT_EQ(b.totals().cavitated, b.totals().active());
+  for (std::size_t c = 0; c < b.cells().size(); ++c)
+    if (is_active(b.cells().status[c])) {
+      EXPECT_NEAR(b.cells().pressure[c], -p.cavitation_pressure, 1e-9 * p.cavitation_pressure);
+    }
 }
 
 TEST(LiquidCells3D, PressureIsCarriedOverUnchangedCellsAndAcrossARebuild) {

@@ -232,6 +232,23 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       totals.reference_volume += ref_[c];
     }
   }
+  // The billet-wide term: one pressure for every active cell from the change of all their
+  // liquid, against the liquid of the first update (not carried by cells: nothing to forgive).
+  if (liquid0_ < 0.0) liquid0_ = totals.liquid_volume;
+  totals.liquid_volume0 = liquid0_;
+  totals.global_pressure = 0.0;
+  if (bulk && p.global_bulk_modulus > 0.0 && liquid0_ > 0.0)
+    totals.global_pressure = -p.global_bulk_modulus * (totals.liquid_volume - liquid0_) / liquid0_;
+  totals.cavitated = 0;
+  const double p_min = p_atm - p.cavitation_pressure;
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!is_active(mesh.status[c])) continue;
+    mesh.pressure[c] += totals.global_pressure;
+    if (mesh.pressure[c] < p_min) {
+      mesh.pressure[c] = p_min;
+      ++totals.cavitated;
+    }
+  }
 
   // 5. Remember: per cell, and per grain for cells that will be new next time.
   prev_key_.swap(key_);
@@ -291,6 +308,7 @@ void CellPressureModel<Vec, N>::reset() {
   grain_strain_.clear();
   grain_flow_n_.clear();
   grain_strain_n_.clear();
+  liquid0_ = -1.0;
 }
 
 template class CellPressureModel<Vec2, 3>;

@@ -22,6 +22,15 @@
 // vanished or left the liquid, shared in proportion to their liquid volume, so Σ V_ref is
 // conserved (the grain-strain rule stays the fallback when nothing was released). On the first
 // update every cell starts at the atmospheric pressure with V_ref = its liquid volume then.
+//
+// Billet-wide volume constancy (LiquidParameters::global_bulk_modulus K_g > 0): the liquid L of
+// all active cells against L0, that of the first update, adds −K_g (L − L0)/L0 to every active
+// cell (free surface included). It is held by no cell, so no re-triangulation can forgive any
+// growth. A uniform pressure's [6.7] forces cancel on every grain surrounded by cells and pull
+// (suction, p < 0) or push the grains on the billet's outside, about p ∂L/∂x_i each: a sealed
+// billet.
+// LiquidParameters::cavitation_pressure bounds every cell's pressure from below (off by
+// default).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -83,6 +92,11 @@ struct LiquidTotals {
   // reference from the carry-over rule (not from the same cell last update) this update.
   double reference_volume = 0.0;
   std::size_t new_reference_cells = 0;
+  // LiquidParameters::global_bulk_modulus: the liquid volume L0 it holds (the active cells'
+  // liquid at the first update) and the pressure −K_g (L − L0)/L0 it added to every active cell.
+  double liquid_volume0 = 0.0;
+  double global_pressure = 0.0;
+  std::size_t cavitated = 0;  // active cells whose pressure was raised to −cavitation_pressure
   std::size_t active() const { return interior + free_surface; }
 };
 
@@ -124,6 +138,7 @@ class CellPressureModel {
   std::vector<int> grain_flow_n_, grain_strain_n_;
   std::unordered_map<Key, int, KeyHash> prev_index_;
   bool index_built_ = false;
+  double liquid0_ = -1.0;  // L0 of the global bulk term; < 0: not yet taken
   // Scratch reused across calls.
   std::vector<Key> key_, masked_;
   std::vector<std::array<double, N>> open_;

@@ -41,6 +41,10 @@ using CellHandle = Delaunay::Cell_handle;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// kVerify's bounding points: their grain index, and their distance from the grains' box centre
+// over the box's half-size.
+constexpr int kBounding = -2;
+constexpr double kBoundingFactor = 1000.0;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -169,7 +173,14 @@ struct LiquidCells3D::Impl {
   TopologyStats stats;
   MotionStats3D motion;
   CellPressureModel<Vec3, 4> model;
-  std::vector<int> past;                          // scratch: grains past their margin
+  std::vector<int> past;                            // scratch: grains past their margin
+  std::vector<char> bad;                            // scratch (kVerify): grain marked
+  std::vector<int> marked;                          // scratch (kVerify)
+  std::vector<std::array<VertexHandle, 5>> facets;  // scratch (kVerify): failed facets
+  std::uint64_t flips = 0;                          // this update's flips (kVerify)
+  bool bounded = false;                             // the 8 bounding points are in dt
+  Vec3 box_centre{};
+  double box_half = 0.0;
   std::vector<Vec3> xyz_centres, xyz_velocities;  // buffers of update_xyz()
   std::vector<CellHandle> cell_scratch;
 
@@ -180,6 +191,29 @@ struct LiquidCells3D::Impl {
     points.reserve(centres.size());
     for (std::size_t g = 0; g < centres.size(); ++g)
       points.emplace_back(point(centres[g]), VertexInfo{static_cast<int>(g)});
+    // kVerify: 8 bounding points far outside (grain kBounding) make the hull theirs, so a
+    // change of the grains' hull is an inner flip, not a broken convexity; their cells are not
+    // liquid cells (neighbour −1, as the infinite ones). They change only cells whose
+    // circumradius is ~kBoundingFactor × the grains' extent: hull slivers, degenerate anyway.
+    bounded = o.topology == TopologyUpdate3D::kVerify;
+    if (bounded && !spans_3d(centres))
+      throw std::invalid_argument(
+          "LiquidCells3D::update: the grain centres are all on one plane; the liquid cells "
+          "need a 3D tetrahedralisation");
+    if (bounded) {
+      Vec3 lo = centres[0], hi = centres[0];
+      for (const Vec3& x : centres) {
+        lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+        hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+      }
+      box_centre = (lo + hi) * 0.5;
+      box_half = 0.5 * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+      const double d = kBoundingFactor * box_half;
+      for (int k = 0; k < 8; ++k)
+        points.emplace_back(
+            point(box_centre + Vec3{k & 1 ? d : -d, k & 2 ? d : -d, k & 4 ? d : -d}),
+            VertexInfo{kBounding});
+    }
     dt.clear();
     dt.insert(points.begin(), points.end());  // spatially sorted insertion
     if (dt.dimension() < 3)
@@ -187,16 +221,35 @@ struct LiquidCells3D::Impl {
           "LiquidCells3D::update: the grain centres are all on one plane; the liquid cells "
           "need a 3D tetrahedralisation");
     handle.assign(centres.size(), VertexHandle());
-    for (auto v : dt.finite_vertex_handles()) handle[grain(v)] = v;
+    for (auto v : dt.finite_vertex_handles())
+      if (grain(v) >= 0) handle[grain(v)] = v;
     for (std::size_t g = 0; g < centres.size(); ++g)
       if (handle[g] == VertexHandle())
         throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
                                     " has the same centre as another grain");
     reference.assign(centres.begin(), centres.end());
     margin.assign(centres.size(), kInf);
-    if (o.use_margins)
+    if (margins_on())
       for (auto c : dt.all_cell_handles()) margins_of_cell(c, false);
   }
+
+  // Not all on one plane (exactly): the bounding points would hide that from dt.dimension().
+  static bool spans_3d(std::span<const Vec3> centres) {
+    const Kernel k;
+    const Point a = point(centres[0]);
+    std::size_t i = 1;
+    while (i < centres.size() && point(centres[i]) == a) ++i;
+    if (i == centres.size()) return false;
+    const Point b = point(centres[i]);
+    while (i < centres.size() && k.collinear_3_object()(a, b, point(centres[i]))) ++i;
+    if (i == centres.size()) return false;
+    const Point c = point(centres[i]);
+    for (; i < centres.size(); ++i)
+      if (k.orientation_3_object()(a, b, c, point(centres[i])) != CGAL::COPLANAR) return true;
+    return false;
+  }
+
+  bool margins_on() const { return o.topology == TopologyUpdate3D::kMargins && o.use_margins; }
 
   // Lowers the margins of the grains in one check computed now (check margin m at the current
   // points): the grain's budget relative to its reference is m minus the largest offset of the
@@ -205,7 +258,7 @@ struct LiquidCells3D::Impl {
   template <std::size_t K>
   void lower(const std::array<int, K>& grains, double m) {
     double offset = 0.0;
-    if (o.use_margins)
+    if (margins_on())
       for (int g : grains) offset = std::max(offset, norm(vec(handle[g]->point()) - reference[g]));
     const double budget = std::max(0.0, m - offset);
     for (int g : grains) margin[g] = std::min(margin[g], budget);
@@ -289,9 +342,166 @@ struct LiquidCells3D::Impl {
     return true;
   }
 
+  // Every predicate of the tetrahedralisation at the vertices' current points, exactly; the
+  // grains of the failed ones are marked in `bad` (newly marked ones appended to `marked`).
+  // Returns the number of failed predicates.
+  // Every predicate of the tetrahedralisation at the vertices' current points, exactly. The
+  // failed empty-sphere predicates go to `facets` as {facet a, b, c; apex p of the cell; mirror
+  // q}; the grains of failed orientation and hull predicates (no flip repairs those) are marked
+  // in `bad` and appended to `marked`. Returns the number of failed predicates.
+  std::uint64_t verify_all(std::vector<char>& bad, std::vector<int>& marked,
+                           std::vector<std::array<VertexHandle, 5>>& facets,
+                           std::uint64_t& topological) {
+    facets.clear();
+    topological = 0;
+    const auto& gt = dt.geom_traits();
+    const auto orientation = gt.orientation_3_object();
+    const auto in_sphere = gt.side_of_oriented_sphere_3_object();
+    std::uint64_t failed = 0;
+    auto mark = [&](VertexHandle v) {
+      const int g = grain(v);
+      if (g >= 0 && !bad[g]) {  // the bounding points stay put
+        bad[g] = 1;
+        marked.push_back(g);
+      }
+    };
+    for (auto c : dt.all_cell_handles()) {
+      if (!dt.is_infinite(c)) {
+        const Point &a = c->vertex(0)->point(), &b = c->vertex(1)->point(),
+                    &q = c->vertex(2)->point(), &d = c->vertex(3)->point();
+        if (orientation(a, b, q, d) != CGAL::POSITIVE) {
+          ++failed;
+          ++topological;
+          for (int i = 0; i < 4; ++i) mark(c->vertex(i));
+          continue;
+        }
+        for (int j = 0; j < 4; ++j) {
+          const CellHandle n = c->neighbor(j);
+          if (dt.is_infinite(n) || !(&*c < &*n)) continue;  // each inner facet once
+          const VertexHandle e = dt.mirror_vertex(c, j);
+          if (in_sphere(a, b, q, d, e->point()) == CGAL::ON_POSITIVE_SIDE) {
+            ++failed;
+            facets.push_back({c->vertex((j + 1) & 3), c->vertex((j + 2) & 3),
+                              c->vertex((j + 3) & 3), c->vertex(j), e});
+          }
+        }
+        continue;
+      }
+      if (bounded) continue;  // the hull is the bounding points': it never changes
+      // Hull convexity at the three hull edges of this infinite cell (as star_is_delaunay).
+      const int inf = c->index(dt.infinite_vertex());
+      const VertexHandle behind = dt.mirror_vertex(c, inf);
+      std::array<Point, 4> x;
+      for (int i = 0; i < 4; ++i) x[i] = i == inf ? behind->point() : c->vertex(i)->point();
+      const CGAL::Orientation inner = orientation(x[0], x[1], x[2], x[3]);
+      bool ok = inner != CGAL::COPLANAR;
+      for (int j = 0; ok && j < 4; ++j) {
+        if (j == inf) continue;
+        x[inf] = dt.mirror_vertex(c, j)->point();
+        const CGAL::Orientation s = orientation(x[0], x[1], x[2], x[3]);
+        ok = s == inner || s == CGAL::COPLANAR;
+      }
+      if (!ok) {
+        ++failed;
+        ++topological;
+        for (int i = 0; i < 4; ++i)
+          if (i != inf) mark(c->vertex(i));
+        mark(behind);
+        for (int j = 0; j < 4; ++j)
+          if (j != inf) mark(dt.mirror_vertex(c, j));
+      }
+    }
+    return failed;
+  }
+
+  // Lawson's repair of one failed empty-sphere predicate, if its facet is still there and still
+  // fails: the 2-3 flip of the facet when the union of its two cells is convex there, else the
+  // 3-2 flip of one of its edges of degree 3 (CGAL refuses a flip whose cells would not be
+  // positively oriented). False: not flippable now (perhaps after other flips).
+  bool flip_facet(const std::array<VertexHandle, 5>& f) {
+    CellHandle c;
+    int i[4];
+    if (!dt.is_cell(f[3], f[0], f[1], f[2], c, i[0], i[1], i[2], i[3])) return false;
+    const int j = i[0];  // the apex: the facet is opposite it
+    const CellHandle n = c->neighbor(j);
+    if (dt.is_infinite(n) || dt.mirror_vertex(c, j) != f[4]) return false;
+    const auto in_sphere = dt.geom_traits().side_of_oriented_sphere_3_object();
+    if (in_sphere(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                  c->vertex(3)->point(), f[4]->point()) != CGAL::ON_POSITIVE_SIDE)
+      return false;  // already repaired by another flip
+    if (dt.flip(c, j)) return true;
+    for (int a = 1; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        if (dt.flip(c, i[a], i[b])) return true;
+    return false;
+  }
+
+  // kVerify: all points to their new centres and every predicate checked, pass after pass
+  // until all hold: the grains of failed orientation / hull predicates go back to their last
+  // certified centres; failed empty-sphere predicates are flipped (Lawson), or, where no flip
+  // is possible, their grains go back too. The tetrahedralisation is then the Delaunay one of
+  // the points as they are, and CGAL's Delaunay move takes each grain sent back to its centre.
+  const char* move_verified(std::span<const Vec3> centres) {
+    const std::size_t n = centres.size();
+    for (std::size_t g = 0; g < n; ++g) handle[g]->set_point(point(centres[g]));
+    bad.assign(n, 0);
+    past.clear();
+    motion.verify_passes = 0;
+    motion.failed_predicates = 0;
+    const double limit = o.rebuild_fraction * static_cast<double>(n);
+    for (int pass = 0;; ++pass) {
+      if (pass == 64) return "the predicates kept failing";
+      marked.clear();
+      std::uint64_t topological = 0;
+      const std::uint64_t failed = verify_all(bad, marked, facets, topological);
+      ++motion.verify_passes;
+      motion.failed_predicates += failed;
+      if (failed == 0) break;
+      if (topological == 0) {
+        std::uint64_t made = 0;
+        if (o.flip_repair)
+          for (const auto& f : facets) made += flip_facet(f) ? 1 : 0;
+        flips += made;
+        if (made > 0) continue;
+        for (const auto& f : facets)  // stuck: their grains go back
+          for (VertexHandle v : f) {
+            const int g = grain(v);
+            if (g >= 0 && !bad[g]) {
+              bad[g] = 1;
+              marked.push_back(g);
+            }
+          }
+      }
+      if (marked.empty()) return "a predicate fails with its grains at certified centres";
+      for (int g : marked) {
+        handle[g]->set_point(point(reference[g]));
+        past.push_back(g);
+      }
+      if (past.size() > limit) return "too many grains changed their cells";
+    }
+    motion.past_margin = past.size();
+    std::vector<CellHandle> made;
+    for (int g : past) {
+      made.clear();
+      const VertexHandle v = dt.move_if_no_collision_and_give_new_cells(
+          handle[g], point(centres[g]), std::back_inserter(made));
+      if (grain(v) != -1 && grain(v) != g)
+        throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
+                                    " has the same centre as grain " + std::to_string(grain(v)));
+      v->info().grain = g;
+      handle[g] = v;
+      if (dt.dimension() < 3) return "the triangulation lost a dimension";
+      ++motion.relocated;
+      motion.new_cells += made.size();
+    }
+    reference.assign(centres.begin(), centres.end());  // certified: Delaunay at these centres
+    return nullptr;
+  }
+
   // Moves every grain: in place within the margins, else checked exactly, else relocated.
   // nullptr on success, else why it must be rebuilt.
   const char* move(std::span<const Vec3> centres) {
+    if (o.topology == TopologyUpdate3D::kVerify) return move_verified(centres);
     const std::size_t n = centres.size();
     past.clear();
     for (std::size_t g = 0; g < n; ++g) {
@@ -333,7 +543,7 @@ struct LiquidCells3D::Impl {
       if (dt.dimension() < 3) return "the triangulation lost a dimension";
       reference[g] = centres[g];
       margin[g] = kInf;
-      if (o.use_margins)
+      if (margins_on())
         for (CellHandle c : made) margins_of_cell(c, true);
       ++motion.relocated;
       motion.new_cells += made.size();
@@ -347,23 +557,54 @@ struct LiquidCells3D::Impl {
     const int g = grain(v);
     reference[g] = vec(v->point());
     margin[g] = kInf;
-    if (!o.use_margins) return;
+    if (!margins_on()) return;
     for (CellHandle c : cell_scratch) margins_of_cell(c, true);
+  }
+
+  // A liquid cell: finite, and no bounding point among its vertices.
+  bool is_grain_cell(CellHandle h) const {
+    if (dt.is_infinite(h)) return false;
+    if (!bounded) return true;
+    for (int j = 0; j < 4; ++j)
+      if (grain(h->vertex(j)) < 0) return false;
+    return true;
+  }
+
+  std::size_t count_grain_cells() const {
+    if (!bounded) return dt.number_of_finite_cells();
+    std::size_t n = 0;
+    for (auto h : dt.finite_cell_handles()) n += is_grain_cell(h) ? 1 : 0;
+    return n;
+  }
+
+  // True when a grain has gone so far that the bounding points no longer bound it well.
+  bool outside_box(std::span<const Vec3> centres) const {
+    if (!bounded) return false;
+    const double limit = 0.5 * kBoundingFactor * box_half;
+    for (const Vec3& x : centres) {
+      const Vec3 d = x - box_centre;
+      if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) > limit) return true;
+    }
+    return false;
   }
 
   void read_cells() {
     mesh.clear();
-    const std::size_t n = dt.number_of_finite_cells();
-    mesh.vertices.resize(n);
-    mesh.neighbours.resize(n);
-    mesh.previous.resize(n);
     int c = 0;
     for (auto h : dt.finite_cell_handles()) {
-      mesh.previous[c] = h->info().index;
+      if (!is_grain_cell(h)) {
+        h->info().index = -1;
+        continue;
+      }
+      mesh.previous.push_back(h->info().index);
       h->info().index = c++;
     }
+    const std::size_t n = static_cast<std::size_t>(c);
+    mesh.vertices.resize(n);
+    mesh.neighbours.resize(n);
     c = 0;
     for (auto h : dt.finite_cell_handles()) {
+      if (h->info().index < 0) continue;
       for (int j = 0; j < 4; ++j) {
         mesh.vertices[c][j] = grain(h->vertex(j));
         const CellHandle nb = h->neighbor(j);
@@ -424,15 +665,19 @@ void LiquidCells3D::update(std::span<const Vec3> centres, std::span<const double
   MotionStats3D& ms = m.motion;
   auto t0 = Clock::now();
   s.flips = 0;
+  m.flips = 0;
   s.relocated = 0;
   s.rebuild_reason = nullptr;
   ms.past_margin = ms.relocated = ms.new_cells = 0;
+  ms.verify_passes = ms.failed_predicates = 0;
   if (m.handle.empty()) {
     s.rebuild_reason = "first update";
   } else if (m.handle.size() != centres.size()) {
     s.rebuild_reason = "the number of grains changed";
   } else if (m.p.rebuild_every_step) {
     s.rebuild_reason = "rebuild_every_step";
+  } else if (m.outside_box(centres)) {
+    s.rebuild_reason = "a grain left the bounding points' box";
   } else {
     s.rebuild_reason = m.move(centres);
   }
@@ -444,14 +689,16 @@ void LiquidCells3D::update(std::span<const Vec3> centres, std::span<const double
   } else {
     s.rebuild_reason = "";
     ++s.moves;
-    changed = ms.relocated > 0;
+    changed = ms.relocated > 0 || m.flips > 0;
   }
   s.relocated = ms.relocated;
+  s.flips = m.flips;
+  s.flips_total += m.flips;
   s.relocated_total += s.relocated;
   ms.past_margin_total += ms.past_margin;
   ms.relocated_total += ms.relocated;
-  ms.min_margin = m.smallest_margin();
-  if (changed || m.mesh.size() != m.dt.number_of_finite_cells()) {
+  ms.min_margin = m.o.topology == TopologyUpdate3D::kVerify ? 0.0 : m.smallest_margin();
+  if (changed || m.mesh.size() != m.count_grain_cells()) {
     m.read_cells();
   } else {
     for (std::size_t c = 0; c < m.mesh.size(); ++c) m.mesh.previous[c] = static_cast<int>(c);

@@ -45,6 +45,12 @@ void LiquidParameters::validate() const {
           "bulk_modulus must be finite and >= 0 (Pa), got " + std::to_string(bulk_modulus));
   require(model != PressureModel::kVolumeConstancy || bulk_modulus > 0.0,
           "bulk_modulus must be > 0 with the volume-constancy model");
+  require(std::isfinite(global_bulk_modulus) && global_bulk_modulus >= 0.0,
+          "global_bulk_modulus must be finite and >= 0 (Pa; 0: off), got " +
+              std::to_string(global_bulk_modulus));
+  require(cavitation_pressure > 0.0,
+          "cavitation_pressure must be > 0 (Pa; infinity: no bound), got " +
+              std::to_string(cavitation_pressure));
   require(drag_coefficient_3d > 0.0,
           "drag_coefficient_3d must be > 0 (6: Stokes, 4: the scan), got " +
               std::to_string(drag_coefficient_3d));

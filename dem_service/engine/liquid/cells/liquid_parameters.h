@@ -3,6 +3,8 @@
 // thesis leaves open is a member here with its documented default; validate() refuses values
 // outside their range with a message naming the member and what is allowed.
 
+#include <limits>
+
 namespace mushy::dem::liquid {
 
 // Which cells are "outside": both remove the degenerate cells first (angle / height-ratio
@@ -76,6 +78,16 @@ struct LiquidParameters {
   // Volume constancy: the free-surface cells feel the bulk term too (their flow pressure stays
   // atmospheric). false: they are held at atmospheric pressure entirely (the thesis's rule).
   bool bulk_on_free_surface = false;
+  // Volume constancy (ignored by kThesis), billet-wide: one more pressure, −K_g (L − L0)/L0, added
+  // to every active (interior and free-surface) cell, L the liquid of all active cells and L0 its
+  // value at the first update (after construction or reset()). It does not depend on the cells'
+  // identities, so no re-triangulation forgives any growth, and a uniform pressure loads only the
+  // grains on the billet's outside (its resultant on a closed shell of cells is zero): an undrained
+  // billet whose liquid is conserved. 0: off (the per-cell term alone). Pa, >= 0.
+  double global_bulk_modulus = 0.0;
+  // Cavitation: the total (gauge) pressure of a cell is not below −cavitation_pressure (Pa, > 0;
+  // infinity: no bound, the default, as a liquid held in the grains' pores by its films).
+  double cavitation_pressure = std::numeric_limits<double>::infinity();
 
   double drag_coefficient_3d = 6.0;  // [6.5] F = −c π η r v; scan reads 4, Stokes is 6
   double thickness = 1.0;            // 2D: forces per unit length × this slice thickness (m)
