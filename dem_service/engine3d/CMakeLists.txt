@@ -1,5 +1,5 @@
 # The 3D distinct element engine (spheres and prolate spheroids, each a shape kernel). It uses
-# the 2D engine's scalar normal laws, which are header-only, so it needs no 2D library; the
+# the 2D engine's scalar normal laws (header-only) and state-file classes (below); the
 # spheroid kernel calls the 3D contact geometry (mushy_shapes3d).
 add_library(mushy_dem_engine3d STATIC
   billet3d.cc
@@ -12,5 +12,8 @@ add_library(mushy_dem_engine3d STATIC
   spheroid_engine3d.cc
   time_step3d.cc)
 target_link_libraries(mushy_dem_engine3d PUBLIC mushy_shapes3d)
+# The checkpoint file (write_state / read_state) reuses the 2D engine's state-file classes
+# (engine/core/state_file.cc, compiled into mushy_dem_engine).
+target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_engine)
 # The mushy billet of thesis chapter 6 couples the liquid cells through the external-load hook.
 target_link_libraries(mushy_dem_engine3d PUBLIC mushy_liquid_cells)

@@ -3,8 +3,11 @@
 // down (normal −z). Each moves linearly in time within an advance, as the 2D dies do.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "dem_service/engine/core/state_file.h"
 #include "dem_service/engine3d/math3d.h"
 
 namespace mushy::dem3d {
@@ -46,6 +49,33 @@ class DiePlanes3D {
     return d;
   }
   void mark() { marked_ = z_; }
+
+  // Checkpoint (state_file.h): the planes, the motion under way (if any) and the rebuild mark.
+  // read() checks the sizes (none or two planes) and replaces *this only when all is read.
+  void write(dem::StateWriter& w) const {
+    for (const auto* v : {&z_, &start_, &target_, &velocity_, &marked_}) w.put_doubles(*v);
+    w.put_f64(t0_);
+    w.put_f64(duration_);
+  }
+  void read(dem::StateReader& r) {
+    DiePlanes3D d;
+    d.z_ = r.get_doubles("dies.z");
+    if (!d.z_.empty() && d.z_.size() != 2)
+      r.fail("dies.z holds " + std::to_string(d.z_.size()) + " planes: must be 0 or 2");
+    d.start_ = r.get_doubles("dies.start", d.z_.size());
+    d.target_ = r.get_doubles("dies.target", d.z_.size());
+    d.velocity_ = r.get_doubles("dies.velocity");
+    if (!d.velocity_.empty() && d.velocity_.size() != d.z_.size())
+      r.fail("dies.velocity must be empty or one per plane");
+    d.marked_ = r.get_doubles("dies.marked", d.z_.size());
+    d.t0_ = r.get_f64("dies.t0");
+    d.duration_ = r.get_f64("dies.duration");
+    if (d.z_.size() == 2 && !(d.z_[1] > d.z_[0]))
+      r.fail("dies.z: the upper die must be above the lower one");
+    if (!d.velocity_.empty() && !(d.duration_ > 0.0))
+      r.fail("dies.duration must be positive while the dies move");
+    *this = std::move(d);
+  }
 
  private:
   std::vector<double> z_, start_, target_, velocity_, marked_;

@@ -1,5 +1,7 @@
 #include "dem_service/engine3d/engine3d.h"
 
+#include <charconv>
+
 #include "dem_service/engine3d/engine3d_impl.h"
 
 namespace mushy::dem3d {
@@ -15,7 +17,47 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
+// The shortest text that reads back as the same double: equal values, equal text.
+std::string exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> state_parameters_3d(const Engine3DParams& p,
+                                                                     std::string_view kernel) {
+  return {
+      {"grains.shape", std::string(kernel)},
+      {"grains.count", std::to_string(p.count)},
+      {"grains.aspect_ratio", exact(p.aspect_ratio)},
+      {"grains.density", exact(p.density)},
+      {"contact.method",
+       p.pair_method == PairMethod3D::kCommonNormal ? "common-normal" : "perram-wertheim"},
+      {"contact.max_iterations", std::to_string(p.contact_max_iterations)},
+      {"contact.tolerance", exact(p.contact_tolerance)},
+      {"contact.secant_acceleration", p.contact_secant_acceleration ? "true" : "false"},
+      {"contact.normal_law", p.normal_law},
+      {"contact.tangential_law", p.tangential_law},
+      {"contact.normal_stiffness", exact(p.laws.normal_stiffness)},
+      {"contact.tangential_stiffness", exact(p.laws.tangential_stiffness)},
+      {"contact.normal_damping_ratio", exact(p.laws.normal_damping_ratio)},
+      {"contact.tangential_damping_ratio", exact(p.laws.tangential_damping_ratio)},
+      {"contact.friction", exact(p.friction)},
+      {"contact.wall_friction", exact(p.wall_friction)},
+      {"liquid.model", p.liquid == LiquidKind3D::kDrag ? "drag" : "none"},
+      {"liquid.viscosity", exact(p.liquid_viscosity)},
+      {"liquid.drag_coefficient", exact(p.drag_coefficient)},
+      {"liquid.drag_moment_coefficient", exact(p.drag_moment_coefficient)},
+      {"gravity", exact(p.gravity.x) + " " + exact(p.gravity.y) + " " + exact(p.gravity.z)},
+      {"time.safety", exact(p.safety)},
+      {"time.time_step", p.time_step ? exact(*p.time_step) : "unset"},
+      {"time.mass_scaling", exact(p.mass_scaling)},
+      {"time.neighbour_skin", exact(p.neighbour_skin)},
+      {"time.max_overlap", exact(p.max_overlap)},
+  };
+}
 
 void validate(const Engine3DParams& p) {
   require(p.solid_fraction >= 0.0 && p.solid_fraction <= 0.74,

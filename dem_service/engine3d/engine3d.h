@@ -9,6 +9,10 @@
 //   run(n)                                 n steps with the walls fixed
 //   measure()                              alignment, energies, overlaps, solid fraction
 //   save() / restore()                     the whole state (implicit coupling's redo)
+//   write_state() / read_state(), save_file() / restore_file()
+//                                          the same as a checkpoint file (state_file.h): a
+//                                          fresh engine of the same parameters continues the
+//                                          run bit for bit
 //
 // Each step: walls move → neighbour lists (rebuilt on displacement) → contact geometry (the
 // kernel) → contact law (chosen once, std::visit per call, not per pair) → drag → symplectic
@@ -19,9 +23,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "dem_service/engine/core/state_file.h"
 #include "dem_service/engine3d/die_planes3d.h"
 #include "dem_service/engine3d/engine3d_params.h"
 #include "dem_service/engine3d/law_registry3d.h"
@@ -76,6 +82,14 @@ struct IncrementStats3D {
   double dissipated = 0.0;       // J, by dashpots, sliding and drag
   double mean_die_force = 0.0;   // N, time average of the normal force on the upper die
   double mean_wall_force = 0.0;  // N, time average of Σ normal forces on all walls
+  // N, the revolved profile's share of mean_wall_force (its segments and ring edges).
+  double mean_profile_force = 0.0;
+  // N, time average over the increment of the normal force the grains put on each profile
+  // segment (one per segment of the profile at the end of the increment; empty without a
+  // profile). A ring-edge contact counts half to each of its two segments, so Σ segment_force
+  // = mean_profile_force. Divide by RevolvedProfile::segment_area for a pressure
+  // (Engine3D::segment_pressure).
+  std::vector<double> segment_force;
   std::uint64_t contact_evaluations = 0, contact_failures = 0;  // = geometry's, kept for callers
   GeometryCounters3D geometry;
   Timings3D timings;
@@ -94,6 +108,12 @@ struct Measures3D {
   double die_force[2] = {0.0, 0.0};  // N, elastic normal force on the lower and upper die
   GeometryCounters3D geometry;       // every step since place() / pack (packing excluded)
 };
+
+// The parameters a run's continuation depends on, by their case-file keys, with the shape
+// kernel's name: a checkpoint is refused by an engine whose values differ (the packing's
+// parameters and the seed are not here, a restored engine does not pack).
+std::vector<std::pair<std::string, std::string>> state_parameters_3d(const Engine3DParams& p,
+                                                                     std::string_view kernel);
 
 template <class Kernel>
 class Engine3D {
@@ -129,6 +149,27 @@ class Engine3D {
 
   State save() const;
   void restore(const State& s);
+
+  // The checkpoint: section "engine3d" of a state file (state_file.h). Everything run() and
+  // advance() continue from: the parameters' check list (state_parameters_3d), the grains
+  // (every field, masses and inertias included), the dies and the profile with their motion
+  // state and rebuild marks, the neighbour lists with their contact histories (tangential
+  // springs, warm starts), the clock, the step count, the dissipated energy, the geometry
+  // counters, the time step. Taken between increments (the walls' motion is written, but an
+  // advance() cut in the middle cannot be resumed by the caller). The external load is not
+  // part of it: its owner writes its own section to the same writer (e.g. the liquid cells).
+  // write_state() throws std::invalid_argument before any grain is placed.
+  void write_state(dem::StateWriter& w) const;
+  // Throws std::invalid_argument naming the file, the section and the problem: no such
+  // section, a parameter that differs (named, with both values), a truncated or inconsistent
+  // field. The engine is unchanged when it throws. The external load is kept as set.
+  void read_state(const dem::StateFile& file);
+  void save_file(const std::string& path) const;  // write_state, written atomically
+  void restore_file(const std::string& path);     // read_state of StateFile::read(path)
+
+  // Pa: stats.segment_force over the current profile's frustum areas (0 for a segment of no
+  // area); empty when the sizes do not match (no profile, or stats of another profile).
+  std::vector<double> segment_pressure(const IncrementStats3D& stats) const;
 
   const Particles3D& particles() const { return particles_; }
   Particles3D& particles() { return particles_; }

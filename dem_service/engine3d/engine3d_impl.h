@@ -35,8 +35,12 @@ template <class Kernel>
 struct Engine3D<Kernel>::StepTotals {
   std::uint64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
-  double die_force = 0.0;    // upper die, this step
-  double wall_force = 0.0;   // all walls, this step
+  double die_force = 0.0;      // upper die, this step
+  double wall_force = 0.0;     // all walls, this step
+  double profile_force = 0.0;  // the revolved profile, this step
+  // Σ over the steps so far of each profile segment's normal force (run_steps sizes it to the
+  // profile's segments; left empty, e.g. while packing, nothing is recorded).
+  std::vector<double> segment_force;
   double dissipation = 0.0;  // W, this step
   GeometryCounters3D geometry;
   Timings3D timings;
@@ -190,7 +194,22 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     p.add_torque(g, cross(r, load.force));
     ++t.wall_contacts;
     t.wall_force += load.normal_force;
-    if (w.kind == WallKind3D::kPlane && w.feature == 1) t.die_force += load.normal_force;
+    if (w.kind == WallKind3D::kPlane) {
+      if (w.feature == 1) t.die_force += load.normal_force;
+    } else {
+      t.profile_force += load.normal_force;
+      if (!t.segment_force.empty()) {
+        if (w.kind == WallKind3D::kSegment) {
+          t.segment_force[w.feature] += load.normal_force;
+        } else {
+          // A ring edge (reflex node k) joins segments k − 1 and k; the contact at the edge
+          // belongs to both frustums equally, so half its force goes to each. Reflex nodes
+          // are interior, so both segments exist.
+          t.segment_force[w.feature - 1] += 0.5 * load.normal_force;
+          t.segment_force[w.feature] += 0.5 * load.normal_force;
+        }
+      }
+    }
     t.dissipation += load.dissipation;
     const double ratio = c.overlap / p.b[g];
     t.max_overlap = std::max(t.max_overlap, ratio);
@@ -260,7 +279,7 @@ void Engine3D<Kernel>::step(const Model& model, double dt, StepTotals& t, bool c
   if (neighbours_.needs_rebuild(particles_, moved)) rebuild_neighbours();
   particles_.clear_loads();
   t.timings.neighbour += internal::seconds_since(t0);
-  t.die_force = t.wall_force = t.dissipation = 0.0;
+  t.die_force = t.wall_force = t.profile_force = t.dissipation = 0.0;
   forces(model, dt, t, check_overlap);
   liquid_and_body_forces(t);
   if (external_load_) {
@@ -592,7 +611,8 @@ IncrementStats3D Engine3D<Kernel>::run_steps(std::uint64_t n, double dt, bool mo
   s.steps = n;
   s.time_step = dt;
   StepTotals t;
-  double die_sum = 0.0, wall_sum = 0.0;
+  t.segment_force.assign(profile_.segments(), 0.0);
+  double die_sum = 0.0, wall_sum = 0.0, profile_sum = 0.0;
   const double e0 = dissipated_;
   std::visit(
       [&](const auto& model) {
@@ -600,6 +620,7 @@ IncrementStats3D Engine3D<Kernel>::run_steps(std::uint64_t n, double dt, bool mo
           step(model, dt, t, true);
           die_sum += t.die_force;
           wall_sum += t.wall_force;
+          profile_sum += t.profile_force;
           if ((k & 255) == 255) check_finite(moving ? "during an advance" : "during run()");
         }
       },
@@ -609,6 +630,10 @@ IncrementStats3D Engine3D<Kernel>::run_steps(std::uint64_t n, double dt, bool mo
   s.dissipated = dissipated_ - e0;
   s.mean_die_force = n ? die_sum / static_cast<double>(n) : 0.0;
   s.mean_wall_force = n ? wall_sum / static_cast<double>(n) : 0.0;
+  s.mean_profile_force = n ? profile_sum / static_cast<double>(n) : 0.0;
+  s.segment_force = std::move(t.segment_force);
+  if (n)
+    for (double& f : s.segment_force) f /= static_cast<double>(n);
   s.contact_evaluations = t.geometry.evaluations;
   s.contact_failures = t.geometry.failures;
   s.geometry = t.geometry;
@@ -634,6 +659,153 @@ void Engine3D<Kernel>::restore(const State& s) {
   time_ = s.time;
   steps_ = s.steps;
   dissipated_ = s.dissipated;
+}
+
+namespace internal {
+inline void put_counters(dem::StateWriter& w, const GeometryCounters3D& g) {
+  for (const std::uint64_t v : {g.evaluations, g.failures, g.fallback_failures, g.wall_failures})
+    w.put_u64(v);
+}
+inline GeometryCounters3D get_counters(dem::StateReader& r) {
+  GeometryCounters3D g;
+  g.evaluations = r.get_u64("geometry.evaluations");
+  g.failures = r.get_u64("geometry.failures");
+  g.fallback_failures = r.get_u64("geometry.fallback_failures");
+  g.wall_failures = r.get_u64("geometry.wall_failures");
+  return g;
+}
+// Particles3D::fields() order, for the messages of a failed read.
+inline constexpr const char* kParticleFields3D[] = {
+    "particles.x",  "particles.y",    "particles.z",      "particles.qw",    "particles.qx",
+    "particles.qy", "particles.qz",   "particles.vx",     "particles.vy",    "particles.vz",
+    "particles.wx", "particles.wy",   "particles.wz",     "particles.fx",    "particles.fy",
+    "particles.fz", "particles.tx",   "particles.ty",     "particles.tz",    "particles.a",
+    "particles.b",  "particles.mass", "particles.i_axis", "particles.i_perp"};
+inline std::string exact(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+}  // namespace internal
+
+template <class Kernel>
+void Engine3D<Kernel>::write_state(dem::StateWriter& w) const {
+  if (particles_.size() == 0)
+    throw std::invalid_argument(
+        "write_state: the engine has no grains yet (place() or pack_cylinder() first)");
+  w.begin_section("engine3d");
+  const auto parameters = state_parameters_3d(params_, Kernel::name);
+  w.put_u64(parameters.size());
+  for (const auto& [key, value] : parameters) {
+    w.put_string(key);
+    w.put_string(value);
+  }
+  for (const auto* f : const_cast<Particles3D&>(particles_).fields()) w.put_doubles(*f);
+  w.put_doubles(full_a_);
+  w.put_doubles(full_b_);
+  dies_.write(w);
+  profile_.write(w);
+  neighbours_.write(w);  // after the walls: its reader checks features against their sizes
+  w.put_f64(time_);
+  w.put_u64(steps_);
+  w.put_f64(dissipated_);
+  w.put_f64(dt_);
+  w.put_f64(dt_critical_);
+  w.put_f64(r_min_);
+  internal::put_counters(w, geometry_);
+  w.end_section();
+}
+
+template <class Kernel>
+void Engine3D<Kernel>::read_state(const dem::StateFile& file) {
+  dem::StateReader r = file.section("engine3d");
+  const auto parameters = state_parameters_3d(params_, Kernel::name);
+  const std::size_t count = r.get_count("the parameter count", 16);
+  if (count != parameters.size())
+    r.fail("it lists " + std::to_string(count) + " parameters, this build " +
+           std::to_string(parameters.size()));
+  for (const auto& [key, value] : parameters) {
+    const std::string k = r.get_string("a parameter name"), v = r.get_string("a parameter value");
+    if (k != key) r.fail("parameter '" + k + "' where this build expects '" + key + "'");
+    if (v != value)
+      r.fail("written with " + key + " = " + v + ", but this engine has " + key + " = " + value +
+             ": resume with the case that wrote the file");
+  }
+  // Everything into locals first: a failed read leaves the engine as it was.
+  Particles3D p;
+  {
+    std::size_t k = 0;
+    std::optional<std::size_t> n;
+    for (auto* f : p.fields()) {
+      *f = r.get_doubles(internal::kParticleFields3D[k++], n);
+      n = f->size();
+    }
+  }
+  const std::size_t n = p.size();
+  if (n == 0) r.fail("particles.x is empty: a checkpoint holds at least one grain");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p.a[i] > 0.0 && p.b[i] > 0.0 && p.mass[i] > 0.0 && p.i_axis[i] > 0.0 &&
+          p.i_perp[i] > 0.0))
+      r.fail("grain " + std::to_string(i) +
+             " has a non-positive semi-axis, mass or inertia: the file is not a valid state");
+  std::vector<double> full_a = r.get_doubles("full_a", n), full_b = r.get_doubles("full_b", n);
+  DiePlanes3D dies;
+  dies.read(r);
+  RevolvedProfile profile;
+  profile.read(r);
+  NeighbourList3D neighbours;
+  neighbours.read(r, n, dies.size(), profile.segments(), profile.nodes());
+  const double time = r.get_f64("time");
+  const std::uint64_t steps = r.get_u64("step_count");
+  const double dissipated = r.get_f64("dissipated"), dt = r.get_f64("time_step"),
+               dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
+  const GeometryCounters3D geometry = internal::get_counters(r);
+  r.expect_end();
+  if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time) ||
+      !std::isfinite(dissipated))
+    r.fail("time_step = " + internal::exact(dt) + ", critical_time_step = " +
+           internal::exact(dt_critical) + ", minor_semi_axis = " + internal::exact(r_min) +
+           ", time = " + internal::exact(time) + ", dissipated = " + internal::exact(dissipated) +
+           ": needs 0 < time_step <= critical_time_step, a positive semi-axis, a finite time "
+           "and energy");
+  // Commit: moves and copies of plain values only.
+  particles_ = std::move(p);
+  full_a_ = std::move(full_a);
+  full_b_ = std::move(full_b);
+  dies_ = std::move(dies);
+  profile_ = std::move(profile);
+  neighbours_ = std::move(neighbours);
+  time_ = time;
+  steps_ = steps;
+  dissipated_ = dissipated;
+  dt_ = dt;
+  dt_critical_ = dt_critical;
+  r_min_ = r_min;
+  geometry_ = geometry;
+}
+
+template <class Kernel>
+void Engine3D<Kernel>::save_file(const std::string& path) const {
+  dem::StateWriter w;
+  write_state(w);
+  w.write_file(path);
+}
+
+template <class Kernel>
+void Engine3D<Kernel>::restore_file(const std::string& path) {
+  read_state(dem::StateFile::read(path));
+}
+
+template <class Kernel>
+std::vector<double> Engine3D<Kernel>::segment_pressure(const IncrementStats3D& stats) const {
+  if (profile_.empty() || stats.segment_force.size() != profile_.segments()) return {};
+  std::vector<double> p(stats.segment_force.size(), 0.0);
+  for (std::size_t s = 0; s < p.size(); ++s) {
+    const double area = profile_.segment_area(s);
+    p[s] = area > 0.0 ? stats.segment_force[s] / area : 0.0;
+  }
+  return p;
 }
 
 template <class Kernel>

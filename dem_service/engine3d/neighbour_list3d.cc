@@ -1,6 +1,7 @@
 #include "dem_service/engine3d/neighbour_list3d.h"
 
 #include <algorithm>
+#include <string>
 
 namespace mushy::dem3d {
 namespace {
@@ -166,6 +167,111 @@ void NeighbourList3D::build(const Particles3D& p, const RevolvedProfile* profile
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
+}
+
+namespace {
+void put_vec3(dem::StateWriter& w, Vec3 v) {
+  w.put_f64(v.x);
+  w.put_f64(v.y);
+  w.put_f64(v.z);
+}
+Vec3 get_vec3(dem::StateReader& r, const char* what) {
+  Vec3 v;
+  v.x = r.get_f64(what);
+  v.y = r.get_f64(what);
+  v.z = r.get_f64(what);
+  return v;
+}
+}  // namespace
+
+void NeighbourList3D::write(dem::StateWriter& w) const {
+  w.put_u64(pairs_.size());
+  for (const PairEntry3D& e : pairs_) {
+    w.put_u64(e.i);
+    w.put_u64(e.j);
+    put_vec3(w, e.gamma);
+    w.put_f64(e.warm);  // raw bytes: a NaN (cold start) stays a NaN
+    w.put_bool(e.touching);
+  }
+  w.put_u64(walls_.size());
+  for (const WallEntry3D& e : walls_) {
+    w.put_u64(e.grain);
+    w.put_u64(e.feature);
+    w.put_u64(static_cast<std::uint64_t>(e.kind));
+    put_vec3(w, e.gamma);
+    w.put_bool(e.touching);
+  }
+  w.put_doubles(x0_);
+  w.put_doubles(y0_);
+  w.put_doubles(z0_);
+  w.put_f64(skin_);
+  w.put_u64(builds_);
+}
+
+void NeighbourList3D::read(dem::StateReader& r, std::size_t grains, std::size_t dies,
+                           std::size_t segments, std::size_t nodes) {
+  auto index = [&](const char* what, std::size_t limit, const char* of) {
+    const std::uint64_t v = r.get_u64(what);
+    if (v >= limit)
+      r.fail(std::string(what) + " = " + std::to_string(v) + ": must be below " +
+             std::to_string(limit) + " (" + of + ")");
+    return static_cast<std::uint32_t>(v);
+  };
+  NeighbourList3D l;
+  // Entry sizes: pair 2 u64 + 4 f64 + bool = 49 bytes, wall 3 u64 + 3 f64 + bool = 49.
+  l.pairs_.resize(r.get_count("neighbours.pairs", 49));
+  for (std::size_t k = 0; k < l.pairs_.size(); ++k) {
+    PairEntry3D& e = l.pairs_[k];
+    e.i = index("a pair's first grain", grains, "grains");
+    e.j = index("a pair's second grain", grains, "grains");
+    if (e.i >= e.j) r.fail("a pair's grains must be listed in increasing order");
+    if (k > 0 && key(e) <= key(l.pairs_[k - 1]))
+      r.fail("the pairs must be sorted by (i, j) without repeats (pair " + std::to_string(k) + ")");
+    e.gamma = get_vec3(r, "a pair's gamma");
+    e.warm = r.get_f64("a pair's warm start");
+    e.touching = r.get_bool("a pair's touching flag");
+  }
+  l.walls_.resize(r.get_count("neighbours.walls", 49));
+  for (std::size_t k = 0; k < l.walls_.size(); ++k) {
+    WallEntry3D& e = l.walls_[k];
+    e.grain = index("a wall entry's grain", grains, "grains");
+    const std::uint64_t feature = r.get_u64("a wall entry's feature");
+    const std::uint64_t kind = r.get_u64("a wall entry's kind");
+    if (kind > static_cast<std::uint64_t>(WallKind3D::kRing))
+      r.fail("a wall entry's kind = " + std::to_string(kind) +
+             ": must be 0 (die plane), 1 (profile segment) or 2 (profile ring)");
+    e.kind = static_cast<WallKind3D>(kind);
+    const std::size_t limit = e.kind == WallKind3D::kPlane     ? dies
+                              : e.kind == WallKind3D::kSegment ? segments
+                                                               : nodes;
+    if (feature >= limit)
+      r.fail("a wall entry's feature = " + std::to_string(feature) + ": must be below " +
+             std::to_string(limit) +
+             (e.kind == WallKind3D::kPlane     ? " (dies)"
+              : e.kind == WallKind3D::kSegment ? " (profile segments)"
+                                               : " (profile nodes)"));
+    // Ring edges are interior (reflex) nodes: the engine gives their force to both segments.
+    // (A profile has at least 2 nodes, so nodes - 2 does not wrap.)
+    if (e.kind == WallKind3D::kRing && (feature == 0 || feature + 1 >= nodes))
+      r.fail("a ring-edge wall entry's feature = " + std::to_string(feature) +
+             ": must be an interior profile node (1 to " + std::to_string(nodes - 2) + ")");
+    e.feature = static_cast<std::uint32_t>(feature);
+    if (k > 0 && key(e) <= key(l.walls_[k - 1]))
+      r.fail("the wall entries must be sorted by (grain, kind, feature) without repeats (entry " +
+             std::to_string(k) + ")");
+    e.gamma = get_vec3(r, "a wall entry's gamma");
+    e.touching = r.get_bool("a wall entry's touching flag");
+  }
+  l.x0_ = r.get_doubles("neighbours.x0");
+  if (!l.x0_.empty() && l.x0_.size() != grains)
+    r.fail("neighbours.x0 has " + std::to_string(l.x0_.size()) + " entries, expected none or " +
+           std::to_string(grains));
+  l.y0_ = r.get_doubles("neighbours.y0", l.x0_.size());
+  l.z0_ = r.get_doubles("neighbours.z0", l.x0_.size());
+  l.skin_ = r.get_f64("neighbours.skin");
+  if (!(l.skin_ >= 0.0)) r.fail("neighbours.skin must be >= 0");
+  l.builds_ = r.get_u64("neighbours.builds");
+  *this = std::move(l);
 }
 
 }  // namespace mushy::dem3d

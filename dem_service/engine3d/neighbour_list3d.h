@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem_service/engine/core/state_file.h"
 #include "dem_service/engine3d/die_planes3d.h"
 #include "dem_service/engine3d/math3d.h"
 #include "dem_service/engine3d/particles3d.h"
@@ -52,6 +53,14 @@ class NeighbourList3D {
   double skin() const { return skin_; }
   // Heap bytes held (lists, reference positions, cells).
   std::size_t memory_bytes() const;
+
+  // Checkpoint (state_file.h): the lists with their contact histories, the reference positions
+  // of the last build, the skin and the build count (the cell grid is scratch). read() checks
+  // every index against the grains and the walls' features and the lists' key order, and
+  // replaces *this only when all is read.
+  void write(dem::StateWriter& w) const;
+  void read(dem::StateReader& r, std::size_t grains, std::size_t dies, std::size_t segments,
+            std::size_t nodes);
 
  private:
   std::vector<PairEntry3D> pairs_, scratch_pairs_;

@@ -100,6 +100,11 @@ void RevolvedProfile::bounds(Vec2& lo, Vec2& hi) const {
   }
 }
 
+double RevolvedProfile::segment_area(std::size_t s) const {
+  const Vec2 a = nodes_[s], b = nodes_[s + 1];
+  return std::numbers::pi * (a.x + b.x) * norm(b - a);
+}
+
 void RevolvedProfile::begin_motion(const std::vector<Vec2>& target, double t0, double duration) {
   if (target.size() != nodes_.size())
     throw std::invalid_argument("revolved profile motion: " + std::to_string(target.size()) +
@@ -138,6 +143,38 @@ double RevolvedProfile::displacement_since_mark() const {
 
 void RevolvedProfile::mark() {
   marked_ = nodes_;
+}
+
+void RevolvedProfile::write(dem::StateWriter& w) const {
+  for (const auto* v : {&nodes_, &start_, &target_, &velocity_, &marked_}) w.put_vec2s(*v);
+  w.put_f64(t0_);
+  w.put_f64(duration_);
+}
+
+void RevolvedProfile::read(dem::StateReader& r) {
+  RevolvedProfile p;
+  p.nodes_ = r.get_vec2s("profile.nodes");
+  const std::size_t n = p.nodes_.size();
+  if (n > 0) {
+    try {
+      RevolvedProfile check(p.nodes_);
+    } catch (const std::invalid_argument& e) {
+      r.fail(std::string("profile.nodes: ") + e.what());
+    }
+  }
+  // The constructor sets start, target and mark to the nodes; the motion may be under way.
+  p.start_ = r.get_vec2s("profile.start", n);
+  p.target_ = r.get_vec2s("profile.target", n);
+  p.velocity_ = r.get_vec2s("profile.velocity");
+  if (!p.velocity_.empty() && p.velocity_.size() != n)
+    r.fail("profile.velocity has " + std::to_string(p.velocity_.size()) +
+           " entries: expected none or one per node (" + std::to_string(n) + ")");
+  p.marked_ = r.get_vec2s("profile.marked", n);
+  p.t0_ = r.get_f64("profile.t0");
+  p.duration_ = r.get_f64("profile.duration");
+  if (!p.velocity_.empty() && !(p.duration_ > 0.0))
+    r.fail("profile.duration must be positive while the profile moves");
+  *this = std::move(p);
 }
 
 }  // namespace mushy::dem3d

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dem_service/engine/core/state_file.h"
 #include "dem_service/engine3d/math3d.h"
 #include "support/vec2.h"
 
@@ -58,12 +59,20 @@ class RevolvedProfile {
   // clipped to the slab zlo ≤ z ≤ zhi (the dies).
   double volume(double zlo = -1e300, double zhi = 1e300) const;
   void bounds(Vec2& lo, Vec2& hi) const;
+  // Lateral area of frustum s: π (r_s + r_{s+1}) |segment| (an annulus, a cylinder, a cone;
+  // zero for a segment along the axis).
+  double segment_area(std::size_t s) const;
 
   void begin_motion(const std::vector<Vec2>& target, double t0, double duration);
   void move_to(double t);
   void end_motion();
   double displacement_since_mark() const;
   void mark();
+
+  // Checkpoint (state_file.h): nodes, the motion under way (if any) and the rebuild mark.
+  // read() validates the nodes as the constructor does and replaces *this only when all is read.
+  void write(dem::StateWriter& w) const;
+  void read(dem::StateReader& r);
 
  private:
   std::vector<Vec2> closed_polygon() const;
