@@ -1,3 +1,6 @@
+# The checkpoint file format (binary sections, checksummed, atomic rename): both engines' state.
+add_library(mushy_dem_state_file STATIC engine/core/state_file.cc)
+
 add_subdirectory(engine/shapes)
 add_subdirectory(engine/liquid/cells)
 # The 3D grains (spheres, spheroids): geometry and the engine, each its own library.
@@ -12,12 +15,11 @@ add_library(mushy_dem_engine STATIC
   engine/contact/law_registry.cc
   engine/core/engine.cc
   engine/core/neighbour_list.cc
-  engine/core/state_file.cc
   engine/core/time_step.cc
   engine/metrics/alignment.cc
   engine/metrics/crop.cc
   engine/walls/wall_polygon.cc)
-target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes mushy_liquid_cells)
+target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes mushy_liquid_cells mushy_dem_state_file)
 
 add_subdirectory(service3d)
 

@@ -155,10 +155,11 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
       return advance(request.dem_advance(), progress);
     case v1::Envelope::kSaveState:
       if (scene3d_) {
-        if (!request.save_state().path().empty())
-          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
-                             "save_state to a file: the 3D scenes keep their state in memory "
-                             "only (no state file yet); save without a path");
+        try {
+          if (!request.save_state().path().empty()) write_state_file(request.save_state().path());
+        } catch (const std::invalid_argument& e) {
+          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+        }
         scene3d_->save(request.save_state().tag());
         return saved3d_.save(request.save_state().tag(), interface_, interface_.increment());
       }
@@ -173,10 +174,19 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
       }
     case v1::Envelope::kRestoreState: {
       const std::string& tag = request.restore_state().tag();
+      if (scene3d_ && !request.restore_state().path().empty()) {
+        const std::string& path = request.restore_state().path();
+        if (!std::filesystem::exists(path))
+          throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no state file '" + path + "'");
+        try {
+          read_state_file(path);
+        } catch (const std::invalid_argument& e) {
+          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
+        }
+        scene3d_->save(tag);
+        return saved3d_.save(tag, interface_, interface_.increment());
+      }
       if (scene3d_) {
-        if (!request.restore_state().path().empty())
-          throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
-                             "restore_state from a file: the 3D scenes have no state file yet");
         const v1::InterfaceState& saved = saved3d_.find(tag);
         scene3d_->restore(tag);
         interface_ = saved;
@@ -259,17 +269,25 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
 }
 
 v1::Envelope DemService::setup_3d(const v1::DemSetup& s, wire::Progress& progress) {
-  if (!s.state_file().empty())
-    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP,
-                       "dem_setup.state_file: the 3D scenes have no state file yet, so an "
-                       "axisymmetric run cannot be resumed");
   std::unique_ptr<Scene3D> scene;
   v1::Envelope reply;
   try {
     scene = make_scene_3d(s);
+    if (!s.state_file().empty()) {
+      // Resumed: the grains, the walls, the clock and the interface come from the file.
+      scene3d_ = std::move(scene);
+      read_state_file(s.state_file());
+      auto* out = reply.mutable_setup_reply();
+      out->mutable_packing();  // present and empty: nothing was packed
+      *out->mutable_frame() = scene3d_->frame();
+      *out->mutable_interface() = interface_;
+      return reply;
+    }
     *reply.mutable_setup_reply() =
         scene->pack(s, [&](const std::string& what, double f) { progress.set(what, f); });
   } catch (const std::invalid_argument& e) {
+    scene3d_.reset();
+    interface_.Clear();
     throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
   } catch (const dem3d::NumericalError& e) {
     throw ServiceError(v1::ERROR_CODE_NUMERICAL, e.what());
@@ -312,7 +330,10 @@ v1::Envelope DemService::resume(const v1::DemSetup& s) {
 
 void DemService::write_state_file(const std::string& path) const {
   StateWriter w;
-  engine_->write_state(w);
+  if (scene3d_)
+    scene3d_->write_state(w);
+  else
+    engine_->write_state(w);
   w.begin_section("dem_service");
   w.put_string(interface_.SerializeAsString());
   w.put_bool(cavity_bulk_modulus_.has_value());
@@ -332,7 +353,11 @@ void DemService::read_state_file(const std::string& path) {
   const double k = r.get_f64("cavity_bulk_modulus");
   const double v0 = r.get_f64("liquid_volume0");
   r.expect_end();
-  engine_->read_state(file);  // leaves the engine as it was when it throws
+  // Both leave the engine / scene as it was when they throw.
+  if (scene3d_)
+    scene3d_->read_state(file);
+  else
+    engine_->read_state(file);
   interface_ = std::move(interface);
   cavity_bulk_modulus_ = has_k ? std::optional<double>(k) : std::nullopt;
   liquid_volume0_ = v0;

@@ -9,7 +9,8 @@
 //
 // DemSetup.dimension = axisymmetric runs a 3D scene (service3d/scene3d.h) instead of the 2D
 // engine: spheroids or spheres in the revolved interface, or a billet of spheres with liquid
-// tetrahedra. Its state lives in memory only (no state file yet).
+// tetrahedra. The capsule scene's state file holds the 3D engine's state and the scene's own
+// (the billet's liquid cells are not in one yet).
 #include <map>
 #include <memory>
 #include <optional>
@@ -37,7 +38,7 @@ class DemService {
   v1::Envelope advance(const v1::DemAdvance& a, wire::Progress& progress);
   v1::DemReport report(const IncrementStats& stats) const;
   // Throw std::invalid_argument naming the path and the problem; read leaves the service as it
-  // was when it throws. Both need the engine.
+  // was when it throws. Both need the engine or the 3D scene.
   void write_state_file(const std::string& path) const;
   void read_state_file(const std::string& path);
 

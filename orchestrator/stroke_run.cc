@@ -152,8 +152,6 @@ void StrokeRun::start_services() {
     const auto& caps = dem_->hello().capabilities();
     if (std::find(caps.begin(), caps.end(), "state-file") == caps.end())
       no_checkpoint = "the DEM service cannot write its state to a file";
-    else if (case_.string("geometry.dimension") == "axisymmetric")
-      no_checkpoint = "the 3D grains have no state file yet";
     else if (liquid == "cells" || liquid == "cells-volume")
       no_checkpoint = "the liquid cells are not part of the DEM's saved state yet";
   }

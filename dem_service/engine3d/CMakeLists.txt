@@ -12,8 +12,7 @@ add_library(mushy_dem_engine3d STATIC
   spheroid_engine3d.cc
   time_step3d.cc)
 target_link_libraries(mushy_dem_engine3d PUBLIC mushy_shapes3d)
-# The checkpoint file (write_state / read_state) reuses the 2D engine's state-file classes
-# (engine/core/state_file.cc, compiled into mushy_dem_engine).
-target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_engine)
+# The checkpoint file (write_state / read_state): the state-file classes both engines use.
+target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_state_file)
 # The mushy billet of thesis chapter 6 couples the liquid cells through the external-load hook.
 target_link_libraries(mushy_dem_engine3d PUBLIC mushy_liquid_cells)

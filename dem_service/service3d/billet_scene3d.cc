@@ -141,4 +141,14 @@ void BilletScene3D::restore(const std::string& tag) {
   throw wire::ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no saved state '" + tag + "'");
 }
 
+void BilletScene3D::write_state(dem::StateWriter&) const {
+  throw std::invalid_argument(
+      "the 3D billet has no state file yet: its liquid cells are not part of it");
+}
+
+void BilletScene3D::read_state(const dem::StateFile&) {
+  throw std::invalid_argument(
+      "the 3D billet has no state file yet: its liquid cells are not part of it");
+}
+
 }  // namespace mushy::dem

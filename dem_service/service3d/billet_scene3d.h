@@ -25,6 +25,10 @@ class BilletScene3D final : public Scene3D {
   // implicit coupling (which a billet has no use for) is refused.
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;
+  // Not yet: the liquid cells are not in a state file (write_state throws
+  // std::invalid_argument saying so; read_state too).
+  void write_state(dem::StateWriter& w) const override;
+  void read_state(const dem::StateFile& file) override;
 
  private:
   v1::DemReport report(const dem3d::IncrementStats3D& s, const v1::InterfaceState& at,

@@ -120,9 +120,23 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
     r.set_liquid_volume(v);
     r.set_mean_interface_pressure(pressure + p_liquid);
   }
-  // Per segment: the mean over the whole wall (the 3D engine does not split the wall force by
-  // segment yet), so per-segment two-way coupling sees a uniform pressure.
-  for (int k = 0; k < at.segments_size() / 2; ++k) r.add_segment_pressure(pressure + p_liquid);
+  // Per segment of the reported section: its mirror image's frustum in the wall (the nearest
+  // profile segment to its midpoint at |x|), so both halves read the same.
+  const std::vector<double> wall = engine_.segment_pressure(s);
+  const std::vector<Vec2>& nodes = engine_.profile().node_list();
+  for (int k = 0; k + 1 < at.segments_size(); k += 2) {
+    const auto a = at.segments(k), b = at.segments(k + 1);
+    const Vec2 mid{0.5 * std::abs(at.coords(2 * a) + at.coords(2 * b)),
+                   0.5 * (at.coords(2 * a + 1) + at.coords(2 * b + 1))};
+    std::size_t best = 0;
+    double d_best = 1e300;
+    for (std::size_t j = 0; j + 1 < nodes.size(); ++j) {
+      const double d = std::hypot(0.5 * (nodes[j].x + nodes[j + 1].x) - mid.x,
+                                  0.5 * (nodes[j].y + nodes[j + 1].y) - mid.y);
+      if (d < d_best) d_best = d, best = j;
+    }
+    r.add_segment_pressure((wall.empty() ? pressure : wall[best]) + p_liquid);
+  }
   r.set_interface_force(s.mean_wall_force);
   // Inertial number I = γ̇ d √(ρ/P), as in 2D, d the volume-equivalent diameter.
   const double rate = time_scaling_ * (at.time() > 0.0 ? at.reduction() / at.time() : 0.0) /
@@ -148,6 +162,33 @@ void CapsuleScene3D<Kernel>::save(const std::string& tag) {
 template <class Kernel>
 void CapsuleScene3D<Kernel>::restore(const std::string& tag) {
   engine_.restore(saved_.find(tag));
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::write_state(dem::StateWriter& w) const {
+  engine_.write_state(w);
+  w.begin_section("capsule_scene3d");
+  w.put_bool(cavity_bulk_modulus_.has_value());
+  w.put_f64(cavity_bulk_modulus_.value_or(0.0));
+  w.put_f64(liquid_volume0_);
+  w.end_section();
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::read_state(const dem::StateFile& file) {
+  dem::StateReader r = file.section("capsule_scene3d");
+  const bool has_k = r.get_bool("has_cavity_bulk_modulus");
+  const double k = r.get_f64("cavity_bulk_modulus");
+  const double v0 = r.get_f64("liquid_volume0");
+  r.expect_end();
+  if (has_k != cavity_bulk_modulus_.has_value() || (has_k && k != *cavity_bulk_modulus_))
+    r.fail("written with liquid.cavity_bulk_modulus = " +
+           (has_k ? std::to_string(k) + " Pa" : std::string("none")) + ", this setup has " +
+           (cavity_bulk_modulus_ ? std::to_string(*cavity_bulk_modulus_) + " Pa"
+                                 : std::string("none")) +
+           ": resume with the case that wrote it");
+  engine_.read_state(file);  // leaves the engine as it was when it throws
+  liquid_volume0_ = v0;
 }
 
 template class CapsuleScene3D<dem3d::SphereKernel>;

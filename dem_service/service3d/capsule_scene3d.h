@@ -26,6 +26,8 @@ class CapsuleScene3D final : public Scene3D {
   v1::Frame frame() const override;
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;
+  void write_state(dem::StateWriter& w) const override;
+  void read_state(const dem::StateFile& file) override;
 
  private:
   v1::DemReport report(const dem3d::IncrementStats3D& s, const v1::InterfaceState& at) const;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "dem_service/engine/core/state_file.h"
 #include "mushy/v1/mushy.pb.h"
 
 namespace mushy::dem {
@@ -28,6 +29,11 @@ class Scene3D {
   // UNKNOWN_STATE for a tag never saved.
   virtual void save(const std::string& tag) = 0;
   virtual void restore(const std::string& tag) = 0;
+  // The whole state as sections of a state file (the engine's and the scene's own), and back:
+  // a scene read from the file continues bit-identically. read_state leaves the scene as it was
+  // when it throws (std::invalid_argument naming the file and the problem).
+  virtual void write_state(dem::StateWriter& w) const = 0;
+  virtual void read_state(const dem::StateFile& file) = 0;
 };
 
 // The scene a setup asks for; throws std::invalid_argument naming what is not allowed.

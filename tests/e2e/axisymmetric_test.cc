@@ -184,6 +184,48 @@ TEST(Axisymmetric, ImplicitTwoWayCouplingWithSpheroids) {
   }
 }
 
+// The same with a pressure per interface segment: the wall force split by frustum, each of the
+// section's segments given its mirror image's pressure.
+TEST(Axisymmetric, ImplicitCouplingWithSegmentPressures) {
+  const auto dir = scratch("axisym_segments");
+  const Outcome o =
+      run("run " + kSmall3D + " --set run.mode=two-way-implicit --set stroke.increments=2" +
+          " --set coupling.pressure=segments --set coupling.acceleration=iqn-ils" +
+          " --set liquid.cavity_bulk_modulus=40000MPa --set run.output_dir=" + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  H5File f((dir / "small_spheroids_3d/results.h5").string());
+  const auto conv = read_all(f.id(), "/metrics/coupling_converged");
+  const auto v = read_all(f.id(), "/metrics/magnet_volume");
+  ASSERT_EQ(conv.size(), 3u);
+  for (std::size_t k = 1; k < conv.size(); ++k) {
+    EXPECT_EQ(conv[k], 1.0) << k;
+    EXPECT_NEAR(v[k] / v[0], 1.0, 1e-3) << k;
+  }
+  // One pressure per segment of the section (24 with 6 nodes per side), per increment.
+  EXPECT_EQ(results::testing::dims_of(f.id(), "/coupling/pressure").back(), 24u);
+}
+
+// Killed after increment 2, `mushy resume` continues from the 3D engine's state file and ends
+// bit for bit where the uninterrupted run does.
+TEST(Axisymmetric, KilledRunResumesToTheUninterruptedResult) {
+  const auto whole = scratch("axisym_whole"), broken = scratch("axisym_broken");
+  ASSERT_EQ(run("run " + kSmall3D + " --set run.output_dir=" + whole.string()).status, 0);
+  const Outcome o = run("run " + kSmall3D + " --set run.output_dir=" + broken.string(),
+                        "MUSHY_FAULT=dem_advance:3:kill");
+  ASSERT_EQ(o.status, 1) << o.output;
+  const Outcome r =
+      run("resume " + (broken / "small_spheroids_3d").string() + " --set output.progress=true");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed after increment 2"), std::string::npos) << r.output;
+  H5File a((whole / "small_spheroids_3d/results.h5").string());
+  H5File b((broken / "small_spheroids_3d/results.h5").string());
+  for (const char* series :
+       {"/metrics/alignment", "/metrics/mean_interface_pressure", "/metrics/kinetic_energy",
+        "/interface/coords", "/distribution/solid_fraction", "/frames/frame_0002/position",
+        "/frames/frame_0002/quaternion", "/frames/frame_0002/omega"})
+    EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
+}
+
 // The chapter-6 billet through the service: spheres packed in the cylinder the orchestrator
 // outlines, the dies moved, the liquid tetrahedra stored per frame.
 TEST(Axisymmetric, BilletOfSpheresWithLiquidTetrahedra) {
