@@ -87,6 +87,11 @@ EngineParams DemService::params_from(const v1::DemSetup& s) {
       throw std::invalid_argument("liquid.model must be none, drag, cells or cells-volume");
   }
   p.bulk_modulus = l.bulk_modulus();
+  if (l.global_bulk_modulus() != 0.0 || l.has_cavitation_pressure())
+    throw std::invalid_argument(
+        "liquid.global_bulk_modulus and liquid.cavitation_pressure apply to the 3D billet "
+        "(geometry.dimension = axisymmetric, run.mode = none); the 2D cells have the per-cell "
+        "liquid.bulk_modulus");
   constexpr double kDegree = 180.0 / 3.14159265358979323846;
   if (l.min_angle() > 0.0) p.min_angle = l.min_angle() * kDegree;
   if (l.max_angle() > 0.0) p.max_angle = l.max_angle() * kDegree;

@@ -455,6 +455,14 @@ std::vector<KeySpec> build_schema() {
                           "whose circumradius exceeds liquid.alpha_radius_factor grain radii."));
   k.push_back(number("liquid", "alpha_radius_factor", "2.0", "(0, 100]",
                      "alpha-shape: the alpha radius in mean grain radii."));
+  k.push_back(quantity("liquid", "global_bulk_modulus", kPressure, "MPa", "0 MPa", ">= 0",
+                       "3D billet, cells-volume: the billet's liquid as one body, P += -K_g (L - "
+                       "L0)/L0 on every liquid cell for the change of its whole liquid volume L "
+                       "(what holds the billet's volume; the per-cell term alone does not). 0: "
+                       "off. cases/billet_spheres_3d.toml uses 1e7 MPa."));
+  k.push_back(optional_quantity("liquid", "cavitation_pressure", kPressure, "MPa", "100 MPa", "> 0",
+                                "3D billet: a cell's pressure is not below minus this (the "
+                                "liquid cavitates). Unset: no bound."));
   k.push_back(number("liquid", "drag_coefficient", "18.84955592153876", "(0, 100]",
                      "3D drag [4.25], [6.5]: F = -c eta r v. 6 pi = 18.85 (Stokes, the default) "
                      "or 4 pi = 12.57 as the scan of the thesis reads."));

@@ -45,6 +45,8 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
   b.liquid.model = l.model() == v1::LIQUID_MODEL_CELLS_VOLUME ? lq::PressureModel::kVolumeConstancy
                                                               : lq::PressureModel::kThesis;
   b.liquid.bulk_modulus = l.bulk_modulus();
+  b.liquid.global_bulk_modulus = l.global_bulk_modulus();
+  if (l.has_cavitation_pressure()) b.liquid.cavitation_pressure = l.cavitation_pressure();
   // [6.5] F = −c η r v: the contract's c, the cells' c/π.
   if (l.has_drag_coefficient())
     b.liquid.drag_coefficient_3d = l.drag_coefficient() / std::numbers::pi;

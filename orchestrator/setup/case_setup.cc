@@ -168,6 +168,9 @@ v1::DemSetup make_dem_setup(const Case& c) {
   if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
     l->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi : 0.0);  // [6.6]
   l->set_update_interval(u32(c, "liquid.update_interval"));
+  l->set_global_bulk_modulus(c.quantity("liquid.global_bulk_modulus"));
+  if (c.has("liquid.cavitation_pressure"))
+    l->set_cavitation_pressure(c.quantity("liquid.cavitation_pressure"));
   // Without a capsule the grains are a billet between flat dies.
   s.set_scene(to_coupling_mode(c.string("run.mode")) == CouplingMode::kNone ? v1::SCENE_BILLET
                                                                             : v1::SCENE_CAPSULE);
