@@ -7,8 +7,30 @@
 // every benchmark sweeps its whole set once per iteration, so per_eval is the cost of one
 // evaluation; the summary divides each by its group's sphere baseline.
 //
+// near/: the pre-tests on pairs as the engine lists them past the bounding spheres (centre
+// distance uniform in [2b, 2a], random orientations; 1251 of 4096 touch): each pre-test alone,
+// and the pair routine (Perram–Wertheim, cold) with the centre-line test only and with the
+// capsule test added (SpheroidPretest).
+//
 //   build-shapes3d-bench/bin/contact3d_bench                  (5 interleaved repetitions)
 //   build-shapes3d-bench/bin/contact3d_bench --benchmark_filter=pair
+//
+// Measured 2026-12-14, build-h3 (Release), shared 2-core machine under load (ratios are side
+// by side in one run, medians of 3): build-h3/bin/contact3d_bench --benchmark_repetitions=3
+//   pair/sphere_sphere                   8.4 ns   1
+//   pair/spheroid_perram_wertheim_warm   127 ns   15.1×   (cold 228 ns 27×, rest 79 ns 9.4×)
+//   pair/spheroid_common_normal_warm     776 ns   92.6×
+//   pair/routine_perram_wertheim_warm    151 ns   18.1×   what the engine calls for a touching
+//                                                         pair (the goal is ≤ 20×); 195 ns
+//                                                         (23×) before touching pairs skipped
+//                                                         the capsule test
+//   near/pretest_centre_line              15 ns   1.8×    proves 2572 of the 2845 apart
+//   near/pretest_capsule                  27 ns   3.3×    proves 2765; either test 2782
+//   near/routine_centre_line             112 ns
+//   near/routine_capsule                 116 ns   1.03× of centre-line-only (0.975–1.06 over
+//                                                 three runs: a wash; the centre-line plane
+//                                                 already proves 90 % of the separated pairs)
+//   wall/spheroid_frustum                274 ns   79× sphere-plane (sphere-frustum 3.1×)
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -20,6 +42,7 @@
 #include <vector>
 
 #include "bench/ratio_reporter.h"
+#include "dem_service/engine/shapes3d/capsule_bound.h"
 #include "dem_service/engine/shapes3d/frustum.h"
 #include "dem_service/engine/shapes3d/sphere_contact.h"
 #include "dem_service/engine/shapes3d/spheroid_contact.h"
@@ -289,6 +312,77 @@ void spheroid_frustum(benchmark::State& state) {
               [&](std::size_t k) { return contact_frustum(s.wall_e[k], cavity_wall(), opt); });
 }
 
+// Listed pairs as the engine sees them past the bounding spheres: random orientations, centre
+// distance uniform in [2b, 2a] (most do not touch), which is where the pre-tests earn their keep.
+struct NearSet {
+  std::vector<Spheroid> i, j;
+  std::size_t touching = 0, centre_line = 0, capsule = 0, either = 0;
+};
+const NearSet& near_pairs() {
+  static const NearSet set = [] {
+    NearSet s;
+    Random rng(kSeed + 3);
+    const GeometryOptions opt;
+    for (std::size_t k = 0; k < kPairs; ++k) {
+      const Spheroid si{random_point(rng), random_rotation(rng), kAlpha * kR, kR};
+      const Spheroid sj{si.centre + rng.uniform(2.0 * kR, 2.0 * kAlpha * kR) * random_unit(rng),
+                        random_rotation(rng), kAlpha * kR, kR};
+      s.i.push_back(si);
+      s.j.push_back(sj);
+      double l = kNaN;
+      s.touching += contact_perram_wertheim(si, sj, opt, &l).touching;
+      const Vec3 r = sj.centre - si.centre, u = normalized(r);
+      const bool cl = norm(r) - support(si, u) - support(sj, u) > 0.0;
+      const bool cap = prove_apart(si, sj).apart;
+      s.centre_line += cl;
+      s.capsule += cap;
+      s.either += cl || cap;
+    }
+    return s;
+  }();
+  return set;
+}
+
+// The pre-test alone: prove_apart (capsule distance, then the plane along its direction).
+void pretest_capsule(benchmark::State& state) {
+  const NearSet& s = near_pairs();
+  for (auto _ : state)
+    for (std::size_t k = 0; k < kPairs; ++k) {
+      SeparationProof p = prove_apart(s.i[k], s.j[k]);
+      benchmark::DoNotOptimize(p);
+    }
+  set_per_eval(state, kPairs);
+}
+// The original pre-test alone: the separating plane along the centre line.
+void pretest_centre_line(benchmark::State& state) {
+  const NearSet& s = near_pairs();
+  for (auto _ : state)
+    for (std::size_t k = 0; k < kPairs; ++k) {
+      const Vec3 r = s.j[k].centre - s.i[k].centre;
+      const double d = norm(r);
+      const Vec3 u = r / d;
+      double gap = d - support(s.i[k], u) - support(s.j[k], u);
+      benchmark::DoNotOptimize(gap);
+    }
+  set_per_eval(state, kPairs);
+}
+// The pair routine on the near set (Perram–Wertheim, cold), with either pre-test.
+void near_routine(benchmark::State& state, SpheroidPretest pretest) {
+  const NearSet& s = near_pairs();
+  const GeometryOptions opt;
+  SpheroidPairCounters count;
+  for (auto _ : state)
+    for (std::size_t k = 0; k < kPairs; ++k) {
+      double w = kNaN;
+      Contact3D c = contact_spheroid_pair(s.i[k], s.j[k], SpheroidPairMethod::kPerramWertheim, opt,
+                                          &w, count, pretest);
+      benchmark::DoNotOptimize(c);
+    }
+  set_per_eval(state, kPairs);
+  state.counters["separated"] =
+      static_cast<double>(count.separated) / static_cast<double>(state.iterations() * kPairs);
+}
+
 void register_all() {
   benchmark::RegisterBenchmark("pair/sphere_sphere", sphere_sphere);
   for (const auto& [how, tag] : {std::pair{Start::kCold, "cold"}, std::pair{Start::kWarm, "warm"},
@@ -302,6 +396,12 @@ void register_all() {
                                SpheroidPairMethod::kCommonNormal);
   benchmark::RegisterBenchmark("pair/routine_perram_wertheim_warm", spheroid_pair_routine,
                                SpheroidPairMethod::kPerramWertheim);
+  benchmark::RegisterBenchmark("near/sphere_sphere", sphere_sphere);
+  benchmark::RegisterBenchmark("near/pretest_centre_line", pretest_centre_line);
+  benchmark::RegisterBenchmark("near/pretest_capsule", pretest_capsule);
+  benchmark::RegisterBenchmark("near/routine_centre_line", near_routine,
+                               SpheroidPretest::kCentreLine);
+  benchmark::RegisterBenchmark("near/routine_capsule", near_routine, SpheroidPretest::kCapsule);
   benchmark::RegisterBenchmark("wall/sphere_plane", sphere_plane);
   benchmark::RegisterBenchmark("wall/spheroid_plane", spheroid_plane);
   benchmark::RegisterBenchmark("wall/sphere_frustum", sphere_frustum);
@@ -311,6 +411,8 @@ void register_all() {
 std::string baseline(const std::string& name) {
   if (name.rfind("pair/", 0) == 0) return "pair/sphere_sphere";
   if (name.rfind("wall/", 0) == 0) return "wall/sphere_plane";
+  if (name == "near/routine_capsule") return "near/routine_centre_line";
+  if (name.rfind("near/", 0) == 0) return "pair/sphere_sphere";
   return "";
 }
 
@@ -333,6 +435,11 @@ int main(int argc, char** argv) {
       "rad, rest = unmoved\n",
       mushy::dem::kPairs, mushy::dem::kAlpha, mushy::dem::kR, mushy::dem::kOverlapLo,
       mushy::dem::kOverlapHi, s.rejected, mushy::dem::kWarmShift, mushy::dem::kWarmShift);
+  const auto& ns = mushy::dem::near_pairs();
+  std::printf(
+      "near set: %zu pairs at centre distance in [2b, 2a]: %zu touching; proved apart by the "
+      "centre line %zu, by the capsule test %zu, by either %zu\n",
+      mushy::dem::kPairs, ns.touching, ns.centre_line, ns.capsule, ns.either);
   mushy::dem::register_all();
   mushy::bench::RatioReporter reporter("per_eval", mushy::dem::baseline, 1e9, "ns/eval",
                                        benchmark::ConsoleReporter::OO_Tabular);

@@ -22,19 +22,63 @@
 // Extra counters: pair_evals/grain_step (pairs past the bounding spheres), failures (pair
 // methods, their fallback, iterative walls).
 //
-//   build-bench/bin/engine3d_bench
+// lattice/{spheroid_capsule,spheroid_centre_line,sphere}/N, N = 10³, 10⁴, 10⁵ (the default
+// filter): columns built without relaxation. Spheroids (α = 1.67) on HCP sites of spacing
+// 2.55 b (ψ ≈ 0.60), orientations drawn at random and redrawn (up to 40 times) while a grain
+// overlaps an already placed neighbour, so the column starts with slight overlaps (max 0.22 b,
+// 0.27 b, 0.30 b); dies and a fixed side wall touching it; 200 steps of compression at 10/s not
+// timed, then the timed window at 10/s, each iteration from the same state. Spheres: column()
+// above, same rate. spheroid_capsule = SpheroidKernel (capsule pre-tests for pairs and frustum
+// walls), spheroid_centre_line = the original centre-line test only, side by side in one run.
+// ns/grain_step here is the engine's own step timer (wall clock); the summary gives ratios to
+// N = 10³ and capsule / centre-line, bytes per grain (Engine3D::memory_bytes()), contacts per
+// grain, and the fraction of pairs past the bounding spheres that prove_apart() rejects.
+//
+//   build-bench/bin/engine3d_bench                      (lattice only, 3 interleaved reps)
 //   build-bench/bin/engine3d_bench --benchmark_filter=/1000
 //   build-bench/bin/engine3d_bench --benchmark_filter='Upset.*/921$'
+//
+// Measured 2026-12-14, build-h3 (Release, -DMUSHY_BENCH=ON), shared 2-core machine with other
+// builds running (3.4 min for the whole default run): build-h3/bin/engine3d_bench
+//   variant               N       ns/g-step  M g-steps/s  vs 10³  B/grain  vs 10³  contacts/g
+//   spheroid_capsule      1000      599        1.67        1.00     1073    1.00     0.12
+//   spheroid_capsule      10000     910        1.10        1.52     1515    1.41     0.29
+//   spheroid_capsule      100000   1044        0.96        1.74     1252    1.17     0.40
+//   spheroid_centre_line  1000      860        1.16        1.00     1073    1.00     0.12
+//   spheroid_centre_line  10000    1046        0.96        1.22     1515    1.41     0.29
+//   spheroid_centre_line  100000   1557        0.64        1.81     1252    1.17     0.40
+//   sphere                1000       71       14.2         1.00     1074    1.00     0.49
+//   sphere                10000     231        4.33        3.28      887    0.83     1.28
+//   sphere                100000    305        3.27        4.33     1252    1.17     3.76
+// capsule / centre-line: 0.70, 0.87, 0.67 (an earlier run under heavier load, before touching
+// pairs skipped the capsule test: 0.78, 0.97, 0.94); prove_apart rejects 86 %, 80 %, 76 % of the
+// pairs past the bounding spheres. Memory per grain stays flat (linear total). Time per
+// grain-step grows with N here, together with the contacts per grain (small columns are mostly
+// surface: 0.12 → 0.40 contacts per spheroid, 0.49 → 3.8 per sphere) and the cache footprint,
+// so these columns do not isolate the N-dependence at equal contact density.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
+#include <string>
+#include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "bench/ratio_reporter.h"
+#include "dem_service/engine/shapes3d/capsule_bound.h"
 #include "dem_service/engine3d/engine3d.h"
+#include "dem_service/engine3d/engine3d_impl.h"  // the centre-line-only spheroid engine below
 #include "dem_service/engine3d/hcp_lattice.h"
+
+namespace mushy::dem3d {
+// The spheroid engine with only the original centre-line pre-test, for the side-by-side runs.
+template class Engine3D<SpheroidKernelCentreLine>;
+}  // namespace mushy::dem3d
 
 namespace mushy::dem3d {
 namespace {
@@ -220,10 +264,302 @@ void BM_UpsetDenseSpheres(benchmark::State& state) {
 }
 BENCHMARK(BM_UpsetThesisSpheroids)->Arg(921)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_UpsetThesisSpheres)->Arg(921)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_UpsetDenseSpheroids)->Arg(921)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_UpsetDenseSpheres)->Arg(921)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+void BM_UpsetThesisSpheroidsCentreLine(benchmark::State& state) {
+  BM_UpsetPacked<Engine3D<SpheroidKernelCentreLine>>(state, kAlphaThesis, Scene::kThesis);
+}
+BENCHMARK(BM_UpsetThesisSpheroidsCentreLine)->Arg(921)->Unit(benchmark::kMillisecond);
+// 10⁵ dense by grow-and-relax packs for over 20 minutes: the scaling is measured on the lattice.
+BENCHMARK(BM_UpsetDenseSpheroids)->Arg(921)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UpsetDenseSpheres)->Arg(921)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------- lattice columns, 10³–10⁵
+
+constexpr double kLatticeSpacing = 2.55;  // of the HCP sites, in b
+constexpr int kOrientationTries = 40;
+constexpr double kLatticeRate = 10.0;            // 1/s
+constexpr std::uint64_t kLatticePreSteps = 200;  // not timed
+
+struct Lattice {
+  Particles3D grains;
+  double lower = 0.0, upper = 0.0, radius = 0.0;
+  double max_overlap = 0.0;  // fraction of b, left by the orientation draws
+};
+
+// n spheroids (a = α b) on HCP sites of spacing kLatticeSpacing b in a column of height ≈ 2 ×
+// diameter, orientations drawn at random; a grain that overlaps an already placed neighbour is
+// redrawn (up to kOrientationTries, keeping the least overlapping draw), so the column starts
+// at rest with at most slight overlaps: no relaxation. Dies and side wall touch the column.
+std::map<std::size_t, Lattice>& lattice_cache() {
+  static std::map<std::size_t, Lattice> cache;
+  return cache;
+}
+const Lattice& spheroid_lattice(std::size_t n, double alpha) {
+  auto& cache = lattice_cache();
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  const double b = kR, a = alpha * kR, d = kLatticeSpacing * b;
+  double radius = std::cbrt(n * d * d * d / (4.0 * std::numbers::pi * std::sqrt(2.0)));
+  std::vector<Vec3> sites;
+  for (;; radius *= 1.01) {
+    sites = hcp_sites(d, radius, 0.0, 4.0 * radius);
+    if (sites.size() >= n) break;
+  }
+  sites.resize(n);
+  Lattice l;
+  Particles3D& g = l.grains;
+  g.resize(n);
+  Random rng(2);
+  const double cell = 2.0 * a;
+  auto key = [&](Vec3 c, int dx, int dy, int dz) {
+    const auto ix = static_cast<std::int64_t>(std::floor(c.x / cell)) + dx;
+    const auto iy = static_cast<std::int64_t>(std::floor(c.y / cell)) + dy;
+    const auto iz = static_cast<std::int64_t>(std::floor(c.z / cell)) + dz;
+    return (ix * 1000003 + iy) * 1000003 + iz;
+  };
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  const dem::GeometryOptions opt;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = sites[i];
+    std::vector<dem::Spheroid> near;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto cellit = grid.find(key(c, dx, dy, dz));
+          if (cellit == grid.end()) continue;
+          for (const std::uint32_t j : cellit->second)
+            if (norm(g.position(j) - c) < 2.0 * a) near.push_back(SpheroidKernel::spheroid(g, j));
+        }
+    Quat best;
+    double best_overlap = 1e300;
+    for (int k = 0; k < kOrientationTries && best_overlap > 0.0; ++k) {
+      const Quat q = random_orientation(rng);
+      const dem::Spheroid si{c, to_quaternion(q), a, b};
+      double worst = 0.0;
+      for (const dem::Spheroid& sj : near) {
+        if (dem::prove_apart(si, sj).apart) continue;
+        double lambda = std::nan("");
+        worst = std::max(worst, dem::contact_perram_wertheim(si, sj, opt, &lambda).overlap);
+      }
+      if (worst < best_overlap) {
+        best_overlap = worst;
+        best = q;
+      }
+    }
+    l.max_overlap = std::max(l.max_overlap, best_overlap / b);
+    g.set_position(i, c);
+    g.set_orientation(i, best);
+    g.a[i] = a;
+    g.b[i] = b;
+    grid[key(c, 0, 0, 0)].push_back(static_cast<std::uint32_t>(i));
+  }
+  l.lower = 1e300;
+  l.upper = -1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    const dem::Spheroid s = SpheroidKernel::spheroid(g, i);
+    const double hz = dem::support(s, {0, 0, 1});
+    l.lower = std::min(l.lower, s.centre.z - hz);
+    l.upper = std::max(l.upper, s.centre.z + hz);
+    const double rho = std::hypot(s.centre.x, s.centre.y);
+    const Vec3 radial = rho > 0 ? Vec3{s.centre.x / rho, s.centre.y / rho, 0} : Vec3{1, 0, 0};
+    l.radius = std::max(l.radius, rho + dem::support(s, radial));
+  }
+  return cache.emplace(n, std::move(l)).first->second;
+}
+
+// A column's engine: dies and the (fixed) side wall touching it, pre-compressed by
+// kLatticePreSteps at kLatticeRate (not timed).
+template <class Engine>
+std::unique_ptr<Engine> lattice_column(std::size_t n) {
+  const Lattice& l = spheroid_lattice(n, kAlphaThesis);
+  auto e = std::make_unique<Engine>(params());
+  e->set_dies(l.lower, l.upper);
+  e->set_profile({{l.radius, l.lower - 4 * kR}, {l.radius, l.upper + 4 * kR}});
+  e->place(l.grains);
+  const double span = kLatticePreSteps * e->time_step();
+  e->advance_dies(l.lower, l.upper - kLatticeRate * (l.upper - l.lower) * span, span);
+  return e;
+}
+
+struct LatticeSample {
+  std::vector<double> ns_per_grain_step;  // one per repetition
+  double bytes_per_grain = 0.0, contacts_per_grain = 0.0, pretest_rejects = 0.0;
+};
+std::map<std::pair<std::string, std::size_t>, LatticeSample>& lattice_samples() {
+  static std::map<std::pair<std::string, std::size_t>, LatticeSample> m;
+  return m;
+}
+
+// Fraction of the listed pairs past the bounding spheres that the capsule pre-test proves apart
+// (on the current state).
+template <class Engine>
+double pretest_rejects(const Engine& e) {
+  const Particles3D& p = e.particles();
+  std::size_t past = 0, rejected = 0;
+  for (const PairEntry3D& pe : e.neighbours().pairs()) {
+    const double reach = p.bounding_radius(pe.i) + p.bounding_radius(pe.j);
+    if (norm2(p.position(pe.j) - p.position(pe.i)) >= reach * reach) continue;
+    ++past;
+    rejected +=
+        dem::prove_apart(SpheroidKernel::spheroid(p, pe.i), SpheroidKernel::spheroid(p, pe.j))
+            .apart;
+  }
+  return past ? static_cast<double>(rejected) / static_cast<double>(past) : 0.0;
+}
+
+// Each iteration restarts from the pre-compressed state and times the same window.
+template <class Engine>
+void lattice_benchmark(benchmark::State& state, std::string variant, std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<Engine>> cache;
+  auto& e = cache[n];
+  if (!e) e = lattice_column<Engine>(n);
+  const typename Engine::State start = e->save();
+  const std::uint64_t steps = std::max<std::uint64_t>(2, kGrainStepsPerIteration / n);
+  const double span = static_cast<double>(steps) * e->time_step();
+  std::uint64_t grain_steps = 0;
+  double total = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    e->restore(start);
+    state.ResumeTiming();
+    const double lower = e->dies().lower(), upper = e->dies().upper();
+    const IncrementStats3D s =
+        e->advance_dies(lower, upper - kLatticeRate * (upper - lower) * span, span);
+    grain_steps += s.steps * n;
+    total += s.timings.total;
+  }
+  const double ns = 1e9 * total / static_cast<double>(grain_steps);
+  state.counters["grain_steps/s"] =
+      benchmark::Counter(static_cast<double>(grain_steps), benchmark::Counter::kIsRate);
+  state.counters["ns/grain_step"] = ns;
+  LatticeSample& sample = lattice_samples()[{variant, n}];
+  sample.ns_per_grain_step.push_back(ns);
+  sample.bytes_per_grain = static_cast<double>(e->memory_bytes()) / static_cast<double>(n);
+  sample.contacts_per_grain = static_cast<double>(e->measure().contacts) / static_cast<double>(n);
+  state.counters["bytes/grain"] = sample.bytes_per_grain;
+  state.counters["contacts/grain"] = sample.contacts_per_grain;
+  if constexpr (!std::is_same_v<Engine, SphereEngine>) {
+    sample.pretest_rejects = pretest_rejects(*e);
+    state.counters["capsule_rejects"] = sample.pretest_rejects;
+  }
+  e->restore(start);
+}
+
+// Spheres in the same column code: HCP spacing 2r (column() above), same rate and window.
+void lattice_spheres(benchmark::State& state, std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<SphereEngine>> cache;
+  auto& e = cache[n];
+  if (!e) e = column(n);
+  const SphereEngine::State start = e->save();
+  const std::uint64_t steps = std::max<std::uint64_t>(2, kGrainStepsPerIteration / n);
+  const double span = static_cast<double>(steps) * e->time_step();
+  std::uint64_t grain_steps = 0;
+  double total = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    e->restore(start);
+    state.ResumeTiming();
+    const double lower = e->dies().lower(), upper = e->dies().upper();
+    const IncrementStats3D s =
+        e->advance_dies(lower, upper - kLatticeRate * (upper - lower) * span, span);
+    grain_steps += s.steps * n;
+    total += s.timings.total;
+  }
+  const double ns = 1e9 * total / static_cast<double>(grain_steps);
+  state.counters["ns/grain_step"] = ns;
+  LatticeSample& sample = lattice_samples()[{"sphere", n}];
+  sample.ns_per_grain_step.push_back(ns);
+  sample.bytes_per_grain = static_cast<double>(e->memory_bytes()) / static_cast<double>(n);
+  sample.contacts_per_grain = static_cast<double>(e->measure().contacts) / static_cast<double>(n);
+  state.counters["bytes/grain"] = sample.bytes_per_grain;
+  state.counters["contacts/grain"] = sample.contacts_per_grain;
+  e->restore(start);
+}
+
+constexpr std::size_t kSizes[] = {1000, 10000, 100000};
+
+void register_lattice() {
+  for (const std::size_t n : kSizes) {
+    const std::string tag = "/" + std::to_string(n);
+    benchmark::RegisterBenchmark(("lattice/spheroid_capsule" + tag).c_str(),
+                                 lattice_benchmark<SpheroidEngine>, "spheroid_capsule", n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("lattice/spheroid_centre_line" + tag).c_str(),
+                                 lattice_benchmark<Engine3D<SpheroidKernelCentreLine>>,
+                                 "spheroid_centre_line", n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("lattice/sphere" + tag).c_str(), lattice_spheres, n)
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size();
+  return k == 0 ? 0.0 : (k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]));
+}
+
+void print_lattice_summary() {
+  auto& m = lattice_samples();
+  if (m.empty()) return;
+  std::printf(
+      "\nLattice columns (HCP spacing %.2f b for spheroids, alpha %.2f, 2 r for spheres), "
+      "compressed at %.0f/s, medians over repetitions; ratios within this run:\n",
+      kLatticeSpacing, kAlphaThesis, kLatticeRate);
+  std::printf("%-22s %7s %10s %10s %8s %9s %8s %9s %8s %8s\n", "variant", "N", "ns/g-step",
+              "Mg-step/s", "vs 1e3", "B/grain", "vs 1e3", "contacts", "capsule/", "rejects");
+  std::printf("%-22s %7s %10s %10s %8s %9s %8s %9s %8s %8s\n", "", "", "", "", "", "", "", "/grain",
+              "centre", "");
+  for (const char* variant : {"spheroid_capsule", "spheroid_centre_line", "sphere"})
+    for (const std::size_t n : kSizes) {
+      const auto it = m.find({variant, n});
+      if (it == m.end()) continue;
+      const double ns = median(it->second.ns_per_grain_step);
+      const auto base = m.find({variant, kSizes[0]});
+      const double ns0 = base != m.end() ? median(base->second.ns_per_grain_step) : 0.0;
+      const double b0 = base != m.end() ? base->second.bytes_per_grain : 0.0;
+      const auto other = m.find({"spheroid_centre_line", n});
+      const double speed = std::string(variant) == "spheroid_capsule" && other != m.end()
+                               ? ns / median(other->second.ns_per_grain_step)
+                               : 0.0;
+      std::printf("%-22s %7zu %10.1f %10.3f %8.3f %9.0f %8.3f %9.2f %8.3f %8.3f\n", variant, n, ns,
+                  1e3 / ns, ns0 > 0 ? ns / ns0 : 0.0, it->second.bytes_per_grain,
+                  b0 > 0 ? it->second.bytes_per_grain / b0 : 0.0, it->second.contacts_per_grain,
+                  speed, it->second.pretest_rejects);
+    }
+  for (const std::size_t n : kSizes) {
+    const auto it = lattice_cache().find(n);
+    if (it != lattice_cache().end())
+      std::printf("spheroid lattice %zu: max initial overlap %.4f b\n", n, it->second.max_overlap);
+  }
+  std::fflush(stdout);
+}
+
+std::string baseline(const std::string& name) {
+  const auto slash = name.rfind('/');
+  if (name.rfind("lattice/spheroid_capsule", 0) == 0)
+    return "lattice/spheroid_centre_line" + name.substr(slash);
+  if (name.rfind("lattice/spheroid_centre_line", 0) == 0)
+    return "lattice/sphere" + name.substr(slash);
+  if (name.rfind("BM_UpsetThesisSpheroids", 0) == 0) return "BM_UpsetThesisSpheroidsCentreLine";
+  return "";
+}
 
 }  // namespace
 }  // namespace mushy::dem3d
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::vector<std::string> defaults{"--benchmark_repetitions=3",
+                                    "--benchmark_enable_random_interleaving=true",
+                                    "--benchmark_min_time=0.3", "--benchmark_filter=lattice"};
+  std::vector<char*> args = mushy::bench::with_default_flags(argc, argv, defaults);
+  int n = static_cast<int>(args.size()) - 1;
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  mushy::dem3d::register_lattice();
+  mushy::bench::RatioReporter reporter("ns/grain_step", mushy::dem3d::baseline, 1.0,
+                                       "ns/grain-step", benchmark::ConsoleReporter::OO_Tabular);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  mushy::dem3d::print_lattice_summary();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "dem_service/engine3d/engine3d_impl.h"  // instantiates the centre-line-only engine
 #include "dem_service/engine3d/hcp_lattice.h"
 #include "dem_service/engine3d/metrics3d.h"
 #include "fixture3d.h"
@@ -367,6 +368,80 @@ TEST_P(SpheroidMethods, UpsettingInsideARevolvedProfileAlignsTheGrains) {
     EXPECT_GT(q.z[i], 0.0);
     EXPECT_LT(q.z[i], (1 - reduction) * height);
   }
+}
+
+}  // namespace
+
+// The spheroid engine without the capsule pre-test (the original centre-line test only).
+template class Engine3D<SpheroidKernelCentreLine>;
+
+namespace {
+
+// The capsule pre-test changes no contact: ~150 grains on a lattice of spacing 2a (apart
+// whatever their orientation) thrown at each other at up to 2 m/s inside a cylinder while the
+// upper die comes down by 5 %, once with SpheroidKernel and once with the centre-line test only.
+// Asserted: the same pairs touch at the end, the same contact counts, and positions and
+// velocities agree to 1e-4 b and 1e-4 m/s: not bitwise, since the engines differ in the warm
+// starts (a pair proved apart starts cold), so by the pair methods' convergence tolerance
+// amplified over 1500 steps of collisions (measured: 7e-7 b with Perram–Wertheim; 8e-6 b with
+// the common normal, whose fallback to Perram–Wertheim may trigger differently).
+TEST_P(SpheroidMethods, CapsulePretestLeavesTheDynamicsUnchanged) {
+  Engine3DParams p = spheroid_params(GetParam());
+  p.safety = 0.3;
+  p.laws.normal_damping_ratio = 0.3;
+  p.laws.tangential_damping_ratio = 0.3;
+  const double radius = 6 * a, height = 12 * a;
+  std::vector<Vec3> sites = hcp_sites(2 * a, radius - a, a, height - a);
+  Particles3D g;
+  g.resize(sites.size());
+  Random rng(21);
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    g.set_position(i, sites[i]);
+    g.set_orientation(i, random_orientation(rng));
+    g.set_velocity(i, {rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)});
+    g.a[i] = a;
+    g.b[i] = r;
+  }
+  SpheroidEngine with(p);
+  Engine3D<SpheroidKernelCentreLine> without(p);
+  auto setup = [&](auto& e) {
+    e.set_dies(0.0, height);
+    e.set_profile({{radius, 0.0}, {radius, height}});
+    e.place(g);
+  };
+  setup(with);
+  setup(without);
+  const double duration = 1500 * with.time_step();
+  const IncrementStats3D s1 = with.advance_dies(0.0, 0.95 * height, duration);
+  const IncrementStats3D s2 = without.advance_dies(0.0, 0.95 * height, duration);
+  const Measures3D m1 = with.measure(), m2 = without.measure();
+  double dx = 0.0, dv = 0.0;
+  const Particles3D &q1 = with.particles(), &q2 = without.particles();
+  for (std::size_t i = 0; i < q1.size(); ++i) {
+    dx = std::max(dx, norm(q1.position(i) - q2.position(i)));
+    dv = std::max(dv, norm(q1.velocity(i) - q2.velocity(i)));
+  }
+  const auto& l1 = with.neighbours().pairs();
+  const auto& l2 = without.neighbours().pairs();
+  ASSERT_EQ(l1.size(), l2.size());
+  std::size_t differ = 0, touching = 0;
+  for (std::size_t k = 0; k < l1.size(); ++k) {
+    differ += l1[k].touching != l2[k].touching;
+    touching += l1[k].touching;
+  }
+  std::printf(
+      "[ measured ] capsule pre-test on/off, %s, %zu grains, %llu steps: max |dx| %.3g b, "
+      "max |dv| %.3g m/s, %u/%u contacts, %zu touching pairs, %zu differing\n",
+      method_name(GetParam()), q1.size(), static_cast<unsigned long long>(s1.steps), dx / r, dv,
+      m1.contacts, m2.contacts, touching, differ);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(m1.contacts, m2.contacts);
+  EXPECT_EQ(m1.wall_contacts, m2.wall_contacts);
+  EXPECT_EQ(s1.geometry.evaluations, s2.geometry.evaluations);
+  EXPECT_LT(dx, 1e-4 * r);
+  EXPECT_LT(dv, 1e-4);
+  EXPECT_GT(touching, 5u);  // the scene does make contacts
+  EXPECT_GT(s1.geometry.evaluations, 10000u);
 }
 
 }  // namespace

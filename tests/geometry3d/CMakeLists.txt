@@ -5,6 +5,7 @@ add_executable(mushy_geometry3d_tests
   plane_contact_test.cc
   pair_contact_test.cc
   frustum_contact_test.cc
+  capsule_bound_test.cc
 )
 target_link_libraries(mushy_geometry3d_tests PRIVATE mushy_shapes3d GTest::gtest_main)
 gtest_discover_tests(mushy_geometry3d_tests)

@@ -3,6 +3,9 @@
 // (r0, z0)–(r1, z1) ("frustum": a cone, cylinder or flat annulus), and the circle ("ring edge")
 // that a profile vertex sweeps. A revolved cavity profile is a list of these. Points of the
 // meridian half-plane are Vec2{r, z}, r >= 0.
+#include <algorithm>
+#include <cmath>
+
 #include "dem_service/engine/shapes3d/contact3d.h"
 #include "dem_service/engine/shapes3d/spheroid.h"
 #include "support/vec2.h"
@@ -59,6 +62,20 @@ Contact3D contact_ring(const Sphere& s, const RingEdge& ring);
 // touch it in two places; this finds the one nearer the centre's azimuth. Empty record when the
 // deepest point projects outside [p0, p1]. point = X + δ/2 n.
 Contact3D contact_frustum(const Spheroid& s, const FrustumSegment& f, const GeometryOptions& opt);
+
+// Cheap upper bound of that penetration, max of f over the spheroid, for the wall pre-test
+// (bound ≤ 0 proves contact_frustum(s, f, ·) not touching). With the grain on the concave side
+// (inward.x ≤ 0, a cavity wall) f is convex and 1-Lipschitz, so over the axis capsule of
+// capsule_bound.h it is at most max(f(axis end 0), f(axis end 1)) + b; otherwise (inward.x > 0,
+// a core) f(centre) + bounding radius.
+inline double frustum_depth_bound(const Spheroid& s, const FrustumSegment& f) {
+  auto depth = [&](Vec3 x) {
+    return -(std::sqrt(x.x * x.x + x.y * x.y) - f.p0.x) * f.inward.x - (x.z - f.p0.y) * f.inward.y;
+  };
+  if (f.inward.x > 0.0) return depth(s.centre) + std::max(s.a, s.b);
+  const Vec3 h = std::max(s.a - s.b, 0.0) * axis(s);
+  return std::max(depth(s.centre + h), depth(s.centre - h)) + s.b;
+}
 
 // Spheroid vs ring edge: the ring point q(ψ) of greatest depth inside the spheroid (signed
 // distance by closest_surface_point), maximised over ψ by a 16-point scan of the arc within the

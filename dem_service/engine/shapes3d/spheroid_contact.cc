@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dem_service/engine/shapes3d/capsule_bound.h"
 #include "dem_service/engine/shapes3d/internal/body.h"
 
 namespace mushy::dem {
@@ -201,8 +202,10 @@ Contact3D contact_perram_wertheim(const Spheroid& si, const Spheroid& sj,
 
 Contact3D contact_spheroid_pair(const Spheroid& i, const Spheroid& j, SpheroidPairMethod method,
                                 const GeometryOptions& opt, double* warm,
-                                SpheroidPairCounters& count) {
+                                SpheroidPairCounters& count, SpheroidPretest pretest) {
   ++count.evaluations;
+  // The centre-line plane first: it is the cheaper test and proves most separated pairs of a
+  // bed; the capsule test then catches most of the rest (contact3d_bench's near set).
   const Vec3 r = j.centre - i.centre;
   const double d = norm(r);
   if (d > 0.0) {
@@ -210,6 +213,7 @@ Contact3D contact_spheroid_pair(const Spheroid& i, const Spheroid& j, SpheroidPa
     const double gap = d - support(i, u) - support(j, u);
     if (gap > 0.0) {
       ++count.separated;
+      if (warm && pretest == SpheroidPretest::kCapsule) *warm = kNaN;
       Contact3D c;
       c.overlap = -gap;
       c.normal = u;
@@ -217,20 +221,38 @@ Contact3D contact_spheroid_pair(const Spheroid& i, const Spheroid& j, SpheroidPa
       return c;
     }
   }
+  // A finite warm start means the pair touched at its last evaluation (kCapsule clears it
+  // otherwise, below): it most likely still does, so the capsule test would be wasted.
+  const bool touched = warm && std::isfinite(*warm);
+  if (pretest == SpheroidPretest::kCapsule && !touched) {
+    const SeparationProof proof = prove_apart(i, j);
+    if (proof.apart) {
+      ++count.separated;
+      if (warm) *warm = kNaN;
+      Contact3D c;
+      c.overlap = -proof.gap;
+      c.normal = proof.normal;
+      c.point = 0.5 * (support_point(i, proof.normal) + support_point(j, -proof.normal));
+      return c;
+    }
+  }
   double scratch = kNaN;
   if (!warm) warm = &scratch;
+  Contact3D c;
   if (method == SpheroidPairMethod::kCommonNormal) {
-    Contact3D c = contact_common_normal(i, j, opt, warm);
-    if (c.converged) return c;
-    ++count.failures;
-    double lambda = kNaN;
-    c = contact_perram_wertheim(i, j, opt, &lambda);
-    if (!c.converged) ++count.fallback_failures;
-    *warm = kNaN;
-    return c;
+    c = contact_common_normal(i, j, opt, warm);
+    if (!c.converged) {
+      ++count.failures;
+      double lambda = kNaN;
+      c = contact_perram_wertheim(i, j, opt, &lambda);
+      if (!c.converged) ++count.fallback_failures;
+      *warm = kNaN;
+    }
+  } else {
+    c = contact_perram_wertheim(i, j, opt, warm);
+    if (!c.converged) ++count.failures;
   }
-  Contact3D c = contact_perram_wertheim(i, j, opt, warm);
-  if (!c.converged) ++count.failures;
+  if (pretest == SpheroidPretest::kCapsule && !c.touching) *warm = kNaN;
   return c;
 }
 

@@ -2,8 +2,8 @@
 // Spheroid-spheroid contact geometry: two methods returning the same record, and the pair
 // routine the engine calls (separating pre-test, chosen method, fallback, failure counts).
 //
-// The two methods do no broad phase (call bounding_spheres_overlap() first) and return a
-// signed overlap (negative = gap) also for separated pairs.
+// The two methods do no broad phase (call bounding_spheres_overlap() or prove_apart() first) and
+// return a signed overlap (negative = gap) also for separated pairs.
 #include <cstdint>
 
 #include "dem_service/engine/shapes3d/contact3d.h"
@@ -56,12 +56,25 @@ struct SpheroidPairCounters {
   std::uint64_t fallback_failures = 0;  // the fallback did not converge either
 };
 
-// What the engine calls for a listed pair. Separating test first: along u = r̂ the gap
-// |r| − h_i(u) − h_j(−u) > 0 proves the pair apart (record: overlap = −gap, normal u, not
-// touching). Otherwise the chosen method; a common-normal failure is counted and the pair is
-// redone by Perram–Wertheim from a cold start (and *warm reset to NaN). warm may be null.
+// The exact separation pre-tests run before the iterative method.
+// kCentreLine: the separating plane along u = r̂ only (the original pre-test).
+// kCapsule: the centre-line plane, then prove_apart() of capsule_bound.h (axis-capsule
+//   distance, then the separating plane along the capsules' closest-point direction). The warm
+//   start is kept only while the pair touches (*warm = NaN after a proof or a non-touching
+//   result, as the engine does past the bounding spheres), and a pair that touched at its last
+//   evaluation (finite *warm) skips the capsule test: it most likely still touches, so the test
+//   would be wasted (exactness is unaffected: a test is skipped, never trusted wrongly).
+enum class SpheroidPretest { kCentreLine, kCapsule };
+
+// What the engine calls for a listed pair. Separating tests first (pretest): a positive gap
+// proves the pair apart (record: overlap = −gap, a lower bound of the distance rather than the
+// method's signed overlap, the normal it was proved along, not touching; counted in
+// count.separated). Otherwise the chosen method; a common-normal failure is counted and the
+// pair is redone by Perram–Wertheim from a cold start (and *warm reset to NaN). warm may be
+// null.
 Contact3D contact_spheroid_pair(const Spheroid& i, const Spheroid& j, SpheroidPairMethod method,
                                 const GeometryOptions& opt, double* warm,
-                                SpheroidPairCounters& count);
+                                SpheroidPairCounters& count,
+                                SpheroidPretest pretest = SpheroidPretest::kCapsule);
 
 }  // namespace mushy::dem
