@@ -383,6 +383,46 @@ TEST(LiquidCells2D, MovingPointsGivesTheSameTriangulationAsRebuilding) {
   EXPECT_EQ(keys(a.cells()), keys(b.cells()));
 }
 
+// At DEM scale: 10⁴ grains under a compression field plus noise, and a few updates with large
+// noise (many flips, inverted cells whose grains are sent back and relocated, hull changes):
+// the kept triangulation stays the fresh Delaunay one of the same centres.
+TEST(LiquidCells2D, KeptTriangulationOfTenThousandGrainsEqualsAFreshOne) {
+  const int side = 100;
+  Grains g = jittered_lattice(side, 1.0, 0.4, 0.15, 21);
+  LiquidParameters move = quiet(), rebuild = quiet();
+  rebuild.rebuild_every_step = true;
+  LiquidCells2D a(move), b(rebuild);
+  a.update(g.x, g.r, g.v, 1e-3);
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double centre = 0.5 * (side - 1);
+  std::uint64_t relocated = 0;
+  for (double amplitude : {1e-3, 1e-3, 1e-3, 0.05, 0.3, 1e-3}) {
+    for (auto& x : g.x)
+      x += Vec2{x.x - centre, centre - x.y} * (1e-3 / centre) +
+           Vec2{noise(rng), noise(rng)} * amplitude;
+    a.update(g.x, g.r, g.v, 1e-3);
+    b.update(g.x, g.r, g.v, 1e-3);
+    ASSERT_EQ(keys(a.cells()), keys(b.cells())) << "noise " << amplitude;
+    EXPECT_FALSE(a.stats().rebuilt) << a.stats().rebuild_reason;
+    relocated += a.stats().relocated;
+    // Neighbours are consistent: the cell across facet j shares the two other vertices.
+    const auto& m = a.cells();
+    for (std::size_t c = 0; c < m.size(); ++c)
+      for (int j = 0; j < 3; ++j) {
+        const int nb = m.neighbours[c][j];
+        if (nb < 0) continue;
+        int shared = 0;
+        for (int k = 0; k < 3; ++k)
+          for (int l = 0; l < 3; ++l) shared += m.vertices[c][k] == m.vertices[nb][l];
+        EXPECT_EQ(shared, 2);
+      }
+  }
+  EXPECT_GT(a.stats().flips_total, 0u);
+  EXPECT_GT(relocated, 0u);  // the 0.3 noise inverts cells
+  EXPECT_EQ(a.stats().rebuilds, 1u);
+}
+
 TEST(LiquidCells2D, PressureIsCarriedOverUnchangedCellsAndAcrossARebuild) {
   Grains g = hex_rhombus(10, 2e-4, 0.8e-4);
   g.v[5 * 10 + 5] = {4e-3, 0};

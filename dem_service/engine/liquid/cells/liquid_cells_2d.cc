@@ -79,6 +79,11 @@ struct LiquidCells2D::Impl {
   LiquidTotals totals;
   TopologyStats stats;
   CellPressureModel<Vec2, 3> model;
+  // Scratch of move_in_place(), kept across updates.
+  std::vector<Point> old;                         // per grain: its point before this update
+  std::vector<char> back;                         // per grain: sent back to old
+  std::vector<int> sent_back;                     // those grains
+  std::vector<std::pair<FaceHandle, int>> stack;  // edges to test (Lawson)
 
   void rebuild(std::span<const Vec2> centres) {
     std::vector<std::pair<Point, int>> points;
@@ -99,36 +104,44 @@ struct LiquidCells2D::Impl {
                                     " has the same centre as another grain");
   }
 
-  // Moves the vertices to their new centres keeping the triangulation. A cell is safe when
-  // twice the largest displacement of its vertices is below its smallest altitude: it cannot
-  // invert. Vertices of unsafe cells are relocated by CGAL's Delaunay move afterwards; all
-  // others are moved in place, the hull is repaired by flips (grains leaving the hull), and
-  // Lawson flips restore the Delaunay property. nullptr on success, else why it must be
-  // rebuilt (a cell inverted nevertheless, or the hull is not convex).
+  // Moves the vertices to their new centres keeping the triangulation, checked by exact
+  // predicates (as LiquidCells3D's kVerify): every point is moved, every cell's orientation
+  // evaluated; the grains of inverted cells go back to their last centres (repeated until no
+  // cell is inverted: at worst all are back, the last valid triangulation). Hull vertices that
+  // turned reflex leave the hull by flips of their infinite edges; the Lawson flips of the
+  // edges that fail the empty-circle predicate then make it Delaunay again (in 2D they always
+  // reach it), and CGAL's Delaunay move takes each grain sent back to its centre. One
+  // orientation and one in-circle predicate per cell when nothing changes. nullptr on success,
+  // else why it must be rebuilt.
   const char* move_in_place(std::span<const Vec2> centres, std::uint64_t& flips,
                             std::uint64_t& relocated) {
     const std::size_t n = centres.size();
-    std::vector<double> disp(n);
+    old.resize(n);
     for (std::size_t g = 0; g < n; ++g) {
-      const Point& o = handle[g]->point();
-      disp[g] = std::sqrt(CGAL::squared_distance(o, Point(centres[g].x, centres[g].y)));
+      old[g] = handle[g]->point();
+      handle[g]->set_point(Point(centres[g].x, centres[g].y));
     }
-    std::vector<char> risky(n, 0);
-    for (auto f : dt.finite_face_handles()) {
-      const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(),
-                  &c = f->vertex(2)->point();
-      const double area2 =
-          std::abs((b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x()));
-      const double longest =
-          std::sqrt(std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c),
-                              CGAL::squared_distance(c, a)}));
-      const double h_min = area2 / longest;
-      const int g0 = f->vertex(0)->info(), g1 = f->vertex(1)->info(), g2 = f->vertex(2)->info();
-      if (2.0 * std::max({disp[g0], disp[g1], disp[g2]}) >= h_min)
-        risky[g0] = risky[g1] = risky[g2] = 1;
+    back.assign(n, 0);
+    sent_back.clear();
+    for (bool again = true; again;) {
+      again = false;
+      for (auto f : dt.finite_face_handles()) {
+        if (CGAL::orientation(f->vertex(0)->point(), f->vertex(1)->point(),
+                              f->vertex(2)->point()) == CGAL::LEFT_TURN)
+          continue;
+        bool any = false;
+        for (int j = 0; j < 3; ++j) {
+          const int g = f->vertex(j)->info();
+          if (back[g]) continue;
+          back[g] = 1;
+          sent_back.push_back(g);
+          handle[g]->set_point(old[g]);
+          any = true;
+        }
+        if (!any) return "a cell inverted with its grains at their last centres";
+        again = true;
+      }
     }
-    for (std::size_t g = 0; g < n; ++g)
-      if (!risky[g]) handle[g]->set_point(Point(centres[g].x, centres[g].y));
     auto& tds = dt.tds();
     const VertexHandle inf = dt.infinite_vertex();
     // A hull vertex that turned reflex (moved inside the line of its hull neighbours) leaves
@@ -155,10 +168,6 @@ struct LiquidCells2D::Impl {
         }
       } while (++fc != done);
     }
-    for (auto f : dt.finite_face_handles())
-      if (CGAL::orientation(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) !=
-          CGAL::LEFT_TURN)
-        return "a cell inverted";
     bool left = false, right = false;  // the hull must be convex now
     auto hull = dt.incident_vertices(inf), hull_done = hull;
     do {
@@ -171,29 +180,26 @@ struct LiquidCells2D::Impl {
       right |= o == CGAL::RIGHT_TURN;
     } while (++hull != hull_done);
     if (left && right) return "the hull stopped being convex";
-    // Lawson: flip every locally non-Delaunay edge until none is left.
-    std::vector<std::pair<FaceHandle, int>> stack;
-    for (auto f : dt.finite_face_handles())
-      for (int i = 0; i < 3; ++i) stack.emplace_back(f, i);
+    // Lawson: every inner edge once, then the outer edges of each flipped quadrilateral.
+    stack.clear();
+    for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e)
+      if (!locally_delaunay(e->first, e->second)) stack.emplace_back(e->first, e->second);
     const std::uint64_t limit = 10 * n + 100;
     while (!stack.empty()) {
       auto [f, i] = stack.back();
       stack.pop_back();
-      FaceHandle n = f->neighbor(i);
-      if (dt.is_infinite(f) || dt.is_infinite(n)) continue;
-      const Point& q = dt.mirror_vertex(f, i)->point();
-      if (CGAL::side_of_oriented_circle(f->vertex(0)->point(), f->vertex(1)->point(),
-                                        f->vertex(2)->point(), q) != CGAL::ON_POSITIVE_SIDE)
-        continue;
+      if (locally_delaunay(f, i)) continue;  // already repaired, or no longer an edge of f
+      const FaceHandle nb = f->neighbor(i);
       dt.flip(f, i);
       if (++flips > limit) return "too many flips";
-      for (int k = 0; k < 3; ++k) {
-        stack.emplace_back(f, k);
-        stack.emplace_back(n, k);
+      // After the flip f and nb share the new edge; their other edges are the quadrilateral's.
+      for (const FaceHandle h : {f, nb}) {
+        const int k = h->index(h == f ? nb : f);
+        stack.emplace_back(h, ccw(k));
+        stack.emplace_back(h, cw(k));
       }
     }
-    for (std::size_t g = 0; g < n; ++g) {
-      if (!risky[g]) continue;
+    for (const int g : sent_back) {
       const VertexHandle v = dt.move_if_no_collision(handle[g], Point(centres[g].x, centres[g].y));
       if (v != handle[g])
         throw std::invalid_argument("LiquidCells2D::update: grain " + std::to_string(g) +
@@ -201,6 +207,16 @@ struct LiquidCells2D::Impl {
       ++relocated;
     }
     return nullptr;
+  }
+
+  // True when edge i of f is a hull edge or its opposite vertex is not strictly inside f's
+  // circumcircle (cocircular points are Delaunay either way).
+  bool locally_delaunay(FaceHandle f, int i) const {
+    const FaceHandle nb = f->neighbor(i);
+    if (dt.is_infinite(f) || dt.is_infinite(nb)) return true;
+    const Point& q = nb->vertex(nb->index(f))->point();
+    return CGAL::side_of_oriented_circle(f->vertex(0)->point(), f->vertex(1)->point(),
+                                         f->vertex(2)->point(), q) != CGAL::ON_POSITIVE_SIDE;
   }
 
   void read_cells() {

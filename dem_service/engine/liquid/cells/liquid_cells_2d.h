@@ -7,9 +7,15 @@
 // cells' vertices); then read loads() (add them to the grains' forces), cells() and totals()
 // for output. reset() forgets the triangulation and the pressure history.
 //
-// Topology: the first update builds the triangulation; later ones move its vertices in place,
-// and if every triangle keeps its orientation and the hull stays convex the Delaunay property
-// is restored by Lawson edge flips (exactly Delaunay again); otherwise it is rebuilt.
+// Topology: the first update builds the triangulation; later ones move every vertex to its new
+// centre and check the triangulation by exact predicates (as LiquidCells3D's kVerify): each
+// cell's orientation once; the grains of inverted cells go back to their last centres until no
+// cell is inverted. Reflex hull vertices leave the hull by flips; Lawson edge flips restore the
+// empty-circle property (one in-circle predicate per inner edge when nothing changed); CGAL's
+// Delaunay move then relocates the grains sent back. The cells are thus exactly those of a
+// fresh Delaunay triangulation of the centres (where four or more are exactly cocircular, the
+// diagonal kept may be another than a fresh one's). Rebuilt when the hull cannot be made convex by
+// flips or the flips do not end (neither seen in practice). Cost: bench/liquid2d_bench.cc.
 // CGAL stays inside the .cc (pimpl).
 #include <memory>
 #include <span>
