@@ -742,12 +742,7 @@ void Engine::write_state(StateWriter& w) const {
         "a state file of the liquid-cell state is not implemented: a run with liquid cells "
         "(liquid.model = cells / cells-volume) cannot be checkpointed to a file yet");
   w.begin_section("engine");
-  const auto physics = physics_of(params_);
-  w.put_u64(physics.size());
-  for (const auto& [key, value] : physics) {
-    w.put_string(key);
-    w.put_string(value);
-  }
+  w.put_parameters(physics_of(params_));
   for (const auto* f : particles_.fields()) w.put_doubles(*f);
   wall_.write(w);
   dies_.write(w);
@@ -766,18 +761,7 @@ void Engine::read_state(const StateFile& file) {
                                 "': restoring a run with liquid cells (liquid.model = cells / "
                                 "cells-volume) from a file is not implemented yet");
   StateReader r = file.section("engine");
-  const auto physics = physics_of(params_);
-  const std::size_t n = r.get_count("the parameter count", 16);
-  if (n != physics.size())
-    r.fail("it lists " + std::to_string(n) + " parameters, this build " +
-           std::to_string(physics.size()));
-  for (const auto& [key, value] : physics) {
-    const std::string k = r.get_string("a parameter name"), v = r.get_string("a parameter value");
-    if (k != key) r.fail("parameter '" + k + "' where this build expects '" + key + "'");
-    if (v != value)
-      r.fail("written with " + key + " = " + v + ", but this engine has " + key + " = " + value +
-             ": resume with the case that wrote the file");
-  }
+  r.expect_parameters(physics_of(params_));
   // Everything into locals first: a failed read leaves the engine as it was.
   Particles p;
   {

@@ -278,4 +278,26 @@ StateReader StateFile::section(const std::string& name) const {
                      std::string_view(*bytes_).substr(it->second.first, it->second.second));
 }
 
+void StateWriter::put_parameters(const StateParameters& p) {
+  put_u64(p.size());
+  for (const auto& [key, value] : p) {
+    put_string(key);
+    put_string(value);
+  }
+}
+
+void StateReader::expect_parameters(const StateParameters& expected) {
+  const std::size_t n = get_count("the parameter count", 16);
+  if (n != expected.size())
+    fail("it lists " + std::to_string(n) + " parameters, this build " +
+         std::to_string(expected.size()));
+  for (const auto& [key, value] : expected) {
+    const std::string k = get_string("a parameter name"), v = get_string("a parameter value");
+    if (k != key) fail("parameter '" + k + "' where this build expects '" + key + "'");
+    if (v != value)
+      fail("written with " + key + " = " + v + ", but this engine has " + key + " = " + value +
+           ": resume with the case that wrote the file");
+  }
+}
+
 }  // namespace mushy::dem

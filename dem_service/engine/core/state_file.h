@@ -29,6 +29,9 @@ namespace mushy::dem {
 
 inline constexpr std::uint32_t kStateFileVersion = 1;
 
+// The (case key, exact value) list a state file was written with; a reader refuses any other.
+using StateParameters = std::vector<std::pair<std::string, std::string>>;
+
 class StateWriter {
  public:
   // Sections do not nest: begin one, write its fields, end it.
@@ -41,6 +44,7 @@ class StateWriter {
   void put_string(std::string_view s);
   void put_doubles(const std::vector<double>& v);
   void put_vec2s(const std::vector<Vec2>& v);
+  void put_parameters(const StateParameters& p);
 
   // The whole file, as bytes.
   std::string bytes() const;
@@ -66,6 +70,10 @@ class StateReader {
   std::vector<Vec2> get_vec2s(const char* what, std::optional<std::size_t> expected = {});
   // A length field checked against the bytes left (each element at least `element_bytes`).
   std::size_t get_count(const char* what, std::size_t element_bytes);
+  // Reads a put_parameters list and throws (fail) unless it is `expected`, naming the first key
+  // whose value differs: "written with K = A, but this engine has K = B: resume with the case
+  // that wrote the file".
+  void expect_parameters(const StateParameters& expected);
   // Throws unless every byte of the section was read (a writer / reader mismatch).
   void expect_end() const;
   // std::invalid_argument "state file '<path>', section <name>: <message>".
