@@ -56,11 +56,34 @@
 // grain-step grows with N here, together with the contacts per grain (small columns are mostly
 // surface: 0.12 → 0.40 contacts per spheroid, 0.49 → 3.8 per sphere) and the cache footprint,
 // so these columns do not isolate the N-dependence at equal contact density.
+//
+// scaling/{sphere,spheroid}/N (--benchmark_filter=scaling/): the same columns (aspect height =
+// 2 x diameter at every N), shrunk affinely by 0.5 % (spheres) / 2 % (spheroids) so every
+// lattice contact starts loaded, walls touching, then compressed at 10/s in untimed chunks of
+// 100 steps until >= 3.0 (spheres) / 0.3 (spheroids) contacts per grain; 200 timed steps at
+// 10/s, thread CPU time. Measured 2026-12-14, build-h6 (Release), shared machine at load ~3.7 on
+// 2 cores (so +-10 %), neighbour list built grain by grain (no global sort; results
+// bit-identical to the sorted build, checked on checkpoint files):
+//   build-h6/bin/engine3d_bench --benchmark_filter=scaling/ --benchmark_repetitions=2  (2.4 min)
+//   shape     N       ns/g-step vs 1e3  ns/eval vs 1e3  ns/pair  contacts/g evals/g-step  B/grain
+//   sphere    1000      244     1.00     79.7   1.00     48.3     3.02       3.07        1074
+//   sphere    10000     291     1.19     90.5   1.14     52.2     3.02       3.21         887
+//   sphere    100000    373     1.53     90.6   1.14     64.3     3.81       4.11        1252
+//   spheroid  1000      892     1.00    193     1.00    137       0.31       4.62        1073
+//   spheroid  10000    1063     1.19    182     0.94    135       0.62       5.84        1515
+//   spheroid  100000   1244     1.39    199     1.03    147       0.85       6.25        1259
+// Neighbour rebuilds per 1000 steps: spheres 0, 30, 30; spheroids 5, 50, 50 (the top die moves
+// at rate x height, so a taller column at the same strain rate rebuilds more often); the
+// neighbour phase is 1-4 % of the step (6-7 % with the old global sort of the pair list). Per
+// contact evaluation the cost is flat to within ~15 %; the rise per grain-step at 10^5 follows
+// the evaluations per grain (+34 % spheres, +35 % spheroids: the big column keeps its interior
+// loaded, the small one is mostly surface). Memory per grain is flat: the engine is linear.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
@@ -534,6 +557,204 @@ void print_lattice_summary() {
   std::fflush(stdout);
 }
 
+// ---------------------------------------------------------------- scaling at equal conditions
+
+// scaling/{sphere,spheroid}/N: the lattice columns above (height ≈ 2 × diameter at every N, so
+// the same aspect), shrunk affinely about their centre by kScalingStrain[shape] (every lattice
+// contact loaded alike at every N: the same strain, no compression wave to wait for), walls
+// touching the shrunk column, kScalingSettle steps of compression at kLatticeRate (not timed),
+// then kScalingSteps timed steps at the same rate, each iteration from the settled state. Cost
+// is thread CPU time (CLOCK_THREAD_CPUTIME_ID) per grain-step, per contact evaluation (pairs
+// past the bounding spheres, GeometryCounters3D::evaluations) and per listed neighbour pair;
+// the phase split uses the engine's own timers as fractions.
+constexpr std::uint64_t kScalingSettle = 100;
+constexpr std::uint64_t kScalingSteps = 200;
+constexpr double kScalingStrain[2] = {0.005, 0.02};  // spheres, spheroids
+constexpr double kScalingContacts[2] = {3.0, 0.3};   // per grain, before timing
+constexpr int kScalingMaxChunks = 40;
+constexpr double kScalingGrainSteps = 4e6;  // per benchmark run, at least one iteration
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct ScalingSample {
+  std::vector<double> ns_per_grain_step;
+  double evaluations_per_grain_step = 0.0, pairs_per_grain = 0.0, contacts_per_grain = 0.0;
+  double bytes_per_grain = 0.0, rebuilds_per_1000_steps = 0.0, max_overlap = 0.0;
+  double neighbour = 0.0, contact = 0.0, integrate = 0.0;  // fractions of the engine's total
+};
+std::map<std::pair<std::string, std::size_t>, ScalingSample>& scaling_samples() {
+  static std::map<std::pair<std::string, std::size_t>, ScalingSample> m;
+  return m;
+}
+
+// The grains of the column, shrunk by `strain` about the centre; walls touching them.
+template <class Engine>
+std::unique_ptr<Engine> scaling_column(std::size_t n, bool spheroids) {
+  Particles3D g;
+  if (spheroids) {
+    g = spheroid_lattice(n, kAlphaThesis).grains;
+  } else {
+    // The sites of column() above, without its pre-compression.
+    g.resize(n);
+    Random rng(1);
+    const double d = 2.0 * kR;
+    double radius = std::cbrt(n * d * d * d / (4.0 * std::numbers::pi * std::sqrt(2.0)));
+    std::vector<Vec3> sites;
+    for (;; radius *= 1.01) {
+      sites = hcp_sites(d, radius, 0.0, 4.0 * radius);
+      if (sites.size() >= n) break;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      g.set_position(i, sites[i]);
+      g.set_orientation(i, random_orientation(rng));
+      g.a[i] = g.b[i] = kR;
+    }
+  }
+  const double s = 1.0 - kScalingStrain[spheroids ? 1 : 0];
+  double zlo = 1e300, zhi = -1e300;
+  for (std::size_t i = 0; i < n; ++i) zlo = std::min(zlo, g.z[i]), zhi = std::max(zhi, g.z[i]);
+  const double zc = 0.5 * (zlo + zhi);
+  double lower = 1e300, upper = -1e300, radius = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    g.x[i] *= s;
+    g.y[i] *= s;
+    g.z[i] = zc + s * (g.z[i] - zc);
+    const dem::Spheroid sp = SpheroidKernel::spheroid(g, i);
+    const double hz = dem::support(sp, {0, 0, 1});
+    lower = std::min(lower, sp.centre.z - hz);
+    upper = std::max(upper, sp.centre.z + hz);
+    const double rho = std::hypot(sp.centre.x, sp.centre.y);
+    const Vec3 radial = rho > 0 ? Vec3{sp.centre.x / rho, sp.centre.y / rho, 0} : Vec3{1, 0, 0};
+    radius = std::max(radius, rho + dem::support(sp, radial));
+  }
+  auto e = std::make_unique<Engine>(params());
+  e->set_dies(lower, upper);
+  e->set_profile({{radius, lower - 4 * kR}, {radius, upper + 4 * kR}});
+  e->place(g);
+  // Compress (not timed) in chunks of kScalingSettle steps until the contacts per grain reach
+  // the shape's target: small columns, mostly surface, unload quickly after the shrink.
+  const double span = static_cast<double>(kScalingSettle) * e->time_step();
+  const double target = kScalingContacts[spheroids ? 1 : 0];
+  for (int k = 0; k < kScalingMaxChunks; ++k) {
+    const double lo = e->dies().lower(), hi = e->dies().upper();
+    e->advance_dies(lo, hi - kLatticeRate * (hi - lo) * span, span);
+    const double c = static_cast<double>(e->measure().contacts) / static_cast<double>(n);
+    if (c >= target) break;
+  }
+  return e;
+}
+
+template <class Engine>
+void scaling_benchmark(benchmark::State& state, std::string shape, std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<Engine>> cache;
+  auto& e = cache[n];
+  if (!e) e = scaling_column<Engine>(n, shape == "spheroid");
+  const typename Engine::State start = e->save();
+  const double span = static_cast<double>(kScalingSteps) * e->time_step();
+  const double pairs0 = static_cast<double>(e->neighbours().pairs().size());
+  std::uint64_t grain_steps = 0, evaluations = 0, rebuilds = 0, steps = 0;
+  double cpu = 0.0, pair_steps = 0.0, max_overlap = 0.0;
+  Timings3D t;
+  for (auto _ : state) {
+    e->restore(start);
+    const std::uint64_t b0 = e->neighbours().builds();
+    const double lower = e->dies().lower(), upper = e->dies().upper();
+    const double c0 = thread_cpu_seconds();
+    const IncrementStats3D s =
+        e->advance_dies(lower, upper - kLatticeRate * (upper - lower) * span, span);
+    const double c1 = thread_cpu_seconds();
+    state.SetIterationTime(c1 - c0);
+    cpu += c1 - c0;
+    steps += s.steps;
+    grain_steps += s.steps * n;
+    evaluations += s.geometry.evaluations;
+    rebuilds += e->neighbours().builds() - b0;
+    // The list only changes at a rebuild: the mean of its length at both ends of the window.
+    pair_steps += 0.5 * (pairs0 + static_cast<double>(e->neighbours().pairs().size())) *
+                  static_cast<double>(s.steps);
+    max_overlap = std::max(max_overlap, s.max_overlap);
+    t.neighbour += s.timings.neighbour;
+    t.contact += s.timings.contact;
+    t.integrate += s.timings.integrate + s.timings.liquid;
+    t.total += s.timings.total;
+  }
+  const double gs = static_cast<double>(grain_steps);
+  ScalingSample& m = scaling_samples()[{shape, n}];
+  m.ns_per_grain_step.push_back(1e9 * cpu / gs);
+  m.evaluations_per_grain_step = static_cast<double>(evaluations) / gs;
+  m.pairs_per_grain = pair_steps / gs;
+  m.rebuilds_per_1000_steps = 1e3 * static_cast<double>(rebuilds) / static_cast<double>(steps);
+  m.max_overlap = max_overlap;
+  m.neighbour = t.neighbour / t.total;
+  m.contact = t.contact / t.total;
+  m.integrate = t.integrate / t.total;
+  e->restore(start);
+  m.contacts_per_grain = static_cast<double>(e->measure().contacts) / static_cast<double>(n);
+  m.bytes_per_grain = static_cast<double>(e->memory_bytes()) / static_cast<double>(n);
+  state.counters["ns/grain_step"] = 1e9 * cpu / gs;
+  state.counters["ns/eval"] = evaluations ? 1e9 * cpu / static_cast<double>(evaluations) : 0.0;
+  state.counters["ns/pair"] = 1e9 * cpu / pair_steps;
+  state.counters["contacts/grain"] = m.contacts_per_grain;
+  state.counters["rebuilds/1000"] = m.rebuilds_per_1000_steps;
+}
+
+void register_scaling() {
+  for (const std::size_t n : kSizes) {
+    const std::string tag = "/" + std::to_string(n);
+    const auto iterations = static_cast<benchmark::IterationCount>(
+        std::max(1.0, std::round(kScalingGrainSteps / static_cast<double>(kScalingSteps * n))));
+    benchmark::RegisterBenchmark(("scaling/sphere" + tag).c_str(), scaling_benchmark<SphereEngine>,
+                                 "sphere", n)
+        ->Iterations(iterations)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("scaling/spheroid" + tag).c_str(),
+                                 scaling_benchmark<SpheroidEngine>, "spheroid", n)
+        ->Iterations(iterations)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
+void print_scaling_summary() {
+  auto& m = scaling_samples();
+  if (m.empty()) return;
+  std::printf(
+      "\nScaling at equal conditions: lattice columns of height 2 x diameter shrunk by %.1f %% "
+      "(spheres) / %.1f %% (spheroids), %llu settling steps, %llu timed steps at %.0f/s; thread "
+      "CPU time, medians over repetitions, ratios to N = 1e3:\n",
+      100 * kScalingStrain[0], 100 * kScalingStrain[1],
+      static_cast<unsigned long long>(kScalingSettle),
+      static_cast<unsigned long long>(kScalingSteps), kLatticeRate);
+  std::printf("%-9s %7s %9s %7s %8s %8s %9s %8s %8s %7s %8s %8s %14s\n", "shape", "N", "ns/gstep",
+              "vs 1e3", "ns/eval", "ns/pair", "contacts", "evals", "pairs", "B/grain", "vs 1e3",
+              "rebuild", "nbr/cnt/intg");
+  std::printf("%-9s %7s %9s %7s %8s %8s %9s %8s %8s %7s %8s %8s %14s\n", "", "", "", "", "", "",
+              "/grain", "/gstep", "/grain", "", "", "/1e3 st", "%");
+  for (const char* shape : {"sphere", "spheroid"})
+    for (const std::size_t n : kSizes) {
+      const auto it = m.find({shape, n});
+      if (it == m.end()) continue;
+      const ScalingSample& s = it->second;
+      const auto base = m.find({shape, kSizes[0]});
+      const double ns = median(s.ns_per_grain_step);
+      const double ns0 = base != m.end() ? median(base->second.ns_per_grain_step) : 0.0;
+      const double b0 = base != m.end() ? base->second.bytes_per_grain : 0.0;
+      std::printf(
+          "%-9s %7zu %9.1f %7.2f %8.1f %8.1f %9.2f %8.2f %8.2f %7.0f %8.2f %8.1f "
+          "%4.0f/%2.0f/%2.0f\n",
+          shape, n, ns, ns0 > 0 ? ns / ns0 : 0.0, ns / s.evaluations_per_grain_step,
+          ns / s.pairs_per_grain, s.contacts_per_grain, s.evaluations_per_grain_step,
+          s.pairs_per_grain, s.bytes_per_grain, b0 > 0 ? s.bytes_per_grain / b0 : 0.0,
+          s.rebuilds_per_1000_steps, 100 * s.neighbour, 100 * s.contact, 100 * s.integrate);
+    }
+  std::fflush(stdout);
+}
+
 std::string baseline(const std::string& name) {
   const auto slash = name.rfind('/');
   if (name.rfind("lattice/spheroid_capsule", 0) == 0)
@@ -556,10 +777,12 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   mushy::dem3d::register_lattice();
+  mushy::dem3d::register_scaling();
   mushy::bench::RatioReporter reporter("ns/grain_step", mushy::dem3d::baseline, 1.0,
                                        "ns/grain-step", benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   mushy::dem3d::print_lattice_summary();
+  mushy::dem3d::print_scaling_summary();
   benchmark::Shutdown();
   return 0;
 }

@@ -108,34 +108,31 @@ void NeighbourList3D::build(const Particles3D& p, const RevolvedProfile* profile
       next_[i] = head_[static_cast<std::size_t>(c)];
       head_[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(i);
     }
-    auto consider = [&](std::size_t i, std::size_t j) {
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
-      const double reach = p.bounding_radius(i) + p.bounding_radius(j) + skin;
-      if (dx * dx + dy * dy + dz * dz >= reach * reach) return;
-      pairs.push_back(pair_entry(std::min(i, j), std::max(i, j)));
-    };
-    // Each pair once: own cell (j after i in the chain) and 13 of the 26 neighbours.
-    static constexpr int kHalf[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
-                                         {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
-                                         {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
-    for (std::int64_t cz = 0; cz < nz; ++cz)
-      for (std::int64_t cy = 0; cy < ny; ++cy)
-        for (std::int64_t cx = 0; cx < nx; ++cx)
-          for (std::int32_t i = head_[static_cast<std::size_t>((cz * ny + cy) * nx + cx)]; i >= 0;
-               i = next_[static_cast<std::size_t>(i)]) {
-            const auto si = static_cast<std::size_t>(i);
-            for (std::int32_t j = next_[si]; j >= 0; j = next_[static_cast<std::size_t>(j)])
-              consider(si, static_cast<std::size_t>(j));
-            for (const auto& o : kHalf) {
-              const std::int64_t qx = cx + o[0], qy = cy + o[1], qz = cz + o[2];
-              if (qx < 0 || qx >= nx || qy < 0 || qy >= ny || qz < 0 || qz >= nz) continue;
-              for (std::int32_t j = head_[static_cast<std::size_t>((qz * ny + qy) * nx + qx)];
-                   j >= 0; j = next_[static_cast<std::size_t>(j)])
-                consider(si, static_cast<std::size_t>(j));
+    // Pairs generated grain by grain in index order, each grain with the later grains of the 27
+    // cells around it: the list comes out in key order after sorting each grain's few partners
+    // (no sort of the whole list), and the scan walks the grain arrays in the order the force
+    // loop reads them. A chain holds its cell's grains in decreasing index (pushed in
+    // increasing order), so it stops at the first grain before i.
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t cx = index(p.x[i], lo.x, nx), cy = index(p.y[i], lo.y, ny),
+                         cz = index(p.z[i], lo.z, nz);
+      const std::size_t first = pairs.size();
+      for (std::int64_t qz = std::max<std::int64_t>(cz - 1, 0); qz <= std::min(cz + 1, nz - 1);
+           ++qz)
+        for (std::int64_t qy = std::max<std::int64_t>(cy - 1, 0); qy <= std::min(cy + 1, ny - 1);
+             ++qy)
+          for (std::int64_t qx = std::max<std::int64_t>(cx - 1, 0); qx <= std::min(cx + 1, nx - 1);
+               ++qx)
+            for (std::int32_t j = head_[static_cast<std::size_t>((qz * ny + qy) * nx + qx)];
+                 j > static_cast<std::int32_t>(i); j = next_[static_cast<std::size_t>(j)]) {
+              const auto sj = static_cast<std::size_t>(j);
+              const double dx = p.x[sj] - p.x[i], dy = p.y[sj] - p.y[i], dz = p.z[sj] - p.z[i];
+              const double reach = p.bounding_radius(i) + p.bounding_radius(sj) + skin;
+              if (dx * dx + dy * dy + dz * dz < reach * reach) pairs.push_back(pair_entry(i, sj));
             }
-          }
-    std::sort(pairs.begin(), pairs.end(),
-              [](const PairEntry3D& l, const PairEntry3D& r) { return key(l) < key(r); });
+      std::sort(pairs.begin() + static_cast<std::ptrdiff_t>(first), pairs.end(),
+                [](const PairEntry3D& l, const PairEntry3D& r) { return l.j < r.j; });
+    }
   }
   carry_history(pairs_, pairs);
   pairs_.swap(pairs);
