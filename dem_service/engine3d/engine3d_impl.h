@@ -695,12 +695,7 @@ void Engine3D<Kernel>::write_state(dem::StateWriter& w) const {
     throw std::invalid_argument(
         "write_state: the engine has no grains yet (place() or pack_cylinder() first)");
   w.begin_section("engine3d");
-  const auto parameters = state_parameters_3d(params_, Kernel::name);
-  w.put_u64(parameters.size());
-  for (const auto& [key, value] : parameters) {
-    w.put_string(key);
-    w.put_string(value);
-  }
+  w.put_parameters(state_parameters_3d(params_, Kernel::name));
   for (const auto* f : const_cast<Particles3D&>(particles_).fields()) w.put_doubles(*f);
   w.put_doubles(full_a_);
   w.put_doubles(full_b_);
@@ -720,18 +715,7 @@ void Engine3D<Kernel>::write_state(dem::StateWriter& w) const {
 template <class Kernel>
 void Engine3D<Kernel>::read_state(const dem::StateFile& file) {
   dem::StateReader r = file.section("engine3d");
-  const auto parameters = state_parameters_3d(params_, Kernel::name);
-  const std::size_t count = r.get_count("the parameter count", 16);
-  if (count != parameters.size())
-    r.fail("it lists " + std::to_string(count) + " parameters, this build " +
-           std::to_string(parameters.size()));
-  for (const auto& [key, value] : parameters) {
-    const std::string k = r.get_string("a parameter name"), v = r.get_string("a parameter value");
-    if (k != key) r.fail("parameter '" + k + "' where this build expects '" + key + "'");
-    if (v != value)
-      r.fail("written with " + key + " = " + v + ", but this engine has " + key + " = " + value +
-             ": resume with the case that wrote the file");
-  }
+  r.expect_parameters(state_parameters_3d(params_, Kernel::name));
   // Everything into locals first: a failed read leaves the engine as it was.
   Particles3D p;
   {
