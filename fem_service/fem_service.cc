@@ -1,6 +1,5 @@
 #include "fem_service/fem_service.h"
 
-
 #include "proto/wire/errors.h"
 #include "proto/wire/server.h"
 #include "proto/wire/service_main.h"
