@@ -5,6 +5,7 @@
 // is a unit quaternion whose body z is the stored axis, the (r, z) distribution accounts for
 // every grain and its volume, random packings give A = π/4, the same seed gives the same run.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <numbers>
@@ -51,12 +52,17 @@ double grains_volume(const std::vector<double>& semi_axes) {
 
 class SmallSpheroidRun : public ::testing::Test {
  protected:
+  // One run for the suite. ctest starts each test in its own process, in parallel: the folder
+  // is the process's, and goes with it.
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(scratch("axisym_small"));
+    dir_ = new std::filesystem::path(scratch("axisym_small_" + std::to_string(::getpid())));
     const Outcome o = run("run " + kSmall3D + " --set run.output_dir=" + dir_->string());
     ASSERT_EQ(o.status, 0) << o.output;
   }
-  static void TearDownTestSuite() { delete dir_; }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete dir_;
+  }
   static std::string h5() { return (*dir_ / "small_spheroids_3d/results.h5").string(); }
   static std::filesystem::path* dir_;
 };

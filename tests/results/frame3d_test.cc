@@ -5,6 +5,7 @@
 // plots and the summary of a 3D run.
 #include <cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -644,14 +645,16 @@ void expect_colour(Pixel p, Rgb c) {
 
 class Plots3dTest : public ::testing::Test {
  protected:
+  // ctest runs each test in its own process, in parallel: one folder per process.
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(scratch_dir("plots3d"));
+    dir_ = new std::filesystem::path(scratch_dir("plots3d_" + std::to_string(::getpid())));
     write_run_3d(*dir_ / "run.h5");
     written_ =
         new std::vector<std::filesystem::path>(write_plots(*dir_ / "run.h5", *dir_ / "plots"));
     write_summary(*dir_ / "run.h5", *dir_ / "summary.txt");
   }
   static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
     delete dir_;
     delete written_;
   }
