@@ -15,33 +15,48 @@
 // triangulation's share of the update, flips and rebuilds per update; the summary at the end
 // gives the medians over the interleaved repetitions and keep/rebuild ratios.
 //
-//   build-h5/bin/liquid2d_bench                              # ~2 min
-//   build-h5/bin/liquid2d_bench --benchmark_filter=/10000/   # one size
+// The share is of the liquid module's update (triangulation + geometry + pressure, the
+// class's own timers), not of the whole DEM step.
 //
-// Measured (medians of 5 interleaved repetitions, machine shared at load ~4 on 2 cores), step =
-// 1e-3 r; "before" is the version of liquid_cells_2d.cc of the previous session, "after" this
-// session's (every point moved, exact orientation check, Lawson over each edge once; no
-// displacement/altitude pre-pass; see liquid_cells_2d.h):
+//   build-h7/bin/liquid2d_bench                              # ~1-2 min
+//   build-h7/bin/liquid2d_bench --benchmark_filter=/10000/   # one size
+//
+// Measured (medians of 5 interleaved repetitions, machine shared with a CI build, load ~2.5 on
+// 2 cores); "before" is liquid_cells_2d.cc at commit 45888d0 (every point moved through CGAL's
+// handles, orientation and in-circle tests by following CGAL's face pointers, cells read out
+// in two passes), "after" this version (the tests on flat arrays in CGAL's storage order, only
+// the cells at changed vertices read again, relocation by removal + insertion; see
+// liquid_cells_2d.h); the two binaries run back to back (/tmp copy of the old build, then
+// this one), so before / after ratios are noisier than the keep / rebuild ratios:
 //   (ms per update: tri / geom / press, tri share; rebuild: tri, share; keep/rebuild ratios of
 //   the triangulation and of the whole update)
 //                 keep                                rebuild          keep / rebuild
 //   n       step  tri     geom   press  share        tri     share    tri    total
 //   before
-//   314     1e-3  0.041   0.191  0.083  0.134        0.105   0.261    0.39   0.73
-//   10⁴     1e-3  2.83    6.27   3.77   0.206        8.01    0.354    0.35   0.55
-//   10⁴     1e-2  3.41    6.91   3.64   0.233        8.31    0.374    0.41   0.57
-//   10⁵     1e-3  46.4    66.7   49.8   0.285        103     0.326    0.45   0.53
-//   10⁵     1e-2  62.4    77.0   50.2   0.322        98.1    0.306    0.64   0.61
+//   314     1e-3  0.0137  0.128  0.053  0.072        0.072   0.245    0.19   0.65
+//   314     1e-2  0.0179  0.136  0.056  0.086        0.121   0.320    0.15   0.57
+//   10⁴     1e-3  1.53    5.08   2.98   0.169        6.11    0.348    0.25   0.55
+//   10⁴     1e-2  1.48    4.37   2.39   0.180        5.96    0.349    0.25   0.48
+//   10⁵     1e-3  23.2    46.1   32.7   0.228        63.8    0.324    0.36   0.52
+//   10⁵     1e-2  29.1    55.0   36.7   0.232        75.0    0.298    0.39   0.48
 //   after
-//   314     1e-3  0.014   0.128  0.052  0.074        0.068   0.235    0.21   0.66
-//   10⁴     1e-3  2.10    6.40   3.57   0.161        9.14    0.328    0.23   0.45
-//   10⁴     1e-2  2.21    6.72   3.78   0.172        7.08    0.349    0.31   0.63
-//   10⁵     1e-3  48.0    76.7   63.4   0.266        115     0.314    0.42   0.58
-//   10⁵     1e-2  34.8    66.8   54.0   0.232        101     0.319    0.35   0.48
-// (before and after in two processes run back to back, so their ratio is noisier than the
-// keep / rebuild ratios within one.) At 10⁵ the share is still above one fifth; not profiled
-// there yet: the cost per face is ~8x that at 10⁴, which suggests cache misses (200 k faces,
-// grains in ring order, not CGAL's spatial order).
+//   314     1e-3  0.0097  0.144  0.053  0.052        0.075   0.268    0.13   0.74
+//   314     1e-2  0.0245  0.152  0.073  0.091        0.138   0.335    0.18   0.60
+//   10⁴     1e-3  1.35    4.89   3.04   0.137        6.60    0.401    0.21   0.56
+//   10⁴     1e-2  1.51    4.84   3.01   0.162        6.52    0.370    0.23   0.52
+//   10⁵     1e-3  17.3    53.0   34.4   0.166        80.4    0.366    0.22   0.52
+//   10⁵     1e-2  22.8    65.1   40.3   0.175        80.7    0.315    0.28   0.49
+// (An earlier after-run at higher load: 10⁵ 1e-3 tri 14.0 ms, share 0.163; 1e-2 14.8, 0.167.)
+// Where the kept update's triangulation time goes at 10⁵, 1e-3 (std::chrono around the phases,
+// one run): the fused orientation + in-circle pass ~6 ms, re-reading every cell ~7-8 ms in
+// the ~2/3 of updates where a hull flip changed the number of finite faces (the cells after
+// it renumber), gathering the centres 0.5 ms, writing CGAL's points, hull, Lawson and
+// relocations < 0.5 ms. Before: following CGAL's neighbour pointers in the Lawson edge pass
+// (cache misses on ~11 MB of faces) was a third of move_in_place, and most updates have a
+// cell inverted at the billet's edge (thin hull cells), whose send-back pass went over every
+// cell again; the read-out was two passes over CGAL's faces every update. (CGAL's own move,
+// used for the relocation before, inserts before it removes, which would renumber the cells
+// after the faces it frees: hence removal + insertion now.)
 // The whole 2D billet (314 discs, `mushy run cases/billet_discs_2d.toml`, 3 % in 3 increments):
 // triangulation 0.11 s of 1.66 s DEM time per increment (6.6 %), liquid module 1.53 s.
 #include <benchmark/benchmark.h>

@@ -11,8 +11,11 @@
 // centre and check the triangulation by exact predicates (as LiquidCells3D's kVerify): each
 // cell's orientation once; the grains of inverted cells go back to their last centres until no
 // cell is inverted. Reflex hull vertices leave the hull by flips; Lawson edge flips restore the
-// empty-circle property (one in-circle predicate per inner edge when nothing changed); CGAL's
-// Delaunay move then relocates the grains sent back. The cells are thus exactly those of a
+// empty-circle property (one in-circle predicate per inner edge when nothing changed); the
+// grains sent back are then removed and inserted again at their centres. The checks run on
+// flat copies of the cells in CGAL's storage order (streamed, not pointer-chased), and after
+// an update only the cells at the vertices whose stars changed are read again (all of them if
+// the faces' numbering moved, e.g. after a hull flip). The cells are thus exactly those of a
 // fresh Delaunay triangulation of the centres (where four or more are exactly cocircular, the
 // diagonal kept may be another than a fresh one's). Rebuilt when the hull cannot be made convex by
 // flips or the flips do not end (neither seen in practice). Cost: bench/liquid2d_bench.cc.
