@@ -384,9 +384,8 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
   if (scene3d_) {
     v1::Envelope reply;
     try {
-      *reply.mutable_dem_report() =
-          scene3d_->advance(interface_, a.target(), duration,
-                            [&](const std::string& what, double f) { progress.set(what, f); });
+      *reply.mutable_dem_report() = scene3d_->advance(
+          a.target(), duration, [&](const std::string& what, double f) { progress.set(what, f); });
     } catch (const dem3d::NumericalError& e) {
       throw ServiceError(v1::ERROR_CODE_NUMERICAL,
                          "increment " + std::to_string(a.increment()) + ": " + e.what());

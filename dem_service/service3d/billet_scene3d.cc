@@ -90,8 +90,8 @@ v1::SetupReply BilletScene3D::pack(const v1::DemSetup&, const Progress3DFn& prog
   return reply;
 }
 
-v1::DemReport BilletScene3D::advance(const v1::InterfaceState&, const v1::InterfaceState& to,
-                                     double duration, const Progress3DFn& progress) {
+v1::DemReport BilletScene3D::advance(const v1::InterfaceState& to, double duration,
+                                     const Progress3DFn& progress) {
   const lq::TopologyStats before = billet_->cells().stats();
   if (progress) progress("upsetting", 0.0);
   const dem3d::IncrementStats3D s =

@@ -17,8 +17,8 @@ class BilletScene3D final : public Scene3D {
   explicit BilletScene3D(const v1::DemSetup& setup);
 
   v1::SetupReply pack(const v1::DemSetup& setup, const Progress3DFn& progress) override;
-  v1::DemReport advance(const v1::InterfaceState& from, const v1::InterfaceState& to,
-                        double duration, const Progress3DFn& progress) override;
+  v1::DemReport advance(const v1::InterfaceState& to, double duration,
+                        const Progress3DFn& progress) override;
   v1::Frame frame() const override;
   // The liquid cells are not part of the engine's state: a restore keeps the grains' and
   // leaves the cells to be rebuilt at their next update (their pressure history is lost), so

@@ -81,8 +81,7 @@ v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup,
 }
 
 template <class Kernel>
-v1::DemReport CapsuleScene3D<Kernel>::advance(const v1::InterfaceState&,
-                                              const v1::InterfaceState& to, double duration,
+v1::DemReport CapsuleScene3D<Kernel>::advance(const v1::InterfaceState& to, double duration,
                                               const Progress3DFn& progress) {
   const std::vector<Vec2> target = meridian_profile(to);
   if (target.size() != engine_.profile().nodes())

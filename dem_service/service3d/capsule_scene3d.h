@@ -21,8 +21,8 @@ class CapsuleScene3D final : public Scene3D {
   explicit CapsuleScene3D(const v1::DemSetup& setup);
 
   v1::SetupReply pack(const v1::DemSetup& setup, const Progress3DFn& progress) override;
-  v1::DemReport advance(const v1::InterfaceState& from, const v1::InterfaceState& to,
-                        double duration, const Progress3DFn& progress) override;
+  v1::DemReport advance(const v1::InterfaceState& to, double duration,
+                        const Progress3DFn& progress) override;
   v1::Frame frame() const override;
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;

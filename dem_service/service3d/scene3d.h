@@ -20,10 +20,10 @@ class Scene3D {
   virtual ~Scene3D() = default;
   // Packs the grains in setup.initial_interface; the reply's packing and frame.
   virtual v1::SetupReply pack(const v1::DemSetup& setup, const Progress3DFn& progress) = 0;
-  // The walls move from `from` to `to` over duration (s); the increment's report (without the
-  // frame). Throws NumericalError (engine3d.h) or std::invalid_argument.
-  virtual v1::DemReport advance(const v1::InterfaceState& from, const v1::InterfaceState& to,
-                                double duration, const Progress3DFn& progress) = 0;
+  // The walls move from where they are to `to` over duration (s); the increment's report
+  // (without the frame). Throws NumericalError (engine3d.h) or std::invalid_argument.
+  virtual v1::DemReport advance(const v1::InterfaceState& to, double duration,
+                                const Progress3DFn& progress) = 0;
   virtual v1::Frame frame() const = 0;
   // In-memory checkpoints under a tag (implicit coupling); restore throws ServiceError
   // UNKNOWN_STATE for a tag never saved.

@@ -481,19 +481,8 @@ struct LiquidCells3D::Impl {
     }
     motion.past_margin = past.size();
     std::vector<CellHandle> made;
-    for (int g : past) {
-      made.clear();
-      const VertexHandle v = dt.move_if_no_collision_and_give_new_cells(
-          handle[g], point(centres[g]), std::back_inserter(made));
-      if (grain(v) != -1 && grain(v) != g)
-        throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
-                                    " has the same centre as grain " + std::to_string(grain(v)));
-      v->info().grain = g;
-      handle[g] = v;
-      if (dt.dimension() < 3) return "the triangulation lost a dimension";
-      ++motion.relocated;
-      motion.new_cells += made.size();
-    }
+    for (int g : past)
+      if (const char* why = relocate(g, centres[g], made)) return why;
     reference.assign(centres.begin(), centres.end());  // certified: Delaunay at these centres
     return nullptr;
   }
@@ -516,7 +505,7 @@ struct LiquidCells3D::Impl {
       return "too many grains past their margins";
     // The grains within their margins are moved: the triangulation is still Delaunay with the
     // others at their old points. Now the others, one at a time.
-    std::vector<int> relocate;
+    std::vector<int> to_relocate;
     for (int g : past) {
       const VertexHandle v = handle[g];
       const Point old = v->point();
@@ -525,29 +514,36 @@ struct LiquidCells3D::Impl {
         recertify(v);
       } else {
         v->set_point(old);
-        relocate.push_back(g);
+        to_relocate.push_back(g);
       }
     }
-    if (relocate.size() > o.rebuild_fraction * static_cast<double>(n))
+    if (to_relocate.size() > o.rebuild_fraction * static_cast<double>(n))
       return "too many grains changed their cells";
     std::vector<CellHandle> made;
-    for (int g : relocate) {
-      made.clear();
-      const VertexHandle v = dt.move_if_no_collision_and_give_new_cells(
-          handle[g], point(centres[g]), std::back_inserter(made));
-      if (grain(v) != -1 && grain(v) != g)
-        throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
-                                    " has the same centre as grain " + std::to_string(grain(v)));
-      v->info().grain = g;
-      handle[g] = v;
-      if (dt.dimension() < 3) return "the triangulation lost a dimension";
+    for (int g : to_relocate) {
+      if (const char* why = relocate(g, centres[g], made)) return why;
       reference[g] = centres[g];
       margin[g] = kInf;
       if (margins_on())
         for (CellHandle c : made) margins_of_cell(c, true);
-      ++motion.relocated;
-      motion.new_cells += made.size();
     }
+    return nullptr;
+  }
+
+  // Grain g to its new centre by CGAL's Delaunay move, the cells it made in `made`; nullptr, or
+  // why the triangulation must be rebuilt. Throws when g lands on another grain's centre.
+  const char* relocate(int g, const Vec3& centre, std::vector<CellHandle>& made) {
+    made.clear();
+    const VertexHandle v = dt.move_if_no_collision_and_give_new_cells(handle[g], point(centre),
+                                                                      std::back_inserter(made));
+    if (grain(v) != -1 && grain(v) != g)
+      throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
+                                  " has the same centre as grain " + std::to_string(grain(v)));
+    v->info().grain = g;
+    handle[g] = v;
+    if (dt.dimension() < 3) return "the triangulation lost a dimension";
+    ++motion.relocated;
+    motion.new_cells += made.size();
     return nullptr;
   }
 
