@@ -25,7 +25,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liquid2d_bench.cc)
 endif()
 if(TARGET mushy_dem_engine3d AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/billet3d_bench.cc)
   add_executable(billet3d_bench billet3d_bench.cc)
-  target_link_libraries(billet3d_bench PRIVATE mushy_dem_engine3d)
+  target_link_libraries(billet3d_bench PRIVATE mushy_dem_scenes)
 endif()
 # Cost of a coupling exchange through the wire layer against a bare ZeroMQ round trip; runs the
 # fem_kinematic service executable as one of its peers (hence the dependency).

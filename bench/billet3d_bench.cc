@@ -46,7 +46,7 @@
 #include <string>
 #include <vector>
 
-#include "dem_service/engine3d/billet3d.h"
+#include "dem_service/scenes/billet3d.h"
 
 namespace mushy::dem3d {
 namespace {

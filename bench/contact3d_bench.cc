@@ -42,11 +42,11 @@
 #include <vector>
 
 #include "bench/ratio_reporter.h"
-#include "dem_service/engine/shapes3d/capsule_bound.h"
-#include "dem_service/engine/shapes3d/frustum.h"
-#include "dem_service/engine/shapes3d/sphere_contact.h"
-#include "dem_service/engine/shapes3d/spheroid_contact.h"
-#include "dem_service/engine/shapes3d/spheroid_plane.h"
+#include "dem_service/shapes/3d/capsule_bound.h"
+#include "dem_service/shapes/3d/frustum.h"
+#include "dem_service/shapes/3d/sphere_contact.h"
+#include "dem_service/shapes/3d/spheroid_contact.h"
+#include "dem_service/shapes/3d/spheroid_plane.h"
 #include "support/random.h"
 
 namespace mushy::dem {

@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "bench/ratio_reporter.h"
-#include "dem_service/engine/core/particles.h"
-#include "dem_service/engine/core/shape_kernels.h"
-#include "dem_service/engine/shapes/disc_contact.h"
-#include "dem_service/engine/shapes/ellipse_contact.h"
-#include "dem_service/engine/shapes/ellipse_wall.h"
+#include "dem_service/engine2d/shape_kernels.h"
+#include "dem_service/particles/particles.h"
+#include "dem_service/shapes/2d/disc_contact.h"
+#include "dem_service/shapes/2d/ellipse_contact.h"
+#include "dem_service/shapes/2d/ellipse_wall.h"
 #include "support/random.h"
 
 namespace mushy::dem {

@@ -93,10 +93,10 @@
 #include <vector>
 
 #include "bench/ratio_reporter.h"
-#include "dem_service/engine/shapes3d/capsule_bound.h"
 #include "dem_service/engine3d/engine3d.h"
 #include "dem_service/engine3d/engine3d_impl.h"  // the centre-line-only spheroid engine below
 #include "dem_service/engine3d/hcp_lattice.h"
+#include "dem_service/shapes/3d/capsule_bound.h"
 
 namespace mushy::dem3d {
 // The spheroid engine with only the original centre-line pre-test, for the side-by-side runs.

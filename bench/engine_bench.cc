@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "bench/ratio_reporter.h"
-#include "dem_service/engine/core/engine.h"
+#include "dem_service/engine2d/engine.h"
 
 namespace mushy::dem {
 namespace {

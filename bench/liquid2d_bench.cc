@@ -72,7 +72,7 @@
 #include <vector>
 
 #include "bench/ratio_reporter.h"
-#include "dem_service/engine/liquid/cells/liquid_cells_2d.h"
+#include "dem_service/liquid/cells/liquid_cells_2d.h"
 
 namespace mushy::dem::liquid {
 namespace {

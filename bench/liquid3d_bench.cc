@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "dem_service/engine/liquid/cells/liquid_cells_3d.h"
+#include "dem_service/liquid/cells/liquid_cells_3d.h"
 
 namespace mushy::dem::liquid {
 namespace {

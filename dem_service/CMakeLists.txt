@@ -1,31 +1,55 @@
-# The checkpoint file format (binary sections, checksummed, atomic rename): both engines' state.
-add_library(mushy_dem_state_file STATIC engine/core/state_file.cc)
+# The DEM service. Building blocks by concern, each a folder: shapes/ (2D and 3D contact
+# geometry), contact/ (laws and their registries), walls/, liquid/ (drag laws, liquid cells),
+# metrics/, particles/, state/ (checkpoint files), common/; the two integrating engines side by
+# side (engine2d/, engine3d/); the scenes a run is made of (scenes/); the service itself.
+add_subdirectory(shapes/2d)
+add_subdirectory(shapes/3d)
+add_subdirectory(liquid/cells)
 
-add_subdirectory(engine/shapes)
-add_subdirectory(engine/liquid/cells)
-# The 3D grains (spheres, spheroids): geometry and the engine, each its own library.
-foreach(sub engine/shapes3d engine3d)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
-endforeach()
+# The checkpoint file format (binary sections, checksummed, atomic rename): every scene's state.
+add_library(mushy_dem_state_file STATIC state/state_file.cc)
 
-# The engine: everything but the shapes' geometry (engine/shapes) and the service wrapper.
+# The contact laws of both dimensions, registered by name (contact/law_registry.h).
+add_library(mushy_dem_contact STATIC contact/law_registry.cc)
+
+# The plane-strain engine [2.1] and the building blocks only it uses.
 add_library(mushy_dem_engine STATIC
-  engine/contact/law_registry.cc
-  engine/core/engine.cc
-  engine/core/neighbour_list.cc
-  engine/core/time_step.cc
-  engine/metrics/alignment.cc
-  engine/metrics/crop.cc
-  engine/walls/wall_polygon.cc)
-target_link_libraries(mushy_dem_engine PUBLIC mushy_shapes mushy_liquid_cells mushy_dem_state_file)
+  engine2d/engine.cc
+  engine2d/neighbour_list.cc
+  engine2d/time_step.cc
+  metrics/alignment.cc
+  metrics/crop.cc
+  walls/wall_polygon.cc)
+target_link_libraries(mushy_dem_engine PUBLIC mushy_dem_contact mushy_shapes mushy_liquid_cells mushy_dem_state_file)
 
-add_subdirectory(service3d)
+# The 3D engine (spheres and prolate spheroids, each a shape kernel) [4.1–4.25]; the spheroid
+# kernel calls the 3D contact geometry (mushy_shapes3d).
+add_library(mushy_dem_engine3d STATIC
+  engine3d/engine3d.cc
+  engine3d/hcp_lattice.cc
+  engine3d/neighbour_list3d.cc
+  engine3d/spheroid_engine3d.cc
+  engine3d/time_step3d.cc
+  metrics/metrics3d.cc
+  walls/revolved_profile.cc)
+target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_contact mushy_shapes3d mushy_dem_state_file)
+
+# The scenes behind the service (scenes/scene.h): the plane-strain capsule or billet, the
+# axisymmetric capsule of spheroids or spheres, the billet of spheres with liquid tetrahedra.
+add_library(mushy_dem_scenes STATIC
+  scenes/billet3d.cc
+  scenes/billet_scene3d.cc
+  scenes/capsule_scene3d.cc
+  scenes/make_scene.cc
+  scenes/meridian_profile.cc
+  scenes/params3d.cc
+  scenes/plane_scene.cc
+  scenes/report3d.cc)
+target_link_libraries(mushy_dem_scenes PUBLIC mushy_dem_engine mushy_dem_engine3d
+                                              mushy_liquid_cells mushy_wire mushy_proto)
 
 add_library(mushy_dem_service STATIC dem_service.cc)
-target_link_libraries(mushy_dem_service PUBLIC mushy_dem_engine mushy_dem_service3d mushy_wire
-                                               mushy_proto)
+target_link_libraries(mushy_dem_service PUBLIC mushy_dem_scenes mushy_wire mushy_proto)
 
 add_executable(dem_service main.cc)
 target_link_libraries(dem_service PRIVATE mushy_dem_service)

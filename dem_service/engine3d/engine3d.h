@@ -27,27 +27,22 @@
 #include <utility>
 #include <vector>
 
-#include "dem_service/engine/core/state_file.h"
-#include "dem_service/engine3d/die_planes3d.h"
+#include "dem_service/common/numerical_error.h"
+#include "dem_service/contact/law_registry.h"
 #include "dem_service/engine3d/engine3d_params.h"
-#include "dem_service/engine3d/law_registry3d.h"
 #include "dem_service/engine3d/neighbour_list3d.h"
-#include "dem_service/engine3d/particles3d.h"
-#include "dem_service/engine3d/revolved_profile.h"
 #include "dem_service/engine3d/sphere_kernel.h"
 #include "dem_service/engine3d/spheroid_kernel.h"
-#include "dem_service/engine3d/stokes_drag.h"
+#include "dem_service/liquid/stokes_drag.h"
+#include "dem_service/particles/particles3d.h"
+#include "dem_service/state/state_file.h"
+#include "dem_service/walls/die_planes3d.h"
+#include "dem_service/walls/revolved_profile.h"
 
 namespace mushy::dem3d {
 
-// A numerical failure (NaN, overlap past the limit): the run must stop, not carry on. The
-// message names the grain, the step and the time.
-class NumericalError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-using ProgressFn = std::function<void(const std::string& activity, double fraction)>;
+using dem::NumericalError;
+using dem::ProgressFn;
 
 // A load from outside the engine (e.g. the liquid cells of billet3d.h), called once per step
 // after the contact, drag and body forces with the step's time and dt: it adds to the grains'
@@ -216,8 +211,8 @@ class Engine3D {
   Engine3DParams params_;
   Kernel kernel_;
   GeometryCounters3D geometry_;  // since place()
-  ContactModel3DVariant model_;
-  PackingModel3D packing_model_;
+  dem::ContactModelVariant<3> model_;
+  dem::PackingModel<3> packing_model_;
   StokesDrag drag_;
   Particles3D particles_;
   NeighbourList3D neighbours_;

@@ -10,9 +10,9 @@
 
 #include "dem_service/engine3d/engine3d.h"
 #include "dem_service/engine3d/hcp_lattice.h"
-#include "dem_service/engine3d/metrics3d.h"
 #include "dem_service/engine3d/rigid_body.h"
 #include "dem_service/engine3d/time_step3d.h"
+#include "dem_service/metrics/metrics3d.h"
 #include "support/random.h"
 
 namespace mushy::dem3d {
@@ -50,8 +50,8 @@ template <class Kernel>
 Engine3D<Kernel>::Engine3D(const Engine3DParams& params)
     : params_(params),
       kernel_(internal::make_kernel<Kernel>(params)),
-      model_(make_contact_model_3d(params.normal_law, params.tangential_law, params.laws)),
-      packing_model_(make_packing_model_3d(params.normal_law, params.laws)) {
+      model_(make_contact_model<3>(params.normal_law, params.tangential_law, params.laws)),
+      packing_model_(make_packing_model<3>(params.normal_law, params.laws)) {
   validate(params_);
   drag_.viscosity = params_.liquid_viscosity;
   drag_.coefficient = params_.drag_coefficient;

@@ -5,10 +5,12 @@
 #include <optional>
 #include <string>
 
-#include "dem_service/engine3d/law_registry3d.h"
+#include "dem_service/contact/law_registry.h"
 #include "dem_service/engine3d/math3d.h"
 
 namespace mushy::dem3d {
+
+using dem::LawParams;
 
 enum class LiquidKind3D { kNone, kDrag };
 // kHcpQuench: the thesis's disposition (spec section 5): HCP centres, random orientations,

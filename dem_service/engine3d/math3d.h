@@ -10,7 +10,7 @@
 namespace mushy::dem3d {
 
 // The vector type is support/vec3.h's, so the engine hands its vectors to the contact geometry
-// (shapes3d/) without conversion; the free functions come along for unqualified use here.
+// (shapes/3d/) without conversion; the free functions come along for unqualified use here.
 using Vec3 = ::mushy::Vec3;
 using ::mushy::cross;
 using ::mushy::dot;

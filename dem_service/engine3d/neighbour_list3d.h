@@ -9,11 +9,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem_service/engine/core/state_file.h"
-#include "dem_service/engine3d/die_planes3d.h"
 #include "dem_service/engine3d/math3d.h"
-#include "dem_service/engine3d/particles3d.h"
-#include "dem_service/engine3d/revolved_profile.h"
+#include "dem_service/particles/particles3d.h"
+#include "dem_service/state/state_file.h"
+#include "dem_service/walls/die_planes3d.h"
+#include "dem_service/walls/revolved_profile.h"
 
 namespace mushy::dem3d {
 

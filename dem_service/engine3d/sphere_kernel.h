@@ -18,9 +18,9 @@
 #include <string_view>
 
 #include "dem_service/engine3d/contact3d.h"
-#include "dem_service/engine3d/particles3d.h"
-#include "dem_service/engine3d/revolved_profile.h"
 #include "dem_service/engine3d/rigid_body.h"
+#include "dem_service/particles/particles3d.h"
+#include "dem_service/walls/revolved_profile.h"
 
 namespace mushy::dem3d {
 

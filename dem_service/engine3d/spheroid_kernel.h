@@ -1,6 +1,6 @@
 #pragma once
 // The prolate-spheroid shape kernel [4.1–4.17]: the 3D engine's state handed to the contact
-// geometry of shapes3d/ (same members as SphereKernel, see sphere_kernel.h). Grain i is the
+// geometry of shapes/3d/ (same members as SphereKernel, see sphere_kernel.h). Grain i is the
 // spheroid with semi-axis a[i] along its body z axis and b[i] across it.
 //   pair     contact_spheroid_pair: the exact separation pre-tests (the centre-line plane,
 //            then with kCapsule the axis-capsule distance and the plane along the capsules'
@@ -20,15 +20,15 @@
 #include <cstddef>
 #include <string_view>
 
-#include "dem_service/engine/shapes3d/frustum.h"
-#include "dem_service/engine/shapes3d/spheroid.h"
-#include "dem_service/engine/shapes3d/spheroid_contact.h"
-#include "dem_service/engine/shapes3d/spheroid_plane.h"
 #include "dem_service/engine3d/contact3d.h"
 #include "dem_service/engine3d/engine3d_params.h"
-#include "dem_service/engine3d/particles3d.h"
-#include "dem_service/engine3d/revolved_profile.h"
 #include "dem_service/engine3d/rigid_body.h"
+#include "dem_service/particles/particles3d.h"
+#include "dem_service/shapes/3d/frustum.h"
+#include "dem_service/shapes/3d/spheroid.h"
+#include "dem_service/shapes/3d/spheroid_contact.h"
+#include "dem_service/shapes/3d/spheroid_plane.h"
+#include "dem_service/walls/revolved_profile.h"
 
 namespace mushy::dem3d {
 

@@ -2,7 +2,7 @@
 // The critical time step of the explicit integration (symplectic Euler: stable for ω Δt < 2 on
 // an undamped oscillator; with a dashpot of ratio ζ the bound is (2/ω)(√(1+ζ²) − ζ)), as the
 // 2D engine's time_step.h.
-#include "dem_service/engine3d/particles3d.h"
+#include "dem_service/particles/particles3d.h"
 
 namespace mushy::dem3d {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "dem_service/engine/liquid/oseen_drag.h"
+#include "dem_service/liquid/oseen_drag.h"
 
 namespace mushy::dem {
 namespace {

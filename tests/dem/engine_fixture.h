@@ -3,7 +3,7 @@
 // a way to place a handful of grains by hand.
 #include <vector>
 
-#include "dem_service/engine/core/engine.h"
+#include "dem_service/engine2d/engine.h"
 
 namespace mushy::dem::testing {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "dem_service/engine/metrics/alignment.h"
-#include "dem_service/engine/metrics/crop.h"
+#include "dem_service/metrics/alignment.h"
+#include "dem_service/metrics/crop.h"
 #include "support/random.h"
 
 namespace mushy::dem {

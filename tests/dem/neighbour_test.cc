@@ -3,7 +3,7 @@
 
 #include <set>
 
-#include "dem_service/engine/core/neighbour_list.h"
+#include "dem_service/engine2d/neighbour_list.h"
 #include "engine_fixture.h"
 #include "support/random.h"
 

@@ -1,6 +1,6 @@
 // The engine's checkpoint file: a fresh engine restored from it continues bit-identically, and
 // a file that is not a checkpoint of this run is refused with the reason.
-#include "dem_service/engine/core/state_file.h"
+#include "dem_service/state/state_file.h"
 
 #include <gtest/gtest.h>
 

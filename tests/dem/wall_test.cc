@@ -1,7 +1,7 @@
 // The interface polygon the grains see, moving between FEM increments.
 #include <gtest/gtest.h>
 
-#include "dem_service/engine/walls/wall_polygon.h"
+#include "dem_service/walls/wall_polygon.h"
 #include "engine_fixture.h"
 
 namespace mushy::dem {

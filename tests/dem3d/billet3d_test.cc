@@ -3,7 +3,7 @@
 // volume constancy keeps the billet's volume within a stated tolerance over the stroke, the
 // thesis's model lets it grow past that; no NaN; the bookkeeping (reductions, cell counts,
 // time split) is consistent. Prints the measured numbers.
-#include "dem_service/engine3d/billet3d.h"
+#include "dem_service/scenes/billet3d.h"
 
 #include <gtest/gtest.h>
 

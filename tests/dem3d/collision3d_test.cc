@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "dem_service/engine3d/metrics3d.h"
+#include "dem_service/metrics/metrics3d.h"
 #include "fixture3d.h"
 
 namespace mushy::dem3d {

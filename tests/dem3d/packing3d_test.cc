@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "dem_service/engine3d/hcp_lattice.h"
-#include "dem_service/engine3d/metrics3d.h"
+#include "dem_service/metrics/metrics3d.h"
 #include "fixture3d.h"
 
 namespace mushy::dem3d {

@@ -12,7 +12,7 @@
 
 #include "dem_service/engine3d/engine3d_impl.h"  // instantiates the centre-line-only engine
 #include "dem_service/engine3d/hcp_lattice.h"
-#include "dem_service/engine3d/metrics3d.h"
+#include "dem_service/metrics/metrics3d.h"
 #include "fixture3d.h"
 
 namespace mushy::dem3d {

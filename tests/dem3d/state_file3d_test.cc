@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "dem_service/engine/core/state_file.h"
+#include "dem_service/state/state_file.h"
 #include "fixture3d.h"
 #include "support/random.h"
 

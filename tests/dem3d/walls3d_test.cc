@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "dem_service/engine3d/revolved_profile.h"
 #include "dem_service/engine3d/sphere_kernel.h"
+#include "dem_service/walls/revolved_profile.h"
 #include "fixture3d.h"
 #include "support/random.h"
 

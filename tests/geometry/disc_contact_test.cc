@@ -1,5 +1,5 @@
 // Disc contacts against hand values.
-#include "dem_service/engine/shapes/disc_contact.h"
+#include "dem_service/shapes/2d/disc_contact.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "dem_service/engine/shapes/ellipse.h"
+#include "dem_service/shapes/2d/ellipse.h"
 
 namespace mushy::dem::testing {
 

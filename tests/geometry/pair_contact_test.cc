@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "dem_service/engine/shapes/disc_contact.h"
-#include "dem_service/engine/shapes/ellipse_contact.h"
+#include "dem_service/shapes/2d/disc_contact.h"
+#include "dem_service/shapes/2d/ellipse_contact.h"
 #include "tests/geometry/geometry_reference.h"
 
 namespace mushy::dem {

@@ -5,7 +5,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "dem_service/engine/shapes/ellipse.h"
+#include "dem_service/shapes/2d/ellipse.h"
 #include "tests/geometry/geometry_reference.h"
 
 namespace mushy::dem {

@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "dem_service/engine/shapes/ellipse_contact.h"
+#include "dem_service/shapes/2d/ellipse_contact.h"
 #include "tests/geometry/geometry_reference.h"
 
 namespace mushy::dem {

@@ -3,15 +3,15 @@
 // touching pair ever proved apart (10⁵ random pairs with known overlap, touching and
 // near-touching, and 10⁵ random placements against Perram–Wertheim), the proved gap a lower
 // bound of the true distance, and the wall bound above the sampled penetration.
-#include "dem_service/engine/shapes3d/capsule_bound.h"
+#include "dem_service/shapes/3d/capsule_bound.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "dem_service/engine/shapes3d/frustum.h"
-#include "dem_service/engine/shapes3d/spheroid_contact.h"
+#include "dem_service/shapes/3d/frustum.h"
+#include "dem_service/shapes/3d/spheroid_contact.h"
 #include "geometry3d_reference.h"
 
 namespace mushy::dem {

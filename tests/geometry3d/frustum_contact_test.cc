@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "dem_service/engine/shapes3d/frustum.h"
+#include "dem_service/shapes/3d/frustum.h"
 #include "tests/geometry3d/geometry3d_reference.h"
 
 namespace mushy::dem {

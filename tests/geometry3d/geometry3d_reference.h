@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "dem_service/engine/shapes3d/spheroid.h"
+#include "dem_service/shapes/3d/spheroid.h"
 #include "support/quaternion.h"
 #include "support/random.h"
 

@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
-#include "dem_service/engine/shapes3d/sphere_contact.h"
-#include "dem_service/engine/shapes3d/spheroid_contact.h"
+#include "dem_service/shapes/3d/sphere_contact.h"
+#include "dem_service/shapes/3d/spheroid_contact.h"
 #include "tests/geometry3d/geometry3d_reference.h"
 
 namespace mushy::dem {

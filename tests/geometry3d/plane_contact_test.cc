@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "dem_service/engine/shapes3d/sphere_contact.h"
-#include "dem_service/engine/shapes3d/spheroid_plane.h"
+#include "dem_service/shapes/3d/sphere_contact.h"
+#include "dem_service/shapes/3d/spheroid_plane.h"
 #include "tests/geometry3d/geometry3d_reference.h"
 
 namespace mushy::dem {

@@ -1,6 +1,6 @@
 // Spheroid primitives against dense surface sampling and closed forms: support function and
 // point, shape matrix and its inverse, axis point of a normal, nearest surface point, shadows.
-#include "dem_service/engine/shapes3d/spheroid.h"
+#include "dem_service/shapes/3d/spheroid.h"
 
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dem_service/engine/liquid/cells/liquid_cells_2d.h"
+#include "dem_service/liquid/cells/liquid_cells_2d.h"
 
 namespace mushy::dem::liquid {
 namespace {

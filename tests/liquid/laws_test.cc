@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dem_service/engine/liquid/cells/cell_geometry.h"
-#include "dem_service/engine/liquid/cells/flow_laws.h"
-#include "dem_service/engine/liquid/cells/liquid_parameters.h"
-#include "dem_service/engine/liquid/cells/pressure_exchange.h"
+#include "dem_service/liquid/cells/cell_geometry.h"
+#include "dem_service/liquid/cells/flow_laws.h"
+#include "dem_service/liquid/cells/liquid_parameters.h"
+#include "dem_service/liquid/cells/pressure_exchange.h"
 
 namespace mushy::dem::liquid {
 namespace {

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "dem_service/engine/liquid/cells/cell_geometry.h"
-#include "dem_service/engine/liquid/cells/flow_laws.h"
-#include "dem_service/engine/liquid/cells/liquid_cells_3d.h"
-#include "dem_service/engine/liquid/cells/pressure_exchange.h"
+#include "dem_service/liquid/cells/cell_geometry.h"
+#include "dem_service/liquid/cells/flow_laws.h"
+#include "dem_service/liquid/cells/liquid_cells_3d.h"
+#include "dem_service/liquid/cells/pressure_exchange.h"
 
 namespace mushy::dem::liquid {
 namespace {

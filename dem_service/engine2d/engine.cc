@@ -1,0 +1,945 @@
+#include "dem_service/engine2d/engine.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "dem_service/engine2d/time_step.h"
+#include "dem_service/liquid/cells/flow_laws.h"
+#include "support/random.h"
+
+namespace mushy::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+// Shortest text that reads back as the same double: checkpoints compare parameters exactly.
+std::string exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The parameters a run's continuation depends on, by their case-file keys. A checkpoint
+// restored into an engine with other values would not continue the run that wrote it. The
+// packing's parameters and the seed are not here: a restored engine does not pack.
+std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& p) {
+  static constexpr const char* kLiquid[] = {"none", "drag", "cells", "cells-volume"};
+  return {
+      {"scene", p.scene == SceneKind::kBillet ? "billet" : "capsule"},
+      {"grains.shape", p.shape == GrainShape::kDisc ? "disc" : "ellipse"},
+      {"grains.count", std::to_string(p.count)},
+      {"grains.aspect_ratio", exact(p.aspect_ratio)},
+      {"grains.density", exact(p.density)},
+      {"geometry.thickness", exact(p.thickness)},
+      {"contact.method",
+       p.method == PairMethod::kPerramWertheim ? "perram-wertheim" : "common-normal"},
+      {"contact.max_iterations", std::to_string(p.geometry.max_iterations)},
+      {"contact.tolerance", exact(p.geometry.tolerance)},
+      {"contact.secant_acceleration", p.geometry.secant_acceleration ? "true" : "false"},
+      {"contact.normal_law", p.normal_law},
+      {"contact.tangential_law", p.tangential_law},
+      {"contact.normal_stiffness", exact(p.laws.normal_stiffness)},
+      {"contact.tangential_stiffness", exact(p.laws.tangential_stiffness)},
+      {"contact.normal_damping_ratio", exact(p.laws.normal_damping_ratio)},
+      {"contact.tangential_damping_ratio", exact(p.laws.tangential_damping_ratio)},
+      {"contact.friction", exact(p.friction)},
+      {"contact.wall_friction", exact(p.wall_friction)},
+      {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
+      {"liquid.density", exact(p.liquid_density)},
+      {"liquid.viscosity", exact(p.liquid_viscosity)},
+      {"liquid.reynolds_limit", exact(p.reynolds_limit)},
+      {"time.safety", exact(p.safety)},
+      {"time.time_step", p.time_step ? exact(*p.time_step) : "unset"},
+      {"time.mass_scaling", exact(p.mass_scaling)},
+      {"time.time_scaling", exact(p.time_scaling)},
+      {"time.neighbour_skin", exact(p.neighbour_skin)},
+      {"time.max_overlap", exact(p.max_overlap)},
+  };
+}
+
+}  // namespace
+
+void validate(const EngineParams& p) {
+  require(p.count >= 1, "grains.count must be at least 1");
+  require(p.solid_fraction > 0.0 && p.solid_fraction <= 0.95,
+          "grains.solid_fraction = " + fmt(p.solid_fraction) + ": must be in (0, 0.95]");
+  require(p.aspect_ratio >= 1.0, "grains.aspect_ratio = " + fmt(p.aspect_ratio) + ": must be >= 1");
+  require(p.shape != GrainShape::kDisc || p.aspect_ratio == 1.0,
+          "grains.shape = disc needs grains.aspect_ratio = 1, got " + fmt(p.aspect_ratio));
+  require(p.density > 0.0, "grains.density must be positive");
+  require(p.thickness > 0.0, "geometry.thickness must be positive");
+  require(p.friction >= 0.0 && p.wall_friction >= 0.0, "contact friction must be >= 0");
+  require(p.liquid == LiquidKind::kNone || (p.liquid_viscosity > 0.0 && p.liquid_density > 0.0),
+          "liquid.viscosity and liquid.density must be positive when liquid.model = drag");
+  require(p.reynolds_limit > 0.0 && p.reynolds_limit < OseenDrag::singular_reynolds(),
+          "liquid.reynolds_limit = " + fmt(p.reynolds_limit) + ": must be in (0, " +
+              fmt(OseenDrag::singular_reynolds()) + "), where the Oseen denominator vanishes");
+  require((p.liquid != LiquidKind::kCells && p.liquid != LiquidKind::kCellsVolume) ||
+              p.shape == GrainShape::kDisc,
+          "liquid.model = cells / cells-volume needs grains.shape = disc (the liquid cells of "
+          "ellipses are not implemented yet)");
+  require(p.liquid != LiquidKind::kCellsVolume || p.bulk_modulus > 0.0,
+          "liquid.model = cells-volume needs a positive liquid.bulk_modulus");
+  require(p.safety > 0.0 && p.safety <= 1.0, "time.safety must be in (0, 1]");
+  require(!p.time_step || *p.time_step > 0.0, "time.time_step must be positive");
+  require(p.mass_scaling >= 1.0, "time.mass_scaling must be >= 1");
+  require(p.time_scaling >= 1.0, "time.time_scaling must be >= 1");
+  require(p.neighbour_skin > 0.0, "time.neighbour_skin must be positive");
+  require(p.max_overlap > 0.0 && p.max_overlap <= 1.0, "time.max_overlap must be in (0, 1]");
+  require(p.packing_initial_scale > 0.0 && p.packing_initial_scale <= 1.0,
+          "packing.initial_scale must be in (0, 1]");
+  require(p.packing_stages >= 1, "packing.growth_stages must be >= 1");
+  require(p.packing_force_tolerance > 0.0, "packing.force_tolerance must be positive");
+  require(p.grid_nx >= 1 && p.grid_ny >= 1, "metrics.grid must be at least 1 x 1");
+  require(p.crop_samples >= 2, "metrics.crop_samples must be >= 2");
+}
+
+// Per-step sums the loops fill.
+struct Engine::StepTotals {
+  std::uint64_t contacts = 0, wall_contacts = 0;
+  double max_overlap = 0.0;
+  double wall_force = 0.0;
+  // Per interface segment, summed over the steps (null: not wanted, e.g. while packing).
+  double* segment_force = nullptr;
+  std::size_t segments = 0;
+  double dissipation = 0.0;  // W
+  std::uint64_t drag_hits = 0;
+  GeometryCounters geometry;
+  Timings timings;
+  double triangulation = 0.0;
+};
+
+Engine::Engine(const EngineParams& params)
+    : params_(params),
+      model_(make_contact_model<2>(params.normal_law, params.tangential_law, params.laws)),
+      packing_model_(make_packing_model<2>(params.normal_law, params.laws)),
+      method_(params.method) {
+  validate(params_);
+  drag_ = OseenDrag{params_.liquid_viscosity, params_.liquid_density, params_.reynolds_limit,
+                    params_.thickness};
+}
+
+template <class Fn>
+void Engine::with_kernels(Fn&& fn) {
+  std::visit(
+      [&](const auto& model) {
+        if (params_.shape == GrainShape::kEllipse)
+          fn(EllipseKernel{}, model);
+        else
+          fn(DiscKernel{}, model);
+      },
+      model_);
+}
+
+// ---------------------------------------------------------------- forces
+
+template <class Shape, class Model>
+void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
+  Particles& p = particles_;
+  const auto t0 = Clock::now();
+  for (PairEntry& e : neighbours_.pairs()) {
+    const std::size_t i = e.i, j = e.j;
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    const double reach = p.a[i] + p.a[j];
+    if (dx * dx + dy * dy >= reach * reach) {
+      e.touching = false;
+      e.gamma = 0.0;
+      e.warm = std::nan("");
+      continue;
+    }
+    const Contact2D c = Shape::pair(p, i, j, method_, params_.geometry, &e.warm, t.geometry);
+    if (!c.touching) {
+      e.touching = false;
+      e.gamma = 0.0;
+      continue;
+    }
+    e.touching = true;
+    const Vec2 ri = c.point - Vec2{p.x[i], p.y[i]}, rj = c.point - Vec2{p.x[j], p.y[j]};
+    const Vec2 vi = Vec2{p.vx[i], p.vy[i]} + perp(ri) * p.omega[i];
+    const Vec2 vj = Vec2{p.vx[j], p.vy[j]} + perp(rj) * p.omega[j];
+    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const ContactLoad load = model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma);
+    p.fx[j] += load.force.x;
+    p.fy[j] += load.force.y;
+    p.fx[i] -= load.force.x;
+    p.fy[i] -= load.force.y;
+    p.torque[j] += cross(rj, load.force);  // [2.5]
+    p.torque[i] -= cross(ri, load.force);
+    ++t.contacts;
+    t.dissipation += load.dissipation;
+    const double ratio = c.overlap / std::min(p.b[i], p.b[j]);
+    t.max_overlap = std::max(t.max_overlap, ratio);
+    if (check_overlap && ratio > params_.max_overlap) {
+      std::ostringstream m;
+      m << "grains " << i << " and " << j << " overlap by " << ratio
+        << " of their minor semi-axis at t = " << time_
+        << " s (limit time.max_overlap = " << params_.max_overlap
+        << "): the time step is too large for the stiffness, or the stroke too fast for the mass "
+           "scaling";
+      throw NumericalError(m.str());
+    }
+  }
+  for (WallEntry& w : neighbours_.walls()) {
+    const std::size_t g = w.grain;
+    Contact2D c;
+    Vec2 vw;
+    switch (w.kind) {
+      case WallKind::kEdge:
+        c = Shape::segment(p, g, wall_.edge_start(w.feature), wall_.edge_end(w.feature),
+                           wall_.inward_normal(w.feature));
+        break;
+      case WallKind::kVertex:
+        c = Shape::vertex(p, g, wall_.node(w.feature));
+        break;
+      case WallKind::kPlane:
+        c = Shape::line(p, g, dies_.point(w.feature), dies_.inward_normal(w.feature));
+        break;
+    }
+    if (!c.touching) {
+      w.touching = false;
+      w.gamma = 0.0;
+      continue;
+    }
+    w.touching = true;
+    const Vec2 r = c.point - Vec2{p.x[g], p.y[g]};
+    const Vec2 vg = Vec2{p.vx[g], p.vy[g]} + perp(r) * p.omega[g];
+    switch (w.kind) {
+      case WallKind::kEdge:
+        vw = wall_.edge_velocity(w.feature, c.point);
+        break;
+      case WallKind::kVertex:
+        vw = wall_.node_velocity(w.feature);
+        break;
+      case WallKind::kPlane:
+        vw = dies_.velocity(w.feature);
+        break;
+    }
+    const ContactLoad load =
+        model.evaluate(c, {vg - vw, p.mass[g], params_.wall_friction, dt}, w.gamma);
+    p.fx[g] += load.force.x;
+    p.fy[g] += load.force.y;
+    p.torque[g] += cross(r, load.force);
+    ++t.wall_contacts;
+    t.wall_force += load.normal_force;
+    if (double* f = t.segment_force) {
+      if (w.kind == WallKind::kEdge) {
+        f[w.feature] += load.normal_force;
+      } else if (w.kind == WallKind::kVertex) {
+        // Corner s ends segment s − 1 and starts segment s: half to each.
+        const double half = 0.5 * load.normal_force;
+        f[w.feature] += half;
+        f[(w.feature + t.segments - 1) % t.segments] += half;
+      }
+    }
+    t.dissipation += load.dissipation;
+    const double ratio = c.overlap / p.b[g];
+    t.max_overlap = std::max(t.max_overlap, ratio);
+    if (check_overlap && ratio > params_.max_overlap) {
+      std::ostringstream m;
+      m << "grain " << g << " overlaps the interface by " << ratio
+        << " of its minor semi-axis at t = " << time_
+        << " s (limit time.max_overlap = " << params_.max_overlap
+        << "): the time step or the stroke speed is too large";
+      throw NumericalError(m.str());
+    }
+  }
+  t.timings.contact += seconds_since(t0);
+}
+
+template <class Shape>
+void Engine::drag(StepTotals& t) {
+  const auto t0 = Clock::now();
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 v{p.vx[i], p.vy[i]};
+    const double speed = norm(v);
+    if (!(speed > 0.0)) continue;
+    const double width = Shape::width_across(p, i, v / speed);
+    const Vec2 f = drag_.force(v, p.a[i], width, &t.drag_hits);  // [2.6]
+    p.fx[i] += f.x;
+    p.fy[i] += f.y;
+    t.dissipation -= dot(f, v);
+  }
+  t.timings.liquid += seconds_since(t0);
+}
+
+template <class Shape, class Model>
+void Engine::step(const Model& model, double dt, StepTotals& t, bool check_overlap) {
+  auto t0 = Clock::now();
+  time_ += dt;
+  if (polygon_active_) wall_.move_to(time_);
+  dies_.move_to(time_);
+  const double wall_moved = std::max(polygon_active_ ? wall_.displacement_since_mark() : 0.0,
+                                     dies_.displacement_since_mark());
+  if (neighbours_.needs_rebuild(particles_, wall_moved)) rebuild_neighbours();
+  particles_.clear_loads();
+  t.timings.neighbour += seconds_since(t0);
+  forces<Shape>(model, dt, t, check_overlap);
+  if (params_.liquid == LiquidKind::kDrag) drag<Shape>(t);
+  if (cells_) liquid_cells(dt, t);
+
+  // Symplectic Euler: velocities from the loads at the start of the step, then positions.
+  t0 = Clock::now();
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.vx[i] += p.fx[i] / p.mass[i] * dt;
+    p.vy[i] += p.fy[i] / p.mass[i] * dt;
+    p.omega[i] += p.torque[i] / p.inertia[i] * dt;
+    p.x[i] += p.vx[i] * dt;
+    p.y[i] += p.vy[i] * dt;
+    p.angle[i] += p.omega[i] * dt;
+  }
+  t.timings.integrate += seconds_since(t0);
+}
+
+void Engine::rebuild_neighbours() {
+  neighbours_.build(particles_, polygon_active_ ? &wall_ : nullptr, dies_,
+                    params_.neighbour_skin * r_);
+  wall_.mark();
+  dies_.mark();
+}
+
+// Liquid cells [5.4–5.7]: the pressure of the Delaunay cells pushes each grain, the liquid
+// drags it [5.5] and resists its spin [5.6].
+void Engine::liquid_cells(double dt, StepTotals& t) {
+  const auto t0 = Clock::now();
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  centres_.resize(n);
+  velocities_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    centres_[i] = {p.x[i], p.y[i]};
+    velocities_[i] = {p.vx[i], p.vy[i]};
+  }
+  cells_->update(centres_, p.b, velocities_, dt);
+  const auto& loads = cells_->loads();
+  const auto& lp = cells_->parameters();
+  for (const double pressure : cells_->cells().pressure)
+    if (!std::isfinite(pressure)) {
+      std::ostringstream m;
+      m << "a liquid cell's pressure is not finite at t = " << time_
+        << " s: the liquid response is too stiff for the time step (liquid.bulk_modulus)";
+      throw NumericalError(m.str());
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 f = loads.pressure_force[i] + loads.drag_force[i];
+    p.fx[i] += f.x;
+    p.fy[i] += f.y;
+    const double m = liquid::viscous_moment_2d(lp, p.b[i], p.omega[i]);
+    p.torque[i] += m;
+    t.dissipation -= dot(loads.drag_force[i], velocities_[i]) + m * p.omega[i];
+  }
+  t.triangulation += cells_->stats().triangulation_seconds;
+  t.timings.liquid += seconds_since(t0);
+}
+
+void Engine::check_finite(const char* where) const {
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!std::isfinite(p.x[i] + p.y[i] + p.angle[i] + p.vx[i] + p.vy[i] + p.omega[i])) {
+      std::ostringstream m;
+      m << "grain " << i << " has a non-finite state (NaN or infinity) " << where
+        << " at t = " << time_ << " s";
+      throw NumericalError(m.str());
+    }
+}
+
+// ---------------------------------------------------------------- setup
+
+void Engine::set_masses() {
+  Particles& p = particles_;
+  const double s = params_.mass_scaling;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double area = params_.shape == GrainShape::kEllipse
+                            ? EllipseKernel::area(full_a_[i], full_b_[i])
+                            : DiscKernel::area(full_a_[i], full_b_[i]);
+    p.mass[i] = params_.density * area * params_.thickness * s;
+    p.inertia[i] = params_.shape == GrainShape::kEllipse
+                       ? EllipseKernel::inertia(p.mass[i], full_a_[i], full_b_[i])
+                       : DiscKernel::inertia(p.mass[i], full_a_[i], full_b_[i]);
+  }
+}
+
+void Engine::choose_time_step() {
+  double k = std::visit(
+      [](const auto& m) { return std::max(m.normal_stiffness(), m.tangential_stiffness()); },
+      model_);
+  // The liquid cells' bulk response acts as one more spring per grain, bounded by the floor
+  // of the cells' reference liquid (cells/liquid_parameters.h): K · thickness / (2 · fraction).
+  if (params_.liquid == LiquidKind::kCellsVolume)
+    k += params_.bulk_modulus * params_.thickness /
+         (2.0 * liquid::LiquidParameters{}.min_reference_fraction);
+  const double zeta =
+      std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
+  dt_critical_ = dem::critical_time_step(particles_, k, zeta).dt;
+  if (params_.time_step) {
+    if (*params_.time_step > dt_critical_) {
+      std::ostringstream m;
+      m << "time.time_step = " << *params_.time_step << " s exceeds the critical time step "
+        << dt_critical_ << " s of this case (stiffness " << 2.0 * k << " N/m, lightest grain "
+        << *std::min_element(particles_.mass.begin(), particles_.mass.end())
+        << " kg after mass scaling): use a step below it, raise time.mass_scaling, or unset "
+           "time.time_step to take time.safety x critical";
+      throw std::invalid_argument(m.str());
+    }
+    dt_ = *params_.time_step;
+  } else {
+    dt_ = params_.safety * dt_critical_;
+  }
+}
+
+void Engine::place(const Particles& grains, const std::vector<Vec2>& cavity) {
+  particles_ = grains;
+  const std::size_t n = particles_.size();
+  for (auto* f :
+       {&particles_.fx, &particles_.fy, &particles_.torque, &particles_.mass, &particles_.inertia})
+    f->assign(n, 0.0);
+  for (auto* f : {&particles_.vx, &particles_.vy, &particles_.omega})
+    if (f->size() != n) f->assign(n, 0.0);
+  full_a_ = particles_.a;
+  full_b_ = particles_.b;
+  r_ = n ? *std::min_element(full_b_.begin(), full_b_.end()) : 0.0;
+  wall_ = WallPolygon(cavity);
+  set_masses();
+  choose_time_step();
+  neighbours_ = NeighbourList{};
+  rebuild_neighbours();
+}
+
+double Engine::residual_force() const {
+  const double k = packing_model_.normal.stiffness;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    worst = std::max(worst, std::hypot(particles_.fx[i], particles_.fy[i]) / (k * particles_.b[i]));
+  return worst;
+}
+
+// FIRE (Bitzek et al., PRL 97, 170201, 2006): damped dynamics that steer the velocity toward
+// the force and restart on any uphill step; converges to force balance, the only meaning of
+// "stable" for a packing that may have to keep overlaps.
+template <class Shape>
+std::uint64_t Engine::relax_fire(double scale, double tolerance, std::uint64_t max_steps,
+                                 double& residual) {
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.a[i] = full_a_[i] * scale;
+    p.b[i] = full_b_[i] * scale;
+    p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
+  }
+  constexpr int kDelay = 5;
+  constexpr double kGrow = 1.1, kShrink = 0.5, kAlpha0 = 0.1, kAlphaShrink = 0.99;
+  const double dt_max = 0.5 * dt_critical_;
+  double dt = 0.1 * dt_critical_, alpha = kAlpha0;
+  int since_uphill = 0;
+  StepTotals t;
+  std::uint64_t n = 0;
+  while (n < max_steps) {
+    step<Shape>(packing_model_, dt, t, false);
+    ++n;
+    if (n % 64 == 0) check_finite("during packing");
+    residual = residual_force();
+    if (residual < tolerance) break;
+    double power = 0.0, v2 = 0.0, f2 = 0.0, w2 = 0.0, m2 = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i] + p.torque[i] * p.omega[i];
+      v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+      f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
+      w2 += p.omega[i] * p.omega[i];
+      m2 += p.torque[i] * p.torque[i];
+    }
+    if (power > 0.0) {
+      const double sv = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
+      const double sw = m2 > 0.0 ? alpha * std::sqrt(w2 / m2) : 0.0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.vx[i] = (1.0 - alpha) * p.vx[i] + sv * p.fx[i];
+        p.vy[i] = (1.0 - alpha) * p.vy[i] + sv * p.fy[i];
+        p.omega[i] = (1.0 - alpha) * p.omega[i] + sw * p.torque[i];
+      }
+      if (++since_uphill > kDelay) {
+        dt = std::min(dt * kGrow, dt_max);
+        alpha *= kAlphaShrink;
+      }
+    } else {
+      since_uphill = 0;
+      dt *= kShrink;
+      alpha = kAlpha0;
+      for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
+    }
+  }
+  return n;
+}
+
+// The thesis's relaxation (spec sections 3 and 5): plain dynamics with the cavity fixed, all
+// velocities zeroed every 50 steps.
+template <class Shape>
+std::uint64_t Engine::relax_quench(double tolerance, std::uint64_t max_steps, double& residual) {
+  Particles& p = particles_;
+  StepTotals t;
+  std::uint64_t n = 0;
+  while (n < max_steps) {
+    step<Shape>(packing_model_, dt_, t, false);
+    ++n;
+    if (n % 50 == 0) {
+      check_finite("during packing");
+      residual = residual_force();
+      if (residual < tolerance) break;
+      for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
+    }
+  }
+  return n;
+}
+
+PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& progress) {
+  const auto t0 = Clock::now();
+  wall_ = WallPolygon(cavity);
+  const double area = wall_.area();
+  const std::uint32_t n = params_.count;
+  const double alpha = params_.aspect_ratio;
+  // ψ A = n π α r²
+  r_ = std::sqrt(params_.solid_fraction * area / (n * std::numbers::pi * alpha));
+
+  Particles grains;
+  grains.resize(n);
+  Random rng(params_.seed);
+  Vec2 lo, hi;
+  wall_.bounds(lo, hi);
+  const double scale0 =
+      params_.packing == PackingMethod::kGrowRelax ? params_.packing_initial_scale : 1.0;
+  // Centres uniformly in the cavity, at least a (scaled) minor semi-axis inside its wall;
+  // overlaps between grains are allowed, as in the thesis.
+  std::uint64_t tries = 0;
+  for (std::uint32_t i = 0; i < n;) {
+    if (++tries > 1000ull * n + 100000ull)
+      throw std::invalid_argument(
+          "could not place grains inside the cavity: is it too small for "
+          "grains of minor semi-axis " +
+          fmt(r_) + " m?");
+    const Vec2 c{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y)};
+    if (!wall_.contains(c)) continue;
+    bool clear = true;
+    for (std::size_t e = 0; e < wall_.size() && clear; ++e) {
+      const Vec2 a = wall_.edge_start(e), d = wall_.edge_end(e) - a;
+      const double s = std::clamp(dot(c - a, d) / norm2(d), 0.0, 1.0);
+      clear = norm(c - (a + d * s)) >= r_ * scale0;
+    }
+    if (!clear) continue;
+    grains.x[i] = c.x;
+    grains.y[i] = c.y;
+    grains.angle[i] = rng.uniform(0.0, std::numbers::pi);
+    grains.a[i] = alpha * r_;
+    grains.b[i] = r_;
+    ++i;
+  }
+  place(grains, cavity);
+
+  PackingResult result;
+  double residual = 0.0;
+  // Packing passes through deep overlaps, where the thesis's iteration fails by design: relax
+  // with the robust method, then hand the stroke the case's own.
+  method_ = PairMethod::kPerramWertheim;
+  const std::uint64_t budget = params_.packing_max_steps;
+  with_kernels([&](auto kernel, const auto&) {
+    using Shape = decltype(kernel);
+    if (params_.packing == PackingMethod::kGrowRelax) {
+      const std::uint32_t stages = params_.packing_stages;
+      for (std::uint32_t k = 0; k <= stages; ++k) {
+        const double s = scale0 + (1.0 - scale0) * k / stages;
+        // Intermediate stages need only be roughly balanced; the last one to the tolerance.
+        const double tol =
+            k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
+        const std::uint64_t left = budget - std::min(budget, result.steps);
+        const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
+        result.steps += relax_fire<Shape>(s, tol, share, residual);
+        if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
+      }
+    } else {
+      result.steps = relax_quench<Shape>(params_.packing_force_tolerance, budget, residual);
+    }
+  });
+  method_ = params_.method;
+  Particles& p = particles_;
+  p.a = full_a_;
+  p.b = full_b_;
+  for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
+  if (params_.scene == SceneKind::kBillet) {
+    // The packing outline's sides go; the dies stay where its bottom and top were.
+    Vec2 lo, hi;
+    wall_.bounds(lo, hi);
+    dies_ = DiePlanes(lo.y, hi.y);
+    polygon_active_ = false;
+  }
+  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume) {
+    liquid::LiquidParameters lp;
+    lp.viscosity = params_.liquid_viscosity;
+    lp.density = params_.liquid_density;
+    lp.reynolds_limit = params_.reynolds_limit;
+    lp.min_angle_deg = params_.min_angle;
+    lp.max_angle_deg = params_.max_angle;
+    lp.free_surface = params_.alpha_shape_surface ? liquid::FreeSurfaceMethod::kAlphaShape
+                                                  : liquid::FreeSurfaceMethod::kDegenerateFloodFill;
+    lp.alpha_radius_factor = params_.alpha_radius_factor;
+    lp.atmospheric_pressure = params_.atmospheric_pressure;
+    lp.model = params_.liquid == LiquidKind::kCellsVolume ? liquid::PressureModel::kVolumeConstancy
+                                                          : liquid::PressureModel::kThesis;
+    lp.bulk_modulus = params_.bulk_modulus;
+    lp.thickness = params_.thickness;
+    cells_ = std::make_unique<liquid::LiquidCells2D>(lp);
+  }
+  rebuild_neighbours();
+  const Measures m = measure();
+  neighbours_.clear_history();
+  time_ = 0.0;
+
+  result.residual_force = residual;
+  result.converged = residual < params_.packing_force_tolerance;
+  result.max_overlap = m.max_overlap;
+  result.mean_overlap = m.mean_overlap;
+  result.solid_fraction = m.solid_fraction;
+  result.alignment = m.alignment;
+  result.minor_semi_axis = r_;
+  result.time_step = dt_;
+  result.critical_time_step = dt_critical_;
+  result.wall_time = seconds_since(t0);
+  return result;
+}
+
+// ---------------------------------------------------------------- stroke
+
+IncrementStats Engine::advance(const std::vector<Vec2>& target, double duration,
+                               const ProgressFn& progress) {
+  if (!polygon_active_)
+    throw std::invalid_argument("this scene has no interface polygon: the dies drive it");
+  // The DEM clock may run faster than the FEM's (time scaling): the same interface motion in
+  // a shorter time.
+  const double span = duration / params_.time_scaling;
+  wall_.begin_motion(target, time_, span);
+  return run_motion(span, progress);
+}
+
+IncrementStats Engine::advance_dies(double lower, double upper, double duration,
+                                    const ProgressFn& progress) {
+  if (dies_.empty()) throw std::invalid_argument("this scene has no dies: the interface drives it");
+  if (!(upper > lower)) throw std::invalid_argument("the upper die must stay above the lower one");
+  const double span = duration / params_.time_scaling;
+  dies_.begin_motion(lower, upper, time_, span);
+  return run_motion(span, progress);
+}
+
+IncrementStats Engine::run_motion(double span, const ProgressFn& progress) {
+  const auto t0 = Clock::now();
+  const auto steps = static_cast<std::uint64_t>(std::ceil(span / dt_ * (1.0 - 1e-12)));
+  const double dt = span / static_cast<double>(std::max<std::uint64_t>(steps, 1));
+  IncrementStats s;
+  s.steps = steps;
+  s.time_step = dt;
+  StepTotals t;
+  double wall_force_sum = 0.0;
+  if (polygon_active_) {
+    segment_force_.assign(wall_.size(), 0.0);
+    t.segment_force = segment_force_.data();
+    t.segments = segment_force_.size();
+  }
+  with_kernels([&](auto kernel, const auto& model) {
+    using Shape = decltype(kernel);
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      t.wall_force = 0.0;
+      step<Shape>(model, dt, t, true);
+      wall_force_sum += t.wall_force;
+      s.dissipated += t.dissipation * dt;
+      t.dissipation = 0.0;
+      if ((k & 255) == 255) {
+        check_finite("during the stroke");
+        if (progress) progress("stroke", static_cast<double>(k + 1) / steps);
+      }
+    }
+  });
+  if (polygon_active_) wall_.end_motion();
+  if (!dies_.empty()) dies_.end_motion();
+  check_finite("at the end of an increment");
+  s.max_overlap = t.max_overlap;
+  s.mean_interface_force = steps ? wall_force_sum / static_cast<double>(steps) : 0.0;
+  if (polygon_active_) {
+    s.segment_force = segment_force_;
+    if (steps)
+      for (double& f : s.segment_force) f /= static_cast<double>(steps);
+  }
+  s.contact_failures = t.geometry.failures;
+  s.contact_evaluations = t.geometry.evaluations;
+  s.drag_guard_hits = t.drag_hits;
+  s.timings = t.timings;
+  s.triangulation_time = t.triangulation;
+  s.timings.total = seconds_since(t0);
+  return s;
+}
+
+IncrementStats Engine::run(std::uint64_t n) {
+  const auto t0 = Clock::now();
+  IncrementStats s;
+  s.steps = n;
+  s.time_step = dt_;
+  StepTotals t;
+  with_kernels([&](auto kernel, const auto& model) {
+    using Shape = decltype(kernel);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      step<Shape>(model, dt_, t, true);
+      s.dissipated += t.dissipation * dt_;
+      t.dissipation = 0.0;
+    }
+  });
+  check_finite("after run()");
+  s.max_overlap = t.max_overlap;
+  s.contact_failures = t.geometry.failures;
+  s.contact_evaluations = t.geometry.evaluations;
+  s.drag_guard_hits = t.drag_hits;
+  s.timings = t.timings;
+  s.timings.total = seconds_since(t0);
+  return s;
+}
+
+Engine::State Engine::save() const {
+  if (cells_)
+    throw std::invalid_argument(
+        "save/restore of the liquid-cell state is not implemented: a billet run with liquid "
+        "cells cannot be checkpointed yet");
+  return {particles_, neighbours_, wall_, dies_, time_};
+}
+
+void Engine::restore(const State& s) {
+  particles_ = s.particles;
+  neighbours_ = s.neighbours;
+  wall_ = s.wall;
+  dies_ = s.dies;
+  time_ = s.time;
+}
+
+namespace {
+constexpr const char* kParticleFields[] = {
+    "particles.x",     "particles.y",    "particles.angle",  "particles.vx",     "particles.vy",
+    "particles.omega", "particles.fx",   "particles.fy",     "particles.torque", "particles.a",
+    "particles.b",     "particles.mass", "particles.inertia"};
+}  // namespace
+
+void Engine::write_state(StateWriter& w) const {
+  if (cells_)
+    throw std::invalid_argument(
+        "a state file of the liquid-cell state is not implemented: a run with liquid cells "
+        "(liquid.model = cells / cells-volume) cannot be checkpointed to a file yet");
+  w.begin_section("engine");
+  w.put_parameters(physics_of(params_));
+  for (const auto* f : particles_.fields()) w.put_doubles(*f);
+  wall_.write(w);
+  dies_.write(w);
+  neighbours_.write(w);  // after the walls: its reader checks features against their sizes
+  w.put_bool(polygon_active_);
+  w.put_f64(time_);
+  w.put_f64(dt_);
+  w.put_f64(dt_critical_);
+  w.put_f64(r_);
+  w.end_section();
+}
+
+void Engine::read_state(const StateFile& file) {
+  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume)
+    throw std::invalid_argument("state file '" + file.path() +
+                                "': restoring a run with liquid cells (liquid.model = cells / "
+                                "cells-volume) from a file is not implemented yet");
+  StateReader r = file.section("engine");
+  r.expect_parameters(physics_of(params_));
+  // Everything into locals first: a failed read leaves the engine as it was.
+  Particles p;
+  {
+    std::size_t k = 0;
+    for (auto* f : p.fields()) *f = r.get_doubles(kParticleFields[k++], params_.count);
+  }
+  WallPolygon wall;
+  wall.read(r);
+  DiePlanes dies;
+  dies.read(r);
+  NeighbourList neighbours;
+  neighbours.read(r, params_.count, wall.size(), dies.size());
+  const bool polygon_active = r.get_bool("polygon_active");
+  const double time = r.get_f64("time"), dt = r.get_f64("time_step"),
+               dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
+  r.expect_end();
+  if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time))
+    r.fail("time_step = " + fmt(dt) + ", critical_time_step = " + fmt(dt_critical) +
+           ", minor_semi_axis = " + fmt(r_min) + ", time = " + fmt(time) +
+           ": needs 0 < time_step <= critical_time_step, a positive semi-axis and a finite time");
+  particles_ = std::move(p);
+  neighbours_ = std::move(neighbours);
+  wall_ = std::move(wall);
+  dies_ = std::move(dies);
+  polygon_active_ = polygon_active;
+  time_ = time;
+  dt_ = dt;
+  dt_critical_ = dt_critical;
+  r_ = r_min;
+  full_a_ = particles_.a;
+  full_b_ = particles_.b;
+  method_ = params_.method;
+}
+
+void Engine::save_file(const std::string& path) const {
+  StateWriter w;
+  write_state(w);
+  w.write_file(path);
+}
+
+void Engine::restore_file(const std::string& path) {
+  read_state(StateFile::read(path));
+}
+
+std::vector<double> Engine::segment_pressure(const IncrementStats& stats) const {
+  std::vector<double> p(stats.segment_force.size(), 0.0);
+  if (!polygon_active_ || p.size() != wall_.size()) return {};
+  for (std::size_t e = 0; e < p.size(); ++e) {
+    const double area = norm(wall_.edge_end(e) - wall_.edge_start(e)) * params_.thickness;
+    p[e] = area > 0.0 ? stats.segment_force[e] / area : 0.0;
+  }
+  return p;
+}
+
+// ---------------------------------------------------------------- measures
+
+Contact2D Engine::pair_geometry(const PairEntry& e) const {
+  GeometryCounters unused;
+  double warm = e.warm;
+  return params_.shape == GrainShape::kEllipse
+             ? EllipseKernel::pair(particles_, e.i, e.j, params_.method, params_.geometry, &warm,
+                                   unused)
+             : DiscKernel::pair(particles_, e.i, e.j, params_.method, params_.geometry, &warm,
+                                unused);
+}
+
+Contact2D Engine::wall_geometry(const WallEntry& w) const {
+  const Particles& p = particles_;
+  const bool ellipse = params_.shape == GrainShape::kEllipse;
+  switch (w.kind) {
+    case WallKind::kVertex:
+      return ellipse ? EllipseKernel::vertex(p, w.grain, wall_.node(w.feature))
+                     : DiscKernel::vertex(p, w.grain, wall_.node(w.feature));
+    case WallKind::kPlane: {
+      const Vec2 q = dies_.point(w.feature), n = dies_.inward_normal(w.feature);
+      return ellipse ? EllipseKernel::line(p, w.grain, q, n) : DiscKernel::line(p, w.grain, q, n);
+    }
+    case WallKind::kEdge:
+      break;
+  }
+  const Vec2 a = wall_.edge_start(w.feature), b = wall_.edge_end(w.feature);
+  const Vec2 n = wall_.inward_normal(w.feature);
+  return ellipse ? EllipseKernel::segment(p, w.grain, a, b, n)
+                 : DiscKernel::segment(p, w.grain, a, b, n);
+}
+
+double Engine::elastic_energy() const {
+  // Re-evaluate the stored springs: normal from the current overlaps, tangential from γ.
+  return std::visit(
+      [&](const auto& model) {
+        double e = 0.0;
+        for (const PairEntry& pe : neighbours_.pairs())
+          if (pe.touching)
+            if (const Contact2D c = pair_geometry(pe); c.touching)
+              e += model.normal.energy(c.overlap) + model.tangential.energy(pe.gamma);
+        for (const WallEntry& w : neighbours_.walls())
+          if (w.touching)
+            if (const Contact2D c = wall_geometry(w); c.touching)
+              e += model.normal.energy(c.overlap) + model.tangential.energy(w.gamma);
+        return e;
+      },
+      model_);
+}
+
+double Engine::total_energy() const {
+  double k = 0.0;
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    k += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
+         0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
+  return k + elastic_energy();
+}
+
+Measures Engine::measure() const {
+  Measures m;
+  const Particles& p = particles_;
+  m.alignment = alignment(p);
+  Vec2 lo, hi;
+  if (polygon_active_) {
+    m.cavity_area = wall_.area();
+    m.perimeter = wall_.perimeter();
+    wall_.bounds(lo, hi);
+    m.crop = largest_inscribed_rectangle(wall_.nodes(), params_.crop_samples);
+    m.crop_loss = crop_loss(m.cavity_area, m.crop);
+  } else {
+    // A billet between dies: the magnet is what the grains and their liquid occupy.
+    lo = {p.size() ? p.x[0] : 0.0, dies_.lower()};
+    hi = {lo.x, dies_.upper()};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      lo.x = std::min(lo.x, p.x[i] - p.a[i]);
+      hi.x = std::max(hi.x, p.x[i] + p.a[i]);
+    }
+    m.cavity_area = cells_ && cells_->totals().billet_volume > 0.0 ? cells_->totals().billet_volume
+                                                                   : (hi.x - lo.x) * (hi.y - lo.y);
+    m.perimeter = 2.0 * (hi.x - lo.x);
+    m.crop = {lo, lo};
+    m.crop_loss = std::nan("");
+  }
+  m.grid = alignment_grid(p, params_.grid_nx, params_.grid_ny, lo, hi);
+  double sum = 0.0, grain_area = 0.0;
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    grain_area += std::numbers::pi * p.a[i] * p.b[i];
+    if (m.crop.contains({p.x[i], p.y[i]})) {
+      sum += sin_phi(p.angle[i]);
+      ++inside;
+    }
+  }
+  m.alignment_cropped = inside ? sum / inside : std::nan("");  // [3.3]
+  m.solid_fraction = grain_area / m.cavity_area;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    m.kinetic_energy += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
+                        0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
+  m.elastic_energy = elastic_energy();
+
+  // Contacts and overlaps at this instant, from the geometry (not from the last step's flags,
+  // so a freshly packed state is measured correctly).
+  double overlap_sum = 0.0;
+  std::size_t touching = 0;
+  for (const PairEntry& e : neighbours_.pairs()) {
+    const Contact2D c = pair_geometry(e);
+    if (!c.touching) continue;
+    const double ratio = c.overlap / std::min(p.b[e.i], p.b[e.j]);
+    overlap_sum += ratio;
+    m.max_overlap = std::max(m.max_overlap, ratio);
+    ++touching;
+  }
+  m.contacts = static_cast<std::uint32_t>(touching);
+  const double k = std::visit([](const auto& model) { return model.normal.stiffness; }, model_);
+  for (const WallEntry& w : neighbours_.walls()) {
+    const Contact2D c = wall_geometry(w);
+    if (!c.touching) continue;
+    ++m.wall_contacts;
+    m.max_overlap = std::max(m.max_overlap, c.overlap / p.b[w.grain]);
+    m.interface_force += k * c.overlap;
+  }
+  m.mean_overlap = touching ? overlap_sum / touching : 0.0;
+  return m;
+}
+
+}  // namespace mushy::dem

@@ -1,0 +1,196 @@
+#pragma once
+// The 2D distinct element engine [2.1]: m v̇ + F_c + F_ℓ = 0, I ω̇ + M_c = 0.
+//
+//   pack(cavity)          random disposition in the undeformed cavity, relaxed until stable
+//   advance(target, T)    steps while the interface moves linearly to `target` over T seconds
+//   measure()             alignment, its distribution, crop loss, energies
+//   save() / restore()    the whole state, for implicit coupling's redo of an increment
+//   write_state() / read_state(), save_file() / restore_file()
+//                         the same as a checkpoint file (state_file.h): a fresh Engine with the
+//                         same params, restored from it, continues bit-identically
+//
+// Each step: neighbour lists (rebuilt on displacement) → contact geometry (shape kernel) →
+// contact law → liquid drag → symplectic Euler. The shape and the contact law are fixed per
+// run and compiled into the loop (std::visit once per call, not per pair).
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem_service/common/numerical_error.h"
+#include "dem_service/contact/law_registry.h"
+#include "dem_service/engine2d/engine_params.h"
+#include "dem_service/engine2d/neighbour_list.h"
+#include "dem_service/liquid/cells/liquid_cells_2d.h"
+#include "dem_service/liquid/oseen_drag.h"
+#include "dem_service/metrics/alignment.h"
+#include "dem_service/metrics/crop.h"
+#include "dem_service/particles/particles.h"
+#include "dem_service/state/state_file.h"
+#include "dem_service/walls/die_planes.h"
+#include "dem_service/walls/wall_polygon.h"
+
+namespace mushy::dem {
+
+struct PackingResult {
+  std::uint64_t steps = 0;
+  double wall_time = 0.0;
+  double max_overlap = 0.0;   // fraction of the minor semi-axis
+  double mean_overlap = 0.0;  // over touching pairs
+  double residual_force = 0.0;
+  double solid_fraction = 0.0;
+  double alignment = 0.0;
+  bool converged = false;
+  double minor_semi_axis = 0.0;
+  double time_step = 0.0;
+  double critical_time_step = 0.0;
+};
+
+struct Timings {
+  double neighbour = 0.0, contact = 0.0, liquid = 0.0, integrate = 0.0, total = 0.0;
+};
+
+// What one advance() saw, accumulated over its steps.
+struct IncrementStats {
+  std::uint64_t steps = 0;
+  double time_step = 0.0;
+  double max_overlap = 0.0;           // largest over the increment, fraction of b
+  double mean_interface_force = 0.0;  // N, time average of Σ wall normal forces
+  // N per interface segment (edge e: node e → node e+1), time averaged like
+  // mean_interface_force; a contact at a corner gives half its force to each of its two edges.
+  // Empty without an interface polygon (billet).
+  std::vector<double> segment_force;
+  double dissipated = 0.0;  // J, by dashpots and sliding
+  std::uint64_t contact_failures = 0;
+  std::uint64_t contact_evaluations = 0;
+  std::uint64_t drag_guard_hits = 0;
+  Timings timings;
+  double triangulation_time = 0.0;  // s, liquid cells (part of timings.liquid)
+};
+
+struct Measures {
+  double alignment = 0.0;
+  double alignment_cropped = 0.0;
+  double crop_loss = 0.0;
+  Rectangle crop;
+  Grid grid;
+  double kinetic_energy = 0.0;
+  double elastic_energy = 0.0;
+  std::uint32_t contacts = 0, wall_contacts = 0;
+  double mean_overlap = 0.0;  // over touching pairs, fraction of b
+  double max_overlap = 0.0;
+  double solid_fraction = 0.0;
+  double interface_force = 0.0;  // N, at this instant
+  double cavity_area = 0.0;      // capsule: the interface's area; billet: the liquid cells' union
+  double perimeter = 0.0;        // length of the walls the grains press on (billet: both dies)
+};
+
+class Engine {
+ public:
+  struct State {
+    Particles particles;
+    NeighbourList neighbours;
+    WallPolygon wall;
+    DiePlanes dies;
+    double time = 0.0;
+  };
+
+  explicit Engine(const EngineParams& params);
+
+  PackingResult pack(const std::vector<Vec2>& cavity, const ProgressFn& progress = {});
+  IncrementStats advance(const std::vector<Vec2>& target, double duration,
+                         const ProgressFn& progress = {});
+  // Billet scenes: the dies move linearly to (lower, upper) over `duration` seconds.
+  IncrementStats advance_dies(double lower, double upper, double duration,
+                              const ProgressFn& progress = {});
+  Measures measure() const;
+
+  // The liquid-cell state is not part of State yet: save() refuses when cells are in use.
+  State save() const;
+  void restore(const State& s);
+
+  // The checkpoint: section "engine" of a state file. Everything advance() continues from
+  // (grains, neighbour lists with their contact history, walls, clock, time step, critical step,
+  // minor semi-axis, whether the polygon is a wall). Refuses (std::invalid_argument) when liquid
+  // cells are in use, as save() does. read_state() checks that the file was written with the
+  // same physical parameters and sizes, and leaves the engine unchanged when it throws.
+  void write_state(StateWriter& w) const;
+  void read_state(const StateFile& file);
+  // A file holding only the engine's section, written atomically.
+  void save_file(const std::string& path) const;
+  void restore_file(const std::string& path);
+
+  // Pa per interface segment: stats.segment_force over each segment's length (now) × the
+  // thickness. Empty without a polygon.
+  std::vector<double> segment_pressure(const IncrementStats& stats) const;
+
+  // For tests and tools: place grains directly (shape fields and kinematics), then call
+  // set_walls(); the masses and the time step are derived as in pack().
+  void place(const Particles& grains, const std::vector<Vec2>& cavity);
+  // Run n steps with the walls fixed (tests, benchmarks).
+  IncrementStats run(std::uint64_t n);
+
+  const Particles& particles() const { return particles_; }
+  Particles& particles() { return particles_; }
+  const WallPolygon& wall() const { return wall_; }
+  const DiePlanes& dies() const { return dies_; }
+  bool has_polygon() const { return polygon_active_; }
+  // The liquid cells, when the liquid model has them (else null).
+  const liquid::LiquidCells2D* liquid_cells() const { return cells_.get(); }
+  const EngineParams& params() const { return params_; }
+  double time() const { return time_; }
+  double time_step() const { return dt_; }
+  double critical_time_step() const { return dt_critical_; }
+  double minor_semi_axis() const { return r_; }
+  std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
+  double total_energy() const;  // kinetic + elastic, J
+
+ private:
+  struct StepTotals;
+  template <class Shape, class Model>
+  void forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
+  template <class Shape>
+  void drag(StepTotals& totals);
+  void liquid_cells(double dt, StepTotals& totals);
+  IncrementStats run_motion(double span, const ProgressFn& progress);
+  void rebuild_neighbours();
+  template <class Shape, class Model>
+  void step(const Model& model, double dt, StepTotals& totals, bool check_overlap);
+  template <class Shape>
+  std::uint64_t relax_fire(double scale, double tolerance, std::uint64_t max_steps,
+                           double& residual);
+  template <class Shape>
+  std::uint64_t relax_quench(double tolerance, std::uint64_t max_steps, double& residual);
+  template <class Fn>
+  void with_kernels(Fn&& fn);
+
+  void set_masses();
+  void choose_time_step();
+  double residual_force() const;
+  double elastic_energy() const;
+  // The geometry of one listed contact now (outside the hot loop: runtime shape switch).
+  Contact2D pair_geometry(const PairEntry& e) const;
+  Contact2D wall_geometry(const WallEntry& w) const;
+  void check_finite(const char* where) const;
+
+  EngineParams params_;
+  ContactModelVariant<2> model_;
+  PackingModel<2> packing_model_;
+  PairMethod method_;  // of the pair geometry now (packing uses the robust one)
+  OseenDrag drag_;
+  Particles particles_;
+  NeighbourList neighbours_;
+  WallPolygon wall_;
+  DiePlanes dies_;
+  bool polygon_active_ = true;  // the interface polygon is a wall (always but in billet strokes)
+  std::unique_ptr<liquid::LiquidCells2D> cells_;
+  std::vector<Vec2> centres_, velocities_;  // buffers for the liquid cells
+  std::vector<double> full_a_, full_b_;
+  std::vector<double> segment_force_;  // Σ over the increment's steps, sized once per increment
+  double time_ = 0.0;
+  double dt_ = 0.0, dt_critical_ = 0.0;
+  double r_ = 0.0;  // minor semi-axis of the grains
+};
+
+}  // namespace mushy::dem

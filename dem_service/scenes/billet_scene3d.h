@@ -1,0 +1,47 @@
+#pragma once
+// The mushy billet of spheres upset between flat dies, no FEM (thesis chapter 6): Billet3D's
+// packing, settling and liquid cells, with the dies moved to each increment's positions over
+// the increment's duration (the orchestrator's clock, like the 2D billet).
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dem_service/scenes/billet3d.h"
+#include "dem_service/scenes/scene.h"
+#include "proto/wire/checkpoints.h"
+
+namespace mushy::dem {
+
+class BilletScene3D final : public Scene {
+ public:
+  explicit BilletScene3D(const v1::DemSetup& setup);
+
+  v1::SetupReply pack(const v1::DemSetup& setup, const ProgressFn& progress) override;
+  v1::DemReport advance(const v1::InterfaceState& to, double duration,
+                        const ProgressFn& progress) override;
+  v1::Frame frame() const override;
+  // The liquid cells are not part of the engine's state: a restore keeps the grains' and
+  // leaves the cells to be rebuilt at their next update (their pressure history is lost), so
+  // implicit coupling (which a billet has no use for) is refused.
+  void save(const std::string& tag) override;
+  void restore(const std::string& tag) override;
+  // Not yet: the liquid cells are not in a state file (write_state throws
+  // std::invalid_argument saying so; read_state too).
+  void write_state(dem::StateWriter& w) const override;
+  void read_state(const dem::StateFile& file) override;
+
+ private:
+  v1::DemReport report(const dem3d::IncrementStats3D& s, const v1::InterfaceState& at,
+                       std::uint64_t rebuilds, double triangulation_s, double pressure_s) const;
+
+  dem3d::Billet3DParams params_;
+  std::unique_ptr<dem3d::Billet3D> billet_;
+  std::uint32_t grid_nr_ = 4, grid_nz_ = 4;
+  double time_scaling_ = 1.0;
+  double volume0_ = 0.0;  // πR²H of the packing cylinder
+};
+
+// The billet's parameters from a setup (liquid.model cells / cells-volume, spheres).
+dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& setup);
+
+}  // namespace mushy::dem

@@ -1,0 +1,195 @@
+#include "dem_service/scenes/capsule_scene3d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "dem_service/engine3d/rigid_body.h"
+#include "dem_service/metrics/metrics3d.h"
+#include "dem_service/scenes/contract_fields.h"
+#include "dem_service/scenes/meridian_profile.h"
+#include "dem_service/scenes/params3d.h"
+#include "dem_service/scenes/report3d.h"
+
+namespace mushy::dem {
+namespace {
+
+double nan() {
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+double grains_volume(const dem3d::Particles3D& p) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) v += dem3d::spheroid_volume(p.a[i], p.b[i]);
+  return v;
+}
+
+}  // namespace
+
+template <class Kernel>
+CapsuleScene3D<Kernel>::CapsuleScene3D(const v1::DemSetup& setup)
+    : engine_(engine3d_params_from(setup)) {
+  if (setup.metrics().grid_nx() > 0) grid_nr_ = setup.metrics().grid_nx();
+  if (setup.metrics().grid_ny() > 0) grid_nz_ = setup.metrics().grid_ny();
+  if (setup.time().time_scaling() > 0.0) time_scaling_ = setup.time().time_scaling();
+  if (setup.liquid().has_cavity_bulk_modulus()) {
+    if (!(setup.liquid().cavity_bulk_modulus() > 0.0))
+      throw std::invalid_argument("liquid.cavity_bulk_modulus must be positive");
+    cavity_bulk_modulus_ = setup.liquid().cavity_bulk_modulus();
+  }
+}
+
+template <class Kernel>
+double CapsuleScene3D<Kernel>::liquid_volume() const {
+  return engine_.profile().volume() - grains_volume(engine_.particles());
+}
+
+template <class Kernel>
+v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup, const ProgressFn& progress) {
+  const std::vector<Vec2> profile = meridian_profile(setup.initial_interface());
+  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  for (const Vec2 p : profile)
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)},
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  const double radius = hi.x, height = hi.y - lo.y;
+  // The packing fills a cylinder: the FEM's cavity must be one at 0 %.
+  const double cylinder = std::numbers::pi * radius * radius * height;
+  const double revolved = dem3d::RevolvedProfile(profile).volume();
+  if (!(radius > 0.0 && height > 0.0) || std::abs(revolved - cylinder) > 1e-6 * cylinder)
+    throw std::invalid_argument(
+        "the 3D packing fills a cylinder: the initial axisymmetric interface must be one "
+        "(revolved volume " +
+        std::to_string(revolved) + " m^3 against " + std::to_string(cylinder) +
+        " m^3 of its bounding cylinder)");
+  const dem3d::PackingResult3D r = engine_.pack_cylinder(radius, height, progress);
+  // The packing's cylinder starts at z = 0; the cavity at lo.y. Then the wall is the FEM's.
+  dem3d::Particles3D grains = engine_.particles();
+  for (double& z : grains.z) z += lo.y;
+  engine_.clear_walls();
+  engine_.set_profile(profile);
+  engine_.place(grains);
+  if (cavity_bulk_modulus_) liquid_volume0_ = liquid_volume();
+
+  v1::SetupReply reply;
+  auto* k = reply.mutable_packing();
+  fill_packing(r, k);
+  *reply.mutable_frame() = frame();
+  return reply;
+}
+
+template <class Kernel>
+v1::DemReport CapsuleScene3D<Kernel>::advance(const v1::InterfaceState& to, double duration,
+                                              const ProgressFn& progress) {
+  const std::vector<Vec2> target = meridian_profile(to);
+  if (target.size() != engine_.profile().nodes())
+    throw std::invalid_argument("the interface's half x >= 0 has " + std::to_string(target.size()) +
+                                " nodes, the wall has " +
+                                std::to_string(engine_.profile().nodes()) +
+                                ": the FEM must keep its interface nodes");
+  if (progress) progress("advancing", 0.0);
+  const dem3d::IncrementStats3D s = engine_.advance_profile(target, duration / time_scaling_);
+  if (progress) progress("advancing", 1.0);
+  return report(s, to);
+}
+
+template <class Kernel>
+v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
+                                             const v1::InterfaceState& at) const {
+  const dem3d::Measures3D m = engine_.measure();
+  const dem3d::Particles3D& p = engine_.particles();
+  const auto& prm = engine_.params();
+  Vec2 lo, hi;
+  engine_.profile().bounds(lo, hi);
+  const dem3d::GridRZ g = dem3d::alignment_grid_rz(p, grid_nr_, grid_nz_, hi.x, lo.y, hi.y);
+  v1::DemReport r = grains_report_3d(s, m, g, at, engine_.time());
+
+  // The grains' mean normal force on the wall per unit of its revolved area.
+  const double area = revolved_area(engine_.profile().node_list());
+  const double pressure = s.mean_wall_force / area;
+  r.set_mean_interface_pressure(pressure);
+  double p_liquid = 0.0;
+  if (cavity_bulk_modulus_) {
+    const double v = liquid_volume();
+    p_liquid = *cavity_bulk_modulus_ * (1.0 - v / liquid_volume0_);
+    r.set_contact_pressure(pressure);
+    r.set_liquid_pressure(p_liquid);
+    r.set_liquid_volume(v);
+    r.set_mean_interface_pressure(pressure + p_liquid);
+  }
+  // Per segment of the reported section: its mirror image's frustum in the wall (the nearest
+  // profile segment to its midpoint at |x|), so both halves read the same.
+  const std::vector<double> wall = engine_.segment_pressure(s);
+  const std::vector<Vec2>& nodes = engine_.profile().node_list();
+  for (int k = 0; k + 1 < at.segments_size(); k += 2) {
+    const auto a = at.segments(k), b = at.segments(k + 1);
+    const Vec2 mid{0.5 * std::abs(at.coords(2 * a) + at.coords(2 * b)),
+                   0.5 * (at.coords(2 * a + 1) + at.coords(2 * b + 1))};
+    std::size_t best = 0;
+    double d_best = 1e300;
+    for (std::size_t j = 0; j + 1 < nodes.size(); ++j) {
+      const double d = std::hypot(0.5 * (nodes[j].x + nodes[j + 1].x) - mid.x,
+                                  0.5 * (nodes[j].y + nodes[j + 1].y) - mid.y);
+      if (d < d_best) d_best = d, best = j;
+    }
+    r.add_segment_pressure((wall.empty() ? pressure : wall[best]) + p_liquid);
+  }
+  r.set_interface_force(s.mean_wall_force);
+  // Inertial number I = γ̇ d √(ρ/P), as in 2D, d the volume-equivalent diameter.
+  const double rate = time_scaling_ * (at.time() > 0.0 ? at.reduction() / at.time() : 0.0) /
+                      std::max(1e-12, 1.0 - at.reduction());
+  const double b = p.size() ? p.b[0] : 0.0;
+  const double diameter = 2.0 * b * std::cbrt(prm.aspect_ratio);
+  r.set_inertial_number(pressure > 0.0
+                            ? rate * diameter * std::sqrt(prm.density * prm.mass_scaling / pressure)
+                            : nan());
+  return r;
+}
+
+template <class Kernel>
+v1::Frame CapsuleScene3D<Kernel>::frame() const {
+  return frame_of_3d(engine_.particles());
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::save(const std::string& tag) {
+  saved_.save(tag, engine_.save(), 0);
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::restore(const std::string& tag) {
+  engine_.restore(saved_.find(tag));
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::write_state(dem::StateWriter& w) const {
+  engine_.write_state(w);
+  w.begin_section("capsule_scene3d");
+  w.put_bool(cavity_bulk_modulus_.has_value());
+  w.put_f64(cavity_bulk_modulus_.value_or(0.0));
+  w.put_f64(liquid_volume0_);
+  w.end_section();
+}
+
+template <class Kernel>
+void CapsuleScene3D<Kernel>::read_state(const dem::StateFile& file) {
+  dem::StateReader r = file.section("capsule_scene3d");
+  const bool has_k = r.get_bool("has_cavity_bulk_modulus");
+  const double k = r.get_f64("cavity_bulk_modulus");
+  const double v0 = r.get_f64("liquid_volume0");
+  r.expect_end();
+  if (has_k != cavity_bulk_modulus_.has_value() || (has_k && k != *cavity_bulk_modulus_))
+    r.fail("written with liquid.cavity_bulk_modulus = " +
+           (has_k ? std::to_string(k) + " Pa" : std::string("none")) + ", this setup has " +
+           (cavity_bulk_modulus_ ? std::to_string(*cavity_bulk_modulus_) + " Pa"
+                                 : std::string("none")) +
+           ": resume with the case that wrote it");
+  engine_.read_state(file);  // leaves the engine as it was when it throws
+  liquid_volume0_ = v0;
+}
+
+template class CapsuleScene3D<dem3d::SphereKernel>;
+template class CapsuleScene3D<dem3d::SpheroidKernel>;
+
+}  // namespace mushy::dem

@@ -1,0 +1,109 @@
+#pragma once
+// What reads the same between the contract and both engines: the setup's parameters that the 2D
+// and 3D engines name alike, and the packing, timings and liquid-cell parts of the replies.
+// Templates on the engines' structs, which share the member names (EngineParams /
+// Engine3DParams, PackingResult / PackingResult3D, Timings / Timings3D, LiquidCells2D / 3D).
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+#include "dem_service/liquid/cells/cell_pressure.h"
+#include "mushy/v1/mushy.pb.h"
+
+namespace mushy::dem {
+
+// The grains, the contact laws, the time step and the packing's bounds.
+template <class Params>
+void common_params_from(const v1::DemSetup& s, Params& p) {
+  p.seed = s.seed();
+  const auto& g = s.grains();
+  p.count = g.count();
+  p.solid_fraction = g.solid_fraction();
+  p.aspect_ratio = g.aspect_ratio();
+  p.density = g.density();
+  const auto& c = s.contact();
+  p.normal_law = c.normal_law();
+  p.tangential_law = c.tangential_law();
+  p.laws = {c.normal_stiffness(), c.tangential_stiffness(), c.normal_damping_ratio(),
+            c.tangential_damping_ratio()};
+  p.friction = c.friction();
+  p.wall_friction = c.wall_friction();
+  const auto& t = s.time();
+  p.safety = t.safety();
+  if (t.has_time_step()) p.time_step = t.time_step();
+  p.mass_scaling = t.mass_scaling();
+  p.neighbour_skin = t.neighbour_skin();
+  p.max_overlap = t.max_overlap();
+  const auto& k = s.packing();
+  p.packing_max_steps = k.max_steps();
+  p.packing_force_tolerance = k.force_tolerance();
+  p.packing_initial_scale = k.initial_scale();
+  p.packing_stages = k.growth_stages();
+}
+
+// contact.method as the engine's enum.
+template <class Method>
+Method pair_method_from(v1::ContactMethod m, Method common_normal, Method perram_wertheim) {
+  switch (m) {
+    case v1::CONTACT_METHOD_COMMON_NORMAL:
+      return common_normal;
+    case v1::CONTACT_METHOD_PERRAM_WERTHEIM:
+      return perram_wertheim;
+    default:
+      throw std::invalid_argument("contact.method must be common-normal or perram-wertheim");
+  }
+}
+
+template <class Packing>
+void fill_packing(const Packing& r, v1::PackingReport* k) {
+  k->set_steps(r.steps);
+  k->set_wall_time(r.wall_time);
+  k->set_max_overlap(r.max_overlap);
+  k->set_mean_overlap(r.mean_overlap);
+  k->set_residual_force(r.residual_force);
+  k->set_solid_fraction(r.solid_fraction);
+  k->set_alignment(r.alignment);
+  k->set_converged(r.converged);
+  k->set_grain_minor_semi_axis(r.minor_semi_axis);
+  k->set_time_step(r.time_step);
+  k->set_critical_time_step(r.critical_time_step);
+}
+
+template <class Timings>
+void fill_timings(const Timings& s, v1::DemTimings* t) {
+  t->set_neighbour(s.neighbour);
+  t->set_contact(s.contact);
+  t->set_liquid(s.liquid);
+  t->set_integrate(s.integrate);
+  t->set_total(s.total);
+}
+
+// Counts, volumes (× scale: a 2D slice's thickness, 1 in 3D) and the size-weighted mean and
+// the peak of the interior cells' pressures; rebuilds and times as given.
+template <class Cells>
+void fill_liquid_report(const Cells& cells, double scale, std::uint64_t rebuilds,
+                        double triangulation_s, double pressure_s, v1::LiquidReport* l) {
+  const auto& t = cells.totals();
+  const auto& mesh = cells.cells();
+  l->set_cells(static_cast<std::uint32_t>(t.cells));
+  l->set_active(static_cast<std::uint32_t>(t.active()));
+  l->set_free_surface(static_cast<std::uint32_t>(t.free_surface));
+  l->set_liquid_volume(t.liquid_volume * scale);
+  l->set_billet_volume(t.billet_volume * scale);
+  double sum = 0.0, size = 0.0, peak = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
+    if (mesh.status[c] != liquid::CellStatus::kInterior) continue;
+    sum += mesh.pressure[c] * mesh.shape[c].size;
+    size += mesh.shape[c].size;
+    peak = std::max(peak, mesh.pressure[c]);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  l->set_mean_pressure(size > 0.0 ? sum / size : nan);
+  l->set_max_pressure(size > 0.0 ? peak : nan);
+  l->set_rebuilds(rebuilds);
+  l->set_triangulation_time(triangulation_s);
+  l->set_pressure_time(pressure_s);
+}
+
+}  // namespace mushy::dem
