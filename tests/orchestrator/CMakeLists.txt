@@ -1,3 +1,7 @@
 add_executable(coupling_update_test pressure_update_test.cc)
 target_link_libraries(coupling_update_test PRIVATE mushy_coupling GTest::gtest_main)
 gtest_discover_tests(coupling_update_test)
+
+add_executable(coupling_scheme_test coupling_scheme_test.cc)
+target_link_libraries(coupling_scheme_test PRIVATE mushy_orchestrator GTest::gtest_main)
+gtest_discover_tests(coupling_scheme_test)
