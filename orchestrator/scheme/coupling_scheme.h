@@ -17,7 +17,8 @@
 //   stop()                         last, also after a failure: nothing of the scheme still runs
 //
 // Implementations, one per run.mode: OneWayScheme, ExplicitScheme, ImplicitScheme (with a
-// PressureUpdate), ReplayScheme, RigidDiesScheme (none), FemOnlyScheme.
+// PressureUpdate), ReplayScheme, RigidDiesScheme (none), FemOnlyScheme. What those with an FEM
+// share is FemScheme's, what the two-way ones share TwoWayScheme's.
 #include <cstdint>
 #include <memory>
 #include <optional>
