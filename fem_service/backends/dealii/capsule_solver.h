@@ -10,7 +10,8 @@
 // The lower die face passes through y = 0 on the axis; the upper die moves down at the die
 // speed. "Reduction" is that of the capsule's height (die stroke / initial capsule height).
 //
-// No deal.II header leaks out of this file: the implementation lives in capsule_solver.cc.
+// No deal.II header leaks out of this file: the implementation lives in capsule_solver.cc (set-up,
+// driver, remeshing) and capsule_assembly.cc (assembly, measures), on capsule_solver_impl.h.
 #include <array>
 #include <memory>
 #include <optional>
