@@ -150,10 +150,10 @@ class CapsuleSolver::Impl {
   double remesh();
   void transfer_fields(const internal::MeshTopology& old, const std::vector<double>& old_vx,
                        const std::vector<double>& old_vy, const std::vector<int>& from);
-  double strain_integral() const;
 
   // ---- measures over the mesh (capsule_assembly.cc)
   double capsule_volume() const;
+  double strain_integral() const;  // of the effective strain (m^3)
   double mesh_quality() const;
   double min_corner_angle() const;
   double cavity_wall_normal_stress() const;

@@ -21,7 +21,7 @@ struct NodeRoles {
 };
 
 // The boundary's vertices as one closed loop, counter-clockwise (the body on the left), from the
-// boundary edges (in the mesh's face order) of a mesh with n_vertices vertices at x.
+// boundary edges (in the mesh's face order) of the mesh whose vertices are at x.
 std::vector<unsigned> boundary_loop(const std::vector<std::array<unsigned, 2>>& boundary_edges,
                                     const std::vector<Vec2>& x);
 
