@@ -166,7 +166,7 @@ void BM_CompressColumn(benchmark::State& state) {
   const std::uint64_t steps = std::max<std::uint64_t>(2, kGrainStepsPerIteration / n);
   const double span = static_cast<double>(steps) * e->time_step();
   std::uint64_t grain_steps = 0;
-  Timings3D t;
+  Timings t;
   for (auto _ : state) {
     const double lower = e->dies().lower(), upper = e->dies().upper();
     const double speed = kStrainRate * (upper - lower);
@@ -242,7 +242,7 @@ void BM_UpsetPacked(benchmark::State& state, double alpha, Scene scene) {
   const std::uint64_t steps = std::max<std::uint64_t>(2, kGrainStepsPerIteration / n);
   const double span = static_cast<double>(steps) * e->time_step();
   std::uint64_t grain_steps = 0, evaluations = 0, failures = 0;
-  Timings3D t;
+  Timings t;
   for (auto _ : state) {
     state.PauseTiming();
     e->restore(start);
@@ -352,11 +352,11 @@ const Lattice& spheroid_lattice(std::size_t n, double alpha) {
           for (const std::uint32_t j : cellit->second)
             if (norm(g.position(j) - c) < 2.0 * a) near.push_back(SpheroidKernel::spheroid(g, j));
         }
-    Quat best;
+    Quaternion best;
     double best_overlap = 1e300;
     for (int k = 0; k < kOrientationTries && best_overlap > 0.0; ++k) {
-      const Quat q = random_orientation(rng);
-      const dem::Spheroid si{c, to_quaternion(q), a, b};
+      const Quaternion q = random_orientation(rng);
+      const dem::Spheroid si{c, q, a, b};
       double worst = 0.0;
       for (const dem::Spheroid& sj : near) {
         if (dem::prove_apart(si, sj).apart) continue;
@@ -658,7 +658,7 @@ void scaling_benchmark(benchmark::State& state, std::string shape, std::size_t n
   const double pairs0 = static_cast<double>(e->neighbours().pairs().size());
   std::uint64_t grain_steps = 0, evaluations = 0, rebuilds = 0, steps = 0;
   double cpu = 0.0, pair_steps = 0.0, max_overlap = 0.0;
-  Timings3D t;
+  Timings t;
   for (auto _ : state) {
     e->restore(start);
     const std::uint64_t b0 = e->neighbours().builds();

@@ -73,6 +73,22 @@ struct Quaternion {
     return q.w < 0.0 ? Quaternion{-q.w, -q.x, -q.y, -q.z} : q;
   }
 
+  // Rotation by the vector θ (angle |θ| about θ/|θ|); exact. Small angles (every DEM step)
+  // take the series of cos(θ/2) and sin(θ/2)/θ, exact to round-off below θ = 1e-3 (the first
+  // omitted terms are θ⁶/46080) and free of trigonometric calls.
+  static Quaternion from_rotation_vector(Vec3 theta) {
+    const double t2 = ::mushy::norm2(theta);
+    if (t2 < 1e-6) {
+      const double c = 1.0 - t2 / 8.0 + t2 * t2 / 384.0;
+      const double s = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0;
+      return {c, s * theta.x, s * theta.y, s * theta.z};
+    }
+    const double angle = std::sqrt(t2);
+    const Vec3 axis = theta / angle;
+    const double s = std::sin(0.5 * angle);
+    return {std::cos(0.5 * angle), axis.x * s, axis.y * s, axis.z * s};
+  }
+
   // Hamilton product.
   constexpr Quaternion operator*(const Quaternion& o) const {
     return {w * o.w - x * o.x - y * o.y - z * o.z, w * o.x + x * o.w + y * o.z - z * o.y,
@@ -103,6 +119,13 @@ inline Quaternion normalized(const Quaternion& q) {
     throw std::invalid_argument(msg.str());
   }
   return q * (1.0 / n);
+}
+
+// The integrator's renormalisation after a step: no check, since the engine's own test for NaN
+// names the grain and the step (normalized above is for input).
+inline Quaternion renormalized(const Quaternion& q) {
+  const double s = 1.0 / std::sqrt(norm2(q));
+  return {q.w * s, q.x * s, q.y * s, q.z * s};
 }
 
 // q v q* for a unit q, as v + 2w (u × v) + 2 u × (u × v) with u = vec(q) (15 multiplies fewer

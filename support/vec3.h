@@ -42,6 +42,10 @@ struct Vec3 {
 constexpr Vec3 operator*(double s, Vec3 v) {
   return {s * v.x, s * v.y, s * v.z};
 }
+// Component-wise product (principal inertia times a body-frame vector).
+constexpr Vec3 hadamard(Vec3 a, Vec3 b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
 constexpr double dot(Vec3 a, Vec3 b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "dem_service/common/numerical_error.h"
+#include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine2d/engine_params.h"
 #include "dem_service/engine2d/neighbour_list.h"
@@ -45,10 +46,6 @@ struct PackingResult {
   double minor_semi_axis = 0.0;
   double time_step = 0.0;
   double critical_time_step = 0.0;
-};
-
-struct Timings {
-  double neighbour = 0.0, contact = 0.0, liquid = 0.0, integrate = 0.0, total = 0.0;
 };
 
 // What one advance() saw, accumulated over its steps.

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "dem_service/common/numerical_error.h"
+#include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine3d/engine3d_params.h"
 #include "dem_service/engine3d/neighbour_list3d.h"
@@ -43,6 +44,7 @@ namespace mushy::dem3d {
 
 using dem::NumericalError;
 using dem::ProgressFn;
+using dem::Timings;
 
 // A load from outside the engine (e.g. the liquid cells of billet3d.h), called once per step
 // after the contact, drag and body forces with the step's time and dt: it adds to the grains'
@@ -66,10 +68,6 @@ struct PackingResult3D {
   GeometryCounters3D geometry;  // of the relaxation
 };
 
-struct Timings3D {
-  double neighbour = 0.0, contact = 0.0, liquid = 0.0, integrate = 0.0, total = 0.0;
-};
-
 struct IncrementStats3D {
   std::uint64_t steps = 0;
   double time_step = 0.0;
@@ -87,7 +85,7 @@ struct IncrementStats3D {
   std::vector<double> segment_force;
   std::uint64_t contact_evaluations = 0, contact_failures = 0;  // = geometry's, kept for callers
   GeometryCounters3D geometry;
-  Timings3D timings;
+  Timings timings;
 };
 
 struct Measures3D {
@@ -182,7 +180,7 @@ class Engine3D {
   std::size_t memory_bytes() const;  // heap bytes of the particle state and neighbour lists
   // Rebuild the neighbour lists now (normally done on displacement).
   void rebuild_neighbours();
-  // The external load (an empty function removes it); its time counts as Timings3D::liquid.
+  // The external load (an empty function removes it); its time counts as Timings::liquid.
   void set_external_load(ExternalLoadFn fn) { external_load_ = std::move(fn); }
 
  private:

@@ -43,7 +43,7 @@ struct Engine3D<Kernel>::StepTotals {
   std::vector<double> segment_force;
   double dissipation = 0.0;  // W, this step
   GeometryCounters3D geometry;
-  Timings3D timings;
+  Timings timings;
 };
 
 template <class Kernel>
@@ -257,7 +257,7 @@ void Engine3D<Kernel>::integrate(double dt, StepTotals& t) {
     p.x[i] += p.vx[i] * dt;
     p.y[i] += p.vy[i] * dt;
     p.z[i] += p.vz[i] * dt;
-    Quat q = p.orientation(i);
+    Quaternion q = p.orientation(i);
     Vec3 w = p.omega(i);
     rotate_rigid_body(q, w, p.torque(i), p.inertia(i), dt);
     p.set_orientation(i, q);
@@ -361,7 +361,7 @@ void Engine3D<Kernel>::place(const Particles3D& grains) {
     if (!(p.a[i] > 0.0 && p.b[i] > 0.0))
       throw std::invalid_argument("place: grain " + std::to_string(i) +
                                   " needs positive semi-axes a and b");
-    p.set_orientation(i, p.orientation(i).normalized());
+    p.set_orientation(i, normalized(p.orientation(i)));
   }
   full_a_ = p.a;
   full_b_ = p.b;

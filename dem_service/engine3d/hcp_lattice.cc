@@ -7,11 +7,11 @@
 
 namespace mushy::dem3d {
 
-Quat random_orientation(Random& rng) {
+Quaternion random_orientation(Random& rng) {
   const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
   const double s1 = std::sqrt(1.0 - u1), s2 = std::sqrt(u1);
   const double t2 = 2.0 * std::numbers::pi * u2, t3 = 2.0 * std::numbers::pi * u3;
-  return Quat{s2 * std::cos(t3), s1 * std::sin(t2), s1 * std::cos(t2), s2 * std::sin(t3)};
+  return Quaternion{s2 * std::cos(t3), s1 * std::sin(t2), s1 * std::cos(t2), s2 * std::sin(t3)};
 }
 
 std::vector<Vec3> hcp_sites(double d, double r_max, double z_lo, double z_hi) {

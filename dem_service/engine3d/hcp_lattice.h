@@ -10,7 +10,7 @@
 namespace mushy::dem3d {
 
 // Uniformly distributed rotation (Shoemake 1992, from three uniforms).
-Quat random_orientation(Random& rng);
+Quaternion random_orientation(Random& rng);
 
 // Every HCP site of spacing d (nearest-neighbour distance; layers ABAB at d√(2/3)) whose centre
 // lies within ρ ≤ r_max and z_lo ≤ z ≤ z_hi. The lattice is centred on the axis and in z.

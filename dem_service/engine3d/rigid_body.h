@@ -41,20 +41,20 @@ inline Vec3 spheroid_inertia(double mass, double a, double b) {
 namespace internal {
 // Rotate the body by angle θ about its own axis k (0, 1, 2): q ← q ⊗ r_k(θ); the body-frame
 // angular momentum turns the other way, L_b ← R_k(θ)ᵀ L_b, so that L in space is unchanged.
-inline void body_axis_rotation(Quat& q, Vec3& lb, int k, double theta) {
+inline void body_axis_rotation(Quaternion& q, Vec3& lb, int k, double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
   const double ch = std::cos(0.5 * theta), sh = std::sin(0.5 * theta);
   switch (k) {
     case 0:
-      q = q * Quat{ch, sh, 0.0, 0.0};
+      q = q * Quaternion{ch, sh, 0.0, 0.0};
       lb = {lb.x, c * lb.y + s * lb.z, -s * lb.y + c * lb.z};
       break;
     case 1:
-      q = q * Quat{ch, 0.0, sh, 0.0};
+      q = q * Quaternion{ch, 0.0, sh, 0.0};
       lb = {c * lb.x - s * lb.z, lb.y, s * lb.x + c * lb.z};
       break;
     default:
-      q = q * Quat{ch, 0.0, 0.0, sh};
+      q = q * Quaternion{ch, 0.0, 0.0, sh};
       lb = {c * lb.x + s * lb.y, -s * lb.x + c * lb.y, lb.z};
       break;
   }
@@ -63,32 +63,32 @@ inline void body_axis_rotation(Quat& q, Vec3& lb, int k, double theta) {
 
 // One step of the rotation: ω (space frame) and q in, out after Δt under the torque T (space
 // frame), with principal inertia I = {I_x, I_y, I_z} in the body frame.
-inline void rotate_rigid_body(Quat& q, Vec3& omega, Vec3 torque, Vec3 inertia, double dt) {
+inline void rotate_rigid_body(Quaternion& q, Vec3& omega, Vec3 torque, Vec3 inertia, double dt) {
   if (inertia.x == inertia.y && inertia.y == inertia.z) {
     // Isotropic: L = I ω in any frame; the free motion is one rotation about ω.
     omega += torque * (dt / inertia.x);
-    q = (Quat::from_rotation_vector(omega * dt) * q).normalized();
+    q = renormalized(Quaternion::from_rotation_vector(omega * dt) * q);
     return;
   }
   // Kick: the space-frame angular momentum takes the torque's impulse; then to the body frame.
-  Vec3 lb = hadamard(inertia, q.rotate_inverse(omega)) + q.rotate_inverse(torque * dt);
+  Vec3 lb = hadamard(inertia, rotate_inverse(q, omega)) + rotate_inverse(q, torque * dt);
   const double h = 0.5 * dt;
   internal::body_axis_rotation(q, lb, 0, lb.x / inertia.x * h);
   internal::body_axis_rotation(q, lb, 1, lb.y / inertia.y * h);
   internal::body_axis_rotation(q, lb, 2, lb.z / inertia.z * dt);
   internal::body_axis_rotation(q, lb, 1, lb.y / inertia.y * h);
   internal::body_axis_rotation(q, lb, 0, lb.x / inertia.x * h);
-  q = q.normalized();
-  omega = q.rotate(Vec3{lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z});
+  q = renormalized(q);
+  omega = rotate(q, Vec3{lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z});
 }
 
 // Kinetic energy of rotation ½ ωᵀ I ω and the space-frame angular momentum.
-inline double rotational_energy(Quat q, Vec3 omega, Vec3 inertia) {
-  const Vec3 wb = q.rotate_inverse(omega);
+inline double rotational_energy(Quaternion q, Vec3 omega, Vec3 inertia) {
+  const Vec3 wb = rotate_inverse(q, omega);
   return 0.5 * dot(wb, hadamard(inertia, wb));
 }
-inline Vec3 angular_momentum(Quat q, Vec3 omega, Vec3 inertia) {
-  return q.rotate(hadamard(inertia, q.rotate_inverse(omega)));
+inline Vec3 angular_momentum(Quaternion q, Vec3 omega, Vec3 inertia) {
+  return rotate(q, hadamard(inertia, rotate_inverse(q, omega)));
 }
 
 }  // namespace mushy::dem3d

@@ -56,7 +56,7 @@ class BasicSpheroidKernel {
   static Vec3 inertia(double mass, double a, double b) { return spheroid_inertia(mass, a, b); }
 
   static dem::Spheroid spheroid(const Particles3D& p, std::size_t i) {
-    return {p.position(i), to_quaternion(p.orientation(i)), p.a[i], p.b[i]};
+    return {p.position(i), p.orientation(i), p.a[i], p.b[i]};
   }
 
   Contact3D pair(const Particles3D& p, std::size_t i, std::size_t j, double* warm,

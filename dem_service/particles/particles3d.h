@@ -41,15 +41,15 @@ struct Particles3D {
   Vec3 omega(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
   Vec3 force(std::size_t i) const { return {fx[i], fy[i], fz[i]}; }
   Vec3 torque(std::size_t i) const { return {tx[i], ty[i], tz[i]}; }
-  Quat orientation(std::size_t i) const { return {qw[i], qx[i], qy[i], qz[i]}; }
-  Vec3 axis(std::size_t i) const { return orientation(i).axis_z(); }
+  Quaternion orientation(std::size_t i) const { return {qw[i], qx[i], qy[i], qz[i]}; }
+  Vec3 axis(std::size_t i) const { return body_z(orientation(i)); }
   Vec3 inertia(std::size_t i) const { return {i_perp[i], i_perp[i], i_axis[i]}; }
   double bounding_radius(std::size_t i) const { return std::max(a[i], b[i]); }
 
   void set_position(std::size_t i, Vec3 v) { x[i] = v.x, y[i] = v.y, z[i] = v.z; }
   void set_velocity(std::size_t i, Vec3 v) { vx[i] = v.x, vy[i] = v.y, vz[i] = v.z; }
   void set_omega(std::size_t i, Vec3 v) { wx[i] = v.x, wy[i] = v.y, wz[i] = v.z; }
-  void set_orientation(std::size_t i, Quat q) {
+  void set_orientation(std::size_t i, Quaternion q) {
     qw[i] = q.w, qx[i] = q.x, qy[i] = q.y, qz[i] = q.z;
   }
   void add_force(std::size_t i, Vec3 f) { fx[i] += f.x, fy[i] += f.y, fz[i] += f.z; }

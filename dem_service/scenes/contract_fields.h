@@ -2,12 +2,13 @@
 // What reads the same between the contract and both engines: the setup's parameters that the 2D
 // and 3D engines name alike, and the packing, timings and liquid-cell parts of the replies.
 // Templates on the engines' structs, which share the member names (EngineParams /
-// Engine3DParams, PackingResult / PackingResult3D, Timings / Timings3D, LiquidCells2D / 3D).
+// Engine3DParams, PackingResult / PackingResult3D, LiquidCells2D / 3D).
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 
+#include "dem_service/common/timings.h"
 #include "dem_service/liquid/cells/cell_pressure.h"
 #include "mushy/v1/mushy.pb.h"
 
@@ -70,8 +71,7 @@ void fill_packing(const Packing& r, v1::PackingReport* k) {
   k->set_critical_time_step(r.critical_time_step);
 }
 
-template <class Timings>
-void fill_timings(const Timings& s, v1::DemTimings* t) {
+inline void fill_timings(const Timings& s, v1::DemTimings* t) {
   t->set_neighbour(s.neighbour);
   t->set_contact(s.contact);
   t->set_liquid(s.liquid);

@@ -26,7 +26,7 @@ struct Grain {
   Vec3 v{};
   Vec3 omega{};
   double r = kR;
-  Quat q{};
+  Quaternion q{};
   double a = 0.0;  // 0: a sphere (a = r)
 };
 

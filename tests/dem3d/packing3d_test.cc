@@ -61,8 +61,8 @@ TEST(Alignment3D, AxesAlongAndAcrossTheStroke) {
   Particles3D p;
   p.resize(2);
   EXPECT_NEAR(alignment_3d(p), 0.0, 1e-15);  // identity: the axis is z, the stroke direction
-  p.set_orientation(0, Quat::from_axis_angle({1, 0, 0}, std::numbers::pi / 2));
-  p.set_orientation(1, Quat::from_axis_angle({0, 1, 0}, std::numbers::pi / 2));
+  p.set_orientation(0, Quaternion::from_axis_angle({1, 0, 0}, std::numbers::pi / 2));
+  p.set_orientation(1, Quaternion::from_axis_angle({0, 1, 0}, std::numbers::pi / 2));
   EXPECT_NEAR(alignment_3d(p), 1.0, 1e-15);
 }
 

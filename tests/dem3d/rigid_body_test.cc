@@ -28,7 +28,7 @@ struct FreeRotor {
 // periods at `steps_per_period`, recording the invariants.
 FreeRotor spin(double periods, int steps_per_period) {
   const Vec3 inertia = spheroid_inertia(1.0, kAlpha, 1.0);
-  Quat q = Quat::from_axis_angle(normalized(Vec3{1, 2, 0.5}), 0.7);
+  Quaternion q = Quaternion::from_axis_angle(normalized(Vec3{1, 2, 0.5}), 0.7);
   Vec3 w = Vec3{3.0, -1.0, 8.0};
   const double e0 = rotational_energy(q, w, inertia);
   const Vec3 l0 = angular_momentum(q, w, inertia);
@@ -38,18 +38,18 @@ FreeRotor spin(double periods, int steps_per_period) {
   const auto steps = static_cast<long>(periods * steps_per_period);
   // A frame normal to L for the azimuth of the axis.
   const Vec3 u = normalized(cross(lhat, Vec3{1, 0, 0})), v = cross(lhat, u);
-  const double cone0 = dot(q.axis_z(), lhat);
+  const double cone0 = dot(body_z(q), lhat);
   FreeRotor r;
-  double last = std::atan2(dot(q.axis_z(), v), dot(q.axis_z(), u));
+  double last = std::atan2(dot(body_z(q), v), dot(body_z(q), u));
   for (long s = 0; s < steps; ++s) {
     rotate_rigid_body(q, w, {}, inertia, dt);
     r.max_energy_error =
         std::max(r.max_energy_error, std::abs(rotational_energy(q, w, inertia) / e0 - 1.0));
     r.max_momentum_error =
         std::max(r.max_momentum_error, norm(angular_momentum(q, w, inertia) - l0) / norm(l0));
-    r.max_norm_error = std::max(r.max_norm_error, std::abs(q.norm2() - 1.0));
-    r.max_cone_error = std::max(r.max_cone_error, std::abs(dot(q.axis_z(), lhat) - cone0));
-    const double now = std::atan2(dot(q.axis_z(), v), dot(q.axis_z(), u));
+    r.max_norm_error = std::max(r.max_norm_error, std::abs(norm2(q) - 1.0));
+    r.max_cone_error = std::max(r.max_cone_error, std::abs(dot(body_z(q), lhat) - cone0));
+    const double now = std::atan2(dot(body_z(q), v), dot(body_z(q), u));
     double d = now - last;
     if (d > std::numbers::pi) d -= 2 * std::numbers::pi;
     if (d < -std::numbers::pi) d += 2 * std::numbers::pi;
@@ -85,10 +85,10 @@ TEST(RigidBody, TheSchemeIsSecondOrder) {
 
 TEST(RigidBody, ASphereTurnsExactlyAboutItsAngularVelocity) {
   const Vec3 inertia = spheroid_inertia(2.0, 1.0, 1.0);
-  Quat q;
+  Quaternion q;
   Vec3 w{0, 0, 3.0};
   for (int s = 0; s < 1000; ++s) rotate_rigid_body(q, w, {}, inertia, 1e-3);
-  const Vec3 x = q.rotate({1, 0, 0});
+  const Vec3 x = rotate(q, {1, 0, 0});
   EXPECT_NEAR(x.x, std::cos(3.0), 1e-12);
   EXPECT_NEAR(x.y, std::sin(3.0), 1e-12);
   // A torque kicks L = I ω.
@@ -108,8 +108,8 @@ TEST(RigidBody, TheEngineIntegratesAFreeSpheroidWithTheSameInvariants) {
   p.aspect_ratio = kAlpha;
   Engine3D<FreeSpheroidKernel> e(p);
   const double b = testing::kR;
-  Particles3D g =
-      testing::grains({{{0, 0, 0}, {}, {}, b, Quat::from_axis_angle({1, 0, 0}, 0.4), kAlpha * b}});
+  Particles3D g = testing::grains(
+      {{{0, 0, 0}, {}, {}, b, Quaternion::from_axis_angle({1, 0, 0}, 0.4), kAlpha * b}});
   e.place(g);
   // ω chosen so one precession period takes 400 steps.
   const Vec3 inertia = e.particles().inertia(0);
@@ -117,7 +117,7 @@ TEST(RigidBody, TheEngineIntegratesAFreeSpheroidWithTheSameInvariants) {
   const Vec3 l_body_dir = hadamard(inertia, dir);
   const double scale =
       2.0 * std::numbers::pi / (400 * e.time_step()) * inertia.x / norm(l_body_dir);
-  e.particles().set_omega(0, e.particles().orientation(0).rotate(dir * scale));
+  e.particles().set_omega(0, rotate(e.particles().orientation(0), dir * scale));
   const double e0 = e.measure().kinetic_energy;
   const Vec3 l0 = angular_momentum_3d(e.particles());
   e.run(400 * 50);

@@ -37,7 +37,7 @@ Engine3DParams spheroid_params(PairMethod3D m) {
 }
 
 // Axis along x (the body z axis turned onto x).
-const Quat kAlongX = Quat::from_axis_angle({0, 1, 0}, std::numbers::pi / 2);
+const Quaternion kAlongX = Quaternion::from_axis_angle({0, 1, 0}, std::numbers::pi / 2);
 
 TEST(SpheroidKernel3D, PairPlaneAndDragAgainstClosedForms) {
   for (const PairMethod3D m : {PairMethod3D::kCommonNormal, PairMethod3D::kPerramWertheim}) {
@@ -232,7 +232,7 @@ TEST(SpheroidWalls3D, LyingAndStandingSpheroidsSettleToTheStaticOverlap) {
 TEST(SpheroidWalls3D, ATiltedSpheroidFallsOverAndAccountsForItsEnergy) {
   SpheroidEngine e(die_params());
   e.set_dies(0.0, 1.0);
-  const Quat q = Quat::from_axis_angle({0, 1, 0}, std::numbers::pi / 3);
+  const Quaternion q = Quaternion::from_axis_angle({0, 1, 0}, std::numbers::pi / 3);
   const double h = std::sqrt(a * a * 0.25 + r * r * 0.75);  // support height at 60°
   e.place(grains({{{0, 0, h}, {}, {}, r, q, a}}));
   const double e0 = e.total_energy();

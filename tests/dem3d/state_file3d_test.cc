@@ -66,7 +66,8 @@ Particles3D lattice_grains(double dxy, double dz, double rho_max, double z_lo, d
         q.a = a;
         if (a > 0.0) {
           const double phi = rng.uniform(0.0, 2 * std::numbers::pi);
-          q.q = Quat::from_axis_angle({std::cos(phi), std::sin(phi), 0.0}, rng.uniform(0.0, 0.15));
+          q.q = Quaternion::from_axis_angle({std::cos(phi), std::sin(phi), 0.0},
+                                            rng.uniform(0.0, 0.15));
         }
         g.push_back(q);
       }
