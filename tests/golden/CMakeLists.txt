@@ -1,5 +1,6 @@
-# Golden regression (label golden; the Release build only: the goldens are its bits, and the
-# sanitizer pass builds at another optimisation level): the shipped cases' results data bit for bit (tests/golden/golden_test.cc).
+# Golden regression (tests/golden/golden_test.cc): the shipped cases' results data bit for bit.
+# Label golden: the Release build only (the goldens are its bits; the sanitizer pass builds at
+# another optimisation level).
 add_executable(golden_test golden_test.cc)
 target_link_libraries(golden_test PRIVATE ${HDF5_LIBRARIES} GTest::gtest_main)
 target_include_directories(golden_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <sstream>
 
 #include "tests/e2e/run_command.h"
@@ -104,6 +105,15 @@ bool same(double a, double b) {
 }
 
 class Golden : public ::testing::TestWithParam<GoldenRun> {};
+
+}  // namespace
+
+// gtest names a run by its golden file, not by its bytes.
+void PrintTo(const GoldenRun& r, std::ostream* os) {
+  *os << r.name;
+}
+
+namespace {
 
 TEST_P(Golden, ResultsAreBitIdentical) {
   const GoldenRun& r = GetParam();
