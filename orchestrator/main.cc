@@ -3,10 +3,12 @@
 //   mushy run CASE [--set section.key=value]...   run a case (starts only the services it needs)
 //   mushy validate CASE [--set ...]               check a case and print what would run
 //   mushy resume RESULTS_DIR                      continue a stopped run from its last checkpoint
-//   mushy plot RESULTS_DIR                        redo the XDMF, plots and summary of a run
+//   mushy plot RESULTS_DIR [--movie]              redo the XDMF, plots and summary of a run
+//   mushy view RESULTS_DIR [--png FILE]           write view.py, the run's ParaView view
 //   mushy keys                                    every case key with its default and help
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 
@@ -105,6 +107,84 @@ int resume_run(const std::filesystem::path& dir, const std::vector<std::string>&
   return run.run();
 }
 
+// mushy plot: the XDMF, plots and summary again; with --movie the animation too.
+int plot_run(const std::filesystem::path& dir, bool movie, results::MovieOptions options,
+             const std::string& size) {
+  try {
+    if (!size.empty()) results::parse_movie_size(size, options);
+    for (const auto& x : results::write_xdmf(dir / "results.h5", dir / "results.xdmf"))
+      std::cout << x.string() << "\n";
+    for (const auto& png : results::write_plots(dir / "results.h5", dir))
+      std::cout << png.string() << "\n";
+    results::write_summary(dir / "results.h5", dir / "summary.txt");
+    std::cout << (dir / "summary.txt").string() << "\n";
+    if (movie) {
+      const auto m = results::write_movie(dir / "results.h5", dir, options);
+      std::printf("%s: %zu frames, %.2f s at %g frames/s, %dx%d (%s)\n", m.path.c_str(), m.frames,
+                  m.duration, options.fps, options.width + options.width % 2,
+                  options.height + options.height % 2, m.encoder.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "mushy plot: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+std::string shell_quoted(const std::filesystem::path& p) {
+  std::string s = "'";
+  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return s + "'";
+}
+
+// mushy view: view.py beside the results; with --png, rendered headless by pvbatch.
+int view_run(const std::filesystem::path& dir, const std::string& png, const std::string& time,
+             const std::string& size) {
+  std::filesystem::path script;
+  try {
+    if (!std::filesystem::exists(dir / "results.h5"))
+      throw std::runtime_error((dir / "results.h5").string() +
+                               " does not exist: give the directory of a run");
+    script = results::write_view(dir);
+  } catch (const std::exception& e) {
+    std::cerr << "mushy view: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout << "wrote " << script.string() << "\n";
+  const bool pvbatch = !results::find_on_path("pvbatch").empty();
+  if (!png.empty()) {
+    if (!pvbatch) {
+      std::cerr << "mushy view: --png needs ParaView's pvbatch (Debian: apt-get install "
+                   "python3-paraview xvfb)\n";
+      return 1;
+    }
+    std::string cmd =
+        (results::find_on_path("xvfb-run").empty() ? ""
+                                                   : "xvfb-run -a -s '-screen 0 1920x1080x24' ") +
+        std::string("pvbatch ") + shell_quoted(script) + " --png " +
+        shell_quoted(std::filesystem::absolute(png));
+    if (!time.empty()) cmd += " --time " + shell_quoted(std::filesystem::path(time));
+    if (!size.empty()) cmd += " --size " + shell_quoted(std::filesystem::path(size));
+    if (std::system((cmd + " > /dev/null").c_str()) != 0 || !std::filesystem::exists(png)) {
+      std::cerr << "mushy view: rendering failed: " << cmd << "\n";
+      return 1;
+    }
+    std::cout << "wrote " << png << "\n";
+    return 0;
+  }
+  if (!results::find_on_path("paraview").empty())
+    std::cout << "open it:  paraview --script=" << shell_quoted(script) << "\n";
+  else if (pvbatch)
+    std::cout << "ParaView's GUI is not installed (Debian: apt-get install paraview); a picture "
+                 "headless:  mushy view "
+              << shell_quoted(dir) << " --png view.png\n";
+  else
+    std::cout << "ParaView is not installed (Debian: apt-get install paraview, or "
+                 "python3-paraview xvfb to render headless); then:  paraview --script="
+              << shell_quoted(script) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -124,6 +204,24 @@ int main(int argc, char** argv) {
   validate->add_option("--set", sets, "Override a case key: section.key=value (repeatable)");
   auto* plot = app.add_subcommand("plot", "Rewrite the XDMF, PNG plots and summary of a run");
   plot->add_option("results", results_dir, "A run's directory, holding results.h5")->required();
+  bool movie = false;
+  results::MovieOptions movie_options;
+  std::string size, png, view_time;
+  plot->add_flag("--movie", movie,
+                 "Also write movie.mp4 (ffmpeg) or movie.gif: the snapshots over the stroke");
+  plot->add_option("--fps", movie_options.fps, "Movie frames per second (one per stored frame)")
+      ->capture_default_str();
+  plot->add_option("--size", size, "Movie size in pixels, WIDTHxHEIGHT (default 1280x720)");
+  plot->add_option("--movie-format", movie_options.format,
+                   "mp4, gif, or auto: mp4 when ffmpeg is installed, else gif")
+      ->capture_default_str();
+  auto* view = app.add_subcommand(
+      "view", "Write view.py, the run's ParaView view (paraview --script=view.py)");
+  view->add_option("results", results_dir, "A run's directory, holding results.h5")->required();
+  view->add_option("--png", png, "Also render the view headless (pvbatch) into this PNG");
+  view->add_option("--time", view_time,
+                   "With --png: the reduction to show, a fraction (0.25); default the last frame");
+  view->add_option("--size", size, "With --png: WIDTHxHEIGHT in pixels (default 1600x1000)");
   auto* keys = app.add_subcommand("keys", "List every case key with its default, range and help");
   auto* resume = app.add_subcommand(
       "resume", "Continue a stopped run (killed, a service crashed) from its last checkpoint");
@@ -137,20 +235,8 @@ int main(int argc, char** argv) {
     std::cout << schema_help();
     return 0;
   }
-  if (plot->parsed()) {
-    try {
-      const std::filesystem::path dir = results_dir;
-      results::write_xdmf(dir / "results.h5", dir / "results.xdmf");
-      for (const auto& png : results::write_plots(dir / "results.h5", dir))
-        std::cout << png.string() << "\n";
-      results::write_summary(dir / "results.h5", dir / "summary.txt");
-      std::cout << (dir / "summary.txt").string() << "\n";
-    } catch (const std::exception& e) {
-      std::cerr << "mushy plot: " << e.what() << "\n";
-      return 1;
-    }
-    return 0;
-  }
+  if (plot->parsed()) return plot_run(results_dir, movie, movie_options, size);
+  if (view->parsed()) return view_run(results_dir, png, view_time, size);
 
   if (resume->parsed()) return resume_run(results_dir, sets);
 

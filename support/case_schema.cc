@@ -518,9 +518,16 @@ std::vector<KeySpec> build_schema() {
                       "Horizontal lines sampled by the largest-rectangle search of the crop "
                       "loss C [3.1]."));
   // ---------------------------------------------------------------- output
-  k.push_back(percent_list("output", "frames_at", "[\"0 %\", \"25 %\", \"50 %\"]", "[0, 90]",
-                           "Reductions at which the full grain state is stored, written in %, "
-                           "ascending, each at most stroke.final_reduction."));
+  {
+    KeySpec frames = percent_list(
+        "output", "frames_at", "[]", "[0, 90]",
+        "Reductions at which the full grain state is stored, written in %, ascending, each at "
+        "most stroke.final_reduction. Empty (the default): every 2 % from 0 to "
+        "stroke.final_reduction, enough for a smooth movie (mushy plot --movie); the default case "
+        "then stores 26 frames, about 60 kB each (summary.txt states the size).");
+    frames.example = "[\"0 %\", \"25 %\", \"50 %\"]";
+    k.push_back(std::move(frames));
+  }
   k.push_back(
       boolean("output", "plots", true, "Write PNG plots of the curves and grain snapshots."));
   k.push_back(boolean("output", "progress", true, "Show progress on the terminal."));

@@ -4,6 +4,8 @@ add_library(mushy_results STATIC
   results_writer.cc
   interface_history.cc
   xdmf.cc
+  view.cc
+  movie.cc
   plots.cc
   summary.cc
   colormap.cc
@@ -15,6 +17,17 @@ add_library(mushy_results STATIC
   impl/fem_plot.cc
   impl/coupling_series.cc
   impl/stored_run.cc
-  impl/section.cc)
+  impl/section.cc
+  impl/gif_writer.cc)
 target_link_libraries(mushy_results PUBLIC mushy_proto PRIVATE ${HDF5_LIBRARIES} PkgConfig::CAIRO)
 target_include_directories(mushy_results SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+
+# view.py's body is kept as Python (view_script.py) and compiled in as a string.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/view_script.py MUSHY_VIEW_SCRIPT)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/orchestrator/results/view_script_text.h.in
+     "// Generated from orchestrator/results/view_script.py.\n#pragma once\n"
+     "namespace mushy::results {\ninline constexpr char kViewScriptText[] = R\"mushyview(@MUSHY_VIEW_SCRIPT@)mushyview\";\n}\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/orchestrator/results/view_script_text.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/orchestrator/results/view_script_text.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS view_script.py)
+target_include_directories(mushy_results PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

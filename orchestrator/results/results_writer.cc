@@ -118,13 +118,18 @@ std::vector<FrameDataset> grains_2d(const mushy::v1::Frame& frame) {
     }
   }
   // φ is measured from the upsetting direction (y), so |sin φ| = |cos angle| [2.8].
-  std::vector<double> sin_phi(n), major_axis(3 * n);
+  // glyph_scale as in 3D, (2a, 2b, 2b): a Sphere glyph oriented by major_axis is the ellipse
+  // seen from +z (a spheroid of thickness 2b).
+  std::vector<double> sin_phi(n), major_axis(3 * n), glyph_scale(3 * n);
   for (size_t i = 0; i < n; ++i) {
     sin_phi[i] = std::abs(std::cos(angle[i]));
-    const double a = semi_axes[2 * i];
+    const double a = semi_axes[2 * i], b = semi_axes[2 * i + 1];
     major_axis[3 * i] = a * std::cos(angle[i]);
     major_axis[3 * i + 1] = a * std::sin(angle[i]);
     major_axis[3 * i + 2] = 0.0;
+    glyph_scale[3 * i] = 2 * a;
+    glyph_scale[3 * i + 1] = 2 * b;
+    glyph_scale[3 * i + 2] = 2 * b;
   }
   std::vector<FrameDataset> d;
   d.push_back({"position", {n, 2}, std::move(position)});
@@ -135,6 +140,7 @@ std::vector<FrameDataset> grains_2d(const mushy::v1::Frame& frame) {
   d.push_back({"semi_axes", {n, 2}, std::move(semi_axes)});
   d.push_back({"sin_phi", {n}, std::move(sin_phi)});
   d.push_back({"major_axis", {n, 3}, std::move(major_axis)});
+  d.push_back({"glyph_scale", {n, 3}, std::move(glyph_scale)});
   return d;
 }
 

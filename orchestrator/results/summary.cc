@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -114,6 +115,36 @@ void coupling_block(const internal::ResultsFile& f, Line line) {
   line("");
 }
 
+// What the stored frames (and meshes) cost in results.h5: the animation's price
+// (output.frames_at).
+void storage_lines(const internal::ResultsFile& f,
+                   const std::function<void(const std::string&)>& line) {
+  auto mb = [](double bytes) { return format("%.2f MB", bytes / 1e6); };
+  const auto frames = f.frame_names();
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(f.path(), ec);
+  if (!frames.empty()) {
+    std::vector<double> r;
+    for (const auto& name : frames) r.push_back(f.number_attribute("/frames/" + name, "reduction"));
+    std::vector<double> steps;
+    for (size_t i = 1; i < r.size(); ++i) steps.push_back(r[i] - r[i - 1]);
+    std::sort(steps.begin(), steps.end());
+    const double bytes = static_cast<double>(f.storage_bytes("/frames"));
+    line(format("frames           %zu stored", frames.size()) +
+         (steps.empty() ? std::string()
+                        : format(", every %.3g %% of reduction", 100.0 * steps[steps.size() / 2])) +
+         ", " + mb(bytes) +
+         format(" (%.0f kB each; output.frames_at)", bytes / 1e3 / frames.size()));
+  }
+  const auto meshes = f.mesh_names();
+  if (!meshes.empty()) {
+    const double bytes = static_cast<double>(f.storage_bytes("/fem"));
+    line(format("FEM meshes       %zu stored, ", meshes.size()) + mb(bytes) +
+         format(" (%.0f kB each)", bytes / 1e3 / meshes.size()));
+  }
+  if (!ec) line("results.h5       " + mb(static_cast<double>(file_bytes)));
+}
+
 }  // namespace
 
 void write_summary(const std::filesystem::path& h5, const std::filesystem::path& txt,
@@ -150,6 +181,7 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   }
   line("grains           " + value("%.0f", grains, 0) + shape);
   line("increments       " + std::to_string(f.rows() > 0 ? f.rows() - 1 : 0));
+  storage_lines(f, line);
   line("");
 
   const auto r = f.metric("reduction");

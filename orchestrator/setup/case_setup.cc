@@ -34,6 +34,16 @@ ServiceLocation location(const Case& c, const std::string& service) {
   return l;
 }
 
+// output.frames_at left empty: a frame every 2 % of reduction and one at the end, so that
+// the snapshots make a smooth movie.
+std::vector<double> default_frames(double final_reduction) {
+  constexpr double kStep = 0.02;
+  std::vector<double> f;
+  for (int k = 0; k * kStep <= final_reduction + 1e-12; ++k) f.push_back(k * kStep);
+  if (f.back() < final_reduction - 1e-12) f.push_back(final_reduction);
+  return f;
+}
+
 }  // namespace
 
 v1::Dimension to_proto_dimension(const std::string& value) {
@@ -207,6 +217,7 @@ RunSettings make_run_settings(const Case& c) {
   r.mode = to_coupling_mode(c.string("run.mode"));
   r.output_dir = c.string("run.output_dir");
   r.frames_at = c.quantity_list("output.frames_at");
+  if (r.frames_at.empty()) r.frames_at = default_frames(c.quantity("stroke.final_reduction"));
   r.plots = c.boolean("output.plots");
   r.pipeline = c.boolean("run.pipeline");
   r.progress = c.boolean("output.progress");

@@ -57,7 +57,7 @@ struct RunSettings {
   std::uint64_t seed = 0;
   CouplingMode mode = CouplingMode::kOneWay;
   std::filesystem::path output_dir;
-  std::vector<double> frames_at;  // reductions (fractions), ascending
+  std::vector<double> frames_at;  // reductions (fractions), ascending; empty key: every 2 %
   bool plots = true;
   bool progress = true;
   TransportSettings transport;

@@ -8,6 +8,7 @@ add_executable(results_test
   summary_test.cc
   resume_test.cc
   frame3d_test.cc
+  movie_test.cc
   ${PROJECT_SOURCE_DIR}/orchestrator/results/lsan_suppressions.cc)
 target_link_libraries(results_test PRIVATE mushy_results ${HDF5_LIBRARIES} PkgConfig::CAIRO
   GTest::gtest_main)

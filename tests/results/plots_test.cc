@@ -90,6 +90,27 @@ class PlotsTest : public ::testing::Test {
   std::vector<std::filesystem::path> written_;
 };
 
+// Each snapshot is framed on the magnet's extent at its own reduction: the axes hold the frame's
+// extent tightly in one direction and with little room in the other, and as the magnet
+// flattens the picture gets lower (it does not keep the initial square).
+TEST_F(PlotsTest, SnapshotsAreFramedOnTheMagnetsCurrentExtent) {
+  write("framing");
+  const internal::ResultsFile file(dir_ / "run.h5");
+  int last_height = 1 << 20;
+  for (const auto& name : file.frame_names()) {
+    SCOPED_TRACE(name);
+    const auto frame = file.frame(name);
+    const auto [x, y] = internal::snapshot_extent(frame);
+    const auto canvas = internal::snapshot_canvas(frame);
+    const double rx = (canvas.x_range().hi - canvas.x_range().lo) / (x.hi - x.lo);
+    const double ry = (canvas.y_range().hi - canvas.y_range().lo) / (y.hi - y.lo);
+    EXPECT_NEAR(std::min(rx, ry), 1.0, 1e-9);
+    EXPECT_LT(std::max(rx, ry), 1.25) << "the magnet fills most of the picture";
+    EXPECT_LT(canvas.height(), last_height) << "the magnet got flatter";
+    last_height = canvas.height();
+  }
+}
+
 TEST_F(PlotsTest, WritesTheCurvesAndASnapshotPerFrameAtTheExpectedSize) {
   write("all_plots");
   for (const char* name : {"alignment.png", "pressure.png", "snapshot_000.png", "snapshot_021.png",
@@ -97,7 +118,12 @@ TEST_F(PlotsTest, WritesTheCurvesAndASnapshotPerFrameAtTheExpectedSize) {
     EXPECT_TRUE(was_written(name)) << name;
     const PngSize size = png_size(dir_ / "plots" / name);
     EXPECT_EQ(size.width, 900u) << name;
-    EXPECT_EQ(size.height, 700u) << name;
+    if (std::string(name).starts_with("snapshot")) {  // as high as the magnet asks
+      EXPECT_GE(size.height, 335u) << name;
+      EXPECT_LE(size.height, 1035u) << name;
+    } else {
+      EXPECT_EQ(size.height, 700u) << name;
+    }
   }
   EXPECT_EQ(written_.size(), 5u);
   // White background in the corner, outside the axes.
@@ -240,7 +266,11 @@ TEST_F(BilletPlotsTest, WritesTheLiquidAndVolumePlotsWhenTheSeriesExist) {
     EXPECT_TRUE(was_written(name)) << name;
     const PngSize size = png_size(dir_ / "plots" / name);
     EXPECT_EQ(size.width, 900u) << name;
-    EXPECT_EQ(size.height, 700u) << name;
+    EXPECT_GE(size.height, 335u) << name;
+    EXPECT_LE(size.height, 1035u) << name;
+    if (!std::string(name).starts_with("snapshot")) {
+      EXPECT_EQ(size.height, 700u) << name;
+    }
   }
 }
 

@@ -1,6 +1,6 @@
-// The XDMF sidecar: well-formed XML (checked by a small parser here), a temporal collection of
-// the frames, and every HDF reference naming an existing dataset by relative path with the
-// dataset's own dimensions.
+// The XDMF sidecars: well-formed XML (checked by a small parser here), a temporal collection per
+// part (grains, interface, liquid, fem) in results.xdmf and each part in a file of its own, and
+// every HDF reference naming an existing dataset by relative path with its own dimensions.
 #include "orchestrator/results/xdmf.h"
 
 #include <gtest/gtest.h>
@@ -110,6 +110,33 @@ std::string trim(const std::string& s) {
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
 }
 
+// The parts' temporal collections of a domain, by name (grains, interface, liquid, fem).
+std::map<std::string, const Element*> parts_of(const Element* doc) {
+  std::map<std::string, const Element*> parts;
+  for (const auto& c : doc->find_all("Domain").at(0)->children) {
+    if (c->name == "Grid") parts[c->attrs.at("Name")] = c.get();
+  }
+  return parts;
+}
+
+// Per part, the Uniform grid of one frame (named like it, frame_NNNN), where the part has one.
+std::map<std::string, const Element*> grids_at(const Element* doc, const std::string& frame) {
+  std::map<std::string, const Element*> grids;
+  for (const auto& [part, collection] : parts_of(doc)) {
+    for (const auto& g : collection->children) {
+      if (g->name == "Grid" && g->attrs.at("Name") == frame) grids[part] = g.get();
+    }
+  }
+  return grids;
+}
+
+std::unique_ptr<Element> parse_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_xml(ss.str());
+}
+
 TEST(XmlParserTest, RejectsMismatchedTags) {
   EXPECT_THROW(parse_xml("<a><b></a></b>"), std::runtime_error);
   EXPECT_THROW(parse_xml("<a>"), std::runtime_error);
@@ -134,28 +161,30 @@ class XdmfTest : public ::testing::Test {
   std::unique_ptr<Element> doc_;
 };
 
-TEST_F(XdmfTest, OneTemporalCollectionWithAFramePerStoredFrame) {
+TEST_F(XdmfTest, OneTemporalCollectionPerPartWithAGridPerStoredFrame) {
   const auto xdmf = doc_->find_all("Xdmf");
   ASSERT_EQ(xdmf.size(), 1u);
   const Element* domain = xdmf[0]->child("Domain");
   ASSERT_NE(domain, nullptr);
-  const Element* temporal = domain->child("Grid");
-  ASSERT_NE(temporal, nullptr);
-  EXPECT_EQ(temporal->attrs.at("CollectionType"), "Temporal");
-  ASSERT_EQ(temporal->children.size(), 3u);  // frames at increments 0, 3, 6
+  ASSERT_EQ(domain->children.size(), 2u);  // grains and interface: no liquid, no meshes
+  EXPECT_EQ(domain->children[0]->attrs.at("Name"), "grains");
+  EXPECT_EQ(domain->children[1]->attrs.at("Name"), "interface");
+  for (const auto& part : domain->children) {
+    EXPECT_EQ(part->attrs.at("CollectionType"), "Temporal");
+    ASSERT_EQ(part->children.size(), 3u);  // frames at increments 0, 3, 6
+  }
   const int increments[] = {0, 3, 6};
   for (int i = 0; i < 3; ++i) {
-    const Element* frame = temporal->children[i].get();
-    EXPECT_EQ(frame->attrs.at("CollectionType"), "Spatial");
-    ASSERT_NE(frame->child("Time"), nullptr);
-    EXPECT_NEAR(std::stod(frame->child("Time")->attrs.at("Value")), reduction(run_, increments[i]),
-                1e-12);
-    std::map<std::string, const Element*> grids;
-    for (const auto& c : frame->children) {
-      if (c->name == "Grid") grids[c->attrs.at("Name")] = c.get();
-    }
+    const std::string name = "frame_000" + std::to_string(i);
+    auto grids = grids_at(doc_.get(), name);
     ASSERT_EQ(grids.count("grains"), 1u);
     ASSERT_EQ(grids.count("interface"), 1u);
+    for (const auto& [part, grid] : grids) {
+      EXPECT_EQ(grid->attrs.at("GridType"), "Uniform") << part;
+      ASSERT_NE(grid->child("Time"), nullptr);
+      EXPECT_NEAR(std::stod(grid->child("Time")->attrs.at("Value")), reduction(run_, increments[i]),
+                  1e-12);
+    }
     const Element* grains = grids["grains"];
     EXPECT_EQ(grains->child("Topology")->attrs.at("TopologyType"), "Polyvertex");
     EXPECT_EQ(grains->child("Topology")->attrs.at("NumberOfElements"), std::to_string(kGrains));
@@ -169,6 +198,7 @@ TEST_F(XdmfTest, OneTemporalCollectionWithAFramePerStoredFrame) {
     EXPECT_EQ(attributes["velocity"], "Vector");
     EXPECT_EQ(attributes["semi_axes"], "Vector");
     EXPECT_EQ(attributes["major_axis"], "Vector");
+    EXPECT_EQ(attributes["glyph_scale"], "Vector");
 
     const Element* iface = grids["interface"]->child("Topology");
     EXPECT_EQ(iface->attrs.at("TopologyType"), "Polyline");
@@ -179,6 +209,27 @@ TEST_F(XdmfTest, OneTemporalCollectionWithAFramePerStoredFrame) {
     EXPECT_EQ(conn.back(), 0u);  // closed
     EXPECT_EQ(conn[kNodes - 1], hsize_t{kNodes - 1});
   }
+}
+
+// Each part also in a file of its own, holding that part alone, so that a filter applied to the
+// grains sees only grains; the all-in-one file is their concatenation.
+TEST_F(XdmfTest, EachPartIsAlsoAFileOfItsOwn) {
+  EXPECT_EQ(xdmf_part_path(dir_ / "run.xdmf", "grains"), dir_ / "run_grains.xdmf");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "run_liquid.xdmf"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "run_fem.xdmf"));
+  const auto all = parts_of(doc_.get());
+  for (const char* part : {"grains", "interface"}) {
+    const auto doc = parse_file(dir_ / ("run_" + std::string(part) + ".xdmf"));
+    const auto parts = parts_of(doc.get());
+    ASSERT_EQ(parts.size(), 1u) << part;
+    ASSERT_EQ(parts.count(part), 1u) << part;
+    EXPECT_EQ(parts.at(part)->children.size(), all.at(part)->children.size()) << part;
+    EXPECT_EQ(doc->find_all("DataItem").size(), all.at(part)->find_all("DataItem").size());
+  }
+  // A run cut back to one without a part loses that part's file when rewritten.
+  std::ofstream(dir_ / "run_liquid.xdmf") << "stale";
+  write_xdmf(dir_ / "run.h5", dir_ / "run.xdmf");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "run_liquid.xdmf"));
 }
 
 TEST_F(XdmfTest, EveryHdfReferenceIsRelativeAndMatchesTheDataset) {
@@ -195,8 +246,8 @@ TEST_F(XdmfTest, EveryHdfReferenceIsRelativeAndMatchesTheDataset) {
     ASSERT_TRUE(link_exists(f.id(), path)) << path;
     EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
   }
-  // Per frame: the grain positions, 7 attributes and the interface geometry.
-  EXPECT_EQ(hdf_items, 3 * (1 + 7 + 1));
+  // Per frame: the grain positions, 8 attributes and the interface geometry.
+  EXPECT_EQ(hdf_items, 3 * (1 + 8 + 1));
 }
 
 // The billet: no interface grid, a liquid grid of triangles over the grain centres.
@@ -218,15 +269,10 @@ class BilletXdmfTest : public ::testing::Test {
 };
 
 TEST_F(BilletXdmfTest, EachFrameHasGrainsAndLiquidCellsButNoInterface) {
-  const auto grids = doc_->find_all("Grid");
-  ASSERT_FALSE(grids.empty());
-  const Element* temporal = grids[0];
-  ASSERT_EQ(temporal->children.size(), 3u);
-  for (const auto& frame : temporal->children) {
-    std::map<std::string, const Element*> by_name;
-    for (const auto& c : frame->children) {
-      if (c->name == "Grid") by_name[c->attrs.at("Name")] = c.get();
-    }
+  EXPECT_EQ(parts_of(doc_.get()).count("interface"), 0u);
+  ASSERT_EQ(parts_of(doc_.get()).at("liquid")->children.size(), 3u);
+  for (const char* frame : {"frame_0000", "frame_0001", "frame_0002"}) {
+    auto by_name = grids_at(doc_.get(), frame);
     EXPECT_EQ(by_name.count("interface"), 0u) << "no capsule, no interface polyline";
     ASSERT_EQ(by_name.count("grains"), 1u);
     ASSERT_EQ(by_name.count("liquid"), 1u);
@@ -266,8 +312,8 @@ TEST_F(BilletXdmfTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
     ASSERT_TRUE(link_exists(f.id(), path)) << path;
     EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
   }
-  // Per frame: grains (position + 7 attributes), liquid (cells, position, 3 attributes).
-  EXPECT_EQ(hdf_items, 3 * (8 + 5));
+  // Per frame: grains (position + 8 attributes), liquid (cells, position, 3 attributes).
+  EXPECT_EQ(hdf_items, 3 * (9 + 5));
 }
 
 // A mesh backend: a second temporal collection "fem", one quadrilateral grid per stored mesh.
@@ -290,11 +336,11 @@ class FemXdmfTest : public ::testing::Test {
 
 TEST_F(FemXdmfTest, MeshesAreATemporalCollectionOfQuadrilateralsWithCellFields) {
   const Element* domain = doc_->find_all("Domain").at(0);
-  std::map<std::string, const Element*> collections;
-  for (const auto& c : domain->children) collections[c->attrs.at("Name")] = c.get();
-  ASSERT_EQ(collections.count("frames"), 1u);
+  auto collections = parts_of(doc_.get());
+  ASSERT_EQ(collections.count("grains"), 1u);
   ASSERT_EQ(collections.count("fem"), 1u);
-  EXPECT_EQ(domain->children.front()->attrs.at("Name"), "frames") << "frames stay first";
+  EXPECT_EQ(domain->children.back()->attrs.at("Name"), "fem") << "the meshes come last";
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "run_fem.xdmf"));
   const Element* fem = collections["fem"];
   EXPECT_EQ(fem->attrs.at("CollectionType"), "Temporal");
   ASSERT_EQ(fem->children.size(), 3u);
@@ -333,7 +379,7 @@ TEST_F(FemXdmfTest, EveryHdfReferenceNamesAnExistingDatasetOfItsShape) {
     EXPECT_EQ(parse_dims(item->attrs.at("Dimensions")), dims_of(f.id(), path)) << path;
   }
   // Frames as without meshes; per mesh: cells, coords and 4 fields.
-  EXPECT_EQ(hdf_items, 3 * (1 + 7 + 1) + 3 * (2 + 4));
+  EXPECT_EQ(hdf_items, 3 * (1 + 8 + 1) + 3 * (2 + 4));
 }
 
 // ------------------------------------------------------------------ an axisymmetric (3D) run
@@ -349,21 +395,16 @@ class Xdmf3dTest : public ::testing::Test {
     ss << in.rdbuf();
     doc_ = parse_xml(ss.str());
   }
-  // The frames' spatial collections, in order.
-  std::vector<const Element*> frames() const {
-    const Element* temporal = doc_->find_all("Domain").at(0)->child("Grid");
-    std::vector<const Element*> out;
-    for (const auto& c : temporal->children) {
-      if (c->name == "Grid") out.push_back(c.get());
+  // The frames' names, in order (the grains' grids).
+  std::vector<std::string> frames() const {
+    std::vector<std::string> out;
+    for (const auto& c : parts_of(doc_.get()).at("grains")->children) {
+      if (c->name == "Grid") out.push_back(c->attrs.at("Name"));
     }
     return out;
   }
-  static std::map<std::string, const Element*> grids(const Element* frame) {
-    std::map<std::string, const Element*> g;
-    for (const auto& c : frame->children) {
-      if (c->name == "Grid") g[c->attrs.at("Name")] = c.get();
-    }
-    return g;
+  std::map<std::string, const Element*> grids(const std::string& frame) const {
+    return grids_at(doc_.get(), frame);
   }
   std::filesystem::path dir_;
   std::unique_ptr<Element> doc_;

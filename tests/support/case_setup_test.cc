@@ -136,7 +136,15 @@ TEST(RunSettings, DefaultsAndDurations) {
   EXPECT_EQ(r.seed, 1u);
   EXPECT_EQ(r.mode, CouplingMode::kOneWay);
   EXPECT_EQ(r.output_dir, "results");
-  EXPECT_EQ(r.frames_at, (std::vector<double>{0.0, 0.25, 0.5}));
+  // output.frames_at empty by default: a frame every 2 % to the final 50 %.
+  ASSERT_EQ(r.frames_at.size(), 26u);
+  for (size_t k = 0; k < r.frames_at.size(); ++k) EXPECT_NEAR(r.frames_at[k], 0.02 * k, 1e-12);
+  const auto short_stroke =
+      make_run_settings(Case::from_string("[stroke]\nfinal_reduction = \"5 %\"\n", "f.toml"));
+  const std::vector<double> expected{0.0, 0.02, 0.04, 0.05};  // and one at the end
+  ASSERT_EQ(short_stroke.frames_at.size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(short_stroke.frames_at[k], expected[k], 1e-12);
   EXPECT_TRUE(r.plots);
   EXPECT_TRUE(r.progress);
   EXPECT_EQ(r.transport.liveness, std::chrono::seconds(10));

@@ -69,7 +69,7 @@ TEST(CaseDefaults, EmptyFileGivesTheDocumentedDefaultsInSi) {
   EXPECT_FALSE(c.has("dem.endpoint"));
   EXPECT_TRUE(c.has("grains.count"));
   EXPECT_EQ(c.integer_list("metrics.grid"), (std::vector<std::int64_t>{4, 4}));
-  EXPECT_EQ(c.quantity_list("output.frames_at"), (std::vector<double>{0.0, 0.25, 0.5}));
+  EXPECT_TRUE(c.quantity_list("output.frames_at").empty());  // every 2 %: make_run_settings
   EXPECT_TRUE(c.boolean("output.plots"));
   EXPECT_DOUBLE_EQ(c.quantity("transport.heartbeat"), 0.5);
   EXPECT_EQ(c.integer("transport.max_message_size"), 256);

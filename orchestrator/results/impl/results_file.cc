@@ -268,4 +268,27 @@ std::vector<double> die_stroke(const ResultsFile& f) {
   return stroke;
 }
 
+namespace {
+
+// Datasets' storage under an object, recursively (H5Oopen + H5Iget_type: the same in HDF5 1.10
+// and 1.12).
+uint64_t bytes_under(hid_t loc, const std::string& path) {
+  const hid_t obj = H5Oopen(loc, path.c_str(), H5P_DEFAULT);
+  if (obj < 0) return 0;
+  uint64_t total = 0;
+  const H5I_type_t type = H5Iget_type(obj);
+  if (type == H5I_DATASET) total = H5Dget_storage_size(obj);
+  H5Oclose(obj);
+  if (type == H5I_GROUP) {
+    for (const auto& name : link_names(loc, path)) total += bytes_under(loc, path + "/" + name);
+  }
+  return total;
+}
+
+}  // namespace
+
+uint64_t ResultsFile::storage_bytes(const std::string& group) const {
+  return exists(id(), group) ? bytes_under(id(), group) : 0;
+}
+
 }  // namespace mushy::results::internal

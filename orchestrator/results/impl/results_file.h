@@ -92,6 +92,10 @@ class ResultsFile {
   // 3 for an axisymmetric run (/setup@dimension, else the first frame's), else 2.
   uint32_t dimension() const;
 
+  // Bytes the datasets under a group take in the file (H5Dget_storage_size, recursive; 0 when
+  // the group is absent): what storing the frames (or meshes) costs.
+  uint64_t storage_bytes(const std::string& group) const;
+
   // The distribution of the last complete increment that has one.
   std::optional<Distribution> final_distribution() const;
   // The crop rectangle x0, y0, x1, y1 at an increment, if recorded and finite.

@@ -11,6 +11,8 @@ namespace {
 
 constexpr double kMm = 1e3;  // plot units per metre
 constexpr PlotCanvas::Margins kMargins{80, 140, 60, 75};
+// Bounds of the axes' height of a snapshot (px): a colour bar needs some, a tall billet not more.
+constexpr double kMinAxesHeight = 200, kMaxAxesHeight = 900;
 
 bool is_active(uint32_t status) {
   return status <= 1;  // 0 interior, 1 free surface
@@ -123,7 +125,7 @@ std::vector<std::array<double, 2>> cell_section(const FrameData& f, size_t i) {
   return tetrahedron_section_y0(p);
 }
 
-PlotCanvas snapshot_canvas(const FrameData& f) {
+std::array<Range, 2> snapshot_extent(const FrameData& f) {
   std::vector<double> xs, ys;
   for (size_t i = 0; i < f.interface_nodes(); ++i) {
     xs.push_back(kMm * f.interface[2 * i]);
@@ -144,8 +146,23 @@ PlotCanvas snapshot_canvas(const FrameData& f) {
     ys.insert(ys.end(), {y - a, y + a});
   }
   if (dies_drawn(f)) ys.insert(ys.end(), {kMm * f.upper_die, kMm * f.lower_die});
-  PlotCanvas c(kPlotWidth, kPlotHeight, kMargins);
-  c.set_range_equal_aspect(data_range(xs, 0.04), data_range(ys, 0.04));
+  return {data_range(xs, 0.04), data_range(ys, 0.04)};
+}
+
+PlotCanvas snapshot_canvas(const FrameData& f) {
+  const auto [x, y] = snapshot_extent(f);
+  // The height follows the magnet's current aspect (a plane-strain magnet at 50 % is four
+  // times as wide as high), so the magnet fills the width of the picture.
+  const double axes_w = kPlotWidth - kMargins.left - kMargins.right;
+  const double axes_h =
+      std::clamp(axes_w * (y.hi - y.lo) / (x.hi - x.lo), kMinAxesHeight, kMaxAxesHeight);
+  return snapshot_canvas(
+      kPlotWidth, static_cast<int>(std::lround(axes_h + kMargins.top + kMargins.bottom)), x, y);
+}
+
+PlotCanvas snapshot_canvas(int width, int height, Range x, Range y) {
+  PlotCanvas c(width, height, kMargins);
+  c.set_range_equal_aspect(x, y);
   return c;
 }
 

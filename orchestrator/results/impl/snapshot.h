@@ -32,9 +32,15 @@ struct PressureScale {
 // The scale of a frame's active cells (status 0 or 1); none when it has no active cell.
 std::optional<PressureScale> pressure_scale(const FrameData& frame);
 
-// The canvas for a frame with its ranges set (equal aspect). Plot units are millimetres:
-// a point (x, y) in metres is at pixel (px(1e3 x), py(1e3 y)).
+// The frame's extent in mm (x, then y: the grains drawn, the interface, the dies), padded 4 %.
+std::array<Range, 2> snapshot_extent(const FrameData& frame);
+
+// The canvas for a frame with its ranges set (equal aspect), framed on the frame's own extent:
+// 900 px wide, as high as the extent's aspect asks (axes 200 to 900 px high). Plot units are
+// millimetres: a point (x, y) in metres is at pixel (px(1e3 x), py(1e3 y)).
 PlotCanvas snapshot_canvas(const FrameData& frame);
+// A canvas of the given size over the given extent (mm; a movie keeps one for every frame).
+PlotCanvas snapshot_canvas(int width, int height, Range x, Range y);
 
 // The die faces across the whole plot (a canvas in mm, equal aspect, x = 0 on the axis): flat,
 // or inclined by die_angle (rad, positive concave): y = lower + |x| tan θ, y = upper − |x| tan θ.
