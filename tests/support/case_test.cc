@@ -105,8 +105,8 @@ TEST(CaseSchema, EveryKeyIsReadableByItsAccessor) {
       case KeyKind::kBool:
         (void)c.boolean(k);
         break;
-      case KeyKind::kPercentList:
-        EXPECT_FALSE(c.quantity_list(k).empty()) << k;
+      case KeyKind::kPercentList:  // output.frames_at: empty by default (every 2 %)
+        EXPECT_EQ(c.quantity_list(k).empty(), k == "output.frames_at") << k;
         break;
       case KeyKind::kIntegerList:
         EXPECT_EQ(c.integer_list(k).size(), spec.list_length) << k;
@@ -303,10 +303,15 @@ TEST(CaseCrossChecks, DiscNeedsAspectRatioOne) {
 }
 
 TEST(CaseCrossChecks, FramesWithinTheStrokeAndAscending) {
-  EXPECT_CONTAINS(
-      std::string(error_of("[stroke]\nfinal_reduction = \"35 %\"\n").what()),
-      "output.frames_at[2] = 50 % is beyond stroke.final_reduction = \"35 %\"; each frame must "
-      "be in [0 %, 35 %]");
+  EXPECT_CONTAINS(std::string(error_of("[stroke]\nfinal_reduction = \"35 %\"\n[output]\n"
+                                       "frames_at = [\"0 %\", \"25 %\", \"50 %\"]\n")
+                                  .what()),
+                  "output.frames_at[2] = 50 % is beyond stroke.final_reduction = \"35 %\"; each "
+                  "frame must be in [0 %, 35 %]");
+  // The default (empty: every 2 %) fits any stroke.
+  EXPECT_TRUE(Case::from_string("[stroke]\nfinal_reduction = \"35 %\"\n", "f.toml")
+                  .quantity_list("output.frames_at")
+                  .empty());
   EXPECT_CONTAINS(std::string(error_of("[output]\nframes_at = [\"25 %\", \"10 %\"]\n").what()),
                   "must be ascending without repeats");
   // The last frame exactly at the final reduction is fine, however it is written.
