@@ -97,7 +97,7 @@ std::string title(const ResultsFile& f, const FrameData& last) {
   std::string shape =
       last.all_discs() ? (three_d ? "spheres" : "discs") : (three_d ? "spheroids" : "ellipses");
   std::string t = f.attribute("run_name") + ": " + std::to_string(last.count) + " " + shape;
-  t += three_d ? ", 3D (grains cut away in front of y = 0)" : ", plane strain";
+  t += three_d ? ", 3D (the grains behind the plane y = 0)" : ", plane strain";
   return t;
 }
 

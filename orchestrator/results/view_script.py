@@ -180,7 +180,7 @@ def add_liquid(view, parts):
     ColorBy(d, ("CELLS", "p_shown"))
     lo, hi = RUN["pressure_range"]
     d.LookupTable = lut("p_shown", "", lo, hi, "Cool to Warm" if lo < 0 < hi else "Viridis (matplotlib)")
-    colour_bar(view, d.LookupTable, "liquid pressure $p$ (%s)" % RUN["pressure_unit"], [0.86, 0.12])
+    colour_bar(view, d.LookupTable, "pressure $p$ (%s)" % RUN["pressure_unit"], [0.86, 0.12])
     parts["liquid"] = r
     return d
 
@@ -208,7 +208,7 @@ def place_camera(view):
     view.CameraPosition = [c[0], c[1], c[2] + 10.0 * max(x1 - x0, y1 - y0)]
     view.CameraViewUp = [0.0, 1.0, 0.0]
     # Room on the left and right for the colour bars.
-    view.CameraParallelScale = 0.54 * max(y1 - y0, (x1 - x0) * h / (0.72 * w))
+    view.CameraParallelScale = 0.62 * max(y1 - y0, (x1 - x0) * h / (0.70 * w))
 
 
 def annotate(view, source):

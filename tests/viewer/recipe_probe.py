@@ -26,7 +26,7 @@ out = open(out_path, "w")
 # major_axis (2D) or axis (3D), Scale Array glyph_scale, Vector Scale Mode Scale by Components,
 # Scale Factor 1, Glyph Mode All Points.
 grains = Xdmf3ReaderS(FileName=[os.path.join(run_dir, "results_grains.xdmf")])
-grains.UpdatePipelineInformation()
+grains.UpdatePipeline(times_of(grains)[0])
 names = grains.PointData.keys()
 out.write("arrays grains %s\n" % " ".join(names))
 glyph = Glyph(Input=grains, GlyphType="Sphere")
@@ -47,7 +47,7 @@ for part in ("interface", "liquid", "fem"):
     if not os.path.exists(path):
         continue
     r = Xdmf3ReaderS(FileName=[path])
-    r.UpdatePipelineInformation()
+    r.UpdatePipeline(times_of(r)[0])
     out.write("arrays %s %s\n" % (part, " ".join(list(r.PointData.keys()) + list(r.CellData.keys()))))
     for t in times_of(r):
         r.UpdatePipeline(t)

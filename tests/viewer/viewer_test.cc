@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -48,7 +49,7 @@ e2e::Outcome pvbatch(const std::string& args) {
 }
 
 bool installed(const std::string& program) {
-  return shell("command -v " + program).status == 0;
+  return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
 }
 
 // x0, x1, y0, y1, z0, z1.
