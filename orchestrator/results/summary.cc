@@ -119,29 +119,29 @@ void coupling_block(const internal::ResultsFile& f, Line line) {
 // (output.frames_at).
 void storage_lines(const internal::ResultsFile& f,
                    const std::function<void(const std::string&)>& line) {
-  auto mb = [](double bytes) { return format("%.2f MB", bytes / 1e6); };
+  auto mb = [](double bytes) { return format("%.3g MB", bytes / 1e6); };
   const auto frames = f.frame_names();
-  std::error_code ec;
-  const auto file_bytes = std::filesystem::file_size(f.path(), ec);
   if (!frames.empty()) {
-    std::vector<double> r;
-    for (const auto& name : frames) r.push_back(f.number_attribute("/frames/" + name, "reduction"));
-    std::vector<double> steps;
-    for (size_t i = 1; i < r.size(); ++i) steps.push_back(r[i] - r[i - 1]);
+    std::vector<double> steps;  // the median spacing in reduction
+    for (size_t i = 1; i < frames.size(); ++i)
+      steps.push_back(f.number_attribute("/frames/" + frames[i], "reduction") -
+                      f.number_attribute("/frames/" + frames[i - 1], "reduction"));
     std::sort(steps.begin(), steps.end());
     const double bytes = static_cast<double>(f.storage_bytes("/frames"));
     line(format("frames           %zu stored", frames.size()) +
          (steps.empty() ? std::string()
                         : format(", every %.3g %% of reduction", 100.0 * steps[steps.size() / 2])) +
-         ", " + mb(bytes) +
-         format(" (%.0f kB each; output.frames_at)", bytes / 1e3 / frames.size()));
+         ": " + mb(bytes) +
+         format(", %.3g kB each (output.frames_at)", bytes / 1e3 / frames.size()));
   }
   const auto meshes = f.mesh_names();
   if (!meshes.empty()) {
     const double bytes = static_cast<double>(f.storage_bytes("/fem"));
-    line(format("FEM meshes       %zu stored, ", meshes.size()) + mb(bytes) +
-         format(" (%.0f kB each)", bytes / 1e3 / meshes.size()));
+    line(format("FEM meshes       %zu stored: ", meshes.size()) + mb(bytes) +
+         format(", %.3g kB each", bytes / 1e3 / meshes.size()));
   }
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(f.path(), ec);
   if (!ec) line("results.h5       " + mb(static_cast<double>(file_bytes)));
 }
 

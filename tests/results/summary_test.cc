@@ -64,6 +64,21 @@ TEST_F(SummaryTest, HeaderNamesTheRun) {
   EXPECT_EQ(numbers_in(lines_[find_line(lines_, "relaxation steps")]), std::vector<double>{12345});
 }
 
+// What the frames cost: their count, spacing and bytes (frames at 0, 21 and 42 %), and the file.
+TEST_F(SummaryTest, StatesTheFramesStoredAndWhatTheyCost) {
+  const std::string frames = lines_[find_line(lines_, "frames  ")];
+  EXPECT_NE(frames.find("3 stored, every 21 % of reduction"), std::string::npos) << frames;
+  // Five grains of 17 doubles and an 8-node interface per frame, plus the liquid-free rest:
+  // a few kB, stated per frame and in all.
+  const auto n = numbers_in(frames);  // 3, 21, MB in all, kB each
+  ASSERT_EQ(n.size(), 4u) << frames;
+  EXPECT_NEAR(n[2] * 1e3, 3 * n[3], 0.01 * n[2] * 1e3) << frames;
+  EXPECT_GT(n[3], 5 * 17 * 8 / 1e3) << "at least the grains' doubles";
+  const std::string file = lines_[find_line(lines_, "results.h5  ")];
+  const double bytes = static_cast<double>(std::filesystem::file_size(dir_ / "run.h5"));
+  EXPECT_NEAR(numbers_in(file).back() * 1e6, bytes, 0.01 * bytes) << file;
+}
+
 TEST_F(SummaryTest, AlignmentIsInterpolatedAtEveryFivePercentUpToTheFinalReduction) {
   const size_t head = find_line(lines_, "reduction %");
   // Final reduction 42 %: rows at 0, 5, ..., 40, none at 45.
