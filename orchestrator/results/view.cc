@@ -70,7 +70,7 @@ std::string number(double v) {
 }
 
 // The liquid pressure's range over every frame's active cells, in the unit the snapshots use.
-internal::PressureScale liquid_range(const ResultsFile& f, const std::vector<FrameData>& frames) {
+internal::PressureScale liquid_range(const std::vector<FrameData>& frames) {
   internal::PressureScale all;
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& fr : frames) {
@@ -79,7 +79,6 @@ internal::PressureScale liquid_range(const ResultsFile& f, const std::vector<Fra
     lo = std::min(lo, s->lo);
     hi = std::max(hi, s->hi);
   }
-  (void)f;
   if (!(lo <= hi)) return all;
   all.diverging = lo < 0 && hi > 0;
   if (all.diverging) lo = -(hi = std::max(-lo, hi));
@@ -128,7 +127,7 @@ std::string view_script(const std::filesystem::path& dir) {
   if (box.empty()) throw std::runtime_error(h5.string() + " has no frame and no mesh to view");
   const uint32_t dimension = f.dimension();
   if (dimension == 2) box.add(2, -b_max, b_max);
-  const auto pressure = liquid_range(f, frames);
+  const auto pressure = liquid_range(frames);
 
   std::ostringstream run;
   run << "RUN = {\n"
