@@ -524,7 +524,8 @@ std::vector<KeySpec> build_schema() {
         "Reductions at which the full grain state is stored, written in %, ascending, each at "
         "most stroke.final_reduction. Empty (the default): every 2 % from 0 to "
         "stroke.final_reduction, enough for a smooth movie (mushy plot --movie); the default case "
-        "then stores 26 frames, about 60 kB each (summary.txt states the size).");
+        "then stores 26 frames, 69 kB each, 1.8 MB of its 2.3 MB results.h5 (summary.txt states "
+        "it).");
     frames.example = "[\"0 %\", \"25 %\", \"50 %\"]";
     k.push_back(std::move(frames));
   }
