@@ -2,8 +2,9 @@
 // (time = reduction, fraction) of Uniform grids, written both to its own file beside the given
 // one (results_grains.xdmf, results_interface.xdmf, results_liquid.xdmf, results_fem.xdmf, each
 // only when the run has that part) and, all together, to the given file (results.xdmf, one
-// top-level grid per part: a multiblock). A filter on a part file sees that part alone, so a
-// Glyph with Scale Array = glyph_scale works as it reads (docs/results_layout.md).
+// top-level grid per part, for a look: ParaView reads it as one block). A filter on a part file
+// sees that part alone, so a Glyph with Scale Array = glyph_scale works as it reads
+// (docs/results_layout.md).
 //   grains: the centres (Polyvertex) with sin_phi, the orientation and glyph_scale (2a, 2b, 2b);
 //   interface: a closed Polyline (3D: the section through the axis in the plane y = 0);
 //   liquid: every liquid cell with its status (Triangle, 3D Tetrahedron, over the grain centres);
