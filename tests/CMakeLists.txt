@@ -1,7 +1,19 @@
-# One folder per concern; each folder's CMakeLists adds its ctest cases.
-set(MUSHY_TEST_DIRS "support;wire;results;geometry;geometry3d;dem;dem3d;liquid;liquid3d;fem;fem_dealii;orchestrator;e2e;golden"
-    CACHE STRING "Test folders to build (all by default)")
-foreach(sub IN LISTS MUSHY_TEST_DIRS)
+# One folder per concern; each folder's CMakeLists adds its ctest cases. MUSHY_TEST_DIRS = "all"
+# (the default) builds every folder here, so a new folder needs no edit of this file; a list
+# (e.g. "support;wire") builds only those.
+set(MUSHY_TEST_DIRS "all" CACHE STRING "Test folders to build: all, or a list of folders")
+if(MUSHY_TEST_DIRS STREQUAL "all")
+  file(GLOB test_cmake_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} */CMakeLists.txt)
+  set(test_dirs "")
+  foreach(f IN LISTS test_cmake_files)
+    get_filename_component(d ${f} DIRECTORY)
+    list(APPEND test_dirs ${d})
+  endforeach()
+  list(SORT test_dirs)
+else()
+  set(test_dirs ${MUSHY_TEST_DIRS})
+endif()
+foreach(sub IN LISTS test_dirs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
