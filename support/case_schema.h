@@ -1,7 +1,8 @@
 #pragma once
 // The declared keys of a case file: every key, its kind, default, allowed range or values and
-// help text live in one table (case_schema.cc). Loading (case.h), the CLI's --help-keys and the
-// docs all read this table, so a key cannot exist in one place and not in another.
+// help text live in one table, declared section by section beside the other keys of the same
+// module (support/schema/*_keys.cc). Loading (case.h), the CLI's --help-keys and the docs all
+// read this table, so a key cannot exist in one place and not in another.
 #include <functional>
 #include <optional>
 #include <string>

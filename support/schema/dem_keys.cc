@@ -1,0 +1,116 @@
+// The keys of the DEM service: [dem], [grains], [contact], [time], [packing] (the liquid has
+// its own file, liquid_keys.cc).
+#include "support/schema/key_builders.h"
+#include "support/schema/section_keys.h"
+
+namespace mushy::schema {
+
+using namespace dims;
+
+// [dem]: which process serves the DEM.
+void declare_dem_keys(std::vector<KeySpec>& k) {
+  k.push_back(optional_string("dem", "executable", "/usr/local/bin/dem_service",
+                              "Path of the DEM service to start. Unset: the dem_service next to "
+                              "the orchestrator.",
+                              check_not_empty));
+  k.push_back(optional_string("dem", "endpoint", "tcp://127.0.0.1:5556",
+                              "ZeroMQ endpoint of a DEM service already running; the orchestrator "
+                              "connects instead of starting a process. Excludes dem.executable.",
+                              check_endpoint));
+}
+
+// [grains]: shape, number, solid fraction and density of the grains.
+void declare_grains_keys(std::vector<KeySpec>& k) {
+  k.push_back(enumeration("grains", "shape", {"ellipse", "disc", "spheroid", "sphere"},
+                          "Grain shape. Plane strain: ellipse (the thesis's elliptical grains "
+                          "[2.1]) or disc (circles, grains.aspect_ratio = 1). Axisymmetric (3D "
+                          "grains): spheroid (prolate, [4.1]) or sphere (grains.aspect_ratio = "
+                          "1)."));
+  k.push_back(integer("grains", "count", "500", "[1, 10000000]",
+                      "Number of grains n. Thesis: 500 (ch. 2, 3)."));
+  k.push_back(percent("grains", "solid_fraction", "80 %", "(0, 95]",
+                      "Solid fraction psi: grain area / cavity area, written in %. Thesis: "
+                      "65-87 %."));
+  k.push_back(number("grains", "aspect_ratio", "2", "[1, 20]",
+                     "Aspect ratio alpha = a/b of the grains (major / minor semi-axis). "
+                     "Thesis: 2, 2.5, 2.9."));
+  k.push_back(quantity("grains", "density", kDensity, "g/mm^3", "0.00786 g/mm^3", "> 0",
+                       "Density of the solid grains, written in g/mm^3. Thesis: 0.00786 g/mm^3."));
+}
+
+// [contact]: contact detection and the normal and tangential laws [2.3]-[2.5].
+void declare_contact_keys(std::vector<KeySpec>& k) {
+  k.push_back(enumeration("contact", "method", {"common-normal", "perram-wertheim"},
+                          "Contact detection between ellipses. common-normal: the thesis's "
+                          "alternating-normal iteration [2.3]; perram-wertheim: the PW contact "
+                          "function with a bracketed Newton (robust)."));
+  k.push_back(enumeration("contact", "normal_law", {"thesis-half-spring"},
+                          "Normal contact law (registered name). thesis-half-spring: [2.4]."));
+  k.push_back(enumeration("contact", "tangential_law", {"coulomb-spring"},
+                          "Tangential contact law (registered name). coulomb-spring: a spring "
+                          "capped by Coulomb friction [2.5]."));
+  k.push_back(quantity("contact", "normal_stiffness", kStiffness, "MN/mm", "65 MN/mm", "> 0",
+                       "Normal contact stiffness K_n, written in MN/mm. Thesis: 65 MN/mm."));
+  k.push_back(quantity("contact", "tangential_stiffness", kStiffness, "MN/mm", "15 MN/mm", ">= 0",
+                       "Tangential contact stiffness K_t, written in MN/mm. Thesis: 15 MN/mm."));
+  k.push_back(number("contact", "friction", "0.1", "[0, 10]",
+                     "Coulomb friction coefficient mu between grains. Thesis: 0.1."));
+  k.push_back(number("contact", "wall_friction", "0.1", "[0, 10]",
+                     "Coulomb friction coefficient between a grain and the capsule interface."));
+  k.push_back(number("contact", "normal_damping_ratio", "0.3", "[0, 1]",
+                     "Normal contact damping C_n as a fraction of critical. Unstated in the "
+                     "thesis (models.md section 9)."));
+  k.push_back(number("contact", "tangential_damping_ratio", "0.3", "[0, 1]",
+                     "Tangential contact damping C_t as a fraction of critical. Unstated in the "
+                     "thesis."));
+  k.push_back(integer("contact", "max_iterations", "50", "[1, 1000]",
+                      "Iteration limit of the contact-geometry iteration."));
+  k.push_back(number("contact", "tolerance", "1e-10", "(0, 0.01]",
+                     "Convergence tolerance of the contact-geometry iteration (radians / "
+                     "relative)."));
+}
+
+// [time]: the DEM time step, mass and time scaling, neighbour lists.
+void declare_time_keys(std::vector<KeySpec>& k) {
+  k.push_back(number("time", "safety", "0.5", "(0, 1]",
+                     "Time step as a fraction of the critical one, when time.time_step is unset."));
+  k.push_back(optional_quantity("time", "time_step", kTime, "s", "1e-7 s", "> 0",
+                                "Fixed DEM time step, written in s. Unset: time.safety x the "
+                                "critical time step. Rejected if above the critical one."));
+  k.push_back(number("time", "mass_scaling", "1e8", "[1, 1e20]",
+                     "Factor on grain mass and inertia, for quasi-static runs."));
+  k.push_back(number("time", "time_scaling", "1", "[1, 1e9]",
+                     "The DEM clock runs this much faster than the FEM's (quasi-static runs)."));
+  k.push_back(number("time", "neighbour_skin", "0.5", "(0, 10]",
+                     "Verlet skin of the neighbour lists, as a fraction of the minor semi-axis."));
+  k.push_back(number("time", "max_overlap", "0.5", "(0, 1]",
+                     "Largest overlap allowed, as a fraction of the minor semi-axis; beyond it "
+                     "the run stops."));
+}
+
+// [packing]: how the initial packing is made and settled.
+void declare_packing_keys(std::vector<KeySpec>& k) {
+  k.push_back(enumeration("packing", "method", {"grow-relax", "random-relax", "hcp-quench"},
+                          "Initial packing. grow-relax: grains grow in stages with relaxation "
+                          "(robust at high psi and alpha; in 3D random orientation at higher "
+                          "psi); random-relax: the thesis's 2D random placement and relaxation; "
+                          "hcp-quench (3D): the thesis's chapter 4 disposition, hexagonal "
+                          "close-packed centres, random orientations, velocities zeroed every "
+                          "packing.quench_interval steps (spec section 5)."));
+  k.push_back(integer("packing", "max_steps", "2000000", "[1, 1e9]",
+                      "Bound on the relaxation steps of the packing."));
+  k.push_back(number("packing", "force_tolerance", "1e-3", "(0, 1]",
+                     "The packing is stable when max |F| / (K_n r) is below this."));
+  k.push_back(number("packing", "initial_scale", "0.5", "(0, 1]",
+                     "grow-relax: grains start at this fraction of their size."));
+  k.push_back(integer("packing", "growth_stages", "10", "[1, 1000]",
+                      "grow-relax: stages from packing.initial_scale to full size."));
+  k.push_back(integer("packing", "quench_interval", "50", "[1, 1000000]",
+                      "hcp-quench: steps between the velocity resets. Thesis: 50."));
+  k.push_back(integer("packing", "settle_steps", "1000", "[0, 1000000000]",
+                      "3D billet: steps with the dies fixed after the packing's side wall is "
+                      "removed, velocities zeroed every packing.quench_interval steps, before "
+                      "the liquid cells take their reference volumes (our addition; 0 = none)."));
+}
+
+}  // namespace mushy::schema

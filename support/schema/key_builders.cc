@@ -1,0 +1,210 @@
+#include "support/schema/key_builders.h"
+
+#include <charconv>
+#include <stdexcept>
+
+namespace mushy::schema {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  return s;
+}
+
+double parse_bound(std::string_view t) {
+  t = trim(t);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || ptr != t.data() + t.size()) {
+    throw std::logic_error("case schema: bad range bound '" + std::string(t) + "'");
+  }
+  return v;
+}
+
+// Ranges are declared as they are read: "(0, 95]", "[1, 100000]", "> 0", ">= 0", "" (any),
+// with bounds in the key's display unit; `factor` converts them to SI.
+Range interval(std::string_view text, double factor) {
+  Range r;
+  text = trim(text);
+  if (text.empty()) return r;
+  if (text.starts_with(">=")) {
+    r.lo = parse_bound(text.substr(2)) * factor;
+  } else if (text.starts_with(">")) {
+    r.lo = parse_bound(text.substr(1)) * factor;
+    r.lo_open = true;
+  } else if (text.starts_with("<=")) {
+    r.hi = parse_bound(text.substr(2)) * factor;
+  } else if (text.starts_with("<")) {
+    r.hi = parse_bound(text.substr(1)) * factor;
+    r.hi_open = true;
+  } else {
+    const auto comma = text.find(',');
+    if (comma == std::string_view::npos || text.size() < 5 ||
+        (text.front() != '(' && text.front() != '[') ||
+        (text.back() != ')' && text.back() != ']')) {
+      throw std::logic_error("case schema: bad range '" + std::string(text) + "'");
+    }
+    r.lo_open = text.front() == '(';
+    r.hi_open = text.back() == ')';
+    r.lo = parse_bound(text.substr(1, comma - 1)) * factor;
+    r.hi = parse_bound(text.substr(comma + 1, text.size() - comma - 2)) * factor;
+  }
+  return r;
+}
+
+std::string quoted(std::string_view s) {
+  std::string q = "\"";  // built by appending: GCC 12 warns falsely (-Wrestrict) on "x" + str
+  q += s;
+  q += '"';
+  return q;
+}
+
+KeySpec base(std::string section, std::string name, KeyKind kind, std::string help) {
+  KeySpec k;
+  k.section = std::move(section);
+  k.name = std::move(name);
+  k.kind = kind;
+  k.help = std::move(help);
+  return k;
+}
+
+}  // namespace
+
+KeySpec quantity(std::string section, std::string name, Dimension dim, std::string unit,
+                 std::string dflt, std::string_view range, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kQuantity, std::move(help));
+  k.dim = dim;
+  k.unit_factor = parse_unit(unit).factor;
+  k.unit = std::move(unit);
+  k.default_text = quoted(dflt);
+  k.example = k.default_text;
+  k.range = interval(range, k.unit_factor);
+  return k;
+}
+
+KeySpec optional_quantity(std::string section, std::string name, Dimension dim, std::string unit,
+                          std::string example, std::string_view range, std::string help) {
+  KeySpec k = quantity(std::move(section), std::move(name), dim, std::move(unit),
+                       std::move(example), range, std::move(help));
+  k.default_kind = DefaultKind::kUnset;
+  k.default_text.clear();
+  return k;
+}
+
+KeySpec percent(std::string section, std::string name, std::string dflt, std::string_view range,
+                std::string help) {
+  KeySpec k = quantity(std::move(section), std::move(name), dims::kPercent, "%", std::move(dflt),
+                       range, std::move(help));
+  k.kind = KeyKind::kPercent;
+  return k;
+}
+
+KeySpec number(std::string section, std::string name, std::string dflt, std::string_view range,
+               std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kNumber, std::move(help));
+  k.default_text = std::move(dflt);
+  k.example = k.default_text;
+  k.range = interval(range, 1.0);
+  return k;
+}
+
+KeySpec integer(std::string section, std::string name, std::string dflt, std::string_view range,
+                std::string help, std::string unit_note) {
+  KeySpec k = number(std::move(section), std::move(name), std::move(dflt), range, std::move(help));
+  k.kind = KeyKind::kInteger;
+  k.unit_note = std::move(unit_note);
+  return k;
+}
+
+KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
+                    std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kEnum, std::move(help));
+  k.default_text = quoted(allowed.front());  // the first allowed value is the default
+  k.example = k.default_text;
+  k.allowed = std::move(allowed);
+  return k;
+}
+
+KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
+                    std::string dflt, std::string help) {
+  KeySpec k = enumeration(std::move(section), std::move(name), std::move(allowed), std::move(help));
+  k.default_text = quoted(dflt);
+  k.example = k.default_text;
+  return k;
+}
+
+KeySpec boolean(std::string section, std::string name, bool dflt, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kBool, std::move(help));
+  k.default_text = dflt ? "true" : "false";
+  k.example = k.default_text;
+  return k;
+}
+
+KeySpec string(std::string section, std::string name, std::string dflt, std::string help,
+               std::function<std::string(const std::string&)> check) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kString, std::move(help));
+  k.default_text = quoted(dflt);
+  k.example = k.default_text;
+  k.check = std::move(check);
+  return k;
+}
+
+KeySpec optional_string(std::string section, std::string name, std::string example,
+                        std::string help, std::function<std::string(const std::string&)> check) {
+  KeySpec k = string(std::move(section), std::move(name), std::move(example), std::move(help),
+                     std::move(check));
+  k.default_kind = DefaultKind::kUnset;
+  k.default_text.clear();
+  return k;
+}
+
+KeySpec percent_list(std::string section, std::string name, std::string dflt,
+                     std::string_view range, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kPercentList, std::move(help));
+  k.dim = dims::kPercent;
+  k.unit = "%";
+  k.unit_factor = 0.01;
+  k.default_text = std::move(dflt);
+  k.example = k.default_text;
+  k.range = interval(range, k.unit_factor);
+  return k;
+}
+
+KeySpec integer_list(std::string section, std::string name, std::string dflt, std::size_t length,
+                     std::string_view range, std::string help) {
+  KeySpec k = base(std::move(section), std::move(name), KeyKind::kIntegerList, std::move(help));
+  k.default_text = std::move(dflt);
+  k.example = k.default_text;
+  k.list_length = length;
+  k.range = interval(range, 1.0);
+  return k;
+}
+
+std::string check_not_empty(const std::string& s) {
+  return s.empty() ? "must not be empty" : "";
+}
+
+// A run name becomes a folder name: keep it portable.
+std::string check_run_name(const std::string& s) {
+  if (s.empty()) return "must not be empty";
+  for (const char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_' || c == '.';
+    if (!ok) {
+      return std::string("contains '") + c +
+             "'; use letters, digits, '-', '_' and '.' (it names the results folder)";
+    }
+  }
+  if (s == "." || s == "..") return "must not be '.' or '..'";
+  return "";
+}
+
+std::string check_endpoint(const std::string& s) {
+  for (std::string_view scheme : {"tcp://", "ipc://", "inproc://"}) {
+    if (s.starts_with(scheme) && s.size() > scheme.size()) return "";
+  }
+  return "must be a ZeroMQ endpoint such as 'tcp://127.0.0.1:5555' or 'ipc:///tmp/fem'";
+}
+
+}  // namespace mushy::schema
