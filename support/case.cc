@@ -410,154 +410,206 @@ struct CaseBuilder {
     return msg;
   }
 
+  // Each validate_* checks a value of one kind; nullopt after adding its problems.
+  std::optional<Entry> validate_quantity(const KeySpec& spec, const toml::node& n,
+                                         std::vector<std::string>& problems) {
+    const auto si =
+        check_quantity(spec, n, spec.full_name(), example_for_message(spec.example), problems);
+    if (!si) return std::nullopt;
+    Entry e;
+    e.value = *si;
+    e.toml = toml_quote(n.as_string()->get());
+    return e;
+  }
+
+  std::optional<Entry> validate_number(const KeySpec& spec, const toml::node& n,
+                                       std::vector<std::string>& problems) {
+    const std::string key = spec.full_name();
+    if (!n.is_number()) {
+      problems.push_back(
+          wrong_type(spec, n, "a number such as " + example_for_message(spec.example)));
+      return std::nullopt;
+    }
+    const double v =
+        n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+    if (!std::isfinite(v)) {
+      problems.push_back(key + " = " + show(n) + ": must be a finite number " +
+                         spec.range.describe(1.0, ""));
+      return std::nullopt;
+    }
+    if (!spec.range.contains(v)) {
+      problems.push_back(key + " = " + format_short(v) + ": must be " +
+                         spec.range.describe(1.0, ""));
+      return std::nullopt;
+    }
+    Entry e;
+    e.value = v;
+    e.toml = toml_float(v);
+    return e;
+  }
+
+  std::optional<Entry> validate_integer(const KeySpec& spec, const toml::node& n,
+                                        std::vector<std::string>& problems) {
+    if (!n.is_integer()) {
+      problems.push_back(
+          wrong_type(spec, n, "an integer such as " + example_for_message(spec.example)));
+      return std::nullopt;
+    }
+    const std::int64_t v = n.as_integer()->get();
+    if (!spec.range.contains(static_cast<double>(v))) {
+      problems.push_back(spec.full_name() + " = " + std::to_string(v) + ": must be " +
+                         spec.range.describe(1.0, ""));
+      return std::nullopt;
+    }
+    Entry e;
+    e.value = v;
+    e.toml = std::to_string(v);
+    return e;
+  }
+
+  std::optional<Entry> validate_enum(const KeySpec& spec, const toml::node& n,
+                                     std::vector<std::string>& problems) {
+    const std::string allowed = "one of " + join(spec.allowed, ", ");
+    if (!n.is_string()) {
+      problems.push_back(wrong_type(spec, n, allowed + " (a string)"));
+      return std::nullopt;
+    }
+    const std::string& s = n.as_string()->get();
+    if (std::find(spec.allowed.begin(), spec.allowed.end(), s) == spec.allowed.end()) {
+      std::string msg = spec.full_name() + " = '" + s + "': must be " + allowed;
+      if (const auto near = closest_name(s, spec.allowed); !near.empty()) {
+        msg += "; did you mean '" + near + "'?";
+      }
+      problems.push_back(msg);
+      return std::nullopt;
+    }
+    Entry e;
+    e.value = s;
+    e.toml = toml_quote(s);
+    return e;
+  }
+
+  std::optional<Entry> validate_bool(const KeySpec& spec, const toml::node& n,
+                                     std::vector<std::string>& problems) {
+    if (!n.is_boolean()) {
+      problems.push_back(wrong_type(spec, n, "true or false"));
+      return std::nullopt;
+    }
+    Entry e;
+    e.value = n.as_boolean()->get();
+    e.toml = n.as_boolean()->get() ? "true" : "false";
+    return e;
+  }
+
+  std::optional<Entry> validate_string(const KeySpec& spec, const toml::node& n,
+                                       std::vector<std::string>& problems) {
+    if (!n.is_string()) {
+      problems.push_back(
+          wrong_type(spec, n, "a string such as " + example_for_message(spec.example)));
+      return std::nullopt;
+    }
+    const std::string& s = n.as_string()->get();
+    if (spec.check) {
+      if (const std::string why = spec.check(s); !why.empty()) {
+        problems.push_back(spec.full_name() + " = '" + s + "': " + why);
+        return std::nullopt;
+      }
+    }
+    Entry e;
+    e.value = s;
+    e.toml = toml_quote(s);
+    return e;
+  }
+
+  // One element of an integer list, `label` = "key[i]".
+  std::optional<std::int64_t> check_integer_element(const KeySpec& spec, const toml::node& el,
+                                                    const std::string& label,
+                                                    std::vector<std::string>& problems) {
+    if (!el.is_integer()) {
+      problems.push_back(label + " = " + show(el) + ": wrong type (" + type_name(el) +
+                         "); expected an integer");
+      return std::nullopt;
+    }
+    const auto v = el.as_integer()->get();
+    if (!spec.range.contains(static_cast<double>(v))) {
+      problems.push_back(label + " = " + std::to_string(v) + ": must be " +
+                         spec.range.describe(1.0, ""));
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  // Percent and integer lists: the length, then every element (all of their problems).
+  std::optional<Entry> validate_list(const KeySpec& spec, const toml::node& n,
+                                     std::vector<std::string>& problems) {
+    const std::string key = spec.full_name();
+    const bool percents = spec.kind == KeyKind::kPercentList;
+    const std::string what = percents ? "a list of percentages such as " + spec.example
+                                      : "a list of integers such as " + spec.example;
+    if (!n.is_array()) {
+      problems.push_back(wrong_type(spec, n, what));
+      return std::nullopt;
+    }
+    const toml::array& arr = *n.as_array();
+    if (spec.list_length && arr.size() != spec.list_length) {
+      problems.push_back(key + " = " + show(n) + ": must have " + std::to_string(spec.list_length) +
+                         " elements, such as " + spec.example);
+      return std::nullopt;
+    }
+    std::vector<double> doubles;
+    std::vector<std::int64_t> ints;
+    std::vector<std::string> texts;
+    bool ok = true;
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const toml::node& el = *arr.get(i);
+      const std::string label = key + "[" + std::to_string(i) + "]";
+      if (percents) {
+        const auto si = check_quantity(spec, el, label, "'25 %'", problems);
+        if (!si) {
+          ok = false;
+          continue;
+        }
+        doubles.push_back(*si);
+        texts.push_back(toml_quote(el.as_string()->get()));
+      } else if (const auto v = check_integer_element(spec, el, label, problems); !v) {
+        ok = false;
+      } else {
+        ints.push_back(*v);
+        texts.push_back(std::to_string(*v));
+      }
+    }
+    if (!ok) return std::nullopt;
+    Entry e;
+    if (percents) {
+      e.value = std::move(doubles);
+    } else {
+      e.value = std::move(ints);
+    }
+    e.toml = "[" + join(texts, ", ") + "]";
+    return e;
+  }
+
+  // A value against its KeySpec: the Entry, or nullopt after adding its problems (without
+  // location) to `problems`.
   std::optional<Entry> validate(const KeySpec& spec, const toml::node& n,
                                 std::vector<std::string>& problems) {
-    const std::string key = spec.full_name();
-    const std::string example = example_for_message(spec.example);
-    Entry e;
     switch (spec.kind) {
       case KeyKind::kQuantity:
-      case KeyKind::kPercent: {
-        const auto si = check_quantity(spec, n, key, example, problems);
-        if (!si) return std::nullopt;
-        e.value = *si;
-        e.toml = toml_quote(n.as_string()->get());
-        return e;
-      }
-      case KeyKind::kNumber: {
-        if (!n.is_number()) {
-          problems.push_back(wrong_type(spec, n, "a number such as " + example));
-          return std::nullopt;
-        }
-        const double v = n.is_integer() ? static_cast<double>(n.as_integer()->get())
-                                        : n.as_floating_point()->get();
-        if (!std::isfinite(v)) {
-          problems.push_back(key + " = " + show(n) + ": must be a finite number " +
-                             spec.range.describe(1.0, ""));
-          return std::nullopt;
-        }
-        if (!spec.range.contains(v)) {
-          problems.push_back(key + " = " + format_short(v) + ": must be " +
-                             spec.range.describe(1.0, ""));
-          return std::nullopt;
-        }
-        e.value = v;
-        e.toml = toml_float(v);
-        return e;
-      }
-      case KeyKind::kInteger: {
-        if (!n.is_integer()) {
-          problems.push_back(wrong_type(spec, n, "an integer such as " + example));
-          return std::nullopt;
-        }
-        const std::int64_t v = n.as_integer()->get();
-        if (!spec.range.contains(static_cast<double>(v))) {
-          problems.push_back(key + " = " + std::to_string(v) + ": must be " +
-                             spec.range.describe(1.0, ""));
-          return std::nullopt;
-        }
-        e.value = v;
-        e.toml = std::to_string(v);
-        return e;
-      }
-      case KeyKind::kEnum: {
-        const std::string allowed = "one of " + join(spec.allowed, ", ");
-        if (!n.is_string()) {
-          problems.push_back(wrong_type(spec, n, allowed + " (a string)"));
-          return std::nullopt;
-        }
-        const std::string& s = n.as_string()->get();
-        if (std::find(spec.allowed.begin(), spec.allowed.end(), s) == spec.allowed.end()) {
-          std::string msg = key + " = '" + s + "': must be " + allowed;
-          if (const auto near = closest_name(s, spec.allowed); !near.empty()) {
-            msg += "; did you mean '" + near + "'?";
-          }
-          problems.push_back(msg);
-          return std::nullopt;
-        }
-        e.value = s;
-        e.toml = toml_quote(s);
-        return e;
-      }
-      case KeyKind::kBool: {
-        if (!n.is_boolean()) {
-          problems.push_back(wrong_type(spec, n, "true or false"));
-          return std::nullopt;
-        }
-        e.value = n.as_boolean()->get();
-        e.toml = n.as_boolean()->get() ? "true" : "false";
-        return e;
-      }
-      case KeyKind::kString: {
-        if (!n.is_string()) {
-          problems.push_back(wrong_type(spec, n, "a string such as " + example));
-          return std::nullopt;
-        }
-        const std::string& s = n.as_string()->get();
-        if (spec.check) {
-          if (const std::string why = spec.check(s); !why.empty()) {
-            problems.push_back(key + " = '" + s + "': " + why);
-            return std::nullopt;
-          }
-        }
-        e.value = s;
-        e.toml = toml_quote(s);
-        return e;
-      }
+      case KeyKind::kPercent:
+        return validate_quantity(spec, n, problems);
+      case KeyKind::kNumber:
+        return validate_number(spec, n, problems);
+      case KeyKind::kInteger:
+        return validate_integer(spec, n, problems);
+      case KeyKind::kEnum:
+        return validate_enum(spec, n, problems);
+      case KeyKind::kBool:
+        return validate_bool(spec, n, problems);
+      case KeyKind::kString:
+        return validate_string(spec, n, problems);
       case KeyKind::kPercentList:
-      case KeyKind::kIntegerList: {
-        const bool percents = spec.kind == KeyKind::kPercentList;
-        const std::string what = percents ? "a list of percentages such as " + spec.example
-                                          : "a list of integers such as " + spec.example;
-        if (!n.is_array()) {
-          problems.push_back(wrong_type(spec, n, what));
-          return std::nullopt;
-        }
-        const toml::array& arr = *n.as_array();
-        if (spec.list_length && arr.size() != spec.list_length) {
-          problems.push_back(key + " = " + show(n) + ": must have " +
-                             std::to_string(spec.list_length) + " elements, such as " +
-                             spec.example);
-          return std::nullopt;
-        }
-        std::vector<double> doubles;
-        std::vector<std::int64_t> ints;
-        std::vector<std::string> texts;
-        bool ok = true;
-        for (std::size_t i = 0; i < arr.size(); ++i) {
-          const toml::node& el = *arr.get(i);
-          const std::string label = key + "[" + std::to_string(i) + "]";
-          if (percents) {
-            const auto si = check_quantity(spec, el, label, "'25 %'", problems);
-            if (!si) {
-              ok = false;
-              continue;
-            }
-            doubles.push_back(*si);
-            texts.push_back(toml_quote(el.as_string()->get()));
-          } else if (!el.is_integer()) {
-            problems.push_back(label + " = " + show(el) + ": wrong type (" + type_name(el) +
-                               "); expected an integer");
-            ok = false;
-          } else if (const auto v = el.as_integer()->get();
-                     !spec.range.contains(static_cast<double>(v))) {
-            problems.push_back(label + " = " + std::to_string(v) + ": must be " +
-                               spec.range.describe(1.0, ""));
-            ok = false;
-          } else {
-            ints.push_back(v);
-            texts.push_back(std::to_string(v));
-          }
-        }
-        if (!ok) return std::nullopt;
-        if (percents) {
-          e.value = std::move(doubles);
-        } else {
-          e.value = std::move(ints);
-        }
-        e.toml = "[" + join(texts, ", ") + "]";
-        return e;
-      }
+      case KeyKind::kIntegerList:
+        return validate_list(spec, n, problems);
     }
     return std::nullopt;
   }
