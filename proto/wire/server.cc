@@ -230,6 +230,195 @@ struct Server::Impl {
     reply->set_pid(static_cast<int64_t>(::getpid()));
     return envelope;
   }
+
+  struct Serving;  // the state of one serve() call
+};
+
+// One call of serve(): the worker thread, and the request it is executing if any. The steps
+// of a request follow the rules listed in server.h, in that order.
+struct Server::Impl::Serving {
+  Serving(Impl& server, Handler handler)
+      : s(server),
+        done_address(next_done_address()),
+        done(bind_done(s.context, done_address)),
+        worker(s.context, done_address, std::move(handler), s.progress) {}
+
+  Impl& s;
+  std::string done_address;
+  zmq::socket_t done;  // the worker says here that its reply is ready
+  Worker worker;
+  std::optional<InProgress> busy;
+  Clock::time_point next_heartbeat{};
+
+  static std::string next_done_address() {
+    static std::atomic<unsigned long> serve_count{0};  // inproc names must be unique per bind
+    return "inproc://mushy-wire-worker-" + std::to_string(++serve_count);
+  }
+
+  static zmq::socket_t bind_done(zmq::context_t& context, const std::string& address) {
+    zmq::socket_t socket(context, zmq::socket_type::pair);
+    socket.set(zmq::sockopt::linger, 0);
+    socket.bind(address);
+    return socket;
+  }
+
+  // Until the next heartbeat while busy, else for ever.
+  std::chrono::milliseconds poll_timeout() const {
+    if (!busy) return std::chrono::milliseconds{-1};
+    return std::max(std::chrono::milliseconds::zero(),
+                    std::chrono::ceil<std::chrono::milliseconds>(next_heartbeat - Clock::now()));
+  }
+
+  void on_reply_ready() {
+    zmq::message_t note;
+    (void)done.recv(note, zmq::recv_flags::none);
+    if (busy) {
+      s.reply_and_cache(busy->route, busy->sequence, std::move(busy->request_bytes),
+                        worker.take_reply());
+      busy.reset();
+    }
+  }
+
+  // Handles every message waiting on the router; true when one was Shutdown (answered).
+  bool drain_requests() {
+    while (true) {
+      std::vector<zmq::message_t> frames;
+      if (!zmq::recv_multipart(s.router, std::back_inserter(frames), zmq::recv_flags::dontwait))
+        return false;
+      if (on_message(frames)) return true;  // Shutdown answered; the worker is idle
+    }
+  }
+
+  void heartbeat_if_due() {
+    if (busy && Clock::now() >= next_heartbeat) {
+      s.send_heartbeat(*busy);
+      next_heartbeat = Clock::now() + s.options.heartbeat_interval;
+    }
+  }
+
+  // Returns true when the request was Shutdown (answered).
+  bool on_message(std::vector<zmq::message_t>& frames) {
+    if (frames.size() < 2) return false;  // no routing frame: not from a DEALER / REQ
+    Route route;
+    for (std::size_t i = 0; i + 1 < frames.size(); ++i) route.push_back(frames[i].to_string());
+    std::string bytes = frames.back().to_string();
+
+    std::optional<v1::Envelope> request = decode_request(route, bytes);
+    if (!request) return false;
+    const uint64_t sequence = request->sequence();
+    const std::string kind = payload_name(*request);
+    if (refuse_other_version(route, *request, kind)) return false;
+    if (busy) {
+      answer_while_busy(std::move(route), sequence, bytes, kind);
+      return false;
+    }
+    if (answer_retry_from_cache(route, sequence, bytes)) return false;
+    switch (answer_in_server(route, *request, bytes, kind)) {
+      case Answer::kAnswered:
+        return false;
+      case Answer::kShutdown:
+        return true;
+      case Answer::kForHandler:
+        break;
+    }
+    start_job(std::move(route), std::move(*request), std::move(bytes), kind);
+    return false;
+  }
+
+  // nullopt after answering bytes that are no envelope.
+  std::optional<v1::Envelope> decode_request(const Route& route, const std::string& bytes) {
+    try {
+      return decode(bytes, s.options.max_message_bytes);
+    } catch (const ProtocolError& e) {
+      s.reply_uncached(route, 0, v1::ERROR_CODE_BAD_REQUEST, e.what());
+      return std::nullopt;
+    }
+  }
+
+  bool refuse_other_version(const Route& route, const v1::Envelope& request,
+                            const std::string& kind) {
+    if (request.protocol_version() == kProtocolVersion) return false;
+    s.reply_uncached(route, request.sequence(), v1::ERROR_CODE_VERSION_MISMATCH,
+                     "'" + kind + "' uses protocol version " +
+                         std::to_string(request.protocol_version()) + " but " + s.service_label() +
+                         " speaks protocol version " + std::to_string(kProtocolVersion));
+    return true;
+  }
+
+  // A retry of the request being served gets a heartbeat; anything else is refused.
+  void answer_while_busy(Route route, uint64_t sequence, const std::string& bytes,
+                         const std::string& kind) {
+    if (sequence == busy->sequence && bytes == busy->request_bytes) {
+      busy->route = std::move(route);  // a retry: the client may have reconnected
+      s.send_heartbeat(*busy);
+    } else {
+      s.reply_uncached(route, sequence, v1::ERROR_CODE_BAD_REQUEST,
+                       s.service_label() + " is busy serving '" + busy->kind + "' (sequence " +
+                           std::to_string(busy->sequence) + "); '" + kind + "' (sequence " +
+                           std::to_string(sequence) + ") refused");
+    }
+  }
+
+  // A retry resends the same bytes; the same sequence with other content is a new request
+  // (a new client counting from 1 again), not a retry.
+  bool answer_retry_from_cache(const Route& route, uint64_t sequence, const std::string& bytes) {
+    if (s.last_served && s.last_served->sequence == sequence &&
+        bytes == s.last_served->request_bytes) {
+      s.send(route, s.last_served->reply_bytes);
+      return true;
+    }
+    return false;
+  }
+
+  enum class Answer { kAnswered, kShutdown, kForHandler };
+
+  // What the server answers itself: Hello, Shutdown, an empty envelope, a reply sent as a
+  // request, and anything before the handshake. `bytes` is moved from once answered.
+  Answer answer_in_server(const Route& route, const v1::Envelope& request, std::string& bytes,
+                          const std::string& kind) {
+    const uint64_t sequence = request.sequence();
+    switch (request.payload_case()) {
+      case v1::Envelope::kHello: {
+        v1::Envelope reply = s.hello_reply(request.hello());
+        if (reply.has_hello_reply()) s.hello_done = true;
+        s.reply_and_cache(route, sequence, std::move(bytes), std::move(reply));
+        return Answer::kAnswered;
+      }
+      case v1::Envelope::kShutdown: {
+        v1::Envelope reply;
+        reply.mutable_shutdown_ack();
+        s.reply_and_cache(route, sequence, std::move(bytes), std::move(reply));
+        return Answer::kShutdown;
+      }
+      case v1::Envelope::PAYLOAD_NOT_SET:
+        s.reply_and_cache(route, sequence, std::move(bytes),
+                          make_error(v1::ERROR_CODE_BAD_REQUEST, "the envelope has no payload"));
+        return Answer::kAnswered;
+      default:
+        break;
+    }
+    if (is_reply_kind(request.payload_case())) {
+      s.reply_and_cache(
+          route, sequence, std::move(bytes),
+          make_error(v1::ERROR_CODE_BAD_REQUEST, "'" + kind + "' is a reply, not a request"));
+      return Answer::kAnswered;
+    }
+    if (s.options.require_hello && !s.hello_done) {
+      s.reply_and_cache(route, sequence, std::move(bytes),
+                        make_error(v1::ERROR_CODE_BAD_REQUEST,
+                                   "expected 'hello' first (the handshake), got '" + kind + "'"));
+      return Answer::kAnswered;
+    }
+    return Answer::kForHandler;
+  }
+
+  // Hands the request to the worker; heartbeats go out until its reply is ready.
+  void start_job(Route route, v1::Envelope request, std::string bytes, const std::string& kind) {
+    s.progress.reset();
+    busy = InProgress{request.sequence(), std::move(bytes), kind, std::move(route)};
+    worker.submit(std::move(request));
+    next_heartbeat = Clock::now() + s.options.heartbeat_interval;
+  }
 };
 
 Server::Server(std::string bind_endpoint, ServiceIdentity identity, ServerOptions options)
@@ -267,134 +456,16 @@ void Server::announce() const {
 }
 
 void Server::serve(Handler handler) {
-  Impl& s = *impl_;
-  static std::atomic<unsigned long> serve_count{0};  // inproc names must be unique per bind
-  const std::string done_address = "inproc://mushy-wire-worker-" + std::to_string(++serve_count);
-  zmq::socket_t done(s.context, zmq::socket_type::pair);
-  done.set(zmq::sockopt::linger, 0);
-  done.bind(done_address);
-  Worker worker(s.context, done_address, std::move(handler), s.progress);
-
-  std::optional<InProgress> busy;
-  Clock::time_point next_heartbeat{};
-
-  // Returns true when the request was Shutdown (answered).
-  auto on_message = [&](std::vector<zmq::message_t>& frames) -> bool {
-    if (frames.size() < 2) return false;  // no routing frame: not from a DEALER / REQ
-    Route route;
-    for (std::size_t i = 0; i + 1 < frames.size(); ++i) route.push_back(frames[i].to_string());
-    std::string bytes = frames.back().to_string();
-
-    v1::Envelope request;
-    try {
-      request = decode(bytes, s.options.max_message_bytes);
-    } catch (const ProtocolError& e) {
-      s.reply_uncached(route, 0, v1::ERROR_CODE_BAD_REQUEST, e.what());
-      return false;
-    }
-    const uint64_t sequence = request.sequence();
-    const std::string kind = payload_name(request);
-    if (request.protocol_version() != kProtocolVersion) {
-      s.reply_uncached(route, sequence, v1::ERROR_CODE_VERSION_MISMATCH,
-                       "'" + kind + "' uses protocol version " +
-                           std::to_string(request.protocol_version()) + " but " +
-                           s.service_label() + " speaks protocol version " +
-                           std::to_string(kProtocolVersion));
-      return false;
-    }
-    if (busy) {
-      if (sequence == busy->sequence && bytes == busy->request_bytes) {
-        busy->route = std::move(route);  // a retry: the client may have reconnected
-        s.send_heartbeat(*busy);
-      } else {
-        s.reply_uncached(route, sequence, v1::ERROR_CODE_BAD_REQUEST,
-                         s.service_label() + " is busy serving '" + busy->kind + "' (sequence " +
-                             std::to_string(busy->sequence) + "); '" + kind + "' (sequence " +
-                             std::to_string(sequence) + ") refused");
-      }
-      return false;
-    }
-    // A retry resends the same bytes; the same sequence with other content is a new request
-    // (a new client counting from 1 again), not a retry.
-    if (s.last_served && s.last_served->sequence == sequence &&
-        bytes == s.last_served->request_bytes) {
-      s.send(route, s.last_served->reply_bytes);
-      return false;
-    }
-
-    switch (request.payload_case()) {
-      case v1::Envelope::kHello: {
-        v1::Envelope reply = s.hello_reply(request.hello());
-        if (reply.has_hello_reply()) s.hello_done = true;
-        s.reply_and_cache(route, sequence, std::move(bytes), std::move(reply));
-        return false;
-      }
-      case v1::Envelope::kShutdown: {
-        v1::Envelope reply;
-        reply.mutable_shutdown_ack();
-        s.reply_and_cache(route, sequence, std::move(bytes), std::move(reply));
-        return true;
-      }
-      case v1::Envelope::PAYLOAD_NOT_SET:
-        s.reply_and_cache(route, sequence, std::move(bytes),
-                          make_error(v1::ERROR_CODE_BAD_REQUEST, "the envelope has no payload"));
-        return false;
-      default:
-        break;
-    }
-    if (is_reply_kind(request.payload_case())) {
-      s.reply_and_cache(
-          route, sequence, std::move(bytes),
-          make_error(v1::ERROR_CODE_BAD_REQUEST, "'" + kind + "' is a reply, not a request"));
-      return false;
-    }
-    if (s.options.require_hello && !s.hello_done) {
-      s.reply_and_cache(route, sequence, std::move(bytes),
-                        make_error(v1::ERROR_CODE_BAD_REQUEST,
-                                   "expected 'hello' first (the handshake), got '" + kind + "'"));
-      return false;
-    }
-    s.progress.reset();
-    busy = InProgress{sequence, std::move(bytes), kind, std::move(route)};
-    worker.submit(std::move(request));
-    next_heartbeat = Clock::now() + s.options.heartbeat_interval;
-    return false;
-  };
-
+  Impl::Serving serving(*impl_, std::move(handler));
   while (true) {
     std::vector<zmq::pollitem_t> items = {
-        {static_cast<void*>(s.router), 0, ZMQ_POLLIN, 0},
-        {static_cast<void*>(done), 0, ZMQ_POLLIN, 0},
+        {static_cast<void*>(impl_->router), 0, ZMQ_POLLIN, 0},
+        {static_cast<void*>(serving.done), 0, ZMQ_POLLIN, 0},
     };
-    std::chrono::milliseconds timeout{-1};
-    if (busy) {
-      timeout =
-          std::max(std::chrono::milliseconds::zero(),
-                   std::chrono::ceil<std::chrono::milliseconds>(next_heartbeat - Clock::now()));
-    }
-    poll_retrying(items, timeout);
-
-    if (items[1].revents & ZMQ_POLLIN) {
-      zmq::message_t note;
-      (void)done.recv(note, zmq::recv_flags::none);
-      if (busy) {
-        s.reply_and_cache(busy->route, busy->sequence, std::move(busy->request_bytes),
-                          worker.take_reply());
-        busy.reset();
-      }
-    }
-    if (items[0].revents & ZMQ_POLLIN) {
-      while (true) {
-        std::vector<zmq::message_t> frames;
-        if (!zmq::recv_multipart(s.router, std::back_inserter(frames), zmq::recv_flags::dontwait))
-          break;
-        if (on_message(frames)) return;  // Shutdown answered; the worker is idle
-      }
-    }
-    if (busy && Clock::now() >= next_heartbeat) {
-      s.send_heartbeat(*busy);
-      next_heartbeat = Clock::now() + s.options.heartbeat_interval;
-    }
+    poll_retrying(items, serving.poll_timeout());
+    if (items[1].revents & ZMQ_POLLIN) serving.on_reply_ready();
+    if ((items[0].revents & ZMQ_POLLIN) && serving.drain_requests()) return;
+    serving.heartbeat_if_due();
   }
 }
 
