@@ -103,24 +103,22 @@ int CellPressureModel<Vec, N>::find_previous(const Key& key, int hint, bool sear
   return it == prev_index_.end() ? -1 : it->second;
 }
 
+// A different grain set: no cell or grain state carries over.
 template <class Vec, int N>
-void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const Vec> centres,
-                                        std::span<const double> radii,
-                                        std::span<const Vec> velocities, double dt,
-                                        const LiquidParameters& p, bool search_by_key,
-                                        LiquidTotals& totals, std::uint64_t* guard_hits) {
-  const std::size_t n = mesh.size();
-  const double p_atm = p.atmospheric_pressure;
-  const std::size_t grains = centres.size();
-  if (grain_flow_n_.size() != grains) {  // a different grain set: nothing carries over
-    reset();
-    grain_flow_.assign(grains, 0.0);
-    grain_strain_.assign(grains, 0.0);
-    grain_flow_n_.assign(grains, 0);
-    grain_strain_n_.assign(grains, 0);
-  }
+void CellPressureModel<Vec, N>::start_grain_set(std::size_t grains) {
+  reset();
+  grain_flow_.assign(grains, 0.0);
+  grain_strain_.assign(grains, 0.0);
+  grain_flow_n_.assign(grains, 0);
+  grain_strain_n_.assign(grains, 0);
+}
 
-  // 1. Carry the state over.
+// Step 1: each cell's key, shape and held flag; a cell known from the previous update keeps its
+// flow pressure and reference, a new one takes its grains' (take_grains_state).
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::carry_state_over(const CellMesh<Vec, N>& mesh, double p_atm,
+                                                 bool search_by_key) {
+  const std::size_t n = mesh.size();
   key_.resize(n);
   flow_.resize(n);
   ref_.resize(n);
@@ -143,8 +141,6 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       const int k = mesh.neighbours[c][j];
       masked_[c][j] = (k >= 0 && is_active(mesh.status[k])) ? k : -1;
     }
-    // A nearly full cell's liquid would make the bulk term singular (and stiffer than any
-    // time step): its reference is floored at a fraction of the cell.
     const int prev = find_previous(key, mesh.previous[c], search_by_key);
     if (prev >= 0 && prev_ref_[prev] > 0.0) {
       flow_[c] = prev_flow_[prev];
@@ -152,48 +148,75 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       if (is_active(mesh.status[c])) used_[prev] = 1;
     } else {
       fresh_[c] = is_active(mesh.status[c]) ? 1 : 0;
-      double flow = 0.0, strain = 0.0;
-      int nf = 0, ns = 0;
-      for (int g : mesh.vertices[c]) {
-        if (grain_flow_n_[g] > 0) {
-          flow += grain_flow_[g];
-          ++nf;
-        }
-        if (grain_strain_n_[g] > 0) {
-          strain += grain_strain_[g];
-          ++ns;
-        }
-      }
-      flow_[c] = nf > 0 ? flow / nf : p_atm;
-      strain = ns > 0 ? std::max(strain / ns, -0.95) : 0.0;
-      ref_[c] = s.liquid / (1.0 + strain);
+      take_grains_state(mesh, c, p_atm);
     }
     if (held_[c]) flow_[c] = p_atm;
   }
-  // The reference released by the cells that are gone (or no longer liquid) goes to the new
-  // liquid cells, in proportion to their liquid volume: Σ V_ref is conserved.
-  totals.new_reference_cells = 0;
-  if (p.reference_carry == ReferenceCarry::kConserveTotal && !prev_ref_.empty()) {
-    double released = 0.0, fresh_liquid = 0.0;
-    for (std::size_t i = 0; i < prev_ref_.size(); ++i)
-      if (!used_[i]) released += prev_ref_[i];
-    for (std::size_t c = 0; c < n; ++c)
-      if (fresh_[c]) fresh_liquid += mesh.shape[c].liquid;
-    if (released > 0.0 && fresh_liquid > 0.0) {
-      const double ratio = released / fresh_liquid;
-      for (std::size_t c = 0; c < n; ++c)
-        if (fresh_[c]) ref_[c] = ratio * mesh.shape[c].liquid;
+}
+
+// A new cell: the mean of its vertex grains' previous flow pressure and volumetric strain.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::take_grains_state(const CellMesh<Vec, N>& mesh, std::size_t c,
+                                                  double p_atm) {
+  double flow = 0.0, strain = 0.0;
+  int nf = 0, ns = 0;
+  for (int g : mesh.vertices[c]) {
+    if (grain_flow_n_[g] > 0) {
+      flow += grain_flow_[g];
+      ++nf;
+    }
+    if (grain_strain_n_[g] > 0) {
+      strain += grain_strain_[g];
+      ++ns;
     }
   }
-  for (std::size_t c = 0; c < n; ++c) {
+  flow_[c] = nf > 0 ? flow / nf : p_atm;
+  strain = ns > 0 ? std::max(strain / ns, -0.95) : 0.0;
+  ref_[c] = mesh.shape[c].liquid / (1.0 + strain);
+}
+
+// The reference released by the cells that are gone (or no longer liquid) goes to the new
+// liquid cells, in proportion to their liquid volume: Σ V_ref is conserved.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::share_released_reference(const CellMesh<Vec, N>& mesh,
+                                                         const LiquidParameters& p) {
+  if (p.reference_carry != ReferenceCarry::kConserveTotal || prev_ref_.empty()) return;
+  const std::size_t n = mesh.size();
+  double released = 0.0, fresh_liquid = 0.0;
+  for (std::size_t i = 0; i < prev_ref_.size(); ++i)
+    if (!used_[i]) released += prev_ref_[i];
+  for (std::size_t c = 0; c < n; ++c)
+    if (fresh_[c]) fresh_liquid += mesh.shape[c].liquid;
+  if (released > 0.0 && fresh_liquid > 0.0) {
+    const double ratio = released / fresh_liquid;
+    for (std::size_t c = 0; c < n; ++c)
+      if (fresh_[c]) ref_[c] = ratio * mesh.shape[c].liquid;
+  }
+}
+
+// A nearly full cell's liquid would make the bulk term singular (and stiffer than any
+// time step): its reference is floored at a fraction of the cell.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::floor_references(const CellMesh<Vec, N>& mesh,
+                                                 const LiquidParameters& p, LiquidTotals& totals) {
+  totals.new_reference_cells = 0;
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
     const double floor = p.min_reference_fraction * mesh.shape[c].size;
     if (ref_[c] <= floor) ref_[c] = std::max(mesh.shape[c].liquid, floor);
     totals.new_reference_cells += fresh_[c];
   }
+}
 
-  // 2. [5.1]/[6.1] from each moving grain at the centroids of the interior cells around it.
+// Step 2: [5.1]/[6.1] from each moving grain at the centroids of the interior cells around it.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::flow_increments(const CellMesh<Vec, N>& mesh,
+                                                std::span<const Vec> centres,
+                                                std::span<const double> radii,
+                                                std::span<const Vec> velocities, double dt,
+                                                const LiquidParameters& p,
+                                                std::uint64_t* guard_hits) {
   const double scale = p.increment_reference_dt > 0.0 ? dt / p.increment_reference_dt : 1.0;
-  for (std::size_t c = 0; c < n; ++c) {
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
     if (held_[c]) continue;
     double sum = 0.0;
     for (int g : mesh.vertices[c])
@@ -201,16 +224,26 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
           flow_pressure(p, mesh.shape[c].centroid, centres[g], radii[g], velocities[g], guard_hits);
     increment_[c] = scale * sum;
   }
+}
 
-  // 3. Exchange [5.2, 5.3] in the chosen order.
-  auto add = [&] {
-    for (std::size_t c = 0; c < n; ++c) flow_[c] += increment_[c];
+// Step 3: the increments are added before or after the exchange [5.2, 5.3]/[6.2, 6.3].
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::exchange_between_cells(const LiquidParameters& p) {
+  const auto add = [&] {
+    for (std::size_t c = 0; c < flow_.size(); ++c) flow_[c] += increment_[c];
   };
   if (p.exchange_order == ExchangeOrder::kAddThenExchange) add();
   exchange_pressure<N>(masked_, open_, size_, held_, flow_, p.exchange_sweeps, scratch_);
   if (p.exchange_order == ExchangeOrder::kExchangeThenAdd) add();
+}
 
-  // 4. Total pressure: plus the bulk response with volume constancy; outputs and totals.
+// Step 4: each cell's strain, solid fraction and pressure, plus the bulk response with volume
+// constancy; the liquid, billet and reference totals.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::cell_pressures(CellMesh<Vec, N>& mesh, const LiquidParameters& p,
+                                               LiquidTotals& totals) const {
+  const std::size_t n = mesh.size();
+  const double p_atm = p.atmospheric_pressure;
   const bool bulk = p.model == PressureModel::kVolumeConstancy;
   mesh.pressure.resize(n);
   mesh.solid_fraction.resize(n);
@@ -232,16 +265,23 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       totals.reference_volume += ref_[c];
     }
   }
-  // The billet-wide term: one pressure for every active cell from the change of all their
-  // liquid, against the liquid of the first update (not carried by cells: nothing to forgive).
+}
+
+// The billet-wide term: one pressure for every active cell from the change of all their
+// liquid, against the liquid of the first update (not carried by cells: nothing to forgive);
+// then the cavitation bound.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::billet_pressure(CellMesh<Vec, N>& mesh, const LiquidParameters& p,
+                                                LiquidTotals& totals) {
+  const bool bulk = p.model == PressureModel::kVolumeConstancy;
   if (liquid0_ < 0.0) liquid0_ = totals.liquid_volume;
   totals.liquid_volume0 = liquid0_;
   totals.global_pressure = 0.0;
   if (bulk && p.global_bulk_modulus > 0.0 && liquid0_ > 0.0)
     totals.global_pressure = -p.global_bulk_modulus * (totals.liquid_volume - liquid0_) / liquid0_;
   totals.cavitated = 0;
-  const double p_min = p_atm - p.cavitation_pressure;
-  for (std::size_t c = 0; c < n; ++c) {
+  const double p_min = p.atmospheric_pressure - p.cavitation_pressure;
+  for (std::size_t c = 0; c < mesh.size(); ++c) {
     if (!is_active(mesh.status[c])) continue;
     mesh.pressure[c] += totals.global_pressure;
     if (mesh.pressure[c] < p_min) {
@@ -249,8 +289,12 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
       ++totals.cavitated;
     }
   }
+}
 
-  // 5. Remember: per cell, and per grain for cells that will be new next time.
+// Step 5: per cell, and per grain for cells that will be new next time.
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::remember(const CellMesh<Vec, N>& mesh, std::size_t grains) {
+  const std::size_t n = mesh.size();
   prev_key_.swap(key_);
   prev_flow_.assign(flow_.begin(), flow_.end());
   prev_ref_.resize(n);
@@ -277,6 +321,31 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
     if (grain_flow_n_[g] > 0) grain_flow_[g] /= grain_flow_n_[g];
     if (grain_strain_n_[g] > 0) grain_strain_[g] /= grain_strain_n_[g];
   }
+}
+
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const Vec> centres,
+                                        std::span<const double> radii,
+                                        std::span<const Vec> velocities, double dt,
+                                        const LiquidParameters& p, bool search_by_key,
+                                        LiquidTotals& totals, std::uint64_t* guard_hits) {
+  const std::size_t grains = centres.size();
+  if (grain_flow_n_.size() != grains) start_grain_set(grains);
+  // 1. Carry the state over; new liquid cells share the reference released by the cells that
+  // are gone, and every reference is floored.
+  carry_state_over(mesh, p.atmospheric_pressure, search_by_key);
+  share_released_reference(mesh, p);
+  floor_references(mesh, p, totals);
+  // 2. [5.1]/[6.1] from each moving grain at the centroids of the interior cells around it.
+  flow_increments(mesh, centres, radii, velocities, dt, p, guard_hits);
+  // 3. Exchange [5.2, 5.3]/[6.2, 6.3] in the chosen order.
+  exchange_between_cells(p);
+  // 4. Total pressure: plus the bulk response with volume constancy, then the billet-wide term
+  // and the cavitation bound; outputs and totals.
+  cell_pressures(mesh, p, totals);
+  billet_pressure(mesh, p, totals);
+  // 5. Remember: per cell, and per grain for cells that will be new next time.
+  remember(mesh, grains);
 }
 
 template <class Vec, int N>

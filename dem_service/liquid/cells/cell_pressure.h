@@ -131,6 +131,21 @@ class CellPressureModel {
     }
   };
   int find_previous(const Key& key, int hint, bool search_by_key);
+  // advance()'s steps, in order (cell_pressure.cc).
+  void start_grain_set(std::size_t grains);
+  void carry_state_over(const CellMesh<Vec, N>& mesh, double p_atm, bool search_by_key);
+  void take_grains_state(const CellMesh<Vec, N>& mesh, std::size_t c, double p_atm);
+  void share_released_reference(const CellMesh<Vec, N>& mesh, const LiquidParameters& p);
+  void floor_references(const CellMesh<Vec, N>& mesh, const LiquidParameters& p,
+                        LiquidTotals& totals);
+  void flow_increments(const CellMesh<Vec, N>& mesh, std::span<const Vec> centres,
+                       std::span<const double> radii, std::span<const Vec> velocities, double dt,
+                       const LiquidParameters& p, std::uint64_t* guard_hits);
+  void exchange_between_cells(const LiquidParameters& p);
+  void cell_pressures(CellMesh<Vec, N>& mesh, const LiquidParameters& p,
+                      LiquidTotals& totals) const;
+  void billet_pressure(CellMesh<Vec, N>& mesh, const LiquidParameters& p, LiquidTotals& totals);
+  void remember(const CellMesh<Vec, N>& mesh, std::size_t grains);
 
   std::vector<Key> prev_key_;
   std::vector<double> prev_flow_, prev_ref_;  // prev_ref_ <= 0: no state kept
