@@ -5,6 +5,7 @@ add_library(mushy_wire STATIC
   errors.cc
   progress.cc
   server.cc
+  worker.cc
   client.cc
   child_process.cc
   service_args.cc

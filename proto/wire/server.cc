@@ -3,16 +3,14 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <iostream>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
 #include "proto/wire/errors.h"
+#include "proto/wire/worker.h"
 
 namespace mushy::wire {
 
@@ -36,97 +34,6 @@ bool is_reply_kind(v1::Envelope::PayloadCase c) {
       return false;
   }
 }
-
-// Runs the handler on its own, persistent thread (a service sees one thread for all its
-// requests) and wakes the serving thread through an inproc PAIR socket when a reply is ready.
-class Worker {
- public:
-  Worker(zmq::context_t& context, std::string address, Server::Handler handler, Progress& progress)
-      : context_(context),
-        address_(std::move(address)),
-        handler_(std::move(handler)),
-        progress_(progress),
-        thread_([this] { run(); }) {}
-
-  ~Worker() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-
-  Worker(const Worker&) = delete;
-  Worker& operator=(const Worker&) = delete;
-
-  void submit(v1::Envelope request) {
-    {
-      std::lock_guard lock(mutex_);
-      job_ = std::move(request);
-    }
-    wake_.notify_all();
-  }
-
-  v1::Envelope take_reply() {
-    std::lock_guard lock(mutex_);
-    v1::Envelope reply = std::move(*reply_);
-    reply_.reset();
-    return reply;
-  }
-
- private:
-  void run() {
-    zmq::socket_t done(context_, zmq::socket_type::pair);
-    done.set(zmq::sockopt::linger, 0);
-    done.connect(address_);
-    while (true) {
-      v1::Envelope request;
-      {
-        std::unique_lock lock(mutex_);
-        wake_.wait(lock, [this] { return stop_ || job_.has_value(); });
-        if (stop_) return;
-        request = std::move(*job_);
-        job_.reset();
-      }
-      v1::Envelope reply = execute(request);
-      {
-        std::lock_guard lock(mutex_);
-        reply_ = std::move(reply);
-      }
-      done.send(zmq::message_t(), zmq::send_flags::none);
-    }
-  }
-
-  v1::Envelope execute(const v1::Envelope& request) {
-    try {
-      v1::Envelope reply = handler_(request, progress_);
-      if (reply.payload_case() == v1::Envelope::PAYLOAD_NOT_SET) {
-        return make_error(v1::ERROR_CODE_INTERNAL,
-                          "the handler returned no payload for '" + payload_name(request) + "'");
-      }
-      return reply;
-    } catch (const ServiceError& e) {
-      return make_error(e.code(), e.what());
-    } catch (const std::exception& e) {
-      return make_error(v1::ERROR_CODE_INTERNAL, e.what());
-    } catch (...) {
-      return make_error(v1::ERROR_CODE_INTERNAL,
-                        "unknown exception while serving '" + payload_name(request) + "'");
-    }
-  }
-
-  zmq::context_t& context_;
-  std::string address_;
-  Server::Handler handler_;
-  Progress& progress_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::optional<v1::Envelope> job_;
-  std::optional<v1::Envelope> reply_;
-  bool stop_ = false;
-  std::thread thread_;  // last: starts after everything it uses exists
-};
 
 using Route = std::vector<std::string>;  // ROUTER envelope frames (peer identity first)
 
