@@ -141,8 +141,8 @@ struct Server::Impl {
   struct Serving;  // the state of one serve() call
 };
 
-// One call of serve(): the worker thread, and the request it is executing if any. The steps
-// of a request follow the rules listed in server.h, in that order.
+// One call of serve(): the worker thread, and the request it is executing if any. on_message
+// applies the rules listed in server.h to each request, one named step per rule.
 struct Server::Impl::Serving {
   Serving(Impl& server, Handler handler)
       : s(server),
