@@ -40,6 +40,7 @@ add_library(mushy_dem_scenes STATIC
   scenes/billet3d.cc
   scenes/billet_scene3d.cc
   scenes/capsule_scene3d.cc
+  scenes/cavity_liquid.cc
   scenes/make_scene.cc
   scenes/meridian_profile.cc
   scenes/params3d.cc

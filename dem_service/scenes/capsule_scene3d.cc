@@ -30,15 +30,10 @@ double grains_volume(const dem3d::Particles3D& p) {
 
 template <class Kernel>
 CapsuleScene3D<Kernel>::CapsuleScene3D(const v1::DemSetup& setup)
-    : engine_(engine3d_params_from(setup)) {
+    : engine_(engine3d_params_from(setup)), liquid_(setup) {
   if (setup.metrics().grid_nx() > 0) grid_nr_ = setup.metrics().grid_nx();
   if (setup.metrics().grid_ny() > 0) grid_nz_ = setup.metrics().grid_ny();
   if (setup.time().time_scaling() > 0.0) time_scaling_ = setup.time().time_scaling();
-  if (setup.liquid().has_cavity_bulk_modulus()) {
-    if (!(setup.liquid().cavity_bulk_modulus() > 0.0))
-      throw std::invalid_argument("liquid.cavity_bulk_modulus must be positive");
-    cavity_bulk_modulus_ = setup.liquid().cavity_bulk_modulus();
-  }
 }
 
 template <class Kernel>
@@ -70,7 +65,7 @@ v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup, const Pro
   engine_.clear_walls();
   engine_.set_profile(profile);
   engine_.place(grains);
-  if (cavity_bulk_modulus_) liquid_volume0_ = liquid_volume();
+  if (liquid_.active()) liquid_.set_reference_volume(liquid_volume());
 
   v1::SetupReply reply;
   auto* k = reply.mutable_packing();
@@ -109,15 +104,7 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
   const double area = revolved_area(engine_.profile().node_list());
   const double pressure = s.mean_wall_force / area;
   r.set_mean_interface_pressure(pressure);
-  double p_liquid = 0.0;
-  if (cavity_bulk_modulus_) {
-    const double v = liquid_volume();
-    p_liquid = *cavity_bulk_modulus_ * (1.0 - v / liquid_volume0_);
-    r.set_contact_pressure(pressure);
-    r.set_liquid_pressure(p_liquid);
-    r.set_liquid_volume(v);
-    r.set_mean_interface_pressure(pressure + p_liquid);
-  }
+  const double p_liquid = liquid_.active() ? liquid_.add_to(r, pressure, liquid_volume()) : 0.0;
   // Per segment of the reported section: its mirror image's frustum in the wall (the nearest
   // profile segment to its midpoint at |x|), so both halves read the same.
   const std::vector<double> wall = engine_.segment_pressure(s);
@@ -165,28 +152,15 @@ void CapsuleScene3D<Kernel>::restore(const std::string& tag) {
 template <class Kernel>
 void CapsuleScene3D<Kernel>::write_state(dem::StateWriter& w) const {
   engine_.write_state(w);
-  w.begin_section("capsule_scene3d");
-  w.put_bool(cavity_bulk_modulus_.has_value());
-  w.put_f64(cavity_bulk_modulus_.value_or(0.0));
-  w.put_f64(liquid_volume0_);
-  w.end_section();
+  liquid_.write(w);
 }
 
 template <class Kernel>
 void CapsuleScene3D<Kernel>::read_state(const dem::StateFile& file) {
-  dem::StateReader r = file.section("capsule_scene3d");
-  const bool has_k = r.get_bool("has_cavity_bulk_modulus");
-  const double k = r.get_f64("cavity_bulk_modulus");
-  const double v0 = r.get_f64("liquid_volume0");
-  r.expect_end();
-  if (has_k != cavity_bulk_modulus_.has_value() || (has_k && k != *cavity_bulk_modulus_))
-    r.fail("written with liquid.cavity_bulk_modulus = " +
-           (has_k ? std::to_string(k) + " Pa" : std::string("none")) + ", this setup has " +
-           (cavity_bulk_modulus_ ? std::to_string(*cavity_bulk_modulus_) + " Pa"
-                                 : std::string("none")) +
-           ": resume with the case that wrote it");
+  CavityLiquid liquid = liquid_;
+  liquid.read(file);
   engine_.read_state(file);  // leaves the engine as it was when it throws
-  liquid_volume0_ = v0;
+  liquid_ = liquid;
 }
 
 template class CapsuleScene3D<dem3d::SphereKernel>;

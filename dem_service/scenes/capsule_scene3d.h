@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dem_service/engine3d/engine3d.h"
+#include "dem_service/scenes/cavity_liquid.h"
 #include "dem_service/scenes/scene.h"
 #include "proto/wire/checkpoints.h"
 
@@ -36,8 +37,7 @@ class CapsuleScene3D final : public Scene {
   dem3d::Engine3D<Kernel> engine_;
   std::uint32_t grid_nr_ = 4, grid_nz_ = 4;
   double time_scaling_ = 1.0;
-  std::optional<double> cavity_bulk_modulus_;
-  double liquid_volume0_ = 0.0;
+  CavityLiquid liquid_;
   wire::Checkpoints<typename dem3d::Engine3D<Kernel>::State> saved_;
 };
 

@@ -159,21 +159,18 @@ EngineParams PlaneScene::params_from(const v1::DemSetup& s) {
   return p;
 }
 
-PlaneScene::PlaneScene(const v1::DemSetup& setup) : engine_(params_from(setup)) {
-  if (!setup.liquid().has_cavity_bulk_modulus()) return;
-  const double k = setup.liquid().cavity_bulk_modulus();
-  if (!(k > 0.0) || setup.scene() == v1::SCENE_BILLET)
+PlaneScene::PlaneScene(const v1::DemSetup& setup) : engine_(params_from(setup)), liquid_(setup) {
+  if (liquid_.active() && setup.scene() == v1::SCENE_BILLET)
     throw std::invalid_argument(
-        "liquid.cavity_bulk_modulus must be positive and needs a capsule scene "
-        "(the billet's liquid has a free surface)");
-  cavity_bulk_modulus_ = k;
+        "liquid.cavity_bulk_modulus needs a capsule scene (the billet's liquid has a free "
+        "surface)");
 }
 
 v1::SetupReply PlaneScene::pack(const v1::DemSetup& setup, const ProgressFn& progress) {
   const PackingResult r = engine_.pack(polygon_of(setup.initial_interface()), progress);
-  if (cavity_bulk_modulus_)
-    liquid_volume0_ = cavity_liquid_volume(setup.initial_interface(), r.solid_fraction,
-                                           engine_.params().thickness);
+  if (liquid_.active())
+    liquid_.set_reference_volume(cavity_liquid_volume(setup.initial_interface(), r.solid_fraction,
+                                                      engine_.params().thickness));
   v1::SetupReply reply;
   auto* k = reply.mutable_packing();
   fill_packing(r, k);
@@ -208,29 +205,14 @@ void PlaneScene::restore(const std::string& tag) {
 
 void PlaneScene::write_state(StateWriter& w) const {
   engine_.write_state(w);
-  w.begin_section("plane_scene");
-  w.put_bool(cavity_bulk_modulus_.has_value());
-  w.put_f64(cavity_bulk_modulus_.value_or(0.0));
-  w.put_f64(liquid_volume0_);
-  w.end_section();
+  liquid_.write(w);
 }
 
 void PlaneScene::read_state(const StateFile& file) {
-  StateReader r = file.section("plane_scene");
-  const bool has_k = r.get_bool("has_cavity_bulk_modulus");
-  const double k = r.get_f64("cavity_bulk_modulus");
-  const double v0 = r.get_f64("liquid_volume0");
-  r.expect_end();
-  if (has_k != cavity_bulk_modulus_.has_value() || (has_k && k != *cavity_bulk_modulus_))
-    r.fail("written " +
-           (has_k ? "with liquid.cavity_bulk_modulus = " + std::to_string(k) + " Pa"
-                  : std::string("without liquid.cavity_bulk_modulus")) +
-           ", but this setup has " +
-           (cavity_bulk_modulus_ ? std::to_string(*cavity_bulk_modulus_) + " Pa"
-                                 : std::string("none")) +
-           ": resume with the case that wrote it");
+  CavityLiquid liquid = liquid_;
+  liquid.read(file);
   engine_.read_state(file);  // leaves the engine as it was when it throws
-  liquid_volume0_ = v0;
+  liquid_ = liquid;
 }
 
 v1::DemReport PlaneScene::report(const IncrementStats& s, const v1::InterfaceState& at) const {
@@ -250,16 +232,8 @@ v1::DemReport PlaneScene::report(const IncrementStats& s, const v1::InterfaceSta
   // Pressure on the interface: the increment's mean normal wall force per unit wall area.
   const double pressure = s.mean_interface_force / (m.perimeter * p.thickness);
   r.set_mean_interface_pressure(pressure);
-  double p_liquid = 0.0;
-  if (cavity_bulk_modulus_) {
-    // p = K (1 - V/V0): compression positive, uniform on the wall (no net force on a grain).
-    const double v = cavity_liquid_volume(at, m.solid_fraction, p.thickness);
-    p_liquid = *cavity_bulk_modulus_ * (1.0 - v / liquid_volume0_);
-    r.set_contact_pressure(pressure);
-    r.set_liquid_pressure(p_liquid);
-    r.set_liquid_volume(v);
-    r.set_mean_interface_pressure(pressure + p_liquid);
-  }
+  const double p_liquid =
+      liquid_.add_to(r, pressure, cavity_liquid_volume(at, m.solid_fraction, p.thickness));
   // Per segment: the same contact force, per segment area, plus the uniform liquid part, so
   // that their length-weighted mean is mean_interface_pressure.
   for (const double v : engine_.segment_pressure(s)) r.add_segment_pressure(v + p_liquid);

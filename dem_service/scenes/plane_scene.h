@@ -6,10 +6,10 @@
 // With liquid.cavity_bulk_modulus (two-way coupling) the cavity's liquid answers its volume
 // change with p = K (1 − V/V0), V the cavity's area less the grains', times the thickness.
 #include <map>
-#include <optional>
 #include <string>
 
 #include "dem_service/engine2d/engine.h"
+#include "dem_service/scenes/cavity_liquid.h"
 #include "dem_service/scenes/scene.h"
 
 namespace mushy::dem {
@@ -35,8 +35,7 @@ class PlaneScene final : public Scene {
   v1::DemReport report(const IncrementStats& s, const v1::InterfaceState& at) const;
 
   Engine engine_;
-  std::optional<double> cavity_bulk_modulus_;  // K of the cavity's liquid (capsule only)
-  double liquid_volume0_ = 0.0;                // its volume after packing (m³)
+  CavityLiquid liquid_;  // capsule only
   std::map<std::string, Engine::State> saved_;
 };
 
