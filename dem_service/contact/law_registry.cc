@@ -5,6 +5,7 @@
 namespace mushy::dem {
 namespace {
 
+constexpr std::string_view kThesis = "thesis";
 constexpr std::string_view kHalfSpring = "thesis-half-spring";
 constexpr std::string_view kLinearSpring = "linear-spring";
 constexpr std::string_view kCoulomb = "coulomb-spring";
@@ -26,8 +27,11 @@ void check_params(const LawParams& p) {
       throw std::invalid_argument("contact damping ratios must be in [0, 1]");
 }
 
-// The factor a normal law's name puts on K_n and K_t.
+// The factor a normal law's name puts on K_n and K_t in `dim` dimensions: chapter 2 halves the
+// springs [2.2, 2.4], chapter 4 does not [4.18, 4.20].
+template <int dim>
 double spring_factor(std::string_view normal) {
+  if (normal == kThesis) return dim == 2 ? 0.5 : 1.0;
   if (normal == kHalfSpring) return 0.5;
   if (normal == kLinearSpring) return 1.0;
   throw std::invalid_argument("unknown normal contact law '" + std::string(normal) +
@@ -37,7 +41,7 @@ double spring_factor(std::string_view normal) {
 }  // namespace
 
 std::vector<std::string> normal_law_names() {
-  return {std::string(kHalfSpring), std::string(kLinearSpring)};
+  return {std::string(kThesis), std::string(kHalfSpring), std::string(kLinearSpring)};
 }
 
 std::vector<std::string> tangential_law_names() {
@@ -48,7 +52,7 @@ template <int dim>
 ContactModelVariant<dim> make_contact_model(std::string_view normal, std::string_view tangential,
                                             const LawParams& p) {
   check_params(p);
-  const double s = spring_factor(normal);
+  const double s = spring_factor<dim>(normal);
   const SpringDashpot n{s * p.normal_stiffness, p.normal_damping_ratio};
   using L = Laws<dim>;
   if (tangential == kCoulomb)
@@ -63,7 +67,7 @@ ContactModelVariant<dim> make_contact_model(std::string_view normal, std::string
 template <int dim>
 PackingModel<dim> make_packing_model(std::string_view normal, const LawParams& p) {
   check_params(p);
-  return PackingModel<dim>{ElasticNormal{spring_factor(normal) * p.normal_stiffness},
+  return PackingModel<dim>{ElasticNormal{spring_factor<dim>(normal) * p.normal_stiffness},
                            typename Laws<dim>::None{}};
 }
 

@@ -3,7 +3,9 @@
 // combination once; the engine then runs a loop compiled for exactly that combination
 // (std::visit, no virtual call per pair).
 //
-//   normal:     "thesis-half-spring"  ½ K_n δ per element, as [2.2] reads (two elements share
+//   normal:     "thesis"              the thesis's law of the run's dimension: thesis-half-spring
+//                                     in 2D [2.2], linear-spring in 3D [4.18] (the default)
+//               "thesis-half-spring"  ½ K_n δ per element, as [2.2] reads (two elements share
 //                                     one overlap); it also halves K_t, as [2.4] does
 //               "linear-spring"       K_n δ + C_n Δv_n, as [4.18] is written; K_t as [4.20]
 //   tangential: "coulomb-spring"      [2.4] in 2D, [4.19, 4.20] in 3D

@@ -30,7 +30,7 @@ struct EngineParams {
 
   PairMethod method = PairMethod::kCommonNormal;
   GeometryOptions geometry;
-  std::string normal_law = "thesis-half-spring";
+  std::string normal_law = "thesis";  // thesis-half-spring in 2D [2.2]
   std::string tangential_law = "coulomb-spring";
   LawParams laws;
   double friction = 0.1;

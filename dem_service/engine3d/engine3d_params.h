@@ -34,7 +34,7 @@ struct Engine3DParams {
   double aspect_ratio = 1.0;    // α = a / b
   double density = 0.0;         // kg/m³
 
-  std::string normal_law = "linear-spring";
+  std::string normal_law = "thesis";  // linear-spring in 3D [4.18]
   std::string tangential_law = "coulomb-spring";
   LawParams laws;
   double friction = 0.1;       // μ between grains [4.19]

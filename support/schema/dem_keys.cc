@@ -44,8 +44,12 @@ void declare_contact_keys(std::vector<KeySpec>& k) {
                           "Contact detection between ellipses. common-normal: the thesis's "
                           "alternating-normal iteration [2.3]; perram-wertheim: the PW contact "
                           "function with a bracketed Newton (robust)."));
-  k.push_back(enumeration("contact", "normal_law", {"thesis-half-spring"},
-                          "Normal contact law (registered name). thesis-half-spring: [2.4]."));
+  k.push_back(enumeration(
+      "contact", "normal_law", {"thesis", "thesis-half-spring", "linear-spring"}, "thesis",
+      "Normal contact law (registered name). thesis: the thesis's law of the scene's dimension, "
+      "thesis-half-spring in plane strain [2.2] and linear-spring in 3D [4.18]. "
+      "thesis-half-spring: F_n = ½ K_n δ per element, and ½ K_t [2.4]. linear-spring: "
+      "F_n = K_n δ, and K_t [4.20]. Both with the dashpot of contact.normal_damping_ratio."));
   k.push_back(enumeration("contact", "tangential_law", {"coulomb-spring"},
                           "Tangential contact law (registered name). coulomb-spring: a spring "
                           "capped by Coulomb friction [2.5]."));

@@ -40,7 +40,8 @@ void every_law_is_offered() {
     for (const auto& t : tangential_law_names()) {
       const auto model = make_contact_model<dim>(n, t, kParams);
       const auto [fn, ft] = forces<dim>(model);
-      const double s = n == "thesis-half-spring" ? 0.5 : 1.0;
+      // thesis: chapter 2's half spring in 2D [2.2], chapter 4's full spring in 3D [4.18].
+      const double s = n == "thesis-half-spring" || (n == "thesis" && dim == 2) ? 0.5 : 1.0;
       EXPECT_DOUBLE_EQ(fn, s * kParams.normal_stiffness * 1e-6) << dim << "D " << n << "/" << t;
       EXPECT_DOUBLE_EQ(ft, t == "frictionless" ? 0.0 : s * kParams.tangential_stiffness * 1e-9)
           << dim << "D " << n << "/" << t;
@@ -50,7 +51,7 @@ void every_law_is_offered() {
 }
 
 TEST(LawRegistry, EveryRegisteredLawIsOfferedInBothDimensionsWithItsSpringFactor) {
-  ASSERT_EQ(normal_law_names().size(), 2u);
+  ASSERT_EQ(normal_law_names().size(), 3u);
   every_law_is_offered<2>();
   every_law_is_offered<3>();
 }
@@ -60,7 +61,8 @@ TEST(LawRegistry, UnknownLawsAreRefusedWithTheRegisteredOnes) {
     make_contact_model<3>("hertz", "coulomb-spring", kParams);
     FAIL() << "accepted an unknown law";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'hertz'; registered: thesis-half-spring, linear-spring"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "'hertz'; registered: thesis, thesis-half-spring, linear-spring"),
               std::string::npos)
         << e.what();
   }

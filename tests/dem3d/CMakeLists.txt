@@ -18,3 +18,9 @@ gtest_discover_tests(dem3d_billet_test DISCOVERY_TIMEOUT 60)
 add_executable(dem3d_state_test segment_force3d_test.cc state_file3d_test.cc)
 target_link_libraries(dem3d_state_test PRIVATE mushy_dem_scenes GTest::gtest_main)
 gtest_discover_tests(dem3d_state_test DISCOVERY_TIMEOUT 60)
+
+# The contact law a shipped case gets: case file → DemSetup → engine parameters → registry.
+add_executable(dem3d_case_law_test case_contact_law_test.cc)
+target_link_libraries(dem3d_case_law_test PRIVATE mushy_dem_scenes mushy_setup GTest::gtest_main)
+target_compile_definitions(dem3d_case_law_test PRIVATE MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(dem3d_case_law_test DISCOVERY_TIMEOUT 60)

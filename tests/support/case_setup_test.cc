@@ -59,7 +59,7 @@ TEST(DemSetup, ThesisValuesInSi) {
   expect_rel(s.grains().density(), 7860.0);  // 0.00786 g/mm^3
   expect_rel(s.grains().thickness(), 1e-3);
   EXPECT_EQ(s.contact().method(), v1::CONTACT_METHOD_COMMON_NORMAL);
-  EXPECT_EQ(s.contact().normal_law(), "thesis-half-spring");
+  EXPECT_EQ(s.contact().normal_law(), "thesis");  // the dimension's own: [2.2] here
   EXPECT_EQ(s.contact().tangential_law(), "coulomb-spring");
   expect_rel(s.contact().normal_stiffness(), 6.5e10);      // 65 MN/mm
   expect_rel(s.contact().tangential_stiffness(), 1.5e10);  // 15 MN/mm
