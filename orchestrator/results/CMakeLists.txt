@@ -16,6 +16,12 @@ add_library(mushy_results STATIC
   impl/fem_mesh.cc
   impl/fem_plot.cc
   impl/coupling_series.cc
+  impl/metric_series.cc
+  impl/interface_series.cc
+  impl/distribution_series.cc
+  impl/crop_series.cc
+  impl/setup_group.cc
+  impl/frame_series.cc
   impl/stored_run.cc
   impl/section.cc
   impl/gif_writer.cc)

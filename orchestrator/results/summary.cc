@@ -10,12 +10,16 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "orchestrator/results/impl/results_file.h"
 
 namespace mushy::results {
 namespace {
+
+// Appends one line to the summary.
+using Line = std::function<void(const std::string&)>;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* fmt, ...) {
@@ -73,8 +77,7 @@ double nansum(const std::vector<double>& v) {
 }
 
 // The two-way coupling of the increments with a CouplingRecord (none: no block).
-template <typename Line>
-void coupling_block(const internal::ResultsFile& f, Line line) {
+void coupling_section(const internal::ResultsFile& f, const Line& line) {
   const auto iterations = f.metric("coupling_iterations");
   const auto increment = f.metric("increment");
   const auto converged = f.metric("coupling_converged");
@@ -117,8 +120,7 @@ void coupling_block(const internal::ResultsFile& f, Line line) {
 
 // What the stored frames (and meshes) cost in results.h5: the animation's price
 // (output.frames_at).
-void storage_lines(const internal::ResultsFile& f,
-                   const std::function<void(const std::string&)>& line) {
+void storage_lines(const internal::ResultsFile& f, const Line& line) {
   auto mb = [](double bytes) { return format("%.3g MB", bytes / 1e6); };
   const auto frames = f.frame_names();
   if (!frames.empty()) {
@@ -145,18 +147,20 @@ void storage_lines(const internal::ResultsFile& f,
   if (!ec) line("results.h5       " + mb(static_cast<double>(file_bytes)));
 }
 
-}  // namespace
-
-void write_summary(const std::filesystem::path& h5, const std::filesystem::path& txt,
-                   double every) {
-  if (!(every > 0 && every <= 1)) {
-    throw std::invalid_argument("write_summary: every = " + std::to_string(every) +
-                                " must be a reduction step in (0, 1], e.g. 0.05 for 5 %");
+// The reduction of every row of a table every `every` up to the final reduction: (printed,
+// looked up), the last snapped to the final value so it is not lost to rounding.
+std::vector<std::pair<double, double>> table_steps(double every, double final_reduction) {
+  std::vector<std::pair<double, double>> steps;
+  for (int k = 0;; ++k) {
+    const double t = k * every;
+    if (t > final_reduction + 1e-9) break;
+    steps.emplace_back(t, std::abs(t - final_reduction) < 1e-9 ? final_reduction : t);
   }
-  const internal::ResultsFile f(h5);
-  std::string out;
-  auto line = [&out](const std::string& s) { out += s + "\n"; };
+  return steps;
+}
 
+// The run: its identity, status, grains, increments and what its storage costs.
+void run_section(const internal::ResultsFile& f, const Line& line) {
   const std::string title = "mushy results: " + f.attribute("run_name");
   line(title);
   line(std::string(title.size(), '='));
@@ -167,10 +171,8 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   line("version          " + f.attribute("software_version"));
   line("created          " + f.attribute("created"));
   line("status           " + f.attribute("status"));
-  const double grains = f.number_attribute("/setup", "grain_count");
-  const bool three_d = f.dimension() == 3;
   std::string shape;
-  if (three_d) {  // what the grains are, from the packed state when it is stored
+  if (f.dimension() == 3) {  // what the grains are, from the packed state when it is stored
     shape = " (axisymmetric";
     const auto names = f.frame_names();
     if (!names.empty()) {
@@ -179,134 +181,148 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
     }
     shape += ")";
   }
-  line("grains           " + value("%.0f", grains, 0) + shape);
+  line("grains           " + value("%.0f", f.number_attribute("/setup", "grain_count"), 0) + shape);
   line("increments       " + std::to_string(f.rows() > 0 ? f.rows() - 1 : 0));
   storage_lines(f, line);
   line("");
+}
 
+// The packed state (/setup/packing).
+void packing_section(const internal::ResultsFile& f, const Line& line) {
+  const std::string pk = "/setup/packing";
+  auto pa = [&](const char* name) { return f.number_attribute(pk, name); };
+  line("Packing (0 % reduction)");
+  line("  converged             " + std::string(pa("converged") > 0 ? "yes" : "NO"));
+  line("  relaxation steps      " + value("%.0f", pa("steps"), 0));
+  line("  wall time             " + value("%.3g s", pa("wall_time"), 0));
+  line("  solid fraction        " + value("%.4f", pa("solid_fraction"), 0));
+  // Random orientation: 2/π in plane strain [4.26], π/4 for spheroids in 3D [4.27].
+  line("  alignment A [2.8]     " + value("%.4f", pa("alignment"), 0) +
+       (f.dimension() == 3
+            ? format("   (random orientation in 3D: pi/4 = %.4f)", std::numbers::pi / 4)
+            : format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi)));
+  line("  max / mean overlap    " + value("%.4g", pa("max_overlap"), 0) + " / " +
+       value("%.4g", pa("mean_overlap"), 0) + " of the minor semi-axis");
+  line("  residual force        " + value("%.3g", pa("residual_force"), 0) + " (max |F| / K_n r)");
+  line("  minor semi-axis       " + value("%.4g mm", 1e3 * pa("grain_minor_semi_axis"), 0));
+  line("  time step             " + value("%.3g s", pa("time_step"), 0) + " (critical " +
+       value("%.3g s", pa("critical_time_step"), 0) + ")");
+  line("");
+}
+
+// A, A cropped, C and the mean interface pressure every `every` of reduction.
+void alignment_section(const internal::ResultsFile& f, const Line& line, double every) {
+  const bool three_d = f.dimension() == 3;
   const auto r = f.metric("reduction");
   const double final_reduction = r.empty() ? 0.0 : r.back();
-  if (grains > 0) {
-    const std::string pk = "/setup/packing";
-    auto pa = [&](const char* name) { return f.number_attribute(pk, name); };
-    line("Packing (0 % reduction)");
-    line("  converged             " + std::string(pa("converged") > 0 ? "yes" : "NO"));
-    line("  relaxation steps      " + value("%.0f", pa("steps"), 0));
-    line("  wall time             " + value("%.3g s", pa("wall_time"), 0));
-    line("  solid fraction        " + value("%.4f", pa("solid_fraction"), 0));
-    // Random orientation: 2/π in plane strain [4.26], π/4 for spheroids in 3D [4.27].
-    line("  alignment A [2.8]     " + value("%.4f", pa("alignment"), 0) +
-         (three_d ? format("   (random orientation in 3D: pi/4 = %.4f)", std::numbers::pi / 4)
-                  : format("   (random orientation: 2/pi = %.4f)", 2.0 / std::numbers::pi)));
-    line("  max / mean overlap    " + value("%.4g", pa("max_overlap"), 0) + " / " +
-         value("%.4g", pa("mean_overlap"), 0) + " of the minor semi-axis");
-    line("  residual force        " + value("%.3g", pa("residual_force"), 0) +
-         " (max |F| / K_n r)");
-    line("  minor semi-axis       " + value("%.4g mm", 1e3 * pa("grain_minor_semi_axis"), 0));
-    line("  time step             " + value("%.3g s", pa("time_step"), 0) + " (critical " +
-         value("%.3g s", pa("critical_time_step"), 0) + ")");
-    line("");
-
-    const auto a = f.metric("alignment");
-    const auto ac = f.metric("alignment_cropped");
-    const auto c = f.metric("crop_loss");
-    const auto p = f.metric("mean_interface_pressure");
-    line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
-                100.0 * every, 100.0 * final_reduction));
-    // The crop loss C [3.1] is a plane-strain measure (NaN in 3D): no column for it there.
-    line(three_d ? "  reduction %         A   A cropped   p interface (MPa)"
-                 : "  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
-    for (int k = 0;; ++k) {
-      const double t = k * every;
-      if (t > final_reduction + 1e-9) break;
-      // Snap to the final value so the last step is not lost to rounding.
-      const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
-      line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
-           value("%.4f", interpolate(r, ac, at), 12) +
-           (three_d ? std::string() : value("%.4f", interpolate(r, c, at), 11)) +
-           value("%.4f", 1e-6 * interpolate(r, p, at), 20));
-    }
-    if (three_d) line("  (axisymmetric: the crop loss C [3.1] is not defined in 3D)");
-    line("");
-
-  } else {
-    line("Grains: none (run.mode = fem-only: the capsule FEM alone)");
-    line("");
+  const auto a = f.metric("alignment");
+  const auto ac = f.metric("alignment_cropped");
+  const auto c = f.metric("crop_loss");
+  const auto p = f.metric("mean_interface_pressure");
+  line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
+              100.0 * every, 100.0 * final_reduction));
+  // The crop loss C [3.1] is a plane-strain measure (NaN in 3D): no column for it there.
+  line(three_d ? "  reduction %         A   A cropped   p interface (MPa)"
+               : "  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
+  for (const auto& [t, at] : table_steps(every, final_reduction)) {
+    line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
+         value("%.4f", interpolate(r, ac, at), 12) +
+         (three_d ? std::string() : value("%.4f", interpolate(r, c, at), 11)) +
+         value("%.4f", 1e-6 * interpolate(r, p, at), 20));
   }
+  if (three_d) line("  (axisymmetric: the crop loss C [3.1] is not defined in 3D)");
+  line("");
+}
 
+// The liquid cells every `every` of reduction, when the run has them.
+void liquid_section(const internal::ResultsFile& f, const Line& line, double every) {
   const auto active = f.metric("liquid_active_cells");
-  if (std::any_of(active.begin(), active.end(), [](double v) { return std::isfinite(v); })) {
-    const auto ratio = internal::billet_volume_ratio(f);
-    const auto mean = f.metric("liquid_mean_pressure");
-    double p_max = 0;
-    for (double v : mean) {
-      if (std::isfinite(v)) p_max = std::max(p_max, std::abs(v));
-    }
-    // MPa unless every pressure is below 0.1 MPa (as in the snapshots).
-    const bool mpa = p_max >= 1e5;
-    line(
-        format("Liquid cells every %g %% of reduction (linear between increments; V0 = first "
-               "recorded billet volume)",
-               100.0 * every));
-    line(std::string("  reduction %     V / V0   active cells   p mean (") + (mpa ? "MPa" : "kPa") +
-         ")");
-    for (int k = 0;; ++k) {
-      const double t = k * every;
-      if (t > final_reduction + 1e-9) break;
-      const double at = std::abs(t - final_reduction) < 1e-9 ? final_reduction : t;
-      line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, ratio, at), 11) +
-           value("%.0f", interpolate(r, active, at), 15) +
-           value("%.4f", (mpa ? 1e-6 : 1e-3) * interpolate(r, mean, at), 15));
-    }
-    const auto rebuilds = f.metric("liquid_rebuilds");
-    double last_rebuilds = std::nan("");
-    for (double v : rebuilds) {
-      if (std::isfinite(v)) last_rebuilds = v;
-    }
-    line("  triangulations rebuilt    " + value("%.0f", last_rebuilds, 0));
-    line(format("  DEM time on the cells     %.3f s triangulation + %.3f s pressure",
-                nansum(f.metric("dem_time_triangulation")), nansum(f.metric("dem_time_pressure"))));
-    line("");
+  if (std::none_of(active.begin(), active.end(), [](double v) { return std::isfinite(v); })) {
+    return;
   }
+  const auto r = f.metric("reduction");
+  const double final_reduction = r.empty() ? 0.0 : r.back();
+  const auto ratio = internal::billet_volume_ratio(f);
+  const auto mean = f.metric("liquid_mean_pressure");
+  double p_max = 0;
+  for (double v : mean) {
+    if (std::isfinite(v)) p_max = std::max(p_max, std::abs(v));
+  }
+  // MPa unless every pressure is below 0.1 MPa (as in the snapshots).
+  const bool mpa = p_max >= 1e5;
+  line(
+      format("Liquid cells every %g %% of reduction (linear between increments; V0 = first "
+             "recorded billet volume)",
+             100.0 * every));
+  line(std::string("  reduction %     V / V0   active cells   p mean (") + (mpa ? "MPa" : "kPa") +
+       ")");
+  for (const auto& [t, at] : table_steps(every, final_reduction)) {
+    line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, ratio, at), 11) +
+         value("%.0f", interpolate(r, active, at), 15) +
+         value("%.4f", (mpa ? 1e-6 : 1e-3) * interpolate(r, mean, at), 15));
+  }
+  const auto rebuilds = f.metric("liquid_rebuilds");
+  double last_rebuilds = std::nan("");
+  for (double v : rebuilds) {
+    if (std::isfinite(v)) last_rebuilds = v;
+  }
+  line("  triangulations rebuilt    " + value("%.0f", last_rebuilds, 0));
+  line(format("  DEM time on the cells     %.3f s triangulation + %.3f s pressure",
+              nansum(f.metric("dem_time_triangulation")), nansum(f.metric("dem_time_pressure"))));
+  line("");
+}
 
-  // The capsule FEM: whenever the run has a capsule (an interface, meshes or a die load).
+// The capsule FEM: whenever the run has a capsule (an interface, meshes or a die load).
+void capsule_section(const internal::ResultsFile& f, const Line& line) {
   const auto load = f.metric("die_load");
   const auto meshes = f.mesh_names();
-  if (internal::exists(f.id(), "interface") || !meshes.empty() || extreme(load, false)) {
-    const auto stroke = internal::die_stroke(f);
-    const auto pm = f.metric("magnet_pressure");
-    const auto quality = f.metric("mesh_quality");
-    const auto remeshes = f.metric("remeshes");
-    auto at = [&r](size_t i) { return format(" at %.1f %% reduction", 100.0 * r.at(i)); };
-    line("Capsule FEM");
-    line(format("  die angle                %.2f deg (positive concave)",
-                f.die_angle() * 180.0 / std::numbers::pi));
-    if (const auto i = extreme(load, false)) {
-      line(format("  peak die load            %.4g kN", 1e-3 * load[*i]) + at(*i) +
-           (std::isfinite(stroke.at(*i)) ? format(" (die stroke %.3f mm)", 1e3 * stroke[*i])
-                                         : std::string()));
-    } else {
-      line("  peak die load            -");
-    }
-    if (const auto i = last_finite(pm)) {
-      line(format("  final magnet pressure    %.4g MPa", 1e-6 * pm[*i]) + at(*i));
-    } else {
-      line("  final magnet pressure    -");
-    }
-    const auto i_remesh = last_finite(remeshes);
-    line("  remeshes                 " + value("%.0f", i_remesh ? remeshes[*i_remesh] : NAN, 0));
-    if (const auto i = extreme(quality, true)) {
-      line(format("  worst mesh quality       %.4f", quality[*i]) + at(*i));
-    } else {
-      line("  worst mesh quality       -");
-    }
-    line(format("  meshes stored            %zu", meshes.size()) +
-         (meshes.empty() ? std::string() : " (/fem)"));
-    line("");
+  if (!internal::exists(f.id(), "interface") && meshes.empty() && !extreme(load, false)) return;
+  const auto r = f.metric("reduction");
+  const auto stroke = internal::die_stroke(f);
+  const auto pm = f.metric("magnet_pressure");
+  const auto quality = f.metric("mesh_quality");
+  const auto remeshes = f.metric("remeshes");
+  auto at = [&r](size_t i) { return format(" at %.1f %% reduction", 100.0 * r.at(i)); };
+  line("Capsule FEM");
+  line(format("  die angle                %.2f deg (positive concave)",
+              f.die_angle() * 180.0 / std::numbers::pi));
+  if (const auto i = extreme(load, false)) {
+    line(format("  peak die load            %.4g kN", 1e-3 * load[*i]) + at(*i) +
+         (std::isfinite(stroke.at(*i)) ? format(" (die stroke %.3f mm)", 1e3 * stroke[*i])
+                                       : std::string()));
+  } else {
+    line("  peak die load            -");
   }
+  if (const auto i = last_finite(pm)) {
+    line(format("  final magnet pressure    %.4g MPa", 1e-6 * pm[*i]) + at(*i));
+  } else {
+    line("  final magnet pressure    -");
+  }
+  const auto i_remesh = last_finite(remeshes);
+  line("  remeshes                 " + value("%.0f", i_remesh ? remeshes[*i_remesh] : NAN, 0));
+  if (const auto i = extreme(quality, true)) {
+    line(format("  worst mesh quality       %.4f", quality[*i]) + at(*i));
+  } else {
+    line("  worst mesh quality       -");
+  }
+  line(format("  meshes stored            %zu", meshes.size()) +
+       (meshes.empty() ? std::string() : " (/fem)"));
+  line("");
+}
 
-  coupling_block(f, line);
+// A grid of the final distribution, top row first.
+void grid_lines(const Line& line, const internal::Distribution& d, const std::vector<double>& v,
+                const char* fmt) {
+  for (uint32_t row = d.ny; row-- > 0;) {
+    std::string s = " ";
+    for (uint32_t col = 0; col < d.nx; ++col) s += value(fmt, v[size_t{row} * d.nx + col], 7);
+    line(s);
+  }
+}
 
+// The final distribution of A (and grains, solid fraction) over the cells.
+void distribution_section(const internal::ResultsFile& f, const Line& line) {
+  const bool three_d = f.dimension() == 3;
   if (const auto d = f.final_distribution()) {
     // In 3D the grid is over rings (r, z) of the meridian half-plane.
     line(format(
@@ -314,36 +330,21 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
         "%s %.3f..%.3f mm)",
         d->nx, d->ny, three_d ? ", rings of the meridian half-plane" : "", three_d ? "r" : "x",
         1e3 * d->x0, 1e3 * d->x1, three_d ? "z" : "y", 1e3 * d->y0, 1e3 * d->y1));
-    for (uint32_t row = d->ny; row-- > 0;) {
-      std::string s = " ";
-      for (uint32_t col = 0; col < d->nx; ++col) {
-        s += value("%.3f", d->alignment[size_t{row} * d->nx + col], 7);
-      }
-      line(s);
-    }
+    grid_lines(line, *d, d->alignment, "%.3f");
     line("grains per cell:");
-    for (uint32_t row = d->ny; row-- > 0;) {
-      std::string s = " ";
-      for (uint32_t col = 0; col < d->nx; ++col) {
-        s += value("%.0f", d->count[size_t{row} * d->nx + col], 7);
-      }
-      line(s);
-    }
+    grid_lines(line, *d, d->count, "%.0f");
     if (!d->solid_fraction.empty()) {
       line("solid fraction per cell:");
-      for (uint32_t row = d->ny; row-- > 0;) {
-        std::string s = " ";
-        for (uint32_t col = 0; col < d->nx; ++col) {
-          s += value("%.3f", d->solid_fraction[size_t{row} * d->nx + col], 7);
-        }
-        line(s);
-      }
+      grid_lines(line, *d, d->solid_fraction, "%.3f");
     }
   } else {
     line("Distribution of A: none recorded");
   }
   line("");
+}
 
+// Where the wall time of the increments went.
+void wall_time_section(const internal::ResultsFile& f, const Line& line) {
   const double fem = nansum(f.metric("wall_fem")), dem = nansum(f.metric("wall_dem"));
   const double transport = nansum(f.metric("wall_transport"));
   const double total = nansum(f.metric("wall_total"));
@@ -357,6 +358,33 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   line(format("  total        %10.3f s", total));
   line("  transport share of the total: " +
        (total > 0 ? format("%.1f %%", 100.0 * transport / total) : std::string("-")));
+}
+
+}  // namespace
+
+void write_summary(const std::filesystem::path& h5, const std::filesystem::path& txt,
+                   double every) {
+  if (!(every > 0 && every <= 1)) {
+    throw std::invalid_argument("write_summary: every = " + std::to_string(every) +
+                                " must be a reduction step in (0, 1], e.g. 0.05 for 5 %");
+  }
+  const internal::ResultsFile f(h5);
+  std::string out;
+  const Line line = [&out](const std::string& s) { out += s + "\n"; };
+
+  run_section(f, line);
+  if (f.number_attribute("/setup", "grain_count") > 0) {
+    packing_section(f, line);
+    alignment_section(f, line, every);
+  } else {
+    line("Grains: none (run.mode = fem-only: the capsule FEM alone)");
+    line("");
+  }
+  liquid_section(f, line, every);
+  capsule_section(f, line);
+  coupling_section(f, line);
+  distribution_section(f, line);
+  wall_time_section(f, line);
 
   std::ofstream os(txt);
   os << out;

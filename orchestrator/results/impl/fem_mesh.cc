@@ -96,4 +96,25 @@ void write_mesh(hid_t file, const mushy::v1::InterfaceState& iface) {
   }
 }
 
+FemMeshes FemMeshes::open(hid_t file) {
+  FemMeshes m;
+  if (!exists(file, "fem")) return m;
+  for (const auto& name : link_names(file, "fem")) {
+    Handle g = open_group(file, "fem/" + name);
+    m.increments_.insert(read_uint64_attribute(g.get(), "increment"));
+  }
+  return m;
+}
+
+bool FemMeshes::is_new(const mushy::v1::InterfaceState& iface, const std::string& where) const {
+  if (!has_mesh(iface)) return false;
+  check_mesh(iface.mesh(), where);
+  return increments_.count(iface.increment()) == 0;
+}
+
+void FemMeshes::store(hid_t file, const mushy::v1::InterfaceState& iface) {
+  write_mesh(file, iface);
+  increments_.insert(iface.increment());
+}
+
 }  // namespace mushy::results::internal
