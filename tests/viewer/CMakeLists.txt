@@ -11,4 +11,5 @@ if(TARGET fem_dealii)
   add_dependencies(viewer_test fem_dealii)
 endif()
 gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 LABELS viewer SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+                     PROPERTIES TIMEOUT 300 LABELS viewer RESOURCE_LOCK xvfb
+                                SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
