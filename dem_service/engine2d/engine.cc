@@ -97,6 +97,8 @@ void validate(const EngineParams& p) {
           "ellipses are not implemented yet)");
   require(p.liquid != LiquidKind::kCellsVolume || p.bulk_modulus > 0.0,
           "liquid.model = cells-volume needs a positive liquid.bulk_modulus");
+  require(std::isfinite(p.pressure_time) && p.pressure_time >= 0.0,
+          "liquid.pressure_time = " + fmt(p.pressure_time) + " s: must be >= 0 (0: per step)");
   require(p.safety > 0.0 && p.safety <= 1.0, "time.safety must be in (0, 1]");
   require(!p.time_step || *p.time_step > 0.0, "time.time_step must be positive");
   require(p.mass_scaling >= 1.0, "time.mass_scaling must be >= 1");
@@ -596,6 +598,7 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
                                                   : liquid::FreeSurfaceMethod::kDegenerateFloodFill;
     lp.alpha_radius_factor = params_.alpha_radius_factor;
     lp.atmospheric_pressure = params_.atmospheric_pressure;
+    lp.pressure_time = params_.pressure_time;
     lp.model = params_.liquid == LiquidKind::kCellsVolume ? liquid::PressureModel::kVolumeConstancy
                                                           : liquid::PressureModel::kThesis;
     lp.bulk_modulus = params_.bulk_modulus;

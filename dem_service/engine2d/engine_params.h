@@ -7,6 +7,7 @@
 
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine2d/shape_kernels.h"
+#include "dem_service/liquid/cells/liquid_parameters.h"
 
 namespace mushy::dem {
 
@@ -47,6 +48,8 @@ struct EngineParams {
   bool alpha_shape_surface = false;  // free surface by alpha shape instead of flood fill
   double alpha_radius_factor = 2.0;
   double atmospheric_pressure = 0.0;  // Pa gauge
+  // s: the [5.1] increments per unit time (liquid::LiquidParameters::pressure_time); 0: per step.
+  double pressure_time = liquid::LiquidParameters{}.pressure_time;
 
   double safety = 0.5;
   std::optional<double> time_step;  // s; must not exceed the critical step

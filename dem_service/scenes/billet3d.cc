@@ -128,9 +128,10 @@ PackingResult3D Billet3D::pack(const ProgressFn& progress) {
   }
 
   lq::LiquidParameters lp = params_.liquid;
-  // With an update every k steps the elapsed time is passed and the [6.1] increment scaled
-  // by it over the DEM step: the same increments per unit time as the per-step thesis.
-  if (params_.update_interval > 1) lp.increment_reference_dt = engine_.time_step();
+  // The cells get the time elapsed since their last update. Per step (pressure_time = 0) with
+  // an update every k DEM steps: k of the thesis's steps, so the same per DEM step as k = 1.
+  if (lp.pressure_time == 0.0 && params_.update_interval > 1)
+    lp.pressure_time = engine_.time_step();
   cells_.emplace(lp, params_.cells);
   packed_ = true;
   const Particles3D& p = engine_.particles();

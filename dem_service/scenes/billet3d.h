@@ -17,9 +17,10 @@
 //
 // Pressure models: liquid.model = kThesis ([6.1]–[6.3]) or kVolumeConstancy (plus the bulk
 // response −K ΔV/V_ref of each interior cell, and with liquid.global_bulk_modulus the
-// billet-wide −K_g (L − L0)/L0 in every liquid cell; models.md section 7). With update_interval > 1
-// the cells get the elapsed time and LiquidParameters::increment_reference_dt is set to the DEM
-// step, so the [6.1] increments per unit time stay those of the thesis's per-step update.
+// billet-wide −K_g (L − L0)/L0 in every liquid cell; models.md section 7). The cells get the
+// time elapsed since their last update and integrate [6.1]–[6.3] per unit time
+// (LiquidParameters::pressure_time); per step (pressure_time = 0) with update_interval > 1 it is
+// set to the DEM step, so each update counts as update_interval of the thesis's steps.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>

@@ -42,6 +42,7 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
                               : lq::FreeSurfaceMethod::kDegenerateFloodFill;
   if (l.alpha_radius_factor() > 0.0) b.liquid.alpha_radius_factor = l.alpha_radius_factor();
   b.liquid.atmospheric_pressure = l.atmospheric_pressure();
+  if (l.has_pressure_time()) b.liquid.pressure_time = l.pressure_time();
   b.liquid.model = l.model() == v1::LIQUID_MODEL_CELLS_VOLUME ? lq::PressureModel::kVolumeConstancy
                                                               : lq::PressureModel::kThesis;
   b.liquid.bulk_modulus = l.bulk_modulus();

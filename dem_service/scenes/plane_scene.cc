@@ -68,6 +68,7 @@ void liquid_params_from(const v1::LiquidParams& l, EngineParams& p) {
   p.alpha_shape_surface = l.free_surface() == "alpha-shape";
   if (l.alpha_radius_factor() > 0.0) p.alpha_radius_factor = l.alpha_radius_factor();
   p.atmospheric_pressure = l.atmospheric_pressure();
+  if (l.has_pressure_time()) p.pressure_time = l.pressure_time();
   p.liquid_density = l.density();
   p.liquid_viscosity = l.viscosity();
   p.reynolds_limit = l.reynolds_limit();

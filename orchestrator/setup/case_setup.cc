@@ -178,6 +178,7 @@ v1::DemSetup make_dem_setup(const Case& c) {
   if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
     l->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi : 0.0);  // [6.6]
   l->set_update_interval(u32(c, "liquid.update_interval"));
+  l->set_pressure_time(c.quantity("liquid.pressure_time"));
   l->set_global_bulk_modulus(c.quantity("liquid.global_bulk_modulus"));
   if (c.has("liquid.cavitation_pressure"))
     l->set_cavitation_pressure(c.quantity("liquid.cavitation_pressure"));

@@ -58,6 +58,14 @@ void declare_liquid_keys(std::vector<KeySpec>& k) {
   k.push_back(integer("liquid", "update_interval", "1", "[1, 100000]",
                       "3D billet: DEM steps per liquid-cell update. 1: every step (the "
                       "thesis); larger is faster, the pressure held between updates."));
+  k.push_back(quantity(
+      "liquid", "pressure_time", kTime, "s", "1e-5 s", ">= 0",
+      "Liquid cells: the [5.1]/[6.1] increments and the [5.2]/[6.2] exchange are integrated per "
+      "unit time, dP/dt = (thesis update - P) / this time, so the pressures do not depend on the "
+      "DEM time step (nor so on time.safety or the mass scaling). It is the step at which the "
+      "thesis's per-step update gives the same pressures; the default is the billet cases' step "
+      "at time.safety 0.3. 0: the thesis's literal reading, once per DEM step whatever the step "
+      "(the pressures then depend on it)."));
   k.push_back(quantity("liquid", "atmospheric_pressure", kPressure, "MPa", "0 MPa", "",
                        "Gauge pressure held by the cells on the free surface, written in MPa."));
 }

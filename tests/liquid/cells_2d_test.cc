@@ -77,8 +77,11 @@ std::set<std::array<int, 3>> keys(const CellMesh<Vec2, 3>& m) {
   return s;
 }
 
+// The thesis's per-step reading (pressure_time = 0) unless a test says otherwise: one update is
+// one step of [5.1]-[5.3] / [6.1]-[6.3] whatever dt.
 LiquidParameters quiet() {
   LiquidParameters p;
+  p.pressure_time = 0.0;
   p.viscosity = 8e-3;
   p.density = 6900;
   return p;
@@ -274,6 +277,44 @@ TEST(LiquidCells2D, ExchangeSpreadsThePressureAndFreeSurfaceHoldsAtmospheric) {
       ++changed;
   }
   EXPECT_GT(changed, 6);  // the exchange carried pressure beyond the first ring
+}
+
+// Per unit time (pressure_time = t_ref > 0): an update over dt = t_ref is the thesis's step; one
+// over dt = 3 t_ref equals three of them (the grains held); and the same time in steps of half
+// the length gives nearly the same pressures (the forward-Euler error of the rate), where the
+// per-step reading doubles them.
+TEST(LiquidCells2D, PerTimeIntegrationDoesNotDependOnTheStep) {
+  Grains g = hex_rhombus(12, 2e-4, 0.8e-4);
+  g.v[6 * 12 + 6] = {5e-3, 0};
+  g.v[5 * 12 + 6] = {0, -3e-3};
+  const double t_ref = 1e-5;
+  LiquidParameters thesis = quiet(), rate = quiet();
+  rate.pressure_time = t_ref;
+  const auto run = [&](const LiquidParameters& p, double dt, int updates) {
+    LiquidCells2D cells(p);
+    for (int i = 0; i < updates; ++i) cells.update(g.x, g.r, g.v, dt);
+    return cells.cells().pressure;
+  };
+  const auto reference = run(thesis, 1e-3, 30);
+  double peak = 0.0;
+  for (double x : reference) peak = std::max(peak, std::abs(x));
+  ASSERT_GT(peak, 0.0);
+  const auto same = run(rate, t_ref, 30);
+  for (std::size_t c = 0; c < same.size(); ++c) EXPECT_EQ(same[c], reference[c]);
+  const auto long_steps = run(rate, 3 * t_ref, 10);
+  const auto thesis_90 = run(thesis, 1e-3, 90);
+  for (std::size_t c = 0; c < long_steps.size(); ++c)
+    EXPECT_NEAR(long_steps[c], thesis_90[c], 1e-12 * peak);
+  // 30 t_ref in 60 half steps: within a few per cent of 30 full ones; per step: far off.
+  const auto halves = run(rate, t_ref / 2, 60);
+  const auto thesis_60 = run(thesis, 1e-3, 60);
+  double rate_diff = 0.0, step_diff = 0.0;
+  for (std::size_t c = 0; c < halves.size(); ++c) {
+    rate_diff = std::max(rate_diff, std::abs(halves[c] - reference[c]));
+    step_diff = std::max(step_diff, std::abs(thesis_60[c] - reference[c]));
+  }
+  EXPECT_LT(rate_diff, 0.05 * peak);
+  EXPECT_GT(step_diff, 0.2 * peak);
 }
 
 TEST(LiquidCells2D, UniformPressureOnTheRingAroundAnInteriorGrainGivesZeroNetForce) {

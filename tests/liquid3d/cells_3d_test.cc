@@ -75,8 +75,11 @@ std::set<std::array<int, 4>> keys(const CellMesh<Vec3, 4>& m) {
   return s;
 }
 
+// The thesis's per-step reading (pressure_time = 0) unless a test says otherwise: one update is
+// one step of [5.1]-[5.3] / [6.1]-[6.3] whatever dt.
 LiquidParameters quiet() {
   LiquidParameters p;
+  p.pressure_time = 0.0;
   p.viscosity = 8e-3;
   p.density = 6900;
   return p;

@@ -1,6 +1,7 @@
 #include "dem_service/liquid/cells/cell_pressure.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 
 #include "dem_service/liquid/cells/flow_laws.h"
@@ -209,32 +210,46 @@ void CellPressureModel<Vec, N>::floor_references(const CellMesh<Vec, N>& mesh,
 
 // Step 2: [5.1]/[6.1] from each moving grain at the centroids of the interior cells around it.
 template <class Vec, int N>
-void CellPressureModel<Vec, N>::flow_increments(const CellMesh<Vec, N>& mesh,
-                                                std::span<const Vec> centres,
-                                                std::span<const double> radii,
-                                                std::span<const Vec> velocities, double dt,
-                                                const LiquidParameters& p,
-                                                std::uint64_t* guard_hits) {
-  const double scale = p.increment_reference_dt > 0.0 ? dt / p.increment_reference_dt : 1.0;
+void CellPressureModel<Vec, N>::flow_increments(
+    const CellMesh<Vec, N>& mesh, std::span<const Vec> centres, std::span<const double> radii,
+    std::span<const Vec> velocities, const LiquidParameters& p, std::uint64_t* guard_hits) {
   for (std::size_t c = 0; c < mesh.size(); ++c) {
     if (held_[c]) continue;
     double sum = 0.0;
     for (int g : mesh.vertices[c])
       sum +=
           flow_pressure(p, mesh.shape[c].centroid, centres[g], radii[g], velocities[g], guard_hits);
-    increment_[c] = scale * sum;
+    increment_[c] = sum;
   }
 }
 
-// Step 3: the increments are added before or after the exchange [5.2, 5.3]/[6.2, 6.3].
+// Step 3: the thesis's update Φ, the increments added before or after the exchange [5.2,
+// 5.3]/[6.2, 6.3]. Per unit time (pressure_time = t_ref > 0) it is the explicit Euler step of
+// dP/dt = (Φ(P) − P) / t_ref: P += θ (Φ(P) − P), θ = dt / t_ref, in sub-steps of θ <= 1 (Φ
+// averages, so larger fractions would overshoot). θ = 1 is the thesis's step exactly.
 template <class Vec, int N>
-void CellPressureModel<Vec, N>::exchange_between_cells(const LiquidParameters& p) {
+void CellPressureModel<Vec, N>::exchange_between_cells(const LiquidParameters& p, double dt) {
   const auto add = [&] {
     for (std::size_t c = 0; c < flow_.size(); ++c) flow_[c] += increment_[c];
   };
-  if (p.exchange_order == ExchangeOrder::kAddThenExchange) add();
-  exchange_pressure<N>(masked_, open_, size_, held_, flow_, p.exchange_sweeps, scratch_);
-  if (p.exchange_order == ExchangeOrder::kExchangeThenAdd) add();
+  const auto thesis_step = [&] {
+    if (p.exchange_order == ExchangeOrder::kAddThenExchange) add();
+    exchange_pressure<N>(masked_, open_, size_, held_, flow_, p.exchange_sweeps, scratch_);
+    if (p.exchange_order == ExchangeOrder::kExchangeThenAdd) add();
+  };
+  const double theta = p.pressure_time > 0.0 ? dt / p.pressure_time : 1.0;
+  if (theta == 1.0) {
+    thesis_step();
+    return;
+  }
+  const auto substeps = static_cast<std::size_t>(std::max(1.0, std::ceil(theta - 1e-9)));
+  const double fraction = theta / static_cast<double>(substeps);
+  for (std::size_t k = 0; k < substeps; ++k) {
+    start_.assign(flow_.begin(), flow_.end());
+    thesis_step();
+    for (std::size_t c = 0; c < flow_.size(); ++c)
+      flow_[c] = start_[c] + fraction * (flow_[c] - start_[c]);
+  }
 }
 
 // Step 4: each cell's strain, solid fraction and pressure, plus the bulk response with volume
@@ -337,9 +352,9 @@ void CellPressureModel<Vec, N>::advance(CellMesh<Vec, N>& mesh, std::span<const 
   share_released_reference(mesh, p);
   floor_references(mesh, p, totals);
   // 2. [5.1]/[6.1] from each moving grain at the centroids of the interior cells around it.
-  flow_increments(mesh, centres, radii, velocities, dt, p, guard_hits);
+  flow_increments(mesh, centres, radii, velocities, p, guard_hits);
   // 3. Exchange [5.2, 5.3]/[6.2, 6.3] in the chosen order.
-  exchange_between_cells(p);
+  exchange_between_cells(p, dt);
   // 4. Total pressure: plus the bulk response with volume constancy, then the billet-wide term
   // and the cavitation bound; outputs and totals.
   cell_pressures(mesh, p, totals);

@@ -139,9 +139,9 @@ class CellPressureModel {
   void floor_references(const CellMesh<Vec, N>& mesh, const LiquidParameters& p,
                         LiquidTotals& totals);
   void flow_increments(const CellMesh<Vec, N>& mesh, std::span<const Vec> centres,
-                       std::span<const double> radii, std::span<const Vec> velocities, double dt,
+                       std::span<const double> radii, std::span<const Vec> velocities,
                        const LiquidParameters& p, std::uint64_t* guard_hits);
-  void exchange_between_cells(const LiquidParameters& p);
+  void exchange_between_cells(const LiquidParameters& p, double dt);
   void cell_pressures(CellMesh<Vec, N>& mesh, const LiquidParameters& p,
                       LiquidTotals& totals) const;
   void billet_pressure(CellMesh<Vec, N>& mesh, const LiquidParameters& p, LiquidTotals& totals);
@@ -157,7 +157,7 @@ class CellPressureModel {
   // Scratch reused across calls.
   std::vector<Key> key_, masked_;
   std::vector<std::array<double, N>> open_;
-  std::vector<double> flow_, ref_, size_, increment_, scratch_;
+  std::vector<double> flow_, ref_, size_, increment_, scratch_, start_;
   std::vector<char> held_, fresh_, used_;
 };
 

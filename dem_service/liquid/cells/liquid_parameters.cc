@@ -35,9 +35,9 @@ void LiquidParameters::validate() const {
           "atmospheric_pressure must be finite, got " + std::to_string(atmospheric_pressure));
   require(exchange_sweeps >= 0 && exchange_sweeps <= 1000,
           "exchange_sweeps must be in [0, 1000], got " + std::to_string(exchange_sweeps));
-  require(std::isfinite(increment_reference_dt) && increment_reference_dt >= 0.0,
-          "increment_reference_dt must be >= 0 (0: per step, as the thesis), got " +
-              std::to_string(increment_reference_dt));
+  require(std::isfinite(pressure_time) && pressure_time >= 0.0,
+          "pressure_time must be finite and >= 0 (s; 0: once per step, as the thesis), got " +
+              std::to_string(pressure_time));
   require(
       min_reference_fraction > 0.0 && min_reference_fraction <= 1.0,
       "min_reference_fraction must be in (0, 1], got " + std::to_string(min_reference_fraction));

@@ -64,9 +64,15 @@ struct LiquidParameters {
   double atmospheric_pressure = 0.0;  // Pa, gauge; free-surface cells hold it
   ExchangeOrder exchange_order = ExchangeOrder::kAddThenExchange;
   int exchange_sweeps = 1;  // Jacobi sweeps of [5.2] per update (thesis: 1)
-  // 0: the thesis, the [5.1] increment is added once per step whatever the step. > 0: the
-  // increment is scaled by dt / increment_reference_dt, making the field independent of dt.
-  double increment_reference_dt = 0.0;
+  // How the [5.1]/[6.1] increments and the [5.2]/[6.2] exchange are integrated in time
+  // (liquid.pressure_time). > 0 (s): per unit time, as the rate dP/dt = (Φ(P) − P) / t_ref with
+  // Φ the thesis's per-step update (increment and exchange): an update over dt moves the
+  // pressures dt / t_ref of the way to Φ(P), in ceil(dt / t_ref) equal sub-steps if dt > t_ref.
+  // The pressures then do not depend on the DEM step; t_ref is the step at which the thesis's
+  // per-step reading gives the same result. 0: the thesis's literal reading, Φ applied once per
+  // update whatever dt (the pressures depend on the time step). Default 10 µs: the billet
+  // cases' DEM step at time.safety 0.3 under mass scaling 1e8 (docs/dem_engine.md).
+  double pressure_time = 1.0e-5;
 
   PressureModel model = PressureModel::kThesis;
   double bulk_modulus = 0.0;  // K, Pa; must be > 0 with kVolumeConstancy
