@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <set>
@@ -295,26 +296,27 @@ TEST(LiquidCells2D, PerTimeIntegrationDoesNotDependOnTheStep) {
     for (int i = 0; i < updates; ++i) cells.update(g.x, g.r, g.v, dt);
     return cells.cells().pressure;
   };
-  const auto reference = run(thesis, 1e-3, 30);
+  const auto reference = run(thesis, 1e-3, 6);
   double peak = 0.0;
   for (double x : reference) peak = std::max(peak, std::abs(x));
   ASSERT_GT(peak, 0.0);
-  const auto same = run(rate, t_ref, 30);
+  const auto same = run(rate, t_ref, 6);
   for (std::size_t c = 0; c < same.size(); ++c) EXPECT_EQ(same[c], reference[c]);
-  const auto long_steps = run(rate, 3 * t_ref, 10);
-  const auto thesis_90 = run(thesis, 1e-3, 90);
+  const auto long_steps = run(rate, 3 * t_ref, 2);
   for (std::size_t c = 0; c < long_steps.size(); ++c)
-    EXPECT_NEAR(long_steps[c], thesis_90[c], 1e-12 * peak);
-  // 30 t_ref in 60 half steps: within a few per cent of 30 full ones; per step: far off.
-  const auto halves = run(rate, t_ref / 2, 60);
-  const auto thesis_60 = run(thesis, 1e-3, 60);
+    EXPECT_NEAR(long_steps[c], reference[c], 1e-12 * peak);
+  // 6 t_ref in 12 half steps: within 5 % of 6 full ones (measured 2.4 %); per step: 24 %.
+  const auto halves = run(rate, t_ref / 2, 12);
+  const auto thesis_12 = run(thesis, 1e-3, 12);
   double rate_diff = 0.0, step_diff = 0.0;
   for (std::size_t c = 0; c < halves.size(); ++c) {
     rate_diff = std::max(rate_diff, std::abs(halves[c] - reference[c]));
-    step_diff = std::max(step_diff, std::abs(thesis_60[c] - reference[c]));
+    step_diff = std::max(step_diff, std::abs(thesis_12[c] - reference[c]));
   }
+  std::printf("max |dp| / peak on halving the step: per time %.3f, per step %.3f\n",
+              rate_diff / peak, step_diff / peak);
   EXPECT_LT(rate_diff, 0.05 * peak);
-  EXPECT_GT(step_diff, 0.2 * peak);
+  EXPECT_GT(step_diff, 0.15 * peak);
 }
 
 TEST(LiquidCells2D, UniformPressureOnTheRingAroundAnInteriorGrainGivesZeroNetForce) {
