@@ -174,5 +174,49 @@ TEST(Billet3D, RefusesABulkModulusTooStiffForTheTimeStep) {
   }
 }
 
+// Issue 13, defect 4, in 3D: the mean pressure of the thesis model's billet per record at the
+// step halved (engine safety 0.15 against 0.3), integrated per unit time (the default
+// liquid.pressure_time) and per step (0): max |Δp| over the records / the peak |p|.
+double pressure_change_on_halving(double pressure_time) {
+  std::vector<double> mean[2];
+  const double safety[2] = {0.3, 0.15};
+  for (int k = 0; k < 2; ++k) {
+    Billet3DParams p = small_billet(lq::PressureModel::kThesis);
+    p.final_reduction = 0.1;
+    p.increments = 4;
+    p.engine.safety = safety[k];
+    p.liquid.pressure_time = pressure_time;
+    Billet3D b(p);
+    b.pack();
+    b.upset();
+    for (std::size_t i = 1; i < b.history().size(); ++i)
+      mean[k].push_back(b.history()[i].mean_pressure);
+  }
+  for (int k = 0; k < 2; ++k) {
+    std::printf("[ measured ] pressure_time %g s, safety %.2f, mean pressure (Pa):", pressure_time,
+                safety[k]);
+    for (double v : mean[k]) std::printf(" %.4g", v);
+    std::printf("\n");
+  }
+  double peak = 0.0, diff = 0.0;
+  for (std::size_t i = 0; i < std::min(mean[0].size(), mean[1].size()); ++i) {
+    peak = std::max(peak, std::abs(mean[0][i]));
+    diff = std::max(diff, std::abs(mean[1][i] - mean[0][i]));
+  }
+  return diff / peak;
+}
+
+// Not yet within a tolerance in 3D (unlike the 2D billet, tests/e2e/pressure_time_step_test.cc):
+// measured (80 grains, 4 increments to 10 %) per time 1.66, per step 3.18; per time the early
+// records' pressure doubles when the step halves, the cause not found yet (open). Guarded here:
+// per time changes less than per step.
+TEST(Billet3D, HalvingTheStepChangesThePressuresLessPerTimeThanPerStep) {
+  const double per_time = pressure_change_on_halving(lq::LiquidParameters{}.pressure_time);
+  const double per_step = pressure_change_on_halving(0.0);
+  std::printf("[ measured ] max |dp| / peak on halving the step: per time %.3f, per step %.3f\n",
+              per_time, per_step);
+  EXPECT_LT(per_time, per_step);
+}
+
 }  // namespace
 }  // namespace mushy::dem3d
