@@ -208,8 +208,10 @@ double pressure_change_on_halving(double pressure_time) {
 
 // Not yet within a tolerance in 3D (unlike the 2D billet, tests/e2e/pressure_time_step_test.cc):
 // measured (80 grains, 4 increments to 10 %) per time 1.66, per step 3.18; per time the early
-// records' pressure doubles when the step halves, the cause not found yet (open). Guarded here:
-// per time changes less than per step.
+// records' pressure doubles when the step halves, the cause not found yet (open; not the settling:
+// 2000 settle steps at the half step change nothing; the packing, hcp-quench in steps, runs at the
+// halved step too, so the two billets differ before any pressure). Guarded here: per time changes
+// less than per step.
 TEST(Billet3D, HalvingTheStepChangesThePressuresLessPerTimeThanPerStep) {
   const double per_time = pressure_change_on_halving(lq::LiquidParameters{}.pressure_time);
   const double per_step = pressure_change_on_halving(0.0);
