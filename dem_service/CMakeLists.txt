@@ -6,6 +6,10 @@ add_subdirectory(shapes/2d)
 add_subdirectory(shapes/3d)
 add_subdirectory(liquid/cells)
 
+# The liquid's velocity in a sealed cavity (mean-value interpolation of the wall's motion), for
+# drag relative to the liquid.
+add_library(mushy_liquid_flow STATIC liquid/cavity_flow.cc)
+
 # The checkpoint file format (binary sections, checksummed, atomic rename): every scene's state.
 add_library(mushy_dem_state_file STATIC state/state_file.cc)
 

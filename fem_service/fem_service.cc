@@ -1,5 +1,7 @@
 #include "fem_service/fem_service.h"
 
+#include <algorithm>
+
 #include "proto/wire/errors.h"
 #include "proto/wire/server.h"
 #include "proto/wire/service_main.h"
@@ -23,6 +25,8 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
                                "' but this service runs '" + backend_->name() + "'");
       try {
         *reply.mutable_setup_reply()->mutable_interface() = backend_->setup(s);
+        magnet_height_ = s.geometry().magnet_height();
+        set_magnet_reduction(*reply.mutable_setup_reply()->mutable_interface());
       } catch (const std::invalid_argument& e) {
         throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, e.what());
       }
@@ -39,6 +43,7 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
                                ", expected " + std::to_string(increment_ + 1));
       try {
         *reply.mutable_interface_state() = backend_->advance(a, progress);
+        set_magnet_reduction(*reply.mutable_interface_state());
       } catch (const std::invalid_argument& e) {
         throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
       } catch (const std::runtime_error& e) {
@@ -62,6 +67,15 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
                          "fem_service does not serve this request; it serves fem_setup, "
                          "fem_advance, save_state, restore_state");
   }
+}
+
+void FemService::set_magnet_reduction(v1::InterfaceState& s) const {
+  const int n = s.coords_size() / 2;
+  if (n == 0 || !(magnet_height_ > 0.0)) return;
+  double lo = s.coords(1), hi = s.coords(1);
+  for (int k = 1; k < n; ++k)
+    lo = std::min(lo, s.coords(2 * k + 1)), hi = std::max(hi, s.coords(2 * k + 1));
+  s.set_magnet_reduction(1.0 - (hi - lo) / magnet_height_);
 }
 
 int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend) {

@@ -17,7 +17,11 @@ class FemService {
   const FemBackend& backend() const { return *backend_; }
 
  private:
+  // The magnet's own height reduction next to the workpiece's (InterfaceState.magnet_reduction).
+  void set_magnet_reduction(v1::InterfaceState& s) const;
+
   std::unique_ptr<FemBackend> backend_;
+  double magnet_height_ = 0.0;  // geometry.magnet_height, h0
   bool set_up_ = false;
   std::uint32_t increment_ = 0;
   wire::Checkpoints<std::shared_ptr<const FemBackend::State>> saved_;

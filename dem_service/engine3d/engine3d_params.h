@@ -47,7 +47,7 @@ struct Engine3DParams {
 
   LiquidKind3D liquid = LiquidKind3D::kNone;
   double liquid_viscosity = 0.0;                     // η (Pa s)
-  double drag_coefficient = 6.0 * std::numbers::pi;  // [4.25]: 6π (Stokes); the scan's 4π
+  double drag_coefficient = 6.0 * std::numbers::pi;  // [4.25]: 6π, Stokes: drag alone, no cells
   double drag_moment_coefficient = 0.0;              // [6.6]: 8π to apply; 0 = off
 
   // Body force per unit mass (m/s²); acts on the mass-scaled mass like every other inertia.

@@ -48,7 +48,7 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
   b.liquid.bulk_modulus = l.bulk_modulus();
   b.liquid.global_bulk_modulus = l.global_bulk_modulus();
   if (l.has_cavitation_pressure()) b.liquid.cavitation_pressure = l.cavitation_pressure();
-  // [6.5] F = −c η r v: the contract's c, the cells' c/π.
+  // [6.5] F = −c η r v: the contract's c, the cells' c/π; unset, the cells' shear part 4π.
   if (l.has_drag_coefficient())
     b.liquid.drag_coefficient_3d = l.drag_coefficient() / std::numbers::pi;
   b.viscous_moment = !l.has_drag_moment_coefficient() || l.drag_moment_coefficient() > 0.0;

@@ -61,7 +61,7 @@ std::filesystem::path alignment_plot(const ResultsFile& f, const std::filesystem
 
   PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
   c.set_range(reduction_range(r), internal::data_range(all, 0.08));
-  c.draw_axes("Grain alignment against reduction" + run_label(f), "reduction in height (%)",
+  c.draw_axes("Grain alignment against reduction" + run_label(f), "workpiece height reduction (%)",
               "degree of alignment A", true);
   c.clip_to_area();
   c.horizontal_line(random, kGrey, 1.5, true);
@@ -94,7 +94,7 @@ std::optional<std::filesystem::path> pressure_plot(const ResultsFile& f,
 
   PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
   c.set_range(reduction_range(r), internal::data_range(all, 0.08));
-  c.draw_axes("Magnet pressure against reduction" + run_label(f), "reduction in height (%)",
+  c.draw_axes("Magnet pressure against reduction" + run_label(f), "workpiece height reduction (%)",
               "pressure (MPa)", true);
   c.clip_to_area();
   std::vector<PlotCanvas::LegendEntry> legend;
@@ -127,7 +127,7 @@ std::optional<std::filesystem::path> liquid_plot(const ResultsFile& f,
 
   PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
   c.set_range(reduction_range(r), internal::data_range(all, 0.08));
-  c.draw_axes("Liquid cells against reduction" + run_label(f), "reduction in height (%)", "cells",
+  c.draw_axes("Liquid cells against reduction" + run_label(f), "workpiece height reduction (%)", "cells",
               true);
   c.clip_to_area();
   c.polyline(r, active, kBlue, 2.2, false);
@@ -156,7 +156,7 @@ std::optional<std::filesystem::path> volume_plot(const ResultsFile& f,
 
   PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
   c.set_range(reduction_range(r), internal::data_range(all, 0.08));
-  c.draw_axes("Billet volume against reduction" + run_label(f), "reduction in height (%)",
+  c.draw_axes("Billet volume against reduction" + run_label(f), "workpiece height reduction (%)",
               "V / V₀ (union of the active liquid cells)", true);
   c.clip_to_area();
   c.horizontal_line(1.0, kGrey, 1.5, true);
@@ -189,7 +189,7 @@ std::optional<std::filesystem::path> coupling_plot(const ResultsFile& f,
     }
   PlotCanvas c(internal::kPlotWidth, internal::kPlotHeight, {});
   c.set_range(reduction_range(r), internal::data_range(all, 0.08));
-  c.draw_axes("Coupling iterates per increment" + run_label(f), "reduction in height (%)",
+  c.draw_axes("Coupling iterates per increment" + run_label(f), "workpiece height reduction (%)",
               "iterates (FEM + DEM exchanges)", true);
   c.clip_to_area();
   c.polyline(r, its, kBlue, 2.2, false);
@@ -260,7 +260,7 @@ std::optional<std::filesystem::path> load_stroke_plot(const ResultsFile& f,
     cairo_stroke(cr);
     c.text(c.px(x), c.top() - 11, internal::tick_label(t, step), 13, PlotCanvas::Align::kCenter);
   }
-  c.text(0.5 * (c.left() + c.right()), c.top() - 34, "reduction in height (%)", 15,
+  c.text(0.5 * (c.left() + c.right()), c.top() - 34, "workpiece height reduction (%)", 15,
          PlotCanvas::Align::kCenter);
   c.text(0.5 * (c.left() + c.right()), 32, "Die load against stroke" + run_label(f), 17,
          PlotCanvas::Align::kCenter, true);

@@ -219,16 +219,19 @@ void alignment_section(const internal::ResultsFile& f, const Line& line, double 
   const auto ac = f.metric("alignment_cropped");
   const auto c = f.metric("crop_loss");
   const auto p = f.metric("mean_interface_pressure");
+  const auto m = f.metric("magnet_reduction");
   line(format("Alignment every %g %% of reduction (linear between increments; final %.2f %%)",
               100.0 * every, 100.0 * final_reduction));
+  line("  (reduction: the workpiece's, die stroke / its initial height; magnet: the magnet's own)");
   // The crop loss C [3.1] is a plane-strain measure (NaN in 3D): no column for it there.
-  line(three_d ? "  reduction %         A   A cropped   p interface (MPa)"
-               : "  reduction %         A   A cropped    C [3.1]   p interface (MPa)");
+  line(three_d ? "  reduction %         A   A cropped   p interface (MPa)   magnet %"
+               : "  reduction %         A   A cropped    C [3.1]   p interface (MPa)   magnet %");
   for (const auto& [t, at] : table_steps(every, final_reduction)) {
     line(format("  %11.1f", 100.0 * t) + value("%.4f", interpolate(r, a, at), 10) +
          value("%.4f", interpolate(r, ac, at), 12) +
          (three_d ? std::string() : value("%.4f", interpolate(r, c, at), 11)) +
-         value("%.4f", 1e-6 * interpolate(r, p, at), 20));
+         value("%.4f", 1e-6 * interpolate(r, p, at), 20) +
+         value("%.1f", 100.0 * interpolate(r, m, at), 11));
   }
   if (three_d) line("  (axisymmetric: the crop loss C [3.1] is not defined in 3D)");
   line("");

@@ -174,7 +174,8 @@ v1::DemSetup make_dem_setup(const Case& c) {
   l->set_free_surface(c.string("liquid.free_surface"));
   l->set_alpha_radius_factor(c.number("liquid.alpha_radius_factor"));
   l->set_atmospheric_pressure(c.quantity("liquid.atmospheric_pressure"));
-  l->set_drag_coefficient(c.number("liquid.drag_coefficient"));
+  if (c.has("liquid.drag_coefficient"))
+    l->set_drag_coefficient(c.number("liquid.drag_coefficient"));
   if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
     l->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi : 0.0);  // [6.6]
   l->set_update_interval(u32(c, "liquid.update_interval"));

@@ -122,8 +122,10 @@ void declare_fem_solver_keys(std::vector<KeySpec>& k) {
                       "dealii: direct (secant) iterations for the first guess of a step."));
   k.push_back(integer("fem", "max_cuts", "6", "[0, 30]",
                       "dealii: halvings of a failing step before the run stops with a message."));
-  k.push_back(percent("fem", "max_reduction_step", "1 %", "(0, 10]",
-                      "dealii: largest updated-Lagrangian step, as capsule height reduction."));
+  k.push_back(percent(
+      "fem", "max_reduction_step", "1 %", "(0, 10]",
+      "dealii: largest updated-Lagrangian step, as a reduction of the capsule's height (the "
+      "workpiece's, as stroke.final_reduction)."));
 }
 
 }  // namespace

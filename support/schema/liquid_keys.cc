@@ -49,9 +49,15 @@ void declare_liquid_keys(std::vector<KeySpec>& k) {
   k.push_back(optional_quantity("liquid", "cavitation_pressure", kPressure, "MPa", "100 MPa", "> 0",
                                 "3D billet: a cell's pressure is not below minus this (the "
                                 "liquid cavitates). Unset: no bound."));
-  k.push_back(number("liquid", "drag_coefficient", "18.84955592153876", "(0, 100]",
-                     "3D drag [4.25], [6.5]: F = -c eta r v. 6 pi = 18.85 (Stokes, the default) "
-                     "or 4 pi = 12.57 as the scan of the thesis reads."));
+  KeySpec drag = number(
+      "liquid", "drag_coefficient", "12.566370614359172", "(0, 100]",
+      "3D drag [4.25], [6.5]: F_f = -c eta r v. Unset: the scene decides: 6 pi = 18.85 (Stokes) "
+      "where the drag is the whole liquid force (liquid.model = drag), 4 pi = 12.57 (Stokes's "
+      "shear part) with liquid cells, whose pressure force F_p [6.7] is the other 2 pi. Set it "
+      "to override either.");
+  drag.default_kind = DefaultKind::kUnset;  // the scene's choice, above
+  drag.default_text.clear();
+  k.push_back(std::move(drag));
   k.push_back(enumeration("liquid", "viscous_moment", {"auto", "on", "off"},
                           "3D viscous moment [6.6] M = -8 pi eta r^3 omega. auto: on for the "
                           "billet (thesis ch. 6), off in a capsule (ch. 4 has none)."));

@@ -64,8 +64,11 @@ void declare_geometry_keys(std::vector<KeySpec>& k) {
 // [stroke]: how far and how fast the die moves, in how many increments.
 void declare_stroke_keys(std::vector<KeySpec>& k) {
   k.push_back(percent("stroke", "final_reduction", "50 %", "(0, 90]",
-                      "Final height reduction of the magnet, dh/h, written in %. Thesis: 50 % "
-                      "(ch. 2), 35 % (ch. 3)."));
+                      "Final height reduction dh/h of the workpiece, written in %: the die "
+                      "stroke over the initial height of what the dies upset, the capsule with "
+                      "fem.backend = dealii, the magnet itself with kinematic (no wall) and in a "
+                      "billet. The magnet's own reduction is reported beside it "
+                      "(/metrics/magnet_reduction). Thesis: 50 % (ch. 2), 35 % (ch. 3)."));
   k.push_back(quantity("stroke", "die_speed", kSpeed, "mm/s", "1 mm/s", "> 0",
                        "Speed of the upper die (the lower die is fixed), written in mm/s. "
                        "Unstated in the thesis; the flow stress's strain-rate term needs it."));

@@ -1,12 +1,16 @@
 // The contact law a shipped case gets, through the real chain: case file → DemSetup
 // (orchestrator/setup) → the scene's engine parameters → the registry. Each dimension gets the
 // thesis's law by default: ½ K_n δ in plane strain [2.2], K_n δ for the spheroids of chapter 4
-// [4.18].
+// [4.18]. The drag follows the scene: Stokes's whole 6π where it is the only liquid force, its
+// 4π shear part with liquid cells, whose F_p [6.7] is the pressure part.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <variant>
 
 #include "dem_service/contact/law_registry.h"
+#include "dem_service/liquid/cells/flow_laws.h"
+#include "dem_service/scenes/billet_scene3d.h"
 #include "dem_service/scenes/params3d.h"
 #include "dem_service/scenes/plane_scene.h"
 #include "orchestrator/setup/case_setup.h"
@@ -43,6 +47,38 @@ TEST(CaseContactLaw, SpheroidCasesGetTheFullSpringOfChapterFour) {
                      p.laws.normal_stiffness)
         << file;
   }
+}
+
+TEST(CaseDrag, DragAloneIsTheWholeStokesDrag) {
+  for (const char* file :
+       {"/cases/chapter4/spheroids_3d.toml", "/cases/tests/small_spheroids_3d.toml"}) {
+    const v1::DemSetup s = orchestrator::make_dem_setup(Case::load(kSource + file));
+    ASSERT_EQ(s.liquid().model(), v1::LIQUID_MODEL_DRAG) << file;
+    EXPECT_DOUBLE_EQ(engine3d_params_from(s).drag_coefficient, 6.0 * std::numbers::pi) << file;
+  }
+}
+
+// The billet's setup as the orchestrator sends it: the case's keys and the packing cylinder.
+dem3d::Billet3DParams billet_params(const Case& c) {
+  v1::DemSetup s = orchestrator::make_dem_setup(c);
+  auto* iface = s.mutable_initial_interface();
+  for (double v : {-2e-3, 0.0, 2e-3, 0.0, 2e-3, 3e-3, -2e-3, 3e-3}) iface->add_coords(v);
+  iface->set_lower_die(0.0);
+  iface->set_upper_die(3e-3);
+  return billet3d_params_from(s);
+}
+
+TEST(CaseDrag, WithLiquidCellsTheDragIsTheShearPartAndTheKeyOverrides) {
+  const dem3d::Billet3DParams b =
+      billet_params(Case::load(kSource + "/cases/billet_spheres_3d.toml"));
+  // F_f of a grain of radius r at speed v: 4π η r v, against the 6π of drag alone.
+  const double r = 1e-4, v = 1e-3;
+  const double f = -liquid::drag_force_3d(b.liquid, r, {v, 0.0, 0.0}).x;
+  EXPECT_NEAR(f, 4.0 * std::numbers::pi * b.liquid.viscosity * r * v, 1e-12 * f);
+
+  const dem3d::Billet3DParams o = billet_params(Case::load(
+      kSource + "/cases/billet_spheres_3d.toml", {"liquid.drag_coefficient=18.84955592153876"}));
+  EXPECT_DOUBLE_EQ(o.liquid.drag_coefficient_3d, 6.0);
 }
 
 }  // namespace

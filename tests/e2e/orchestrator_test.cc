@@ -40,6 +40,10 @@ TEST(EndToEnd, SmallCaseRunsThroughBothServices) {
   // The interface the DEM followed is the FEM's: the cavity keeps its area (constant volume).
   const auto v = read_all(h5.id(), "/metrics/magnet_volume");
   for (double x : v) EXPECT_NEAR(x / v.front(), 1.0, 1e-12);
+  // The kinematic backend upsets the magnet itself: its own reduction is the stroke's.
+  const auto m = read_all(h5.id(), "/metrics/magnet_reduction");
+  ASSERT_EQ(m.size(), r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) EXPECT_NEAR(m[i], r[i], 1e-12) << "row " << i;
 }
 
 // Every shipped case is run by a test: the default one shortened (fewer grains, 4 % stroke).

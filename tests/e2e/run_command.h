@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace mushy::e2e {
@@ -34,9 +35,13 @@ inline Outcome run(const std::string& args, const std::string& env = "") {
   return o;
 }
 
-// A fresh, empty output folder per test.
+// A fresh, empty output folder per test, and per build tree: two checkouts (git worktrees)
+// testing at once must not share one (seen: a golden run's results.h5 locked by another's).
 inline std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("mushy_e2e_" + name);
+  const std::string tree = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("mushy_e2e_" + std::to_string(std::hash<std::string>{}(tree) % 100000) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

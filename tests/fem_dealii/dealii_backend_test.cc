@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fem_service/backends/dealii/capsule_solver.h"
+#include "fem_service/fem_service.h"
 
 namespace mushy::fem {
 namespace {
@@ -101,6 +102,33 @@ TEST(DealiiBackend, ReportsACounterClockwiseInterfaceOfConstantVolumeAndCount) {
   const auto s2b = b.advance(a, progress);
   EXPECT_DOUBLE_EQ(s2.die_load(), s2b.die_load());
   EXPECT_DOUBLE_EQ(s2.coords(7), s2b.coords(7));
+}
+
+// Two reductions (issue 13, defect 5): InterfaceState.reduction is the workpiece's, the die
+// stroke over the capsule's initial height; magnet_reduction is the magnet's own. The capsule's
+// lids take part of the stroke, so the magnet loses less height than the dies travel, and more
+// than nothing.
+TEST(DealiiBackend, ReportsTheMagnetsReductionBesideTheCapsules) {
+  const DefaultThreadsAfterwards restore;
+  FemService service(std::make_unique<DealiiBackend>());
+  wire::Progress progress;
+  v1::Envelope setup;
+  *setup.mutable_fem_setup() = default_setup();
+  const v1::InterfaceState s0 = service.handle(setup, progress).setup_reply().interface();
+  ASSERT_TRUE(s0.has_magnet_reduction());
+  EXPECT_NEAR(s0.magnet_reduction(), 0.0, 1e-12);  // the cavity is the magnet, 10 mm high
+  const double capsule_height = s0.upper_die() - s0.lower_die();
+  EXPECT_GT(capsule_height, 10e-3);
+  for (std::uint32_t k = 1; k <= 5; ++k) {
+    v1::Envelope advance;
+    advance.mutable_fem_advance()->set_increment(k);
+    const v1::InterfaceState s = service.handle(advance, progress).interface_state();
+    const double stroke = s.reduction() * capsule_height;
+    const double magnet_loss = s.magnet_reduction() * 10e-3;
+    EXPECT_GT(magnet_loss, 0.3 * stroke) << "increment " << k;
+    EXPECT_LT(magnet_loss, stroke) << "increment " << k;
+    EXPECT_NEAR(s.magnet_volume() / s0.magnet_volume(), 1.0, 1e-9);
+  }
 }
 
 TEST(DealiiBackend, AxisymmetricReportsTheVolumeOfRevolution) {

@@ -200,8 +200,9 @@ TEST(ShippedCases, EveryOneTranslates) {
   EXPECT_GE(n, 9);
 }
 
-// The 3D keys reach the DemSetup: the shape, HCP quench, the drag coefficient, the viscous
-// moment of [6.6] (8π when on, unset in auto), the billet's cell-update interval.
+// The 3D keys reach the DemSetup: the shape, HCP quench, the drag coefficient (unset by default:
+// the scene decides), the viscous moment of [6.6] (8π when on, unset in auto), the billet's
+// cell-update interval.
 TEST(DemSetup, ThreeDimensionalKeysConverted) {
   const Case c = Case::from_string(
       "[geometry]\ndimension = \"axisymmetric\"\n[grains]\nshape = \"spheroid\"\n"
@@ -220,7 +221,7 @@ TEST(DemSetup, ThreeDimensionalKeysConverted) {
   EXPECT_EQ(s.liquid().update_interval(), 5u);
   const v1::DemSetup d = make_dem_setup(Case::from_string("", "f.toml"));
   EXPECT_FALSE(d.liquid().has_drag_moment_coefficient());  // auto: the scene decides
-  expect_rel(d.liquid().drag_coefficient(), 6.0 * 3.14159265358979323846);
+  EXPECT_FALSE(d.liquid().has_drag_coefficient());         // unset: the scene decides (4π or 6π)
 }
 
 TEST(RunSettings, ShapeAndDimensionMustAgree) {

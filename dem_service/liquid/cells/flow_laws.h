@@ -35,7 +35,8 @@ double stokes_pressure_3d(const LiquidParameters& p, Vec3 x, Vec3 c, double r, V
 Vec2 drag_force_2d(const LiquidParameters& p, double r, Vec2 v, std::uint64_t* hits);
 // [5.6] M_f = −4π η ω r², times thickness.
 double viscous_moment_2d(const LiquidParameters& p, double r, double omega);
-// [6.5] F_f = −c π η r v with c = drag_coefficient_3d (default 6, Stokes; the scan reads 4).
+// [6.5] F_f = −c π η r v with c = drag_coefficient_3d (default 4, the shear part: F_p [6.7] is
+// the pressure part).
 Vec3 drag_force_3d(const LiquidParameters& p, double r, Vec3 v);
 // [6.6] M_f = −8π η r³ ω.
 Vec3 viscous_moment_3d(const LiquidParameters& p, double r, Vec3 omega);

@@ -95,8 +95,10 @@ struct LiquidParameters {
   // infinity: no bound, the default, as a liquid held in the grains' pores by its films).
   double cavitation_pressure = std::numeric_limits<double>::infinity();
 
-  double drag_coefficient_3d = 6.0;  // [6.5] F = −c π η r v; scan reads 4, Stokes is 6
-  double thickness = 1.0;            // 2D: forces per unit length × this slice thickness (m)
+  // [6.5] F_f = −c π η r v: 4, Stokes's shear part, since the cells' F_p [6.7] carries the
+  // pressure part (Stokes's 6 = 4 + 2 would count that part twice).
+  double drag_coefficient_3d = 4.0;
+  double thickness = 1.0;  // 2D: forces per unit length × this slice thickness (m)
 
   // Topology maintenance: false keeps the triangulation, moves its points and repairs it by
   // flips (rebuilding only when a cell inverts or the hull stops being convex); true rebuilds

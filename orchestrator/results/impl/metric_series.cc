@@ -29,6 +29,10 @@ void set_liquid(MetricRow& row, const mushy::v1::LiquidReport& l) {
 void set_fem(MetricRow& row, const mushy::v1::InterfaceState& iface, bool capsule, bool remeshes) {
   row.time = iface.time();
   row.reduction = iface.reduction();
+  // Without a capsule the grains are the workpiece: its reduction is theirs.
+  row.magnet_reduction = iface.has_magnet_reduction() ? iface.magnet_reduction()
+                         : capsule                    ? kNaN
+                                                      : iface.reduction();
   row.magnet_pressure = optional_value(iface.has_magnet_pressure(), iface.magnet_pressure());
   row.die_load = optional_value(iface.has_die_load(), iface.die_load());
   if (capsule) {  // without a capsule the state has only the die positions

@@ -10,7 +10,7 @@ namespace mushy::results::internal {
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct MetricRow {
-  double increment = kNaN, time = kNaN, reduction = kNaN;
+  double increment = kNaN, time = kNaN, reduction = kNaN, magnet_reduction = kNaN;
   double alignment = kNaN, alignment_cropped = kNaN, crop_loss = kNaN;
   double magnet_pressure = kNaN, die_load = kNaN, magnet_volume = kNaN;
   double upper_die = kNaN, lower_die = kNaN, mesh_quality = kNaN, remeshes = kNaN;
@@ -48,6 +48,7 @@ struct MetricColumn {
 inline constexpr std::array kMetricColumns = {
     MetricColumn{"time", "s", &MetricRow::time},
     MetricColumn{"reduction", "1", &MetricRow::reduction},
+    MetricColumn{"magnet_reduction", "1", &MetricRow::magnet_reduction},
     MetricColumn{"alignment", "1", &MetricRow::alignment},
     MetricColumn{"alignment_cropped", "1", &MetricRow::alignment_cropped},
     MetricColumn{"crop_loss", "1", &MetricRow::crop_loss},
