@@ -1,8 +1,12 @@
 // Initial disposition: random placement in the cavity and relaxation until stable.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "engine_fixture.h"
 
@@ -21,15 +25,70 @@ EngineParams packing_params(std::uint32_t n, double psi, double alpha) {
   return p;
 }
 
+// The area of the union of the grains inside the w × h box at the origin's bottom centre, by
+// one uniformly jittered sample per cell of an n × n grid (fixed seed): a point in two grains
+// counts once. Stratified, so its variance is below plain Monte Carlo's ψ(1 − ψ)/n².
+double sampled_union_fraction(const Particles& p, double w, double h, int n) {
+  std::vector<char> hit(static_cast<std::size_t>(n) * n, 0);
+  std::vector<double> jx(hit.size()), jy(hit.size());
+  std::mt19937_64 rng(20261219);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t c = 0; c < hit.size(); ++c) jx[c] = u(rng), jy[c] = u(rng);
+  const double dx = w / n, dy = h / n, x0 = -w / 2;
+  for (std::size_t g = 0; g < p.size(); ++g) {
+    const double ca = std::cos(p.angle[g]), sa = std::sin(p.angle[g]);
+    // Cells whose box can hold a point of the grain: the ellipse lies within radius a.
+    const int i0 = std::max(0, static_cast<int>((p.x[g] - p.a[g] - x0) / dx) - 1);
+    const int i1 = std::min(n - 1, static_cast<int>((p.x[g] + p.a[g] - x0) / dx) + 1);
+    const int j0 = std::max(0, static_cast<int>((p.y[g] - p.a[g]) / dy) - 1);
+    const int j1 = std::min(n - 1, static_cast<int>((p.y[g] + p.a[g]) / dy) + 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j) * n + i;
+        const double ex = x0 + (i + jx[c]) * dx - p.x[g], ey = (j + jy[c]) * dy - p.y[g];
+        const double along = (ex * ca + ey * sa) / p.a[g], across = (-ex * sa + ey * ca) / p.b[g];
+        if (along * along + across * across <= 1.0) hit[c] = 1;
+      }
+  }
+  return static_cast<double>(std::count(hit.begin(), hit.end(), 1)) / hit.size();
+}
+
+// ψ is set by sizing the grains (Σ π a b / cavity area = target holds by construction), so the
+// packing is checked by measuring the area the grains really cover inside the cavity. That
+// union is below Σ π a b by the pair lenses and by what sticks out through the walls. A lens of
+// overlap depth δ between boundaries of curvature radius ≤ R = a²/b is two caps of area
+// ≤ (4/3) √(2 R δ) δ each; Σ δ^{3/2} ≤ √δ_max Σ δ bounds the pairs by their mean overlap.
 TEST(Packing, ReachesTheTargetSolidFractionWithoutOverlapBelowJamming) {
-  Engine e(packing_params(300, 0.80, 2.0));
-  const PackingResult r = e.pack(box(6e-3, 6e-3));
+  const double side = 6e-3, psi = 0.80, alpha = 2.0;
+  Engine e(packing_params(300, psi, alpha));
+  const PackingResult r = e.pack(box(side, side));
   EXPECT_TRUE(r.converged) << "residual " << r.residual_force;
-  EXPECT_NEAR(r.solid_fraction, 0.80, 1e-9);
   EXPECT_LT(r.max_overlap, 0.02);  // of the minor semi-axis
   // Every grain ends inside the cavity.
   const auto& p = e.particles();
   for (std::size_t i = 0; i < p.size(); ++i) ASSERT_TRUE(e.wall().contains({p.x[i], p.y[i]}));
+
+  const int n = 1500;
+  const double sampled = sampled_union_fraction(p, side, side, n);
+  const double sigma = std::sqrt(psi * (1 - psi)) / n;
+  const Measures m = e.measure();
+  double b = 0.0, grains = 0.0;  // the largest minor semi-axis; the grains' total area
+  for (std::size_t i = 0; i < p.size(); ++i)
+    b = std::max(b, p.b[i]), grains += std::numbers::pi * p.a[i] * p.b[i];
+  const double cap = 4.0 / 3.0 * std::sqrt(2.0 * alpha * alpha * b * b);  // × δ^{3/2}
+  const double pairs =
+      2.0 * cap * std::pow(b, 1.5) * std::sqrt(r.max_overlap) * r.mean_overlap * m.contacts;
+  const double walls = cap * std::pow(r.max_overlap * b, 1.5) * m.wall_contacts;
+  const double lost = psi * (pairs + walls) / grains;  // as a solid fraction
+  EXPECT_LE(sampled, psi + 4.0 * sigma);
+  EXPECT_GE(sampled, psi - lost - 4.0 * sigma);
+  RecordProperty("sampled_solid_fraction", std::to_string(sampled));
+  RecordProperty("sampling_sigma", std::to_string(sigma));
+  RecordProperty("overlap_loss_bound", std::to_string(lost));
+  std::printf(
+      "sampled psi %.6f (target %.2f), 4 sigma %.2e, overlap loss <= %.2e, contacts %u "
+      "+ %u walls, mean overlap %.2e, max %.2e\n",
+      sampled, psi, 4 * sigma, lost, m.contacts, m.wall_contacts, r.mean_overlap, r.max_overlap);
 }
 
 // Where the thesis's procedure could not settle: ψ = 87 %, α = 2.9.

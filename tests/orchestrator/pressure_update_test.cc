@@ -1,6 +1,7 @@
 // The pressure updates of implicit coupling on fixed-point problems with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -109,7 +110,43 @@ TEST(PressureUpdate, IqnIlsReusesEarlierIncrementsAndFiltersDependentColumns) {
   ASSERT_GT(first, 0);
   ASSERT_GT(again_reused, 0);
   EXPECT_LT(again_reused, again_fresh);
-  EXPECT_LE(reuse.columns(), 2);  // never more columns than pressures
+
+  // Exactly dependent columns: six pressures whose residuals all lie in span{a, b}, the
+  // iterate held at x0. Every new column V_k = r_k − r_{k−1} is in that plane, so V has rank 2
+  // however many columns there are; the cap (6 pressures) never binds. The filter must keep 2,
+  // and since r_k ∈ range V the least squares is exact: x_{k+1} = y_k + V c = x0 + r_k − r_k.
+  const int n = 6;
+  std::vector<double> a(n), b(n), x0(n);
+  for (int i = 0; i < n; ++i) {
+    a[i] = 1e5 * std::cos(0.7 * i + 0.3);
+    b[i] = 1e5 * std::sin(1.3 * i * i + 0.1);
+    x0[i] = 2e7 + 1e5 * i;
+  }
+  auto residual = [&](int k) {  // coefficients chosen so that no two differences are parallel
+    const double alpha = 1.0 / (k + 1.3), beta = 0.37 * k * k - 0.9 * k + 0.2;
+    std::vector<double> r(n);
+    for (int i = 0; i < n; ++i) r[i] = alpha * a[i] + beta * b[i];
+    return r;
+  };
+  for (const int kept_increments : {0, 2}) {
+    IqnIls dep(0.1, kept_increments);
+    for (int inc = 0; inc < 2; ++inc) {
+      dep.begin_increment();
+      for (int k = 0; k < 6; ++k) {
+        const auto r = residual(k + 3 * inc);
+        std::vector<double> y(n);
+        for (int i = 0; i < n; ++i) y[i] = x0[i] + r[i];
+        const auto next = dep.next(x0, y);
+        // Candidate columns: k of this increment, plus 5 kept from the first with reuse.
+        const int candidates = k + (inc == 1 && kept_increments > 0 ? 5 : 0);
+        EXPECT_EQ(dep.columns(), std::min(candidates, 2))
+            << "increment " << inc << " iterate " << k << " of " << candidates << " columns";
+        if (candidates < 2) continue;  // rank 1: the step is not exact yet
+        for (int i = 0; i < n; ++i)
+          EXPECT_NEAR(next[i], x0[i], 1e-6 * 1e5) << "increment " << inc << " iterate " << k;
+      }
+    }
+  }
 }
 
 TEST(PressureUpdate, FactoryNamesTheAllowedValues) {
