@@ -143,14 +143,33 @@ TEST_F(SmallSpheroidRun, TheRzDistributionAccountsForEveryGrain) {
 }
 
 // grow-relax packs random orientations: A = E|sin φ| = π/4, with the standard deviation of
-// |sin φ| for random axes √(2/3 − π²/16) = 0.223 over √n grains; allowed 4σ.
+// |sin φ| for random axes √(2/3 − π²/16) = 0.223 over √n grains; allowed 4σ. The band must
+// tell random from aligned: 50 grains give ±0.126, which holds the A this run reaches after its
+// 25 % stroke at 7 of seeds 1–8 (0.81–0.88), so the packing is checked on 1000 grains in the
+// same cylinder (±0.028; A over seeds 1–6 is 0.776–0.793, sd 0.006), and this run's stroke
+// (seed 3: 0.869) must leave that band. At 50 grains the stroke's A itself strays by ~0.03:
+// seed 6 ends at 0.812, inside the band, so the last check holds for this seed, not any.
 TEST_F(SmallSpheroidRun, RandomPackingGivesPiOverFourAndUpsettingAlignsTheGrains) {
+  const auto dir = scratch("axisym_random_packing_" + std::to_string(::getpid()));
+  const Outcome o = run("run " + kSmall3D + " --set grains.count=1000" +
+                        " --set stroke.final_reduction=0.1% --set stroke.increments=1" +
+                        " --set 'output.frames_at=[\"0%\"]' --set run.output_dir=" + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  const double random =
+      read_all(H5File((dir / "small_spheroids_3d/results.h5").string()).id(), "/metrics/alignment")
+          .front();
+  std::filesystem::remove_all(dir);
+  const double sigma = std::sqrt(2.0 / 3.0 - std::numbers::pi * std::numbers::pi / 16.0);
+  const double band = 4.0 * sigma / std::sqrt(1000.0);
+  EXPECT_NEAR(random, std::numbers::pi / 4.0, band);
+  // The thesis's chapter-4 finding: upsetting turns the major axes towards the dies' plane,
+  // by more than a random packing's A can stray.
   H5File f(h5());
   const auto a = read_all(f.id(), "/metrics/alignment");
-  const double sigma = std::sqrt(2.0 / 3.0 - std::numbers::pi * std::numbers::pi / 16.0);
-  EXPECT_NEAR(a.front(), std::numbers::pi / 4.0, 4.0 * sigma / std::sqrt(50.0));
-  // The thesis's chapter-4 finding: upsetting turns the major axes towards the dies' plane.
   EXPECT_GT(a.back(), a.front());
+  EXPECT_GT(a.back(), std::numbers::pi / 4.0 + band);
+  RecordProperty("random_alignment_1000", std::to_string(random));
+  RecordProperty("alignment_after_stroke", std::to_string(a.back()));
 }
 
 TEST(Axisymmetric, SameSeedSameRunAnotherSeedAnother) {

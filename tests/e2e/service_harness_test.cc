@@ -62,17 +62,23 @@ double area(const v1::InterfaceState& s) {
   return 0.5 * a;
 }
 
+// One-way, the backend moves every interface node by homogeneous upsetting: a node first at
+// (X, Y) is at (X q, Y / q), q = h0 / h, and the cavity keeps its area [2.7's volume
+// constraint]. Two-way, it is a viscous capsule: under a cavity pressure p the volume ratio
+// grows by Δt (p − p_hold) / μ per increment, the nodes' x stretched by it.
 TEST(FemServiceHarness, KinematicBackendKeepsTheCavityVolumeAndFollowsTheDie) {
   Service fem("fem_kinematic", "fem_service");
   const v1::HelloReply hello = fem.client.hello(v1::ROLE_FEM);
   EXPECT_EQ(hello.backend(), "kinematic");
   v1::Envelope setup;
   *setup.mutable_fem_setup() = fem_setup();
-  setup.mutable_fem_setup()->mutable_kinematic()->set_hold_pressure(3e7);
+  const double hold = 3e7, viscosity = 1e9;
+  setup.mutable_fem_setup()->mutable_kinematic()->set_hold_pressure(hold);
+  setup.mutable_fem_setup()->mutable_kinematic()->set_capsule_viscosity(viscosity);
   const v1::InterfaceState s0 = fem.ask(setup).setup_reply().interface();
   EXPECT_EQ(s0.coords_size(), 2 * 4 * 8);
   EXPECT_NEAR(area(s0), 8e-6, 1e-18);
-  for (std::uint32_t k = 1; k <= 10; ++k) {
+  for (std::uint32_t k = 1; k <= 5; ++k) {
     v1::Envelope adv;
     adv.mutable_fem_advance()->set_increment(k);
     const v1::InterfaceState s = fem.ask(adv).interface_state();
@@ -81,8 +87,30 @@ TEST(FemServiceHarness, KinematicBackendKeepsTheCavityVolumeAndFollowsTheDie) {
     EXPECT_NEAR(s.upper_die(), 2e-3 * (1 - s.reduction()), 1e-15);  // h = h0 (1 − r)
     EXPECT_NEAR(s.time(), s.reduction() * 2e-3 / 1e-3, 1e-12);      // constant die speed
     EXPECT_NEAR(s.magnet_volume(), area(s) * 1e-3, 1e-20);
-    EXPECT_EQ(s.magnet_pressure(), 3e7);  // one-way: the pressure that holds the volume
+    const double q = 1.0 / (1.0 - s.reduction());
+    ASSERT_EQ(s.coords_size(), s0.coords_size());
+    for (int i = 0; i < s.coords_size(); i += 2) {
+      EXPECT_NEAR(s.coords(i), s0.coords(i) * q, 1e-15) << "node " << i / 2 << ", increment " << k;
+      EXPECT_NEAR(s.coords(i + 1), s0.coords(i + 1) / q, 1e-15) << "node " << i / 2;
+    }
   }
+  // Increments 6 to 10 under prescribed cavity pressures above and below the hold pressure.
+  const double dt = 0.05 * 2e-3 / 1e-3;  // s per increment
+  double J = 1.0;
+  for (std::uint32_t k = 6; k <= 10; ++k) {
+    const double p = hold + (k % 2 == 0 ? 4e6 : -1.5e6) * k;
+    v1::Envelope adv;
+    adv.mutable_fem_advance()->set_increment(k);
+    adv.mutable_fem_advance()->set_prescribed_pressure(p);
+    const v1::InterfaceState s = fem.ask(adv).interface_state();
+    J += dt * (p - hold) / viscosity;
+    EXPECT_NEAR(area(s) / area(s0), J, 1e-12) << "increment " << k;
+    EXPECT_NEAR(s.magnet_volume(), area(s) * 1e-3, 1e-20);
+    const double q = 1.0 / (1.0 - s.reduction());
+    for (int i = 0; i < s.coords_size(); i += 2)
+      EXPECT_NEAR(s.coords(i), s0.coords(i) * q * J, 1e-15) << "node " << i / 2;
+  }
+  EXPECT_GT(J, 1.0 + 1e-3);  // the pressures moved the volume measurably
 }
 
 TEST(FemServiceHarness, OrderIsEnforcedAndStateRestores) {
