@@ -1,7 +1,10 @@
 // The shipped deal.II case runs through the orchestrator and both services, shortened.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,18 +16,84 @@
 namespace mushy::e2e {
 namespace {
 
+// Σ over the cells of a stored half mesh of (cell area × weight(cell)), the quads split into two
+// triangles (the shoelace formula, exact for straight edges).
+template <class Weight>
+double over_cells(hid_t f, const std::string& mesh, Weight weight) {
+  const auto x = results::testing::read_all(f, mesh + "/coords");
+  const auto c = results::testing::read_all(f, mesh + "/cells");
+  double sum = 0.0;
+  for (std::size_t e = 0; e < c.size() / 4; ++e) {
+    double a2 = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const auto i = static_cast<std::size_t>(c[4 * e + k]);
+      const auto j = static_cast<std::size_t>(c[4 * e + (k + 1) % 4]);
+      a2 += x[2 * i] * x[2 * j + 1] - x[2 * j] * x[2 * i + 1];
+    }
+    sum += 0.5 * a2 * weight(e);
+  }
+  return sum;
+}
+
+// The shipped case, shortened to 60 grains and 10 % in 5 increments, through the orchestrator and
+// both services. What results.h5 holds must be a capsule upsetting: the magnet cavity keeps its
+// volume (the FEM's constraint, exact to round-off), the capsule's volume stays put, the dies
+// push, and the die's power F v goes into the capsule's plastic work ∫ σ̄ ε̇̄ dV and the die
+// friction (the cavity takes p dV/dt = 0 at constant volume).
 TEST(DealiiCase, PlaneStrainCapsuleRunsShortened) {
-  const auto dir = scratch("dealii_case");
+  const auto dir = scratch("dealii_case_" + std::to_string(::getpid()));
   const Outcome o = run("run " + (kSource / "cases/plane_strain_capsule_dealii.toml").string() +
                         " --set run.output_dir=" + dir.string() +
                         " --set grains.count=60 --set stroke.final_reduction=10% "
                         "--set stroke.increments=5 --set output.progress=false");
   ASSERT_EQ(o.status, 0) << o.output;
-  EXPECT_TRUE(std::filesystem::exists(dir / "plane_strain_capsule_dealii/results.h5"));
   std::ifstream in(dir / "plane_strain_capsule_dealii/summary.txt");
   const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(summary.find("FEM dealii"), std::string::npos) << summary;
   EXPECT_NE(summary.find("completed"), std::string::npos) << summary;
+
+  const auto h5 = dir / "plane_strain_capsule_dealii/results.h5";
+  const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  using results::testing::read_all;
+  const double t = 1e-3, v_die = 1e-3;  // thickness, die speed (the case's)
+  const double magnet0 = 10e-3 * 10e-3 * t;
+  const auto magnet = read_all(f, "/metrics/magnet_volume");
+  const auto load = read_all(f, "/metrics/die_load");
+  ASSERT_EQ(magnet.size(), 6u);
+  ASSERT_EQ(load.size(), 6u);
+  for (std::size_t k = 0; k < magnet.size(); ++k) {
+    EXPECT_NEAR(magnet[k] / magnet0, 1.0, 1e-9) << "increment " << k;
+    if (k > 0) {
+      EXPECT_GT(load[k], 0.0) << "increment " << k;
+    }
+  }
+
+  // The capsule (ζ = 50 %: as much capsule as magnet) from the stored meshes at 0 % and 10 %.
+  // Its material loses ~g ε̄ (g = 1e-4: 3e-5 here), but the updated-Lagrangian mesh motion is
+  // first order in the FEM's step: +2.0e-3 with the case's 1 % steps, +1.0e-3 with 0.5 %
+  // (measured). The bound holds that drift where it is; tighter needs a better mesh update.
+  const std::string m0 = "/fem/mesh_0000", m5 = "/fem/mesh_0005";
+  const double v0 = 2 * t * over_cells(f, m0, [](std::size_t) { return 1.0; });
+  const double v5 = 2 * t * over_cells(f, m5, [](std::size_t) { return 1.0; });
+  EXPECT_NEAR(v0 / magnet0, 1.0, 1e-9);  // the 2.07 mm wall, meshed
+  EXPECT_NEAR(v5 / v0, 1.0, 5e-3);
+
+  // Power at 10 %: F v against Σ σ̄ ε̇̄ dV from the cell means of the last mesh. Friction is not
+  // reported; it is small here (without it the load at 10 % is 0.13 % lower). The cell means,
+  // and σ̄ ε̇̄ in the near-rigid cells below the cut-off rate, overstate the plastic work a little
+  // (+0.2 % without friction at 10 %; +6 % at 2 %, where most of the capsule is near-rigid).
+  const auto sigma = read_all(f, m5 + "/flow_stress");
+  const auto rate = read_all(f, m5 + "/strain_rate");
+  const double plastic =
+      2 * t * over_cells(f, m5, [&](std::size_t e) { return sigma[e] * rate[e]; });
+  const double die = load.back() * v_die;
+  EXPECT_NEAR(plastic / die, 1.0, 0.01) << "die " << die << " W, plastic " << plastic << " W";
+  RecordProperty("capsule_volume_change", std::to_string(v5 / v0 - 1));
+  RecordProperty("die_power_W", std::to_string(die));
+  RecordProperty("plastic_power_W", std::to_string(plastic));
+  H5Fclose(f);
+  std::filesystem::remove_all(dir);
 }
 
 // The axisymmetric capsule alone (run.mode = fem-only): no DEM service starts, the magnet keeps
