@@ -24,7 +24,8 @@ add_library(mushy_dem_engine STATIC
   metrics/alignment.cc
   metrics/crop.cc
   walls/wall_polygon.cc)
-target_link_libraries(mushy_dem_engine PUBLIC mushy_dem_contact mushy_shapes mushy_liquid_cells mushy_dem_state_file)
+target_link_libraries(mushy_dem_engine PUBLIC mushy_dem_contact mushy_shapes mushy_liquid_cells
+                                              mushy_liquid_flow mushy_dem_state_file)
 
 # The 3D engine (spheres and prolate spheroids, each a shape kernel) [4.1–4.25]; the spheroid
 # kernel calls the 3D contact geometry (mushy_shapes3d).
@@ -36,7 +37,8 @@ add_library(mushy_dem_engine3d STATIC
   engine3d/time_step3d.cc
   metrics/metrics3d.cc
   walls/revolved_profile.cc)
-target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_contact mushy_shapes3d mushy_dem_state_file)
+target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_contact mushy_shapes3d mushy_liquid_flow
+                                                mushy_dem_state_file)
 
 # The scenes behind the service (scenes/scene.h): the plane-strain capsule or billet, the
 # axisymmetric capsule of spheroids or spheres, the billet of spheres with liquid tetrahedra.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dem_service/engine2d/time_step.h"
+#include "dem_service/liquid/cavity_flow.h"
 #include "dem_service/liquid/cells/flow_laws.h"
 #include "support/random.h"
 
@@ -269,15 +270,20 @@ template <class Shape>
 void Engine::drag(StepTotals& t) {
   const auto t0 = Clock::now();
   Particles& p = particles_;
+  const bool flow = params_.liquid_follows_cavity && polygon_active_ && wall_.moving();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 v{p.vx[i], p.vy[i]};
+    const Vec2 grain{p.vx[i], p.vy[i]};
+    // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
+    const Vec2 v = flow ? grain - liquid::mean_value_velocity(wall_.nodes(), wall_.velocities(),
+                                                              {p.x[i], p.y[i]})
+                        : grain;
     const double speed = norm(v);
     if (!(speed > 0.0)) continue;
     const double width = Shape::width_across(p, i, v / speed);
     const Vec2 f = drag_.force(v, p.a[i], width, &t.drag_hits);  // [2.6]
     p.fx[i] += f.x;
     p.fy[i] += f.y;
-    t.dissipation -= dot(f, v);
+    t.dissipation -= dot(f, grain);  // the work drag takes from the grains
   }
   t.timings.liquid += seconds_since(t0);
 }

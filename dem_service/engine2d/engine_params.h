@@ -38,6 +38,10 @@ struct EngineParams {
   double wall_friction = 0.1;
 
   LiquidKind liquid = LiquidKind::kDrag;
+  // Drag on the velocity relative to the liquid moving with the capsule's cavity
+  // (liquid/cavity_flow.h), or to a liquid at rest (the thesis's [2.6] as written). A billet's
+  // liquid has no cavity: at rest either way.
+  bool liquid_follows_cavity = true;
   double liquid_density = 0.0;
   double liquid_viscosity = 0.0;
   double reynolds_limit = 1.0;

@@ -12,6 +12,7 @@
 #include "dem_service/engine3d/hcp_lattice.h"
 #include "dem_service/engine3d/rigid_body.h"
 #include "dem_service/engine3d/time_step3d.h"
+#include "dem_service/liquid/cavity_flow.h"
 #include "dem_service/metrics/metrics3d.h"
 #include "support/random.h"
 
@@ -225,15 +226,22 @@ void Engine3D<Kernel>::liquid_and_body_forces(StepTotals& t) {
   Particles3D& p = particles_;
   const bool gravity = norm2(params_.gravity) > 0.0;
   const bool drag = params_.liquid == LiquidKind3D::kDrag;
+  const bool flow = params_.liquid_follows_cavity && profile_.moving();
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (gravity) p.add_force(i, params_.gravity * p.mass[i]);
     if (!drag) continue;
-    const Vec3 v = p.velocity(i);
+    // [4.24, 4.25] on the grain's velocity relative to the liquid, which moves with the cavity.
+    Vec3 v = p.velocity(i);
+    if (flow) {
+      const Meridian m = meridian(p.position(i));
+      v = v - lift(m, dem::liquid::meridian_mean_value_velocity(profile_.node_list(),
+                                                                profile_.velocities(), m.rz));
+    }
     const double speed = norm(v);
     if (speed > 0.0) {
       const Vec3 f = drag_.force(v, p.b[i], Kernel::width_across(p, i, v / speed));
       p.add_force(i, f);
-      t.dissipation -= dot(f, v);
+      t.dissipation -= dot(f, p.velocity(i));  // the work drag takes from the grains
     }
     if (drag_.moment_coefficient > 0.0) {
       const Vec3 m = drag_.moment(p.omega(i), p.b[i]);

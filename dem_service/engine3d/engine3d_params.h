@@ -46,6 +46,9 @@ struct Engine3DParams {
   bool contact_secant_acceleration = true;  // common normal: secant steps on the alternation
 
   LiquidKind3D liquid = LiquidKind3D::kNone;
+  // Drag relative to the liquid moving with the revolved cavity (liquid/cavity_flow.h), or to a
+  // liquid at rest; without a profile (between dies only) at rest either way.
+  bool liquid_follows_cavity = true;
   double liquid_viscosity = 0.0;                     // η (Pa s)
   double drag_coefficient = 6.0 * std::numbers::pi;  // [4.25]: 6π, Stokes: drag alone, no cells
   double drag_moment_coefficient = 0.0;              // [6.6]: 8π to apply; 0 = off

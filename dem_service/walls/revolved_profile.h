@@ -46,6 +46,9 @@ class RevolvedProfile {
   const std::vector<Vec2>& node_list() const { return nodes_; }
   Vec2 node(std::size_t k) const { return nodes_[k]; }
   Vec2 node_velocity(std::size_t k) const { return velocity_.empty() ? Vec2{} : velocity_[k]; }
+  // The nodes' velocities in the motion under way; moving() is false at rest (no motion begun).
+  const std::vector<Vec2>& velocities() const { return velocity_; }
+  bool moving() const { return !velocity_.empty(); }
   // Segment s runs from node s to node s+1; its inward (left) unit normal in (r, z).
   Vec2 inward_normal(std::size_t s) const;
   // Velocity (in (r, z)) of the wall at parameter t ∈ [0, 1] along segment s.

@@ -27,6 +27,9 @@ class WallPolygon {
   const std::vector<Vec2>& nodes() const { return nodes_; }
   Vec2 node(std::size_t i) const { return nodes_[i]; }
   Vec2 node_velocity(std::size_t i) const { return velocity_.empty() ? Vec2{} : velocity_[i]; }
+  // The nodes' velocities in the motion under way; moving() is false at rest (no motion begun).
+  const std::vector<Vec2>& velocities() const { return velocity_; }
+  bool moving() const { return !velocity_.empty(); }
   // Edge e runs from node e to node e+1 (cyclic).
   Vec2 edge_start(std::size_t e) const { return nodes_[e]; }
   Vec2 edge_end(std::size_t e) const { return nodes_[(e + 1) % nodes_.size()]; }

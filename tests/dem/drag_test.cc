@@ -1,11 +1,14 @@
-// Oseen drag [2.6] and its guard past the Reynolds limit.
+// Oseen drag [2.6] and its guard past the Reynolds limit; drag relative to the liquid that
+// moves with the cavity.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
 #include "dem_service/liquid/oseen_drag.h"
+#include "engine_fixture.h"
 
 namespace mushy::dem {
 namespace {
@@ -66,6 +69,46 @@ TEST(OseenDrag, SingularReynoldsNumberIsWhereTheDenominatorVanishes) {
   const double re = OseenDrag::singular_reynolds();
   EXPECT_NEAR(std::log(4 / re) - OseenDrag::kEuler + 0.5, 0.0, 1e-14);
   EXPECT_NEAR(re, 3.7, 0.01);
+}
+
+}  // namespace
+}  // namespace mushy::dem
+
+namespace mushy::dem {
+namespace {
+
+// The liquid moves with the cavity (issue 13, defect 2): a contact-free grain at rest in a cavity
+// that is upset affinely (x stretched by 5/4, y shortened by 4/5) is taken up by the flow within
+// its drag relaxation time τ (≈ 1.6 % of the motion: m / c with c = 4πη/(ln(4/Re) − E + ½) ×
+// L3/2αr × thickness [2.6]) and ends at the affine image of where it started, lagging by about
+// τ/T. Against a liquid at rest it does not move at all.
+TEST(CavityFlowDrag, AContactFreeGrainMovesWithTheAffinelyDeformingCavity) {
+  for (const bool follows : {true, false}) {
+    EngineParams p = testing::thesis_params();
+    p.count = 1;
+    p.liquid = LiquidKind::kDrag;
+    p.liquid_follows_cavity = follows;
+    p.liquid_viscosity = 5.0;          // Pa s: Re ≈ 0.04 at the flow's 0.1 m/s, τ ≈ 1.6e-4 s
+    p.laws = {100.0, 30.0, 0.0, 0.0};  // soft walls: the step resolves the drag's τ
+    p.mass_scaling = 1.0;              // m ≈ 1.1e-6 kg
+    Engine e(p);
+    const auto cavity = testing::box(10e-3, 10e-3);
+    const double duration = 1e-2;
+    const Vec2 start{2e-3, 7e-3};
+    e.place(testing::grains({{start, 0.3, 3e-4, 1.5e-4}}), cavity);
+    std::vector<Vec2> target;
+    for (Vec2 n : cavity) target.push_back({1.25 * n.x, 0.8 * n.y});
+    e.advance(target, duration);
+    const Vec2 end{e.particles().x[0], e.particles().y[0]};
+    const Vec2 affine{1.25 * start.x, 0.8 * start.y};
+    const double error = norm(end - affine) / norm(affine - start);
+    std::printf("[ measured ] grain, liquid %s: off the affine image by %.4f of its path\n",
+                follows ? "with the cavity" : "at rest", error);
+    if (follows)
+      EXPECT_LT(error, 0.05) << "end (" << end.x << ", " << end.y << ")";
+    else
+      EXPECT_GT(error, 0.99) << "end (" << end.x << ", " << end.y << ")";
+  }
 }
 
 }  // namespace
