@@ -47,7 +47,8 @@ add_library(mushy_dem_scenes STATIC
   scenes/plane_scene.cc
   scenes/report3d.cc)
 target_link_libraries(mushy_dem_scenes PUBLIC mushy_dem_engine mushy_dem_engine3d
-                                              mushy_liquid_cells mushy_wire mushy_proto)
+                                              mushy_liquid_cells mushy_wire mushy_proto
+                                              mushy_enum_names)
 
 add_library(mushy_dem_service STATIC dem_service.cc)
 target_link_libraries(mushy_dem_service PUBLIC mushy_dem_scenes mushy_wire mushy_proto)

@@ -13,4 +13,9 @@ target_link_libraries(mushy_proto PUBLIC protobuf::libprotobuf)
 # Generated code is not ours to make warning-free.
 target_compile_options(mushy_proto PRIVATE -w)
 
+# The contract's enums as case-key values (one naming convention for schema, orchestrator and
+# services).
+add_library(mushy_enum_names STATIC enum_names.cc)
+target_link_libraries(mushy_enum_names PUBLIC mushy_proto)
+
 add_subdirectory(wire)

@@ -100,6 +100,26 @@ std::string KeySpec::kind_name() const {
   return "?";
 }
 
+KeySpec KeySpec::to_dem(std::string field, int element) && {
+  wire.push_back({WireSetup::kDem, std::move(field), element, false});
+  return std::move(*this);
+}
+
+KeySpec KeySpec::to_fem(std::string field) && {
+  wire.push_back({WireSetup::kFem, std::move(field), -1, false});
+  return std::move(*this);
+}
+
+KeySpec KeySpec::to_dem_by_hook(std::string field) && {
+  wire.push_back({WireSetup::kDem, std::move(field), -1, true});
+  return std::move(*this);
+}
+
+KeySpec KeySpec::for_orchestrator() && {
+  orchestrator_only = true;
+  return std::move(*this);
+}
+
 const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = internal::build_schema();
   return schema;

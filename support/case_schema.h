@@ -46,6 +46,21 @@ struct Range {
   bool bounded() const { return lo || hi; }
 };
 
+// Which setup message of the contract a key is sent in.
+enum class WireSetup { kFem, kDem };
+
+// Where a key's value goes on the wire: a field of FemSetup or DemSetup, by its path of field
+// names ("liquid.density" of DemSetup). orchestrator/setup/case_setup.cc copies the value there
+// by reflection (units SI, enumerations as the contract's enum by proto/enum_names.h);
+// `hook`: a computed translation in case_setup.cc fills the field instead (e.g. run.mode ->
+// scene), the target naming what it feeds.
+struct WireTarget {
+  WireSetup setup = WireSetup::kDem;
+  std::string field;
+  int element = -1;  // list keys: the element sent (metrics.grid [nx, ny])
+  bool hook = false;
+};
+
 struct KeySpec {
   std::string section;
   std::string name;
@@ -64,6 +79,15 @@ struct KeySpec {
   std::string unit_note;             // non-quantity units, e.g. "MiB" for an integer size
   // kString: returns an empty string when the value is fine, else what is wrong and allowed.
   std::function<std::string(const std::string&)> check;
+  // Where the value is sent; empty for keys the orchestrator alone reads (`orchestrator_only`).
+  std::vector<WireTarget> wire;
+  bool orchestrator_only = false;
+
+  // Declaration helpers: quantity(...).to_dem("liquid.density").to_fem("...").
+  KeySpec to_dem(std::string field, int element = -1) &&;
+  KeySpec to_fem(std::string field) &&;
+  KeySpec to_dem_by_hook(std::string field) &&;
+  KeySpec for_orchestrator() &&;
 
   std::string full_name() const { return section + "." + name; }
   std::string kind_name() const;  // "density", "percent", "integer", "one of ...", ...

@@ -60,12 +60,12 @@ struct Engine3DParams {
   double max_overlap = 0.5;     // fraction of the minor semi-axis: beyond it the run stops
 
   PackingMethod3D packing = PackingMethod3D::kHcpQuench;
-  std::uint64_t packing_max_steps = 200'000;
-  double packing_force_tolerance = 1e-3;  // max |F| / (k b) at which the packing is stable
-  std::uint32_t quench_interval = 50;     // steps between velocity resets (spec section 5)
-  double packing_wall_margin = 1.0;       // lattice centres keep this × a from the walls
-  double packing_initial_scale = 0.5;     // kGrowRelax
-  std::uint32_t packing_stages = 10;      // kGrowRelax
+  std::uint64_t packing_max_steps = 2'000'000;  // packing.max_steps's default, as in 2D
+  double packing_force_tolerance = 1e-3;        // max |F| / (k b) at which the packing is stable
+  std::uint32_t quench_interval = 50;           // steps between velocity resets (spec section 5)
+  double packing_wall_margin = 1.0;             // lattice centres keep this × a from the walls
+  double packing_initial_scale = 0.5;           // kGrowRelax
+  std::uint32_t packing_stages = 10;            // kGrowRelax
 };
 
 // Throws std::invalid_argument naming the parameter, its value and what is allowed.

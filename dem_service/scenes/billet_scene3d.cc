@@ -37,9 +37,16 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
   b.liquid.viscosity = l.viscosity();
   b.liquid.density = l.density();
   b.liquid.reynolds_limit = l.reynolds_limit();
-  b.liquid.free_surface = l.free_surface() == "alpha-shape"
-                              ? lq::FreeSurfaceMethod::kAlphaShape
-                              : lq::FreeSurfaceMethod::kDegenerateFloodFill;
+  switch (l.free_surface()) {
+    case v1::FREE_SURFACE_FLOOD_FILL:
+      b.liquid.free_surface = lq::FreeSurfaceMethod::kDegenerateFloodFill;
+      break;
+    case v1::FREE_SURFACE_ALPHA_SHAPE:
+      b.liquid.free_surface = lq::FreeSurfaceMethod::kAlphaShape;
+      break;
+    default:
+      contract::require_key_value(l.free_surface(), "liquid.free_surface");  // throws
+  }
   if (l.alpha_radius_factor() > 0.0) b.liquid.alpha_radius_factor = l.alpha_radius_factor();
   b.liquid.atmospheric_pressure = l.atmospheric_pressure();
   if (l.has_pressure_time()) b.liquid.pressure_time = l.pressure_time();
@@ -75,7 +82,7 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
 BilletScene3D::BilletScene3D(const v1::DemSetup& setup) : params_(billet3d_params_from(setup)) {
   if (setup.metrics().grid_nx() > 0) grid_nr_ = setup.metrics().grid_nx();
   if (setup.metrics().grid_ny() > 0) grid_nz_ = setup.metrics().grid_ny();
-  if (setup.time().time_scaling() > 0.0) time_scaling_ = setup.time().time_scaling();
+  time_scaling_ = time_scaling_from(setup.time());
   billet_ = std::make_unique<dem3d::Billet3D>(params_);
   volume0_ = std::numbers::pi * params_.radius * params_.radius * params_.height;
 }

@@ -33,7 +33,7 @@ CapsuleScene3D<Kernel>::CapsuleScene3D(const v1::DemSetup& setup)
     : engine_(engine3d_params_from(setup)), liquid_(setup) {
   if (setup.metrics().grid_nx() > 0) grid_nr_ = setup.metrics().grid_nx();
   if (setup.metrics().grid_ny() > 0) grid_nz_ = setup.metrics().grid_ny();
-  if (setup.time().time_scaling() > 0.0) time_scaling_ = setup.time().time_scaling();
+  time_scaling_ = time_scaling_from(setup.time());
 }
 
 template <class Kernel>

@@ -11,6 +11,7 @@
 #include "dem_service/common/timings.h"
 #include "dem_service/liquid/cells/cell_pressure.h"
 #include "mushy/v1/mushy.pb.h"
+#include "proto/enum_names.h"
 
 namespace mushy::dem {
 
@@ -24,8 +25,9 @@ void common_params_from(const v1::DemSetup& s, Params& p) {
   p.aspect_ratio = g.aspect_ratio();
   p.density = g.density();
   const auto& c = s.contact();
-  p.normal_law = c.normal_law();
-  p.tangential_law = c.tangential_law();
+  // The registries' names are the contract's value names (proto/enum_names.h).
+  p.normal_law = contract::require_key_value(c.normal_law(), "contact.normal_law");
+  p.tangential_law = contract::require_key_value(c.tangential_law(), "contact.tangential_law");
   p.laws = {c.normal_stiffness(), c.tangential_stiffness(), c.normal_damping_ratio(),
             c.tangential_damping_ratio()};
   p.friction = c.friction();

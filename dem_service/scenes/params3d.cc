@@ -51,17 +51,30 @@ dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
   if (l.has_drag_moment_coefficient()) p.drag_moment_coefficient = l.drag_moment_coefficient();
 
   const auto& k = s.packing();
-  if (k.method() == "grow-relax")
-    p.packing = dem3d::PackingMethod3D::kGrowRelax;
-  else if (k.method() == "hcp-quench")
-    p.packing = dem3d::PackingMethod3D::kHcpQuench;
-  else
-    throw std::invalid_argument("packing.method = '" + k.method() +
-                                "': 3D grains allow hcp-quench (the thesis's disposition, "
-                                "spec section 5) or grow-relax");
+  switch (k.method()) {
+    case v1::PACKING_METHOD_GROW_RELAX:
+      p.packing = dem3d::PackingMethod3D::kGrowRelax;
+      break;
+    case v1::PACKING_METHOD_HCP_QUENCH:
+      p.packing = dem3d::PackingMethod3D::kHcpQuench;
+      break;
+    default:
+      throw std::invalid_argument(
+          "packing.method = " + contract::require_key_value(k.method(), "packing.method") +
+          ": 3D grains allow hcp-quench (the thesis's disposition, spec section 5) or "
+          "grow-relax");
+  }
   if (k.quench_interval() > 0) p.quench_interval = k.quench_interval();
   dem3d::validate(p);
   return p;
+}
+
+double time_scaling_from(const v1::TimeParams& t) {
+  // As the 2D engine checks it (schema: [1, 1e9]); no silent fallback for an unset field.
+  if (!(t.time_scaling() >= 1.0))
+    throw std::invalid_argument("time.time_scaling must be >= 1 (got " +
+                                std::to_string(t.time_scaling()) + ")");
+  return t.time_scaling();
 }
 
 }  // namespace mushy::dem

@@ -7,5 +7,7 @@ namespace mushy::dem {
 
 // Throws std::invalid_argument naming the setup field, its value and what 3D allows.
 dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s);
+// time.time_scaling of the 3D scenes, checked >= 1 as the 2D engine does.
+double time_scaling_from(const v1::TimeParams& t);
 
 }  // namespace mushy::dem

@@ -61,11 +61,14 @@ void liquid_params_from(const v1::LiquidParams& l, EngineParams& p) {
   constexpr double kDegree = 180.0 / 3.14159265358979323846;
   if (l.min_angle() > 0.0) p.min_angle = l.min_angle() * kDegree;
   if (l.max_angle() > 0.0) p.max_angle = l.max_angle() * kDegree;
-  if (!l.free_surface().empty() && l.free_surface() != "flood-fill" &&
-      l.free_surface() != "alpha-shape")
-    throw std::invalid_argument("liquid.free_surface = '" + l.free_surface() +
-                                "': allowed are flood-fill, alpha-shape");
-  p.alpha_shape_surface = l.free_surface() == "alpha-shape";
+  switch (l.free_surface()) {
+    case v1::FREE_SURFACE_FLOOD_FILL:
+    case v1::FREE_SURFACE_ALPHA_SHAPE:
+      p.alpha_shape_surface = l.free_surface() == v1::FREE_SURFACE_ALPHA_SHAPE;
+      break;
+    default:
+      contract::require_key_value(l.free_surface(), "liquid.free_surface");  // throws
+  }
   if (l.alpha_radius_factor() > 0.0) p.alpha_radius_factor = l.alpha_radius_factor();
   p.atmospheric_pressure = l.atmospheric_pressure();
   if (l.has_pressure_time()) p.pressure_time = l.pressure_time();
@@ -144,14 +147,19 @@ EngineParams PlaneScene::params_from(const v1::DemSetup& s) {
   liquid_params_from(s.liquid(), p);
   p.time_scaling = s.time().time_scaling();
 
-  const auto& k = s.packing();
-  if (k.method() == "grow-relax")
-    p.packing = PackingMethod::kGrowRelax;
-  else if (k.method() == "random-relax")
-    p.packing = PackingMethod::kRandomRelax;
-  else
-    throw std::invalid_argument("packing.method = '" + k.method() +
-                                "': allowed are grow-relax, random-relax");
+  switch (s.packing().method()) {
+    case v1::PACKING_METHOD_GROW_RELAX:
+      p.packing = PackingMethod::kGrowRelax;
+      break;
+    case v1::PACKING_METHOD_RANDOM_RELAX:
+      p.packing = PackingMethod::kRandomRelax;
+      break;
+    default:
+      throw std::invalid_argument(
+          "packing.method = " +
+          contract::require_key_value(s.packing().method(), "packing.method") +
+          ": plane-strain grains allow grow-relax, random-relax");
+  }
 
   p.grid_nx = s.metrics().grid_nx();
   p.grid_ny = s.metrics().grid_ny();

@@ -4,6 +4,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "orchestrator/setup/wire_fields.h"
+#include "proto/enum_names.h"
+#include "support/case_schema.h"
+
 namespace mushy::orchestrator {
 namespace {
 
@@ -15,6 +19,85 @@ E lookup(std::string_view key, const std::string& value,
   }
   throw std::logic_error("case setup: " + std::string(key) + " = '" + value +
                          "' has no translation in case_setup.cc (schema and setup disagree)");
+}
+
+namespace pb = google::protobuf;
+
+std::logic_error cannot_send(const KeySpec& k, const WireTarget& t, const pb::FieldDescriptor& f) {
+  return std::logic_error("case setup: " + k.full_name() + " (" + k.kind_name() +
+                          ") cannot be sent to " + t.field + " (" + f.type_name() + ")");
+}
+
+void set_integer(pb::Message& m, const pb::FieldDescriptor& f, std::int64_t v, const KeySpec& k,
+                 const WireTarget& t) {
+  // The schema's ranges keep every integer key inside the field's type.
+  const auto* r = m.GetReflection();
+  switch (f.cpp_type()) {
+    case pb::FieldDescriptor::CPPTYPE_UINT32:
+      return r->SetUInt32(&m, &f, static_cast<std::uint32_t>(v));
+    case pb::FieldDescriptor::CPPTYPE_UINT64:
+      return r->SetUInt64(&m, &f, static_cast<std::uint64_t>(v));
+    case pb::FieldDescriptor::CPPTYPE_INT32:
+      return r->SetInt32(&m, &f, static_cast<std::int32_t>(v));
+    case pb::FieldDescriptor::CPPTYPE_INT64:
+      return r->SetInt64(&m, &f, v);
+    default:
+      throw cannot_send(k, t, f);
+  }
+}
+
+// One declared key's value onto its target field: SI numbers, integers, the contract's enum
+// value of the same name (proto/enum_names.h), booleans and strings as they are.
+void send(const Case& c, const KeySpec& k, const WireTarget& t, pb::Message& root) {
+  const auto [m, f] = mutable_field_at(root, t.field);
+  const auto* r = m->GetReflection();
+  const std::string key = k.full_name();
+  const auto expect = [&](pb::FieldDescriptor::CppType type) {
+    if (f->cpp_type() != type) throw cannot_send(k, t, *f);
+  };
+  switch (k.kind) {
+    case KeyKind::kQuantity:
+    case KeyKind::kPercent:
+      expect(pb::FieldDescriptor::CPPTYPE_DOUBLE);
+      return r->SetDouble(m, f, c.quantity(key));
+    case KeyKind::kNumber:
+      expect(pb::FieldDescriptor::CPPTYPE_DOUBLE);
+      return r->SetDouble(m, f, c.number(key));
+    case KeyKind::kInteger:
+      return set_integer(*m, *f, c.integer(key), k, t);
+    case KeyKind::kIntegerList:
+      return set_integer(*m, *f, c.integer_list(key).at(static_cast<std::size_t>(t.element)), k, t);
+    case KeyKind::kEnum: {
+      // fem.backend stays text on the wire: it names the backend's executable.
+      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_STRING)
+        return r->SetString(m, f, c.string(key));
+      expect(pb::FieldDescriptor::CPPTYPE_ENUM);
+      const auto* v = contract::value_of(*f->enum_type(), c.string(key));
+      if (!v)
+        throw std::logic_error("case setup: " + key + " = '" + c.string(key) + "' is no value of " +
+                               f->enum_type()->full_name() + " (schema and contract disagree)");
+      return r->SetEnum(m, f, v);
+    }
+    case KeyKind::kBool:
+      expect(pb::FieldDescriptor::CPPTYPE_BOOL);
+      return r->SetBool(m, f, c.boolean(key));
+    case KeyKind::kString:
+      expect(pb::FieldDescriptor::CPPTYPE_STRING);
+      return r->SetString(m, f, c.string(key));
+    case KeyKind::kPercentList:
+      throw cannot_send(k, t, *f);
+  }
+}
+
+// Every declared key sent to `setup`, except those filled by a hook; unset optional keys leave
+// their (optional) field unset.
+void send_declared_keys(const Case& c, WireSetup setup, pb::Message& s) {
+  for (const KeySpec& k : case_schema()) {
+    if (!c.has(k.full_name())) continue;
+    for (const WireTarget& t : k.wire) {
+      if (t.setup == setup && !t.hook) send(c, k, t, s);
+    }
+  }
 }
 
 std::uint32_t u32(const Case& c, std::string_view key) {
@@ -46,34 +129,6 @@ std::vector<double> default_frames(double final_reduction) {
 
 }  // namespace
 
-v1::Dimension to_proto_dimension(const std::string& value) {
-  return lookup<v1::Dimension>(
-      "geometry.dimension", value,
-      {{"plane-strain", v1::DIMENSION_PLANE_STRAIN}, {"axisymmetric", v1::DIMENSION_AXISYMMETRIC}});
-}
-
-v1::GrainShape to_proto_grain_shape(const std::string& value) {
-  return lookup<v1::GrainShape>("grains.shape", value,
-                                {{"ellipse", v1::GRAIN_SHAPE_ELLIPSE},
-                                 {"disc", v1::GRAIN_SHAPE_DISC},
-                                 {"spheroid", v1::GRAIN_SHAPE_SPHEROID},
-                                 {"sphere", v1::GRAIN_SHAPE_SPHERE}});
-}
-
-v1::ContactMethod to_proto_contact_method(const std::string& value) {
-  return lookup<v1::ContactMethod>("contact.method", value,
-                                   {{"common-normal", v1::CONTACT_METHOD_COMMON_NORMAL},
-                                    {"perram-wertheim", v1::CONTACT_METHOD_PERRAM_WERTHEIM}});
-}
-
-v1::LiquidModel to_proto_liquid_model(const std::string& value) {
-  return lookup<v1::LiquidModel>("liquid.model", value,
-                                 {{"none", v1::LIQUID_MODEL_NONE},
-                                  {"drag", v1::LIQUID_MODEL_DRAG},
-                                  {"cells", v1::LIQUID_MODEL_CELLS},
-                                  {"cells-volume", v1::LIQUID_MODEL_CELLS_VOLUME}});
-}
-
 CouplingMode to_coupling_mode(const std::string& value) {
   return lookup<CouplingMode>("run.mode", value,
                               {{"one-way", CouplingMode::kOneWay},
@@ -86,128 +141,21 @@ CouplingMode to_coupling_mode(const std::string& value) {
 
 v1::FemSetup make_fem_setup(const Case& c) {
   v1::FemSetup s;
-  s.set_backend(c.string("fem.backend"));
-  auto* g = s.mutable_geometry();
-  g->set_dimension(to_proto_dimension(c.string("geometry.dimension")));
-  g->set_magnet_width(c.quantity("geometry.magnet_width"));
-  g->set_magnet_height(c.quantity("geometry.magnet_height"));
-  g->set_thickness(c.quantity("geometry.thickness"));
-  auto* st = s.mutable_stroke();
-  st->set_final_reduction(c.quantity("stroke.final_reduction"));
-  st->set_die_speed(c.quantity("stroke.die_speed"));
-  st->set_increments(u32(c, "stroke.increments"));
-  auto* k = s.mutable_kinematic();
-  k->set_barrelling(c.number("fem.barrelling"));
-  k->set_nodes_per_side(u32(c, "fem.nodes_per_side"));
-  k->set_hold_pressure(c.quantity("fem.hold_pressure"));
-  k->set_capsule_viscosity(c.quantity("fem.capsule_viscosity"));
-  fill_dealii_params(c, *s.mutable_dealii());
+  send_declared_keys(c, WireSetup::kFem, s);
   return s;
-}
-
-void fill_dealii_params(const Case& c, v1::DealiiParams& d) {
-  d.set_flow_stress_constant(c.quantity("fem.flow_stress_constant"));
-  d.set_strain_hardening_exponent(c.number("fem.hardening_exponent"));
-  d.set_strain_rate_exponent(c.number("fem.strain_rate_exponent"));
-  d.set_strain_floor(c.number("fem.strain_floor"));
-  d.set_cutoff_strain_rate(c.quantity("fem.cutoff_strain_rate"));
-  d.set_compressibility(c.number("fem.compressibility"));
-  d.set_friction_law(c.string("fem.friction_law"));
-  d.set_friction(c.number("fem.die_friction"));
-  d.set_friction_regularisation(c.number("fem.friction_regularisation"));
-  d.set_die_angle(c.quantity("fem.die_angle"));
-  d.set_capsule_volume_rate(c.quantity("fem.capsule_volume_rate"));
-  if (c.has("fem.wall_thickness")) d.set_wall_thickness(c.quantity("fem.wall_thickness"));
-  if (c.has("fem.capsule_width")) d.set_capsule_width(c.quantity("fem.capsule_width"));
-  if (c.has("fem.capsule_height")) d.set_capsule_height(c.quantity("fem.capsule_height"));
-  d.set_element_size(c.quantity("fem.element_size"));
-  d.set_min_mesh_quality(c.number("fem.min_mesh_quality"));
-  d.set_velocity_tolerance(c.number("fem.velocity_tolerance"));
-  d.set_force_tolerance(c.number("fem.force_tolerance"));
-  d.set_max_iterations(u32(c, "fem.max_iterations"));
-  d.set_direct_iterations(u32(c, "fem.direct_iterations"));
-  d.set_max_cuts(u32(c, "fem.max_cuts"));
-  d.set_max_reduction_step(c.quantity("fem.max_reduction_step"));
-  d.set_remesh_quality(c.number("fem.remesh_quality"));
-  d.set_remesh_min_angle(c.quantity("fem.remesh_min_angle"));
-  d.set_max_remeshes(u32(c, "fem.max_remeshes"));
-  d.set_remesh_volume_tolerance(c.number("fem.remesh_volume_tolerance"));
-  d.set_mesher(c.string("fem.mesher"));
 }
 
 v1::DemSetup make_dem_setup(const Case& c) {
   v1::DemSetup s;
-  s.set_seed(static_cast<std::uint64_t>(c.integer("run.seed")));
-  s.set_dimension(to_proto_dimension(c.string("geometry.dimension")));
-
-  auto* g = s.mutable_grains();
-  g->set_shape(to_proto_grain_shape(c.string("grains.shape")));
-  g->set_count(u32(c, "grains.count"));
-  g->set_solid_fraction(c.quantity("grains.solid_fraction"));
-  g->set_aspect_ratio(c.number("grains.aspect_ratio"));
-  g->set_density(c.quantity("grains.density"));
-  g->set_thickness(c.quantity("geometry.thickness"));
-
-  auto* ct = s.mutable_contact();
-  ct->set_method(to_proto_contact_method(c.string("contact.method")));
-  ct->set_normal_law(c.string("contact.normal_law"));
-  ct->set_tangential_law(c.string("contact.tangential_law"));
-  ct->set_normal_stiffness(c.quantity("contact.normal_stiffness"));
-  ct->set_tangential_stiffness(c.quantity("contact.tangential_stiffness"));
-  ct->set_friction(c.number("contact.friction"));
-  ct->set_wall_friction(c.number("contact.wall_friction"));
-  ct->set_normal_damping_ratio(c.number("contact.normal_damping_ratio"));
-  ct->set_tangential_damping_ratio(c.number("contact.tangential_damping_ratio"));
-  ct->set_max_iterations(u32(c, "contact.max_iterations"));
-  ct->set_tolerance(c.number("contact.tolerance"));
-
-  auto* l = s.mutable_liquid();
-  l->set_model(to_proto_liquid_model(c.string("liquid.model")));
-  l->set_density(c.quantity("liquid.density"));
-  l->set_viscosity(c.quantity("liquid.viscosity"));
-  l->set_reynolds_limit(c.number("liquid.reynolds_limit"));
-  l->set_bulk_modulus(c.quantity("liquid.bulk_modulus"));
-  if (c.has("liquid.cavity_bulk_modulus"))
-    l->set_cavity_bulk_modulus(c.quantity("liquid.cavity_bulk_modulus"));
-  l->set_min_angle(c.quantity("liquid.min_angle"));
-  l->set_max_angle(c.quantity("liquid.max_angle"));
-  l->set_free_surface(c.string("liquid.free_surface"));
-  l->set_alpha_radius_factor(c.number("liquid.alpha_radius_factor"));
-  l->set_atmospheric_pressure(c.quantity("liquid.atmospheric_pressure"));
-  l->set_drag_coefficient(c.number("liquid.drag_coefficient"));
-  if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
-    l->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi : 0.0);  // [6.6]
-  l->set_update_interval(u32(c, "liquid.update_interval"));
-  l->set_pressure_time(c.quantity("liquid.pressure_time"));
-  l->set_global_bulk_modulus(c.quantity("liquid.global_bulk_modulus"));
-  if (c.has("liquid.cavitation_pressure"))
-    l->set_cavitation_pressure(c.quantity("liquid.cavitation_pressure"));
+  send_declared_keys(c, WireSetup::kDem, s);
+  // The hooks: keys whose wire value is computed (their declarations name the target).
   // Without a capsule the grains are a billet between flat dies.
   s.set_scene(to_coupling_mode(c.string("run.mode")) == CouplingMode::kNone ? v1::SCENE_BILLET
                                                                             : v1::SCENE_CAPSULE);
-
-  auto* t = s.mutable_time();
-  t->set_safety(c.number("time.safety"));
-  if (c.has("time.time_step")) t->set_time_step(c.quantity("time.time_step"));
-  t->set_mass_scaling(c.number("time.mass_scaling"));
-  t->set_time_scaling(c.number("time.time_scaling"));
-  t->set_neighbour_skin(c.number("time.neighbour_skin"));
-  t->set_max_overlap(c.number("time.max_overlap"));
-
-  auto* p = s.mutable_packing();
-  p->set_method(c.string("packing.method"));
-  p->set_max_steps(u32(c, "packing.max_steps"));
-  p->set_force_tolerance(c.number("packing.force_tolerance"));
-  p->set_initial_scale(c.number("packing.initial_scale"));
-  p->set_growth_stages(u32(c, "packing.growth_stages"));
-  p->set_quench_interval(u32(c, "packing.quench_interval"));
-  p->set_settle_steps(static_cast<std::uint64_t>(c.integer("packing.settle_steps")));
-
-  auto* m = s.mutable_metrics();
-  const auto grid = c.integer_list("metrics.grid");
-  m->set_grid_nx(static_cast<std::uint32_t>(grid.at(0)));
-  m->set_grid_ny(static_cast<std::uint32_t>(grid.at(1)));
-  m->set_crop_samples(u32(c, "metrics.crop_samples"));
+  // auto: unset, the scene decides (on for the billet, off in a capsule).
+  if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
+    s.mutable_liquid()->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi
+                                                              : 0.0);  // [6.6]
   return s;
 }
 

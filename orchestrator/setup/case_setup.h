@@ -1,12 +1,14 @@
 #pragma once
 // From a validated Case to what the run needs: the services' setup messages (the contract's
 // FemSetup / DemSetup, SI throughout) and the orchestrator's own settings.
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mushy/v1/mushy.pb.h"
@@ -74,19 +76,21 @@ inline bool is_two_way(CouplingMode m) {
   return m == CouplingMode::kTwoWayExplicit || m == CouplingMode::kTwoWayImplicit;
 }
 
+// Every key declared with a wire target (support/case_schema.h) is copied onto its field of
+// FemSetup or DemSetup by reflection; the few computed ones (run.mode -> scene,
+// liquid.viscous_moment -> drag_moment_coefficient) by the hooks in make_dem_setup.
 v1::FemSetup make_fem_setup(const Case& c);
-// The dealii backend's block of FemSetup (filled for every case: the keys have defaults).
-void fill_dealii_params(const Case& c, v1::DealiiParams& d);
 // initial_interface is left empty: the orchestrator fills it from the FEM's SetupReply.
 v1::DemSetup make_dem_setup(const Case& c);
 RunSettings make_run_settings(const Case& c);
 
-// Case enum strings onto the contract's enums; std::logic_error for a value the schema allows
-// but this mapping has not learnt (a schema change without its translation).
-v1::Dimension to_proto_dimension(const std::string& value);
-v1::GrainShape to_proto_grain_shape(const std::string& value);
-v1::ContactMethod to_proto_contact_method(const std::string& value);
-v1::LiquidModel to_proto_liquid_model(const std::string& value);
+// The setups' fields no case key feeds: the orchestrator fills them during the run (the
+// interface the FEM returns, a resumed run's state file). Every other field has a key (tested).
+inline constexpr std::array<std::string_view, 2> kSetupFieldsWithoutKey = {
+    "DemSetup.initial_interface", "DemSetup.state_file"};
+
+// run.mode as the orchestrator's mode; std::logic_error for a value the schema allows but this
+// mapping has not learnt.
 CouplingMode to_coupling_mode(const std::string& value);
 
 }  // namespace mushy::orchestrator

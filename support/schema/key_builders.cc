@@ -3,6 +3,8 @@
 #include <charconv>
 #include <stdexcept>
 
+#include "proto/enum_names.h"
+
 namespace mushy::schema {
 namespace {
 
@@ -132,6 +134,20 @@ KeySpec enumeration(std::string section, std::string name, std::vector<std::stri
   k.default_text = quoted(dflt);
   k.example = k.default_text;
   return k;
+}
+
+KeySpec enumeration(std::string section, std::string name,
+                    const google::protobuf::EnumDescriptor* values, std::string dflt,
+                    std::string help) {
+  std::vector<std::string> allowed = contract::key_values(*values);
+  if (dflt.empty()) dflt = allowed.front();
+  return enumeration(std::move(section), std::move(name), std::move(allowed), std::move(dflt),
+                     std::move(help));
+}
+
+KeySpec enumeration(std::string section, std::string name,
+                    const google::protobuf::EnumDescriptor* values, std::string help) {
+  return enumeration(std::move(section), std::move(name), values, "", std::move(help));
 }
 
 KeySpec boolean(std::string section, std::string name, bool dflt, std::string help) {

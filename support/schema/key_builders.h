@@ -10,6 +10,10 @@
 
 #include "support/case_schema.h"
 
+namespace google::protobuf {
+class EnumDescriptor;
+}
+
 namespace mushy::schema {
 
 using StringCheck = std::function<std::string(const std::string&)>;
@@ -33,6 +37,13 @@ KeySpec enumeration(std::string section, std::string name, std::vector<std::stri
                     std::string help);
 KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
                     std::string dflt, std::string help);
+// An enumeration of a contract enum's values (proto/enum_names.h: LIQUID_MODEL_CELLS_VOLUME is
+// "cells-volume"), so the list exists once, in mushy.proto. `dflt` empty: the first value.
+KeySpec enumeration(std::string section, std::string name,
+                    const google::protobuf::EnumDescriptor* values, std::string dflt,
+                    std::string help);
+KeySpec enumeration(std::string section, std::string name,
+                    const google::protobuf::EnumDescriptor* values, std::string help);
 KeySpec boolean(std::string section, std::string name, bool dflt, std::string help);
 KeySpec string(std::string section, std::string name, std::string dflt, std::string help,
                StringCheck check);

@@ -7,6 +7,9 @@
 
 #include <variant>
 
+#include "mushy/v1/mushy.pb.h"
+#include "proto/enum_names.h"
+
 namespace mushy::dem {
 namespace {
 
@@ -70,6 +73,13 @@ TEST(LawRegistry, UnknownLawsAreRefusedWithTheRegisteredOnes) {
   LawParams bad = kParams;
   bad.normal_stiffness = 0.0;
   EXPECT_THROW(make_packing_model<2>("linear-spring", bad), std::invalid_argument);
+}
+
+// The case's contact.normal_law / tangential_law values are the contract's enums
+// (proto/enum_names.h), which the scenes hand the registry by name: the two lists must agree.
+TEST(LawRegistry, TheContractOffersExactlyTheRegisteredLaws) {
+  EXPECT_EQ(contract::key_values<v1::ContactNormalLaw>(), normal_law_names());
+  EXPECT_EQ(contract::key_values<v1::ContactTangentialLaw>(), tangential_law_names());
 }
 
 }  // namespace

@@ -130,8 +130,8 @@ v1::DemSetup dem_setup() {
   g->set_thickness(1e-3);
   auto* c = s.mutable_contact();
   c->set_method(v1::CONTACT_METHOD_COMMON_NORMAL);
-  c->set_normal_law("thesis-half-spring");
-  c->set_tangential_law("coulomb-spring");
+  c->set_normal_law(v1::CONTACT_NORMAL_LAW_THESIS_HALF_SPRING);
+  c->set_tangential_law(v1::CONTACT_TANGENTIAL_LAW_COULOMB_SPRING);
   c->set_normal_stiffness(6.5e10);
   c->set_tangential_stiffness(1.5e10);
   c->set_friction(0.1);
@@ -145,6 +145,7 @@ v1::DemSetup dem_setup() {
   l->set_density(6900.0);
   l->set_viscosity(8e-3);
   l->set_reynolds_limit(1.0);
+  l->set_free_surface(v1::FREE_SURFACE_FLOOD_FILL);
   auto* t = s.mutable_time();
   t->set_safety(0.3);
   t->set_mass_scaling(1e8);
@@ -152,7 +153,7 @@ v1::DemSetup dem_setup() {
   t->set_neighbour_skin(0.5);
   t->set_max_overlap(0.5);
   auto* p = s.mutable_packing();
-  p->set_method("grow-relax");
+  p->set_method(v1::PACKING_METHOD_GROW_RELAX);
   p->set_max_steps(200000);
   p->set_force_tolerance(1e-3);
   p->set_initial_scale(0.5);

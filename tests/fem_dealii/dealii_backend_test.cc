@@ -30,7 +30,7 @@ v1::FemSetup default_setup() {
   d->set_strain_floor(0.01);
   d->set_cutoff_strain_rate(1e-3);
   d->set_compressibility(1e-4);
-  d->set_friction_law("friction-factor");
+  d->set_friction_law(v1::FRICTION_LAW_FRICTION_FACTOR);
   d->set_friction(0.25);
   d->set_friction_regularisation(0.01);
   d->set_die_angle(0.0);
@@ -138,8 +138,11 @@ TEST(DealiiBackend, BadSetupsAreRejectedWithTheKey) {
   rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_die_angle(0.4); }, "fem.die_angle");
   rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_flow_stress_constant(-1); },
           "fem.flow_stress_constant");
-  rejects([](v1::FemSetup& s) { s.mutable_dealii()->set_friction_law("sticky"); },
-          "fem.friction_law");
+  rejects(
+      [](v1::FemSetup& s) {
+        s.mutable_dealii()->set_friction_law(static_cast<v1::FrictionLaw>(7));
+      },
+      "fem.friction_law");
   rejects([](v1::FemSetup& s) { s.mutable_geometry()->set_dimension(v1::DIMENSION_UNSPECIFIED); },
           "geometry.dimension");
 }

@@ -15,3 +15,7 @@ target_link_libraries(case_setup_test PRIVATE mushy_setup GTest::gtest_main)
 target_compile_definitions(case_setup_test
                            PRIVATE MUSHY_CASES="${CMAKE_CURRENT_SOURCE_DIR}/../../cases")
 gtest_discover_tests(case_setup_test)
+
+add_executable(keys_reach_wire_test keys_reach_wire_test.cc)
+target_link_libraries(keys_reach_wire_test PRIVATE mushy_setup GTest::gtest_main)
+gtest_discover_tests(keys_reach_wire_test)

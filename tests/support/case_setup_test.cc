@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "proto/enum_names.h"
 #include "support/case.h"
 #include "support/case_schema.h"
 
@@ -59,8 +60,9 @@ TEST(DemSetup, ThesisValuesInSi) {
   expect_rel(s.grains().density(), 7860.0);  // 0.00786 g/mm^3
   expect_rel(s.grains().thickness(), 1e-3);
   EXPECT_EQ(s.contact().method(), v1::CONTACT_METHOD_COMMON_NORMAL);
-  EXPECT_EQ(s.contact().normal_law(), "thesis");  // the dimension's own: [2.2] here
-  EXPECT_EQ(s.contact().tangential_law(), "coulomb-spring");
+  EXPECT_EQ(s.contact().normal_law(),
+            v1::CONTACT_NORMAL_LAW_THESIS);  // the dimension's own: [2.2] here
+  EXPECT_EQ(s.contact().tangential_law(), v1::CONTACT_TANGENTIAL_LAW_COULOMB_SPRING);
   expect_rel(s.contact().normal_stiffness(), 6.5e10);      // 65 MN/mm
   expect_rel(s.contact().tangential_stiffness(), 1.5e10);  // 15 MN/mm
   expect_rel(s.contact().friction(), 0.1);
@@ -79,7 +81,7 @@ TEST(DemSetup, ThesisValuesInSi) {
   expect_rel(s.time().time_scaling(), 1.0);
   expect_rel(s.time().neighbour_skin(), 0.5);
   expect_rel(s.time().max_overlap(), 0.5);
-  EXPECT_EQ(s.packing().method(), "grow-relax");
+  EXPECT_EQ(s.packing().method(), v1::PACKING_METHOD_GROW_RELAX);
   EXPECT_EQ(s.packing().max_steps(), 2000000u);
   expect_rel(s.packing().force_tolerance(), 1e-3);
   expect_rel(s.packing().initial_scale(), 0.5);
@@ -106,28 +108,31 @@ TEST(DemSetup, EnumsAndOptionalsFollowTheCase) {
   expect_rel(s.liquid().viscosity(), 0.01);
   ASSERT_TRUE(s.time().has_time_step());
   expect_rel(s.time().time_step(), 2e-8);
-  EXPECT_EQ(s.packing().method(), "random-relax");
+  EXPECT_EQ(s.packing().method(), v1::PACKING_METHOD_RANDOM_RELAX);
   EXPECT_EQ(s.metrics().grid_nx(), 8u);
   EXPECT_EQ(s.metrics().grid_ny(), 3u);
 }
 
 TEST(SetupEnums, EveryValueTheSchemaAllowsHasATranslation) {
-  // A value added to the schema without its proto mapping must fail here, not in a run.
-  const auto allowed = [](const char* key) { return find_key_spec(key)->allowed; };
-  for (const auto& v : allowed("geometry.dimension")) {
-    EXPECT_NE(to_proto_dimension(v), v1::DIMENSION_UNSPECIFIED) << v;
-  }
-  for (const auto& v : allowed("grains.shape")) {
-    EXPECT_NE(to_proto_grain_shape(v), v1::GRAIN_SHAPE_UNSPECIFIED) << v;
-  }
-  for (const auto& v : allowed("contact.method")) {
-    EXPECT_NE(to_proto_contact_method(v), v1::CONTACT_METHOD_UNSPECIFIED) << v;
-  }
-  for (const auto& v : allowed("liquid.model")) {
-    EXPECT_NE(to_proto_liquid_model(v), v1::LIQUID_MODEL_UNSPECIFIED) << v;
-  }
-  for (const auto& v : allowed("run.mode")) EXPECT_NO_THROW(to_coupling_mode(v)) << v;
-  EXPECT_THROW(to_proto_grain_shape("cube"), std::logic_error);
+  // The schema's values of a contract enum are its value names (proto/enum_names.h): each one
+  // reaches the wire as its enum value, never the unspecified one.
+  const v1::DemSetup d = make_dem_setup(Case::from_string("", "d.toml", {"liquid.model=cells"}));
+  EXPECT_EQ(d.liquid().model(), v1::LIQUID_MODEL_CELLS);
+  const v1::DemSetup v =
+      make_dem_setup(Case::from_string("", "d.toml", {"liquid.model=cells-volume"}));
+  EXPECT_EQ(v.liquid().model(), v1::LIQUID_MODEL_CELLS_VOLUME);
+  EXPECT_EQ(find_key_spec("liquid.model")->allowed,
+            (std::vector<std::string>{"none", "drag", "cells", "cells-volume"}));
+  EXPECT_EQ(find_key_spec("packing.method")->allowed,
+            (std::vector<std::string>{"grow-relax", "random-relax", "hcp-quench"}));
+  EXPECT_EQ(contract::key_value(*v1::ContactNormalLaw_descriptor(), 0), std::nullopt);
+  EXPECT_EQ(contract::value_of(*v1::ContactNormalLaw_descriptor(), "linear-spring")->number(),
+            v1::CONTACT_NORMAL_LAW_LINEAR_SPRING);
+  EXPECT_EQ(contract::value_of(*v1::ContactNormalLaw_descriptor(), "unspecified"), nullptr);
+  EXPECT_THROW(contract::require_key_value(v1::PACKING_METHOD_UNSPECIFIED, "packing.method"),
+               std::invalid_argument);
+  for (const auto& v : find_key_spec("run.mode")->allowed)
+    EXPECT_NO_THROW(to_coupling_mode(v)) << v;
 }
 
 TEST(RunSettings, DefaultsAndDurations) {
@@ -212,7 +217,7 @@ TEST(DemSetup, ThreeDimensionalKeysConverted) {
   const v1::DemSetup s = make_dem_setup(c);
   EXPECT_EQ(s.dimension(), v1::DIMENSION_AXISYMMETRIC);
   EXPECT_EQ(s.grains().shape(), v1::GRAIN_SHAPE_SPHEROID);
-  EXPECT_EQ(s.packing().method(), "hcp-quench");
+  EXPECT_EQ(s.packing().method(), v1::PACKING_METHOD_HCP_QUENCH);
   EXPECT_EQ(s.packing().quench_interval(), 40u);
   EXPECT_EQ(s.packing().settle_steps(), 7u);
   expect_rel(s.liquid().drag_coefficient(), 4.0 * 3.14159265358979323846);

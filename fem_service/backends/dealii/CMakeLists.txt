@@ -20,7 +20,8 @@ target_compile_definitions(mushy_fem_dealii_solver PRIVATE ${DEAL_II_USER_DEFINI
 target_link_libraries(mushy_fem_dealii_solver PUBLIC mushy_support PRIVATE ${DEAL_II_TARGET})
 
 add_library(mushy_fem_dealii STATIC dealii_backend.cc)
-target_link_libraries(mushy_fem_dealii PUBLIC mushy_fem_service mushy_fem_dealii_solver)
+target_link_libraries(mushy_fem_dealii PUBLIC mushy_fem_service mushy_fem_dealii_solver
+                                             mushy_enum_names)
 
 add_executable(fem_dealii main.cc)
 target_link_libraries(fem_dealii PRIVATE mushy_fem_dealii)

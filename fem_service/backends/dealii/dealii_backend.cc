@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fem_service/backends/dealii/capsule_solver.h"
+#include "proto/enum_names.h"
 
 namespace mushy::fem {
 
@@ -92,13 +93,19 @@ capsule::Parameters DealiiBackend::parameters_from(const v1::FemSetup& s) {
   p.material.strain_floor = d.strain_floor();
   p.material.cutoff_strain_rate = d.cutoff_strain_rate();
   p.material.compressibility = d.compressibility();
-  if (d.friction_law() == "friction-factor")
-    p.friction.law = FrictionLaw::kFrictionFactor;
-  else if (d.friction_law() == "coulomb")
-    p.friction.law = FrictionLaw::kCoulomb;
-  else
-    throw std::invalid_argument("fem.friction_law = '" + d.friction_law() +
-                                "' is not allowed: use friction-factor or coulomb");
+  switch (d.friction_law()) {
+    case v1::FRICTION_LAW_FRICTION_FACTOR:
+      p.friction.law = FrictionLaw::kFrictionFactor;
+      break;
+    case v1::FRICTION_LAW_COULOMB:
+      p.friction.law = FrictionLaw::kCoulomb;
+      break;
+    default:
+      throw std::invalid_argument(
+          "fem.friction_law = " +
+          contract::require_key_value(d.friction_law(), "fem.friction_law") +
+          " has no translation in the dealii backend");
+  }
   p.friction.coefficient = d.friction();
   p.friction.regularisation = d.friction_regularisation();
   p.dies.speed = st.die_speed();
