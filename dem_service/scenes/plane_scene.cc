@@ -59,8 +59,9 @@ void liquid_params_from(const v1::LiquidParams& l, EngineParams& p) {
         "(geometry.dimension = axisymmetric, run.mode = none); the 2D cells have the per-cell "
         "liquid.bulk_modulus");
   constexpr double kDegree = 180.0 / 3.14159265358979323846;
-  if (l.min_angle() > 0.0) p.min_angle = l.min_angle() * kDegree;
-  if (l.max_angle() > 0.0) p.max_angle = l.max_angle() * kDegree;
+  // As sent: liquid.min_angle = 0 deg is allowed and means no triangle is dropped for it.
+  p.min_angle = l.min_angle() * kDegree;
+  p.max_angle = l.max_angle() * kDegree;
   switch (l.free_surface()) {
     case v1::FREE_SURFACE_FLOOD_FILL:
     case v1::FREE_SURFACE_ALPHA_SHAPE:

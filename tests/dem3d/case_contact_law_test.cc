@@ -1,9 +1,12 @@
 // The contact law a shipped case gets, through the real chain: case file → DemSetup
 // (orchestrator/setup) → the scene's engine parameters → the registry. Each dimension gets the
 // thesis's law by default: ½ K_n δ in plane strain [2.2], K_n δ for the spheroids of chapter 4
-// [4.18].
+// [4.18]. Also through that chain: enumerated keys arrive as the engines' choices, and both
+// dimensions take the schema's defaults and checks.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "dem_service/contact/law_registry.h"
@@ -43,6 +46,55 @@ TEST(CaseContactLaw, SpheroidCasesGetTheFullSpringOfChapterFour) {
                      p.laws.normal_stiffness)
         << file;
   }
+}
+
+// Enumerated keys cross the wire as contract enums and reach the scenes' parameters.
+TEST(CaseKeysReachTheScenes, EnumerationsArriveAsTheEnginesChoice) {
+  const Case c2 = Case::from_string(
+      "", "k.toml",
+      {"packing.method=random-relax", "liquid.free_surface=alpha-shape",
+       "contact.normal_law=linear-spring", "contact.tangential_law=frictionless"});
+  const EngineParams p = PlaneScene::params_from(orchestrator::make_dem_setup(c2));
+  EXPECT_EQ(p.packing, PackingMethod::kRandomRelax);
+  EXPECT_TRUE(p.alpha_shape_surface);
+  EXPECT_EQ(p.normal_law, "linear-spring");
+  EXPECT_EQ(p.tangential_law, "frictionless");
+  const Case c3 = Case::from_string("", "k.toml",
+                                    {"geometry.dimension=axisymmetric", "grains.shape=spheroid",
+                                     "grains.solid_fraction=60%", "packing.method=grow-relax"});
+  EXPECT_EQ(engine3d_params_from(orchestrator::make_dem_setup(c3)).packing,
+            dem3d::PackingMethod3D::kGrowRelax);
+}
+
+TEST(CaseKeysReachTheScenes, AnUnsetEnumIsRefusedNamingTheKeyAndItsValues) {
+  v1::DemSetup s = orchestrator::make_dem_setup(Case::from_string("", "k.toml"));
+  s.mutable_packing()->set_method(v1::PACKING_METHOD_UNSPECIFIED);
+  try {
+    PlaneScene::params_from(s);
+    FAIL() << "an unset packing.method was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("packing.method"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("grow-relax, random-relax, hcp-quench"), std::string::npos)
+        << e.what();
+  }
+}
+
+// One default per key, the schema's: both dimensions get packing.max_steps and
+// time.time_scaling as declared, and 3D refuses a time scaling below 1 as 2D does.
+TEST(CaseKeysReachTheScenes, ThreeDimensionalScenesTakeTheSchemasDefaultsAndChecks) {
+  const v1::DemSetup s2 = orchestrator::make_dem_setup(Case::from_string("", "k.toml"));
+  const v1::DemSetup s3 = orchestrator::make_dem_setup(Case::from_string(
+      "", "k.toml",
+      {"geometry.dimension=axisymmetric", "grains.shape=spheroid", "grains.solid_fraction=60%"}));
+  EXPECT_EQ(PlaneScene::params_from(s2).packing_max_steps, 2'000'000u);
+  EXPECT_EQ(engine3d_params_from(s3).packing_max_steps, 2'000'000u);
+  EXPECT_EQ(dem3d::Engine3DParams{}.packing_max_steps, EngineParams{}.packing_max_steps);
+  EXPECT_EQ(time_scaling_from(s3.time()), 1.0);
+  v1::TimeParams t = s3.time();
+  t.set_time_scaling(0.0);  // unset: refused, not taken for 1
+  EXPECT_THROW(time_scaling_from(t), std::invalid_argument);
+  t.set_time_scaling(20.0);
+  EXPECT_EQ(time_scaling_from(t), 20.0);
 }
 
 }  // namespace
