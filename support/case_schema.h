@@ -1,8 +1,9 @@
 #pragma once
 // The declared keys of a case file: every key, its kind, default, allowed range or values and
 // help text live in one table, declared section by section beside the other keys of the same
-// module (support/schema/*_keys.cc). Loading (case.h), the CLI's --help-keys and the docs all
-// read this table, so a key cannot exist in one place and not in another.
+// module (support/schema/*_keys.cc). Loading (case.h), the CLI's --help-keys, the docs and the
+// services' setup messages (each key names its wire field, WireTarget) all read this table, so a
+// key cannot exist in one place and not in another.
 #include <functional>
 #include <optional>
 #include <string>
