@@ -11,8 +11,22 @@
 #include "dem_service/common/timings.h"
 #include "dem_service/liquid/cells/cell_pressure.h"
 #include "mushy/v1/mushy.pb.h"
+#include "proto/enum_names.h"
 
 namespace mushy::dem {
+
+// liquid.flow: whether the drag acts relative to the liquid moving with the cavity.
+inline bool liquid_follows_cavity(const v1::LiquidParams& l) {
+  switch (l.flow()) {
+    case v1::LIQUID_FLOW_CAVITY:
+      return true;
+    case v1::LIQUID_FLOW_AT_REST:
+      return false;
+    default:
+      contract::require_key_value(l.flow(), "liquid.flow");  // throws
+      return false;
+  }
+}
 
 // The grains, the contact laws, the time step and the packing's bounds.
 template <class Params>
@@ -24,8 +38,9 @@ void common_params_from(const v1::DemSetup& s, Params& p) {
   p.aspect_ratio = g.aspect_ratio();
   p.density = g.density();
   const auto& c = s.contact();
-  p.normal_law = c.normal_law();
-  p.tangential_law = c.tangential_law();
+  // The registries' names are the contract's value names (proto/enum_names.h).
+  p.normal_law = contract::require_key_value(c.normal_law(), "contact.normal_law");
+  p.tangential_law = contract::require_key_value(c.tangential_law(), "contact.tangential_law");
   p.laws = {c.normal_stiffness(), c.tangential_stiffness(), c.normal_damping_ratio(),
             c.tangential_damping_ratio()};
   p.friction = c.friction();
