@@ -15,6 +15,9 @@ add_library(mushy_dem_contact STATIC contact/law_registry.cc)
 # The plane-strain engine [2.1] and the building blocks only it uses.
 add_library(mushy_dem_engine STATIC
   engine2d/engine.cc
+  engine2d/engine_measure.cc
+  engine2d/engine_params.cc
+  engine2d/engine_state.cc
   engine2d/neighbour_list.cc
   engine2d/time_step.cc
   metrics/alignment.cc

@@ -11,5 +11,7 @@ add_library(mushy_support STATIC
   schema/liquid_keys.cc
   schema/output_keys.cc
   schema/coupling_keys.cc
-  case.cc)
+  case.cc
+  case_builder.cc
+  case_text.cc)
 target_link_libraries(mushy_support PRIVATE PkgConfig::TOMLPP)

@@ -1,7 +1,6 @@
 #include "dem_service/engine2d/engine.h"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -25,93 +24,7 @@ std::string fmt(double v) {
   return s.str();
 }
 
-void require(bool ok, const std::string& message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-
-// Shortest text that reads back as the same double: checkpoints compare parameters exactly.
-std::string exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-// The parameters a run's continuation depends on, by their case-file keys. A checkpoint
-// restored into an engine with other values would not continue the run that wrote it. The
-// packing's parameters and the seed are not here: a restored engine does not pack.
-std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& p) {
-  static constexpr const char* kLiquid[] = {"none", "drag", "cells", "cells-volume"};
-  return {
-      {"scene", p.scene == SceneKind::kBillet ? "billet" : "capsule"},
-      {"grains.shape", p.shape == GrainShape::kDisc ? "disc" : "ellipse"},
-      {"grains.count", std::to_string(p.count)},
-      {"grains.aspect_ratio", exact(p.aspect_ratio)},
-      {"grains.density", exact(p.density)},
-      {"geometry.thickness", exact(p.thickness)},
-      {"contact.method",
-       p.method == PairMethod::kPerramWertheim ? "perram-wertheim" : "common-normal"},
-      {"contact.max_iterations", std::to_string(p.geometry.max_iterations)},
-      {"contact.tolerance", exact(p.geometry.tolerance)},
-      {"contact.secant_acceleration", p.geometry.secant_acceleration ? "true" : "false"},
-      {"contact.normal_law", p.normal_law},
-      {"contact.tangential_law", p.tangential_law},
-      {"contact.normal_stiffness", exact(p.laws.normal_stiffness)},
-      {"contact.tangential_stiffness", exact(p.laws.tangential_stiffness)},
-      {"contact.normal_damping_ratio", exact(p.laws.normal_damping_ratio)},
-      {"contact.tangential_damping_ratio", exact(p.laws.tangential_damping_ratio)},
-      {"contact.friction", exact(p.friction)},
-      {"contact.wall_friction", exact(p.wall_friction)},
-      {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
-      {"liquid.density", exact(p.liquid_density)},
-      {"liquid.viscosity", exact(p.liquid_viscosity)},
-      {"liquid.reynolds_limit", exact(p.reynolds_limit)},
-      {"time.safety", exact(p.safety)},
-      {"time.time_step", p.time_step ? exact(*p.time_step) : "unset"},
-      {"time.mass_scaling", exact(p.mass_scaling)},
-      {"time.time_scaling", exact(p.time_scaling)},
-      {"time.neighbour_skin", exact(p.neighbour_skin)},
-      {"time.max_overlap", exact(p.max_overlap)},
-  };
-}
-
 }  // namespace
-
-void validate(const EngineParams& p) {
-  require(p.count >= 1, "grains.count must be at least 1");
-  require(p.solid_fraction > 0.0 && p.solid_fraction <= 0.95,
-          "grains.solid_fraction = " + fmt(p.solid_fraction) + ": must be in (0, 0.95]");
-  require(p.aspect_ratio >= 1.0, "grains.aspect_ratio = " + fmt(p.aspect_ratio) + ": must be >= 1");
-  require(p.shape != GrainShape::kDisc || p.aspect_ratio == 1.0,
-          "grains.shape = disc needs grains.aspect_ratio = 1, got " + fmt(p.aspect_ratio));
-  require(p.density > 0.0, "grains.density must be positive");
-  require(p.thickness > 0.0, "geometry.thickness must be positive");
-  require(p.friction >= 0.0 && p.wall_friction >= 0.0, "contact friction must be >= 0");
-  require(p.liquid == LiquidKind::kNone || (p.liquid_viscosity > 0.0 && p.liquid_density > 0.0),
-          "liquid.viscosity and liquid.density must be positive when liquid.model = drag");
-  require(p.reynolds_limit > 0.0 && p.reynolds_limit < OseenDrag::singular_reynolds(),
-          "liquid.reynolds_limit = " + fmt(p.reynolds_limit) + ": must be in (0, " +
-              fmt(OseenDrag::singular_reynolds()) + "), where the Oseen denominator vanishes");
-  require((p.liquid != LiquidKind::kCells && p.liquid != LiquidKind::kCellsVolume) ||
-              p.shape == GrainShape::kDisc,
-          "liquid.model = cells / cells-volume needs grains.shape = disc (the liquid cells of "
-          "ellipses are not implemented yet)");
-  require(p.liquid != LiquidKind::kCellsVolume || p.bulk_modulus > 0.0,
-          "liquid.model = cells-volume needs a positive liquid.bulk_modulus");
-  require(std::isfinite(p.pressure_time) && p.pressure_time >= 0.0,
-          "liquid.pressure_time = " + fmt(p.pressure_time) + " s: must be >= 0 (0: per step)");
-  require(p.safety > 0.0 && p.safety <= 1.0, "time.safety must be in (0, 1]");
-  require(!p.time_step || *p.time_step > 0.0, "time.time_step must be positive");
-  require(p.mass_scaling >= 1.0, "time.mass_scaling must be >= 1");
-  require(p.time_scaling >= 1.0, "time.time_scaling must be >= 1");
-  require(p.neighbour_skin > 0.0, "time.neighbour_skin must be positive");
-  require(p.max_overlap > 0.0 && p.max_overlap <= 1.0, "time.max_overlap must be in (0, 1]");
-  require(p.packing_initial_scale > 0.0 && p.packing_initial_scale <= 1.0,
-          "packing.initial_scale must be in (0, 1]");
-  require(p.packing_stages >= 1, "packing.growth_stages must be >= 1");
-  require(p.packing_force_tolerance > 0.0, "packing.force_tolerance must be positive");
-  require(p.grid_nx >= 1 && p.grid_ny >= 1, "metrics.grid must be at least 1 x 1");
-  require(p.crop_samples >= 2, "metrics.crop_samples must be >= 2");
-}
 
 // Per-step sums the loops fill.
 struct Engine::StepTotals {
@@ -154,8 +67,15 @@ void Engine::with_kernels(Fn&& fn) {
 
 template <class Shape, class Model>
 void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
-  Particles& p = particles_;
   const auto t0 = Clock::now();
+  pair_forces<Shape>(model, dt, t, check_overlap);
+  wall_forces<Shape>(model, dt, t, check_overlap);
+  t.timings.contact += seconds_since(t0);
+}
+
+template <class Shape, class Model>
+void Engine::pair_forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
+  Particles& p = particles_;
   for (PairEntry& e : neighbours_.pairs()) {
     const std::size_t i = e.i, j = e.j;
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
@@ -198,6 +118,11 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
       throw NumericalError(m.str());
     }
   }
+}
+
+template <class Shape, class Model>
+void Engine::wall_forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
+  Particles& p = particles_;
   for (WallEntry& w : neighbours_.walls()) {
     const std::size_t g = w.grain;
     Contact2D c;
@@ -262,7 +187,6 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
       throw NumericalError(m.str());
     }
   }
-  t.timings.contact += seconds_since(t0);
 }
 
 template <class Shape>
@@ -511,6 +435,34 @@ std::uint64_t Engine::relax_quench(double tolerance, std::uint64_t max_steps, do
 PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& progress) {
   const auto t0 = Clock::now();
   wall_ = WallPolygon(cavity);
+  const double scale0 =
+      params_.packing == PackingMethod::kGrowRelax ? params_.packing_initial_scale : 1.0;
+  place(random_disposition(scale0), cavity);
+
+  PackingResult result;
+  double residual = 0.0;
+  result.steps = relax_packing(scale0, progress, residual);
+  end_packing();
+  const Measures m = measure();
+  neighbours_.clear_history();
+  time_ = 0.0;
+
+  result.residual_force = residual;
+  result.converged = residual < params_.packing_force_tolerance;
+  result.max_overlap = m.max_overlap;
+  result.mean_overlap = m.mean_overlap;
+  result.solid_fraction = m.solid_fraction;
+  result.alignment = m.alignment;
+  result.minor_semi_axis = r_;
+  result.time_step = dt_;
+  result.critical_time_step = dt_critical_;
+  result.wall_time = seconds_since(t0);
+  return result;
+}
+
+// Centres uniformly in the cavity (wall_), at least a (scaled) minor semi-axis inside its wall;
+// overlaps between grains are allowed, as in the thesis. Sets the minor semi-axis r_.
+Particles Engine::random_disposition(double scale0) {
   const double area = wall_.area();
   const std::uint32_t n = params_.count;
   const double alpha = params_.aspect_ratio;
@@ -522,10 +474,6 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
   Random rng(params_.seed);
   Vec2 lo, hi;
   wall_.bounds(lo, hi);
-  const double scale0 =
-      params_.packing == PackingMethod::kGrowRelax ? params_.packing_initial_scale : 1.0;
-  // Centres uniformly in the cavity, at least a (scaled) minor semi-axis inside its wall;
-  // overlaps between grains are allowed, as in the thesis.
   std::uint64_t tries = 0;
   for (std::uint32_t i = 0; i < n;) {
     if (++tries > 1000ull * n + 100000ull)
@@ -549,10 +497,12 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
     grains.b[i] = r_;
     ++i;
   }
-  place(grains, cavity);
+  return grains;
+}
 
-  PackingResult result;
-  double residual = 0.0;
+// The packing's relaxation by packing.method; returns its steps.
+std::uint64_t Engine::relax_packing(double scale0, const ProgressFn& progress, double& residual) {
+  std::uint64_t steps = 0;
   // Packing passes through deep overlaps, where the thesis's iteration fails by design: relax
   // with the robust method, then hand the stroke the case's own.
   method_ = PairMethod::kPerramWertheim;
@@ -566,16 +516,22 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
         // Intermediate stages need only be roughly balanced; the last one to the tolerance.
         const double tol =
             k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
-        const std::uint64_t left = budget - std::min(budget, result.steps);
+        const std::uint64_t left = budget - std::min(budget, steps);
         const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
-        result.steps += relax_fire<Shape>(s, tol, share, residual);
+        steps += relax_fire<Shape>(s, tol, share, residual);
         if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
       }
     } else {
-      result.steps = relax_quench<Shape>(params_.packing_force_tolerance, budget, residual);
+      steps = relax_quench<Shape>(params_.packing_force_tolerance, budget, residual);
     }
   });
   method_ = params_.method;
+  return steps;
+}
+
+// From the relaxed packing to the stroke's start: full-size grains at rest, the billet's dies
+// for its outline, the liquid cells, fresh neighbour lists.
+void Engine::end_packing() {
   Particles& p = particles_;
   p.a = full_a_;
   p.b = full_b_;
@@ -587,40 +543,28 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
     dies_ = DiePlanes(lo.y, hi.y);
     polygon_active_ = false;
   }
-  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume) {
-    liquid::LiquidParameters lp;
-    lp.viscosity = params_.liquid_viscosity;
-    lp.density = params_.liquid_density;
-    lp.reynolds_limit = params_.reynolds_limit;
-    lp.min_angle_deg = params_.min_angle;
-    lp.max_angle_deg = params_.max_angle;
-    lp.free_surface = params_.alpha_shape_surface ? liquid::FreeSurfaceMethod::kAlphaShape
-                                                  : liquid::FreeSurfaceMethod::kDegenerateFloodFill;
-    lp.alpha_radius_factor = params_.alpha_radius_factor;
-    lp.atmospheric_pressure = params_.atmospheric_pressure;
-    lp.pressure_time = params_.pressure_time;
-    lp.model = params_.liquid == LiquidKind::kCellsVolume ? liquid::PressureModel::kVolumeConstancy
-                                                          : liquid::PressureModel::kThesis;
-    lp.bulk_modulus = params_.bulk_modulus;
-    lp.thickness = params_.thickness;
-    cells_ = std::make_unique<liquid::LiquidCells2D>(lp);
-  }
+  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume)
+    cells_ = std::make_unique<liquid::LiquidCells2D>(liquid_parameters());
   rebuild_neighbours();
-  const Measures m = measure();
-  neighbours_.clear_history();
-  time_ = 0.0;
+}
 
-  result.residual_force = residual;
-  result.converged = residual < params_.packing_force_tolerance;
-  result.max_overlap = m.max_overlap;
-  result.mean_overlap = m.mean_overlap;
-  result.solid_fraction = m.solid_fraction;
-  result.alignment = m.alignment;
-  result.minor_semi_axis = r_;
-  result.time_step = dt_;
-  result.critical_time_step = dt_critical_;
-  result.wall_time = seconds_since(t0);
-  return result;
+liquid::LiquidParameters Engine::liquid_parameters() const {
+  liquid::LiquidParameters lp;
+  lp.viscosity = params_.liquid_viscosity;
+  lp.density = params_.liquid_density;
+  lp.reynolds_limit = params_.reynolds_limit;
+  lp.min_angle_deg = params_.min_angle;
+  lp.max_angle_deg = params_.max_angle;
+  lp.free_surface = params_.alpha_shape_surface ? liquid::FreeSurfaceMethod::kAlphaShape
+                                                : liquid::FreeSurfaceMethod::kDegenerateFloodFill;
+  lp.alpha_radius_factor = params_.alpha_radius_factor;
+  lp.atmospheric_pressure = params_.atmospheric_pressure;
+  lp.pressure_time = params_.pressure_time;
+  lp.model = params_.liquid == LiquidKind::kCellsVolume ? liquid::PressureModel::kVolumeConstancy
+                                                        : liquid::PressureModel::kThesis;
+  lp.bulk_modulus = params_.bulk_modulus;
+  lp.thickness = params_.thickness;
+  return lp;
 }
 
 // ---------------------------------------------------------------- stroke
@@ -714,235 +658,6 @@ IncrementStats Engine::run(std::uint64_t n) {
   s.timings = t.timings;
   s.timings.total = seconds_since(t0);
   return s;
-}
-
-Engine::State Engine::save() const {
-  if (cells_)
-    throw std::invalid_argument(
-        "save/restore of the liquid-cell state is not implemented: a billet run with liquid "
-        "cells cannot be checkpointed yet");
-  return {particles_, neighbours_, wall_, dies_, time_};
-}
-
-void Engine::restore(const State& s) {
-  particles_ = s.particles;
-  neighbours_ = s.neighbours;
-  wall_ = s.wall;
-  dies_ = s.dies;
-  time_ = s.time;
-}
-
-namespace {
-constexpr const char* kParticleFields[] = {
-    "particles.x",     "particles.y",    "particles.angle",  "particles.vx",     "particles.vy",
-    "particles.omega", "particles.fx",   "particles.fy",     "particles.torque", "particles.a",
-    "particles.b",     "particles.mass", "particles.inertia"};
-}  // namespace
-
-void Engine::write_state(StateWriter& w) const {
-  if (cells_)
-    throw std::invalid_argument(
-        "a state file of the liquid-cell state is not implemented: a run with liquid cells "
-        "(liquid.model = cells / cells-volume) cannot be checkpointed to a file yet");
-  w.begin_section("engine");
-  w.put_parameters(physics_of(params_));
-  for (const auto* f : particles_.fields()) w.put_doubles(*f);
-  wall_.write(w);
-  dies_.write(w);
-  neighbours_.write(w);  // after the walls: its reader checks features against their sizes
-  w.put_bool(polygon_active_);
-  w.put_f64(time_);
-  w.put_f64(dt_);
-  w.put_f64(dt_critical_);
-  w.put_f64(r_);
-  w.end_section();
-}
-
-void Engine::read_state(const StateFile& file) {
-  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume)
-    throw std::invalid_argument("state file '" + file.path() +
-                                "': restoring a run with liquid cells (liquid.model = cells / "
-                                "cells-volume) from a file is not implemented yet");
-  StateReader r = file.section("engine");
-  r.expect_parameters(physics_of(params_));
-  // Everything into locals first: a failed read leaves the engine as it was.
-  Particles p;
-  {
-    std::size_t k = 0;
-    for (auto* f : p.fields()) *f = r.get_doubles(kParticleFields[k++], params_.count);
-  }
-  WallPolygon wall;
-  wall.read(r);
-  DiePlanes dies;
-  dies.read(r);
-  NeighbourList neighbours;
-  neighbours.read(r, params_.count, wall.size(), dies.size());
-  const bool polygon_active = r.get_bool("polygon_active");
-  const double time = r.get_f64("time"), dt = r.get_f64("time_step"),
-               dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
-  r.expect_end();
-  if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time))
-    r.fail("time_step = " + fmt(dt) + ", critical_time_step = " + fmt(dt_critical) +
-           ", minor_semi_axis = " + fmt(r_min) + ", time = " + fmt(time) +
-           ": needs 0 < time_step <= critical_time_step, a positive semi-axis and a finite time");
-  particles_ = std::move(p);
-  neighbours_ = std::move(neighbours);
-  wall_ = std::move(wall);
-  dies_ = std::move(dies);
-  polygon_active_ = polygon_active;
-  time_ = time;
-  dt_ = dt;
-  dt_critical_ = dt_critical;
-  r_ = r_min;
-  full_a_ = particles_.a;
-  full_b_ = particles_.b;
-  method_ = params_.method;
-}
-
-void Engine::save_file(const std::string& path) const {
-  StateWriter w;
-  write_state(w);
-  w.write_file(path);
-}
-
-void Engine::restore_file(const std::string& path) {
-  read_state(StateFile::read(path));
-}
-
-std::vector<double> Engine::segment_pressure(const IncrementStats& stats) const {
-  std::vector<double> p(stats.segment_force.size(), 0.0);
-  if (!polygon_active_ || p.size() != wall_.size()) return {};
-  for (std::size_t e = 0; e < p.size(); ++e) {
-    const double area = norm(wall_.edge_end(e) - wall_.edge_start(e)) * params_.thickness;
-    p[e] = area > 0.0 ? stats.segment_force[e] / area : 0.0;
-  }
-  return p;
-}
-
-// ---------------------------------------------------------------- measures
-
-Contact2D Engine::pair_geometry(const PairEntry& e) const {
-  GeometryCounters unused;
-  double warm = e.warm;
-  return params_.shape == GrainShape::kEllipse
-             ? EllipseKernel::pair(particles_, e.i, e.j, params_.method, params_.geometry, &warm,
-                                   unused)
-             : DiscKernel::pair(particles_, e.i, e.j, params_.method, params_.geometry, &warm,
-                                unused);
-}
-
-Contact2D Engine::wall_geometry(const WallEntry& w) const {
-  const Particles& p = particles_;
-  const bool ellipse = params_.shape == GrainShape::kEllipse;
-  switch (w.kind) {
-    case WallKind::kVertex:
-      return ellipse ? EllipseKernel::vertex(p, w.grain, wall_.node(w.feature))
-                     : DiscKernel::vertex(p, w.grain, wall_.node(w.feature));
-    case WallKind::kPlane: {
-      const Vec2 q = dies_.point(w.feature), n = dies_.inward_normal(w.feature);
-      return ellipse ? EllipseKernel::line(p, w.grain, q, n) : DiscKernel::line(p, w.grain, q, n);
-    }
-    case WallKind::kEdge:
-      break;
-  }
-  const Vec2 a = wall_.edge_start(w.feature), b = wall_.edge_end(w.feature);
-  const Vec2 n = wall_.inward_normal(w.feature);
-  return ellipse ? EllipseKernel::segment(p, w.grain, a, b, n)
-                 : DiscKernel::segment(p, w.grain, a, b, n);
-}
-
-double Engine::elastic_energy() const {
-  // Re-evaluate the stored springs: normal from the current overlaps, tangential from γ.
-  return std::visit(
-      [&](const auto& model) {
-        double e = 0.0;
-        for (const PairEntry& pe : neighbours_.pairs())
-          if (pe.touching)
-            if (const Contact2D c = pair_geometry(pe); c.touching)
-              e += model.normal.energy(c.overlap) + model.tangential.energy(pe.gamma);
-        for (const WallEntry& w : neighbours_.walls())
-          if (w.touching)
-            if (const Contact2D c = wall_geometry(w); c.touching)
-              e += model.normal.energy(c.overlap) + model.tangential.energy(w.gamma);
-        return e;
-      },
-      model_);
-}
-
-double Engine::total_energy() const {
-  double k = 0.0;
-  const Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    k += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
-         0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
-  return k + elastic_energy();
-}
-
-Measures Engine::measure() const {
-  Measures m;
-  const Particles& p = particles_;
-  m.alignment = alignment(p);
-  Vec2 lo, hi;
-  if (polygon_active_) {
-    m.cavity_area = wall_.area();
-    m.perimeter = wall_.perimeter();
-    wall_.bounds(lo, hi);
-    m.crop = largest_inscribed_rectangle(wall_.nodes(), params_.crop_samples);
-    m.crop_loss = crop_loss(m.cavity_area, m.crop);
-  } else {
-    // A billet between dies: the magnet is what the grains and their liquid occupy.
-    lo = {p.size() ? p.x[0] : 0.0, dies_.lower()};
-    hi = {lo.x, dies_.upper()};
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      lo.x = std::min(lo.x, p.x[i] - p.a[i]);
-      hi.x = std::max(hi.x, p.x[i] + p.a[i]);
-    }
-    m.cavity_area = cells_ && cells_->totals().billet_volume > 0.0 ? cells_->totals().billet_volume
-                                                                   : (hi.x - lo.x) * (hi.y - lo.y);
-    m.perimeter = 2.0 * (hi.x - lo.x);
-    m.crop = {lo, lo};
-    m.crop_loss = std::nan("");
-  }
-  m.grid = alignment_grid(p, params_.grid_nx, params_.grid_ny, lo, hi);
-  double sum = 0.0, grain_area = 0.0;
-  std::size_t inside = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    grain_area += std::numbers::pi * p.a[i] * p.b[i];
-    if (m.crop.contains({p.x[i], p.y[i]})) {
-      sum += sin_phi(p.angle[i]);
-      ++inside;
-    }
-  }
-  m.alignment_cropped = inside ? sum / inside : std::nan("");  // [3.3]
-  m.solid_fraction = grain_area / m.cavity_area;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    m.kinetic_energy += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
-                        0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
-  m.elastic_energy = elastic_energy();
-
-  // Contacts and overlaps at this instant, from the geometry (not from the last step's flags,
-  // so a freshly packed state is measured correctly).
-  double overlap_sum = 0.0;
-  std::size_t touching = 0;
-  for (const PairEntry& e : neighbours_.pairs()) {
-    const Contact2D c = pair_geometry(e);
-    if (!c.touching) continue;
-    const double ratio = c.overlap / std::min(p.b[e.i], p.b[e.j]);
-    overlap_sum += ratio;
-    m.max_overlap = std::max(m.max_overlap, ratio);
-    ++touching;
-  }
-  m.contacts = static_cast<std::uint32_t>(touching);
-  const double k = std::visit([](const auto& model) { return model.normal.stiffness; }, model_);
-  for (const WallEntry& w : neighbours_.walls()) {
-    const Contact2D c = wall_geometry(w);
-    if (!c.touching) continue;
-    ++m.wall_contacts;
-    m.max_overlap = std::max(m.max_overlap, c.overlap / p.b[w.grain]);
-    m.interface_force += k * c.overlap;
-  }
-  m.mean_overlap = touching ? overlap_sum / touching : 0.0;
-  return m;
 }
 
 }  // namespace mushy::dem

@@ -147,6 +147,10 @@ class Engine {
   struct StepTotals;
   template <class Shape, class Model>
   void forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
+  template <class Shape, class Model>
+  void pair_forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
+  template <class Shape, class Model>
+  void wall_forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
   template <class Shape>
   void drag(StepTotals& totals);
   void liquid_cells(double dt, StepTotals& totals);
@@ -161,6 +165,11 @@ class Engine {
   std::uint64_t relax_quench(double tolerance, std::uint64_t max_steps, double& residual);
   template <class Fn>
   void with_kernels(Fn&& fn);
+  // pack()'s steps.
+  Particles random_disposition(double scale0);
+  std::uint64_t relax_packing(double scale0, const ProgressFn& progress, double& residual);
+  void end_packing();
+  liquid::LiquidParameters liquid_parameters() const;
 
   void set_masses();
   void choose_time_step();

@@ -45,6 +45,14 @@ void NeighbourList::build(const Particles& p, const WallPolygon* wall, const Die
                           double skin) {
   skin_ = skin;
   ++builds_;
+  build_pairs(p, skin);
+  build_walls(p, wall, dies, skin);
+  x0_ = p.x;
+  y0_ = p.y;
+}
+
+// Grain pairs within reach, by a cell grid of the bounding box (cells of the largest reach).
+void NeighbourList::build_pairs(const Particles& p, double skin) {
   const std::size_t n = p.size();
 
   // Keep the history of contacts that were touching.
@@ -112,8 +120,12 @@ void NeighbourList::build(const Particles& p, const WallPolygon* wall, const Die
     });
   }
   pairs_.swap(pairs);
+}
 
-  // Grain-wall candidates: edges within reach, and corners pointing into the cavity.
+// Grain-wall candidates: edges within reach, and corners pointing into the cavity.
+void NeighbourList::build_walls(const Particles& p, const WallPolygon* wall, const DiePlanes& dies,
+                                double skin) {
+  const std::size_t n = p.size();
   std::unordered_map<std::uint64_t, const WallEntry*> old_walls;
   for (const auto& w : walls_)
     if (w.touching) old_walls.emplace(wall_key(w), &w);
@@ -140,9 +152,6 @@ void NeighbourList::build(const Particles& p, const WallPolygon* wall, const Die
         add(static_cast<std::uint32_t>(k), WallKind::kPlane);
   }
   walls_.swap(walls);
-
-  x0_ = p.x;
-  y0_ = p.y;
 }
 
 void NeighbourList::write(StateWriter& w) const {

@@ -56,6 +56,8 @@ class NeighbourList {
   void read(StateReader& r, std::size_t grains, std::size_t wall_nodes, std::size_t dies);
 
  private:
+  void build_pairs(const Particles& p, double skin);
+  void build_walls(const Particles& p, const WallPolygon* wall, const DiePlanes& dies, double skin);
   std::vector<PairEntry> pairs_;
   std::vector<WallEntry> walls_;
   std::vector<double> x0_, y0_;

@@ -1,14 +1,9 @@
 #pragma once
-// The critical time step of the explicit integration (symplectic Euler, stable for ω Δt < 2 on
-// an undamped oscillator; with a dashpot of ratio ζ the bound is (2/ω)(√(1+ζ²) − ζ)).
+// The critical time step of the 2D engine (common/critical_step.h), its ω bounded for ellipses.
+#include "dem_service/common/critical_step.h"
 #include "dem_service/particles/particles.h"
 
 namespace mushy::dem {
-
-struct CriticalStep {
-  double dt = 0.0;     // s
-  double omega = 0.0;  // rad/s, the highest contact frequency considered
-};
 
 // ω² = k (1/m_i + 1/m_j + a_i²/I_i + a_j²/I_j) for the most compliant-to-load pair: one spring
 // of the stiffer kind (normal or tangential, per element), every lever arm taken as the major

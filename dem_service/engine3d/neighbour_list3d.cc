@@ -74,6 +74,15 @@ void NeighbourList3D::build(const Particles3D& p, const RevolvedProfile* profile
                             const DiePlanes3D& dies, double skin) {
   skin_ = skin;
   ++builds_;
+  build_pairs(p, skin);
+  build_walls(p, profile, dies, skin);
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+}
+
+// Grain pairs within reach, by a cell grid of the bounding box.
+void NeighbourList3D::build_pairs(const Particles3D& p, double skin) {
   const std::size_t n = p.size();
   std::vector<PairEntry3D>& pairs = scratch_pairs_;
   pairs.clear();
@@ -136,8 +145,12 @@ void NeighbourList3D::build(const Particles3D& p, const RevolvedProfile* profile
   }
   carry_history(pairs_, pairs);
   pairs_.swap(pairs);
+}
 
-  // Grain-wall candidates, generated in key order (grain, kind, feature).
+// Grain-wall candidates, generated in key order (grain, kind, feature).
+void NeighbourList3D::build_walls(const Particles3D& p, const RevolvedProfile* profile,
+                                  const DiePlanes3D& dies, double skin) {
+  const std::size_t n = p.size();
   std::vector<WallEntry3D>& walls = scratch_walls_;
   walls.clear();
   const std::size_t segments = profile ? profile->segments() : 0;
@@ -160,10 +173,6 @@ void NeighbourList3D::build(const Particles3D& p, const RevolvedProfile* profile
   }
   carry_history(walls_, walls);
   walls_.swap(walls);
-
-  x0_ = p.x;
-  y0_ = p.y;
-  z0_ = p.z;
 }
 
 namespace {

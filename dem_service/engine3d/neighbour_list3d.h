@@ -63,6 +63,9 @@ class NeighbourList3D {
             std::size_t nodes);
 
  private:
+  void build_pairs(const Particles3D& p, double skin);
+  void build_walls(const Particles3D& p, const RevolvedProfile* profile, const DiePlanes3D& dies,
+                   double skin);
   std::vector<PairEntry3D> pairs_, scratch_pairs_;
   std::vector<WallEntry3D> walls_, scratch_walls_;
   std::vector<double> x0_, y0_, z0_;

@@ -5,17 +5,14 @@
 
 namespace mushy::dem3d {
 
-CriticalStep3D critical_time_step_3d(const Particles3D& p, double k, double zeta) {
+dem::CriticalStep critical_time_step_3d(const Particles3D& p, double k, double zeta) {
   double worst = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = p.bounding_radius(i);
     const double i_min = std::min(p.i_axis[i], p.i_perp[i]);
     worst = std::max(worst, 1.0 / p.mass[i] + r * r / i_min);
   }
-  CriticalStep3D s;
-  s.omega = std::sqrt(2.0 * k * worst);
-  s.dt = s.omega > 0.0 ? 2.0 / s.omega * (std::sqrt(1.0 + zeta * zeta) - zeta) : 0.0;
-  return s;
+  return dem::critical_step(k, worst, zeta);
 }
 
 }  // namespace mushy::dem3d
