@@ -12,7 +12,7 @@
 #include "dem_service/engine3d/math3d.h"
 #include "dem_service/particles/particles3d.h"
 #include "dem_service/state/state_file.h"
-#include "dem_service/walls/die_planes3d.h"
+#include "dem_service/walls/die_planes.h"
 #include "dem_service/walls/revolved_profile.h"
 
 namespace mushy::dem3d {
