@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "dem_service/common/numerical_error.h"
+#include "dem_service/common/packing_result.h"
 #include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine2d/engine_params.h"
@@ -33,20 +34,6 @@
 #include "dem_service/walls/wall_polygon.h"
 
 namespace mushy::dem {
-
-struct PackingResult {
-  std::uint64_t steps = 0;
-  double wall_time = 0.0;
-  double max_overlap = 0.0;   // fraction of the minor semi-axis
-  double mean_overlap = 0.0;  // over touching pairs
-  double residual_force = 0.0;
-  double solid_fraction = 0.0;
-  double alignment = 0.0;
-  bool converged = false;
-  double minor_semi_axis = 0.0;
-  double time_step = 0.0;
-  double critical_time_step = 0.0;
-};
 
 // What one advance() saw, accumulated over its steps.
 struct IncrementStats {

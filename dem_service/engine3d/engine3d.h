@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "dem_service/common/numerical_error.h"
+#include "dem_service/common/packing_result.h"
 #include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine3d/engine3d_params.h"
@@ -52,20 +53,11 @@ using dem::Timings;
 // Also called during packing if set before it. Not part of save() / restore().
 using ExternalLoadFn = std::function<double(Particles3D& grains, double time, double dt)>;
 
-struct PackingResult3D {
-  std::uint64_t steps = 0;
-  double wall_time = 0.0;
-  double minor_semi_axis = 0.0;      // r (m)
+// The packing's report (common/packing_result.h) and what only the 3D packing has.
+struct PackingResult3D : dem::PackingResult {
   double lattice_spacing = 0.0;      // kHcpQuench: d of the lattice (m)
   double initial_max_overlap = 0.0;  // before relaxation, fraction of b
-  double max_overlap = 0.0;          // after, fraction of b (pairs and walls)
-  double mean_overlap = 0.0;         // over touching pairs
-  double residual_force = 0.0;       // max |F| / (k b)
-  bool converged = false;
-  double solid_fraction = 0.0;
-  double alignment = 0.0;
-  double time_step = 0.0, critical_time_step = 0.0;
-  GeometryCounters3D geometry;  // of the relaxation
+  GeometryCounters3D geometry;       // of the relaxation
 };
 
 struct IncrementStats3D {
