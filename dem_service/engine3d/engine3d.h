@@ -187,6 +187,10 @@ class Engine3D {
   std::uint64_t relax_quench(std::uint64_t max_steps, double& residual);
   std::uint64_t relax_fire(double scale, double tolerance, std::uint64_t max_steps,
                            double& residual);
+  // pack_cylinder()'s steps.
+  std::uint64_t relax_packing(bool grow, double scale0, const ProgressFn& progress,
+                              double& residual);
+  void end_packing(double radius, double height, std::uint64_t steps);
   double residual_force() const;
   double elastic_energy() const;
   Contact3D pair_geometry(const PairEntry3D& e) const;

@@ -143,41 +143,10 @@ PackingResult3D Engine3D<Kernel>::pack_cylinder(double radius, double height,
   result.initial_max_overlap = measure().max_overlap;
 
   double residual = 0.0;
-  const std::uint64_t budget = params_.packing_max_steps;
-  if (grow) {
-    const std::uint32_t stages = params_.packing_stages;
-    for (std::uint32_t k = 0; k <= stages; ++k) {
-      const double s = scale0 + (1.0 - scale0) * k / stages;
-      const double tol =
-          k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
-      const std::uint64_t left = budget - std::min(budget, result.steps);
-      const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
-      result.steps += relax_fire(s, tol, share, residual);
-      if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
-    }
-  } else {
-    result.steps = relax_quench(budget, residual);
-    if (progress) progress("packing", 1.0);
-  }
-  Particles3D& p = particles_;
-  p.a = full_a_;
-  p.b = full_b_;
-  for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) std::fill(f->begin(), f->end(), 0.0);
-  rebuild_neighbours();
-  neighbours_.clear_history();
-  time_ = 0.0;
-  steps_ = 0;
-  dissipated_ = 0.0;
+  result.steps = relax_packing(grow, scale0, progress, residual);
+  end_packing(radius, height, result.steps);
   result.geometry = geometry_;
   geometry_ = {};
-  // A relaxation that went unstable can throw grains through the walls without a NaN.
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (std::hypot(p.x[i], p.y[i]) > radius || p.z[i] < 0.0 || p.z[i] > height) {
-      std::ostringstream msg;
-      msg << "packing: grain " << i << " left the cylinder during the relaxation (after "
-          << result.steps << " steps): lower time.safety or raise packing.max_steps";
-      throw NumericalError(msg.str());
-    }
   const Measures3D m = measure();
   result.residual_force = residual;
   result.converged = residual < params_.packing_force_tolerance;
@@ -190,6 +159,53 @@ PackingResult3D Engine3D<Kernel>::pack_cylinder(double radius, double height,
   result.critical_time_step = dt_critical_;
   result.wall_time = internal::seconds_since(t0);
   return result;
+}
+
+// The packing's relaxation by packing.method; returns its steps.
+template <class Kernel>
+std::uint64_t Engine3D<Kernel>::relax_packing(bool grow, double scale0, const ProgressFn& progress,
+                                              double& residual) {
+  std::uint64_t steps = 0;
+  const std::uint64_t budget = params_.packing_max_steps;
+  if (grow) {
+    const std::uint32_t stages = params_.packing_stages;
+    for (std::uint32_t k = 0; k <= stages; ++k) {
+      const double s = scale0 + (1.0 - scale0) * k / stages;
+      const double tol =
+          k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
+      const std::uint64_t left = budget - std::min(budget, steps);
+      const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
+      steps += relax_fire(s, tol, share, residual);
+      if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
+    }
+  } else {
+    steps = relax_quench(budget, residual);
+    if (progress) progress("packing", 1.0);
+  }
+  return steps;
+}
+
+// From the relaxed packing to the stroke's start: full-size grains at rest, fresh neighbour
+// lists, the clock at zero; throws when a grain left the cylinder.
+template <class Kernel>
+void Engine3D<Kernel>::end_packing(double radius, double height, std::uint64_t steps) {
+  Particles3D& p = particles_;
+  p.a = full_a_;
+  p.b = full_b_;
+  for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) std::fill(f->begin(), f->end(), 0.0);
+  rebuild_neighbours();
+  neighbours_.clear_history();
+  time_ = 0.0;
+  steps_ = 0;
+  dissipated_ = 0.0;
+  // A relaxation that went unstable can throw grains through the walls without a NaN.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::hypot(p.x[i], p.y[i]) > radius || p.z[i] < 0.0 || p.z[i] > height) {
+      std::ostringstream msg;
+      msg << "packing: grain " << i << " left the cylinder during the relaxation (after " << steps
+          << " steps): lower time.safety or raise packing.max_steps";
+      throw NumericalError(msg.str());
+    }
 }
 
 }  // namespace mushy::dem3d
