@@ -174,6 +174,7 @@ v1::DemSetup dem_setup() {
   l->set_viscosity(8e-3);
   l->set_reynolds_limit(1.0);
   l->set_free_surface(v1::FREE_SURFACE_FLOOD_FILL);
+  l->set_flow(v1::LIQUID_FLOW_CAVITY);
   auto* t = s.mutable_time();
   t->set_safety(0.3);
   t->set_mass_scaling(1e8);

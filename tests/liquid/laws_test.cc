@@ -204,13 +204,14 @@ TEST(FlowLaws, OseenAndStokesFieldsAndDrag) {
   EXPECT_NEAR(stokes_pressure_3d(p, {0, 0, 2 * r}, {0, 0, 0}, r, {0, 0, speed}),
               1.5 * p.viscosity * r * speed / (4 * r * r), 1e-9);
   EXPECT_LT(stokes_pressure_3d(p, {0, 0, -2 * r}, {0, 0, 0}, r, {0, 0, speed}), 0.0);
-  // [5.5], [5.6], [6.5] (6π by default, 4π when asked), [6.6].
+  // [5.5], [5.6], [6.5] (4π, the shear part, by default: F_p [6.7] is the pressure part; 6π
+  // when asked), [6.6].
   const Vec2 f = drag_force_2d(p, r, {speed, 0}, nullptr);
   EXPECT_NEAR(f.x, -2 * kPi * p.viscosity * speed / den, 1e-15);
   EXPECT_NEAR(viscous_moment_2d(p, r, 3.0), -4 * kPi * p.viscosity * 3.0 * r * r, 1e-20);
-  EXPECT_NEAR(drag_force_3d(p, r, {0, speed, 0}).y, -6 * kPi * p.viscosity * r * speed, 1e-18);
-  p.drag_coefficient_3d = 4.0;
   EXPECT_NEAR(drag_force_3d(p, r, {0, speed, 0}).y, -4 * kPi * p.viscosity * r * speed, 1e-18);
+  p.drag_coefficient_3d = 6.0;
+  EXPECT_NEAR(drag_force_3d(p, r, {0, speed, 0}).y, -6 * kPi * p.viscosity * r * speed, 1e-18);
   EXPECT_NEAR(viscous_moment_3d(p, r, {0, 0, 2.0}).z, -8 * kPi * p.viscosity * r * r * r * 2.0,
               1e-22);
   // Past the Reynolds limit the logarithm is frozen and the hit counted.

@@ -249,10 +249,11 @@ TEST(LiquidCells3D, SingleMovingSphereGivesTheStokesFieldAtTheCentroidsOfItsCell
   cells.update(g.x, g.r, g.v, 1e-6);
   for (std::size_t c = 0; c < mesh.size(); ++c)
     EXPECT_NEAR(mesh.pressure[c], 2 * first[c], 1e-12 + 1e-12 * std::abs(first[c]));
-  // The field is high ahead and low behind: the grain is pushed back; drag [6.5] with 6π.
+  // The field is high ahead and low behind: the grain is pushed back; drag [6.5] with 4π, the
+  // shear part (the field's F_p is the pressure part).
   EXPECT_LT(dot(cells.loads().pressure_force[moving], vel), 0.0);
   const Vec3 drag = cells.loads().drag_force[moving];
-  EXPECT_NEAR(norm(drag + vel * (6 * kPi * p.viscosity * r)), 0.0, 1e-12 * norm(drag));
+  EXPECT_NEAR(norm(drag + vel * (4 * kPi * p.viscosity * r)), 0.0, 1e-12 * norm(drag));
   EXPECT_EQ(norm(cells.loads().drag_force[0]), 0.0);
 }
 
