@@ -46,7 +46,6 @@ add_library(mushy_dem_scenes STATIC
   scenes/capsule_scene3d.cc
   scenes/cavity_liquid.cc
   scenes/make_scene.cc
-  scenes/meridian_profile.cc
   scenes/params3d.cc
   scenes/plane_scene.cc
   scenes/report3d.cc)

@@ -11,6 +11,7 @@
 #include "dem_service/scenes/params3d.h"
 #include "dem_service/scenes/report3d.h"
 #include "proto/wire/errors.h"
+#include "proto/wire/interface_kind.h"
 
 namespace mushy::dem {
 namespace {
@@ -56,15 +57,15 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
   if (s.packing().has_settle_steps()) b.settle_steps = s.packing().settle_steps();
 
   const auto& iface = s.initial_interface();
-  double xlo = 1e300, xhi = -1e300;
-  for (int k = 0; k < iface.coords_size() / 2; ++k)
-    xlo = std::min(xlo, iface.coords(2 * k)), xhi = std::max(xhi, iface.coords(2 * k));
-  b.radius = 0.5 * (xhi - xlo);
+  wire::check_interface_kind(iface, true, "dem_setup.initial_interface");
+  double xhi = 0.0;
+  for (int k = 0; k < iface.coords_size() / 2; ++k) xhi = std::max(xhi, iface.coords(2 * k));
+  b.radius = xhi;
   b.height = iface.upper_die() - iface.lower_die();
   if (!(b.radius > 0.0 && b.height > 0.0) || iface.lower_die() != 0.0)
     throw std::invalid_argument(
-        "a 3D billet is packed in the cylinder its initial interface outlines (x from -R to R, "
-        "dies at 0 and H): got R = " +
+        "a 3D billet is packed in the cylinder its initial interface outlines (its meridian "
+        "profile, ρ from 0 to R, dies at 0 and H): got R = " +
         std::to_string(b.radius) + " m, dies at " + std::to_string(iface.lower_die()) + " and " +
         std::to_string(iface.upper_die()) + " m");
   b.die_speed = 1.0;  // unused: the service moves the dies over the contract's durations

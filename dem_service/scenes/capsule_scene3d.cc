@@ -9,9 +9,9 @@
 #include "dem_service/engine3d/rigid_body.h"
 #include "dem_service/metrics/metrics3d.h"
 #include "dem_service/scenes/contract_fields.h"
-#include "dem_service/scenes/meridian_profile.h"
 #include "dem_service/scenes/params3d.h"
 #include "dem_service/scenes/report3d.h"
+#include "proto/wire/interface_kind.h"
 
 namespace mushy::dem {
 namespace {
@@ -24,6 +24,26 @@ double grains_volume(const dem3d::Particles3D& p) {
   double v = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) v += dem3d::spheroid_volume(p.a[i], p.b[i]);
   return v;
+}
+
+// The interface's meridian profile as the wall's nodes (wire::check_interface_kind: refused
+// unless InterfaceState.meridian, from the axis at the bottom to the axis at the top).
+std::vector<Vec2> meridian_profile(const v1::InterfaceState& s, const std::string& where) {
+  wire::check_interface_kind(s, true, where);
+  std::vector<Vec2> profile(static_cast<std::size_t>(s.coords_size() / 2));
+  for (std::size_t k = 0; k < profile.size(); ++k)
+    profile[k] = {s.coords(static_cast<int>(2 * k)), s.coords(static_cast<int>(2 * k + 1))};
+  return profile;
+}
+
+// The revolved surface's area: Σ π (r_a + r_b) L over the frustums (m²).
+double revolved_area(const std::vector<Vec2>& profile) {
+  double area = 0.0;
+  for (std::size_t k = 0; k + 1 < profile.size(); ++k) {
+    const Vec2 a = profile[k], b = profile[k + 1];
+    area += std::numbers::pi * (a.x + b.x) * std::hypot(b.x - a.x, b.y - a.y);
+  }
+  return area;
 }
 
 }  // namespace
@@ -43,7 +63,8 @@ double CapsuleScene3D<Kernel>::liquid_volume() const {
 
 template <class Kernel>
 v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup, const ProgressFn& progress) {
-  const std::vector<Vec2> profile = meridian_profile(setup.initial_interface());
+  const std::vector<Vec2> profile =
+      meridian_profile(setup.initial_interface(), "dem_setup.initial_interface");
   Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
   for (const Vec2 p : profile)
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)},
@@ -77,12 +98,11 @@ v1::SetupReply CapsuleScene3D<Kernel>::pack(const v1::DemSetup& setup, const Pro
 template <class Kernel>
 v1::DemReport CapsuleScene3D<Kernel>::advance(const v1::InterfaceState& to, double duration,
                                               const ProgressFn& progress) {
-  const std::vector<Vec2> target = meridian_profile(to);
+  const std::vector<Vec2> target = meridian_profile(to, "dem_advance.target");
   if (target.size() != engine_.profile().nodes())
-    throw std::invalid_argument("the interface's half x >= 0 has " + std::to_string(target.size()) +
-                                " nodes, the wall has " +
-                                std::to_string(engine_.profile().nodes()) +
-                                ": the FEM must keep its interface nodes");
+    throw std::invalid_argument(
+        "the meridian profile has " + std::to_string(target.size()) + " nodes, the wall has " +
+        std::to_string(engine_.profile().nodes()) + ": the FEM must keep its interface nodes");
   if (progress) progress("advancing", 0.0);
   const dem3d::IncrementStats3D s = engine_.advance_profile(target, duration / time_scaling_);
   if (progress) progress("advancing", 1.0);
@@ -105,23 +125,11 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
   const double pressure = s.mean_wall_force / area;
   r.set_mean_interface_pressure(pressure);
   const double p_liquid = liquid_.active() ? liquid_.add_to(r, pressure, liquid_volume()) : 0.0;
-  // Per segment of the reported section: its mirror image's frustum in the wall (the nearest
-  // profile segment to its midpoint at |x|), so both halves read the same.
+  // Per segment of the meridian profile: its frustum of the wall.
   const std::vector<double> wall = engine_.segment_pressure(s);
-  const std::vector<Vec2>& nodes = engine_.profile().node_list();
-  for (int k = 0; k + 1 < at.segments_size(); k += 2) {
-    const auto a = at.segments(k), b = at.segments(k + 1);
-    const Vec2 mid{0.5 * std::abs(at.coords(2 * a) + at.coords(2 * b)),
-                   0.5 * (at.coords(2 * a + 1) + at.coords(2 * b + 1))};
-    std::size_t best = 0;
-    double d_best = 1e300;
-    for (std::size_t j = 0; j + 1 < nodes.size(); ++j) {
-      const double d = std::hypot(0.5 * (nodes[j].x + nodes[j + 1].x) - mid.x,
-                                  0.5 * (nodes[j].y + nodes[j + 1].y) - mid.y);
-      if (d < d_best) d_best = d, best = j;
-    }
-    r.add_segment_pressure((wall.empty() ? pressure : wall[best]) + p_liquid);
-  }
+  for (int k = 0; k + 1 < at.segments_size(); k += 2)
+    r.add_segment_pressure((wall.empty() ? pressure : wall[static_cast<std::size_t>(k / 2)]) +
+                           p_liquid);
   r.set_interface_force(s.mean_wall_force);
   // Inertial number I = γ̇ d √(ρ/P), as in 2D, d the volume-equivalent diameter.
   const double rate = time_scaling_ * (at.time() > 0.0 ? at.reduction() / at.time() : 0.0) /

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dem_service/scenes/contract_fields.h"
+#include "proto/wire/interface_kind.h"
 
 namespace mushy::dem {
 namespace {
@@ -22,6 +23,7 @@ double cavity_liquid_volume(const v1::InterfaceState& s, double phi, double thic
 }
 
 std::vector<Vec2> polygon_of(const v1::InterfaceState& s) {
+  wire::check_interface_kind(s, false, "the plane-strain interface");
   if (s.coords_size() < 6 || s.coords_size() % 2 != 0)
     throw std::invalid_argument("interface state needs at least 3 nodes as x,y pairs, got " +
                                 std::to_string(s.coords_size()) + " coordinates");

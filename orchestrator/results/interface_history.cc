@@ -32,6 +32,9 @@ InterfaceHistory::InterfaceHistory(const std::filesystem::path& h5) {
   lower_die_ = f.metric("lower_die");
   remeshes_ = f.metric("remeshes");
   die_angle_ = f.die_angle();
+  // Absent in files of protocol version 1 (a whole section also in axisymmetry): the DEM then
+  // refuses the replayed states by name.
+  meridian_ = f.number_attribute("/interface", "meridian") == 1.0;
   status_ = f.attribute("status");
 }
 
@@ -47,6 +50,7 @@ v1::InterfaceState InterfaceHistory::at(std::uint32_t k) const {
   s.set_time(value(time_));
   s.set_reduction(value(reduction_));
   s.set_dimension_nodes(2);
+  s.set_meridian(meridian_);
   for (std::size_t i = 0; i < 2 * nodes_; ++i) s.add_coords(coords_[k * nodes_ * 2 + i]);
   for (const std::uint32_t v : segments_) s.add_segments(v);
   s.set_magnet_volume(value(magnet_volume_));

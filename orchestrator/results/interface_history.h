@@ -31,6 +31,7 @@ class InterfaceHistory {
   std::vector<double> time_, reduction_, magnet_volume_, magnet_pressure_, die_load_;
   std::vector<double> mesh_quality_, upper_die_, lower_die_, remeshes_;
   double die_angle_ = 0.0;
+  bool meridian_ = false;  // /interface@meridian
   std::string status_;
 };
 

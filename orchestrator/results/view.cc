@@ -47,8 +47,9 @@ void add_frame(Box& box, const FrameData& f) {
       box.add(k, c - h, c + h);
     }
   }
-  for (size_t i = 0; i < f.interface_nodes(); ++i) {  // 3D: (x, z) in the plane y = 0
-    box.add(0, f.interface[2 * i], f.interface[2 * i]);
+  for (size_t i = 0; i < f.interface_nodes(); ++i) {  // 3D: (x, z) in the plane y = 0, mirrored
+    box.add(0, f.three_d() ? -std::abs(f.interface[2 * i]) : f.interface[2 * i],
+            f.three_d() ? std::abs(f.interface[2 * i]) : f.interface[2 * i]);
     box.add(f.three_d() ? 2 : 1, f.interface[2 * i + 1], f.interface[2 * i + 1]);
   }
 }

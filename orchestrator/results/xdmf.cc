@@ -92,9 +92,11 @@ FrameInfo frame_info(const internal::ResultsFile& f, const std::string& name) {
   i.reduction = f.number_attribute(i.base, "reduction");
   i.pos = internal::dataset_dims(f.id(), i.base + "/position");
   i.n = i.pos.at(0);
-  i.m = internal::dataset_dims(f.id(), i.base + "/interface").at(0);
-  // Axisymmetric frames (attribute dimension 3): x, y, z grain centres, tetrahedra.
+  // Axisymmetric frames (attribute dimension 3): x, y, z grain centres, tetrahedra, and the
+  // interface drawn from interface_xyz (the whole section through the axis, for display).
   i.three_d = f.number_attribute(i.base, "dimension") == 3;
+  i.m =
+      internal::dataset_dims(f.id(), i.base + (i.three_d ? "/interface_xyz" : "/interface")).at(0);
   return i;
 }
 

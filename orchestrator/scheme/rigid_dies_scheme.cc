@@ -18,7 +18,13 @@ v1::InterfaceState RigidDiesScheme::dies(std::uint32_t k) const {
   s.set_upper_die(h0 * (1.0 - r));
   s.set_dimension_nodes(2);
   s.set_mesh_quality(1.0);
-  if (k == 0)  // the outline the grains are packed in
+  // The outline the grains are packed in: the whole section, or in axisymmetry its meridian
+  // profile (InterfaceState.meridian).
+  const bool axi = case_.string("geometry.dimension") == "axisymmetric";
+  s.set_meridian(axi);
+  if (k == 0 && axi)
+    for (double v : {0.0, 0.0, w / 2, 0.0, w / 2, h0, 0.0, h0}) s.add_coords(v);
+  else if (k == 0)
     for (double v : {-w / 2, 0.0, w / 2, 0.0, w / 2, h0, -w / 2, h0}) s.add_coords(v);
   return s;
 }

@@ -2,6 +2,7 @@
 # retries and dead-peer detection, and the child processes that host the services.
 add_library(mushy_wire STATIC
   protocol.cc
+  interface_kind.cc
   errors.cc
   progress.cc
   server.cc

@@ -12,7 +12,8 @@
 namespace mushy::wire {
 
 // Bumped on any breaking change of mushy.v1 (see the evolution rules in mushy.proto).
-inline constexpr uint32_t kProtocolVersion = 1;
+// 2: the axisymmetric interface is the meridian profile (InterfaceState.meridian).
+inline constexpr uint32_t kProtocolVersion = 2;
 
 // Default cap on one encoded envelope (a DEM frame of ~10^6 grains fits well below it).
 inline constexpr std::size_t kDefaultMaxMessageBytes = std::size_t{256} << 20;

@@ -58,11 +58,13 @@ TEST(CaseDrag, DragAloneIsTheWholeStokesDrag) {
   }
 }
 
-// The billet's setup as the orchestrator sends it: the case's keys and the packing cylinder.
+// The billet's setup as the orchestrator sends it: the case's keys and the packing cylinder (its
+// meridian profile).
 dem3d::Billet3DParams billet_params(const Case& c) {
   v1::DemSetup s = orchestrator::make_dem_setup(c);
   auto* iface = s.mutable_initial_interface();
-  for (double v : {-2e-3, 0.0, 2e-3, 0.0, 2e-3, 3e-3, -2e-3, 3e-3}) iface->add_coords(v);
+  for (double v : {0.0, 0.0, 2e-3, 0.0, 2e-3, 3e-3, 0.0, 3e-3}) iface->add_coords(v);
+  iface->set_meridian(true);
   iface->set_lower_die(0.0);
   iface->set_upper_die(3e-3);
   return billet3d_params_from(s);

@@ -209,8 +209,8 @@ TEST(Axisymmetric, ImplicitTwoWayCouplingWithSpheroids) {
   }
 }
 
-// The same with a pressure per interface segment: the wall force split by frustum, each of the
-// section's segments given its mirror image's pressure.
+// The same with a pressure per interface segment: the wall force split by frustum, one pressure
+// per segment of the meridian profile.
 TEST(Axisymmetric, ImplicitCouplingWithSegmentPressures) {
   const auto dir = scratch("axisym_segments");
   const Outcome o =
@@ -226,8 +226,12 @@ TEST(Axisymmetric, ImplicitCouplingWithSegmentPressures) {
     EXPECT_EQ(conv[k], 1.0) << k;
     EXPECT_NEAR(v[k] / v[0], 1.0, 1e-3) << k;
   }
-  // One pressure per segment of the section (24 with 6 nodes per side), per increment.
-  EXPECT_EQ(results::testing::dims_of(f.id(), "/coupling/pressure").back(), 24u);
+  // One pressure per segment of the meridian profile (13 nodes with 6 per side of the whole
+  // section: 12 segments), per increment; the stored interface says it is the profile.
+  EXPECT_EQ(results::testing::dims_of(f.id(), "/coupling/pressure").back(), 12u);
+  EXPECT_EQ(results::testing::dims_of(f.id(), "/interface/segments"),
+            (std::vector<hsize_t>{12, 2}));
+  EXPECT_EQ(results::testing::number_attr(f.id(), "/interface", "meridian"), 1.0);
 }
 
 // Killed after increment 2, `mushy resume` continues from the 3D engine's state file and ends

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "proto/wire/interface_kind.h"
 #include "proto/wire/progress.h"
 
 namespace mushy::fem {
@@ -196,6 +197,45 @@ TEST(KinematicBackend, AxisymmetricCylinderKeepsItsVolume) {
   }
   EXPECT_LT(err_fine, err_coarse / 30.0);  // second order in the node spacing (64 = 8 × 8)
   EXPECT_LT(err_fine, 1e-3);
+}
+
+// Protocol version 2: the axisymmetric interface is the meridian profile, from the axis at the
+// bottom to the axis at the top (axis points added for an odd nodes_per_side), open, m − 1
+// segments; per-segment pressures are one per segment of it.
+TEST(KinematicBackend, AxisymmetricInterfaceIsTheMeridianProfile) {
+  for (std::uint32_t nodes : {7u, 8u}) {
+    auto s = setup(0.3, nodes);
+    s.mutable_geometry()->set_dimension(v1::DIMENSION_AXISYMMETRIC);
+    s.mutable_kinematic()->set_hold_pressure(10e6);
+    s.mutable_kinematic()->set_capsule_viscosity(1e9);
+    KinematicBackend b, c;
+    const auto s0 = b.setup(s);
+    c.setup(s);
+    const int m = s0.coords_size() / 2;
+    EXPECT_TRUE(s0.meridian());
+    EXPECT_EQ(m, static_cast<int>(2 * nodes + (nodes % 2 ? 2 : 1))) << nodes;
+    EXPECT_EQ(s0.segments_size(), 2 * (m - 1));
+    EXPECT_NO_THROW(wire::check_interface_kind(s0, true, "kinematic"));
+    EXPECT_EQ(s0.coords(0), 0.0);
+    EXPECT_EQ(s0.coords(1), 0.0);
+    EXPECT_EQ(s0.coords(2 * m - 2), 0.0);
+    EXPECT_EQ(s0.coords(2 * m - 1), 10e-3);
+    for (int k = 0; k < m; ++k) EXPECT_GE(s0.coords(2 * k), 0.0);
+    EXPECT_NEAR(width_at_mid_height(s0), 10e-3, 1e-15);  // the radius, reached at the side
+    wire::Progress quiet;
+    v1::FemAdvance a, p;
+    a.set_increment(1);
+    p.set_increment(1);
+    p.set_prescribed_pressure(12e6);
+    for (int k = 0; k + 1 < m; ++k) a.add_segment_pressure(12e6);
+    const auto u = b.advance(p, quiet);
+    const auto v = c.advance(a, quiet);
+    EXPECT_TRUE(v.meridian());
+    for (int i = 0; i < u.coords_size(); ++i) EXPECT_DOUBLE_EQ(v.coords(i), u.coords(i));
+    a.set_increment(2);
+    a.add_segment_pressure(12e6);  // one per node is one too many
+    EXPECT_THROW(c.advance(a, quiet), std::invalid_argument);
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "fem_service/backends/dealii/capsule_solver.h"
 #include "fem_service/fem_service.h"
+#include "proto/wire/interface_kind.h"
 
 namespace mushy::fem {
 namespace {
@@ -138,6 +139,34 @@ TEST(DealiiBackend, AxisymmetricReportsTheVolumeOfRevolution) {
   DealiiBackend b;
   const auto s0 = b.setup(setup);
   EXPECT_NEAR(s0.magnet_volume(), M_PI * 25e-6 * 10e-3, 1e-15);
+  // Protocol version 2: the modelled half as the meridian profile, not mirrored.
+  EXPECT_TRUE(s0.meridian());
+  EXPECT_NO_THROW(wire::check_interface_kind(s0, true, "dealii"));
+  const int m = s0.coords_size() / 2;
+  EXPECT_EQ(s0.segments_size(), 2 * (m - 1));
+  EXPECT_EQ(static_cast<std::size_t>(m), b.solver().interface_polygon().size());
+  EXPECT_EQ(b.solver().interface_segments(), static_cast<std::size_t>(m - 1));
+  double r_max = 0.0;
+  for (int k = 0; k < m; ++k) r_max = std::max(r_max, s0.coords(2 * k));
+  EXPECT_NEAR(r_max, 5e-3, 1e-15);
+  // One pressure per meridian segment, applied as given: equal values are a uniform pressure.
+  wire::Progress progress;
+  DealiiBackend uniform, segments;
+  uniform.setup(setup);
+  segments.setup(setup);
+  v1::FemAdvance a, c;
+  a.set_increment(1);
+  a.set_prescribed_pressure(20e6);
+  c.set_increment(1);
+  for (int k = 0; k + 1 < m; ++k) c.add_segment_pressure(20e6);
+  const auto su = uniform.advance(a, progress);
+  const auto ss = segments.advance(c, progress);
+  EXPECT_TRUE(ss.meridian());
+  EXPECT_EQ(ss.magnet_pressure(), 20e6);
+  for (int i = 0; i < ss.coords_size(); ++i) EXPECT_NEAR(ss.coords(i), su.coords(i), 1e-13);
+  c.set_increment(2);
+  c.add_segment_pressure(20e6);  // one per node is one too many
+  EXPECT_THROW(segments.advance(c, progress), std::invalid_argument);
 }
 
 TEST(DealiiBackend, BadSetupsAreRejectedWithTheKey) {

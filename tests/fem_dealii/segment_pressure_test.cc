@@ -39,11 +39,17 @@ double held_pressure(const Parameters& p) {
   return s.advance_to(0.02).magnet_pressure;
 }
 
-// Per segment of a closed polygon (node k to k + 1): f(midpoint, vertical?).
-std::vector<double> per_segment(const std::vector<Vec2>& poly,
+// The interface's segments (node k to k + 1): plane strain the closed whole section's, one per
+// node; axisymmetric the open meridian profile's, one fewer.
+std::size_t segment_count(const std::vector<Vec2>& poly, Dimension dim) {
+  return dim == Dimension::kAxisymmetric ? poly.size() - 1 : poly.size();
+}
+
+// Per segment of the interface: f(midpoint, vertical?).
+std::vector<double> per_segment(const std::vector<Vec2>& poly, Dimension dim,
                                 const std::function<double(Vec2, bool)>& f) {
   std::vector<double> out;
-  for (std::size_t k = 0; k < poly.size(); ++k) {
+  for (std::size_t k = 0; k < segment_count(poly, dim); ++k) {
     const Vec2 a = poly[k], b = poly[(k + 1) % poly.size()];
     out.push_back(f(0.5 * (a + b), std::abs(b.x - a.x) < 1e-12));
   }
@@ -61,12 +67,12 @@ double weight(Vec2 a, Vec2 b, Dimension dim) {
 std::vector<double> sides_and_flats(const std::vector<Vec2>& poly, Dimension dim, double mean,
                                     double factor) {
   double w_side = 0.0, w_flat = 0.0;
-  for (std::size_t k = 0; k < poly.size(); ++k) {
+  for (std::size_t k = 0; k < segment_count(poly, dim); ++k) {
     const Vec2 a = poly[k], b = poly[(k + 1) % poly.size()];
     (std::abs(b.x - a.x) < 1e-12 ? w_side : w_flat) += weight(a, b, dim);
   }
   const double side = factor * mean, flat = (mean * (w_side + w_flat) - side * w_side) / w_flat;
-  return per_segment(poly, [&](Vec2, bool vertical) { return vertical ? side : flat; });
+  return per_segment(poly, dim, [&](Vec2, bool vertical) { return vertical ? side : flat; });
 }
 
 double largest_difference(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
@@ -82,7 +88,7 @@ TEST(SegmentPressure, EqualPressuresReproduceThePrescribedPressure) {
     const double pressure = held_pressure(p);
     CapsuleSolver uniform(p), segments(p);
     const std::vector<double> equal(segments.interface_segments(), pressure);
-    ASSERT_EQ(equal.size(), segments.interface_polygon().size());
+    ASSERT_EQ(equal.size(), segment_count(segments.interface_polygon(), dim));
     for (const double r : {0.02, 0.04}) {
       const auto a = uniform.advance_to(r, pressure);
       const auto b = segments.advance_with_segment_pressures(r, equal);
@@ -112,7 +118,7 @@ TEST(SegmentPressure, HigherSidePressurePushesTheSideWallsOut) {
     const auto poly0 = graded.interface_polygon();
     const auto pressures = sides_and_flats(poly0, dim, mean, 1.4);
     const auto a =
-        uniform.advance_with_segment_pressures(0.02, std::vector<double>(poly0.size(), mean));
+        uniform.advance_with_segment_pressures(0.02, std::vector<double>(pressures.size(), mean));
     const auto b = graded.advance_with_segment_pressures(0.02, pressures);
     EXPECT_NEAR(b.magnet_pressure / mean, 1.0, 1e-12);
     EXPECT_EQ(a.magnet_pressure, mean);
@@ -146,7 +152,7 @@ TEST(SegmentPressure, HigherSidePressurePushesTheSideWallsOut) {
 // The traction's power (at the end of the single step) against -sum_s p_s dV_s / dt from the
 // interface before and after the step, dV_s the volume segment s sweeps into the cavity (minus
 // the Green integral around a b b1 a1; plane strain x thickness over the whole width,
-// axisymmetric the right half revolved). The two differ by the step's second-order term: the
+// axisymmetric the meridian profile revolved). The two differ by the step's second-order term: the
 // gap must shrink in proportion to the step.
 TEST(SegmentPressure, TractionPowerMatchesTheSweptVolumes) {
   for (const Dimension dim : {Dimension::kPlaneStrain, Dimension::kAxisymmetric}) {
@@ -169,7 +175,7 @@ TEST(SegmentPressure, TractionPowerMatchesTheSweptVolumes) {
       };
       const std::size_t n = poly0.size();
       double power = 0.0;
-      for (std::size_t k = 0; k < (dim == Dimension::kAxisymmetric ? n / 2 : n); ++k) {
+      for (std::size_t k = 0; k < segment_count(poly0, dim); ++k) {
         const std::size_t l = (k + 1) % n;
         const double swept = -(c(poly0[k], poly0[l]) + c(poly0[l], poly1[l]) +
                                c(poly1[l], poly1[k]) + c(poly1[k], poly0[k]));
@@ -193,7 +199,7 @@ TEST(SegmentPressure, MirroredPressuresGiveTheSameMotion) {
   CapsuleSolver left(p), right(p);
   const auto poly0 = left.interface_polygon();
   const auto field = [&](double sign) {
-    return per_segment(poly0, [&, sign](Vec2 m, bool) {
+    return per_segment(poly0, Dimension::kPlaneStrain, [&, sign](Vec2 m, bool) {
       return mean * (1.0 + 0.3 * sign * m.x / 5e-3 + 0.2 * (m.y - 7e-3) / 5e-3);
     });
   };
@@ -244,7 +250,7 @@ TEST(SegmentPressure, ASubdividedChainCarriesEachSegmentsPressure) {
     EXPECT_LT(largest_difference(uniform.interface_polygon(), segments.interface_polygon()),
               1e-10 * 7e-3);
     EXPECT_NEAR(b.die_load / a.die_load, 1.0, 1e-10);
-    const auto field = per_segment(graded.interface_polygon(),
+    const auto field = per_segment(graded.interface_polygon(), dim,
                                    [&](Vec2, bool v) { return pressure * (v ? 1.3 : 0.8); });
     const auto c = graded.advance_with_segment_pressures(0.06, field);
     const double sum = c.plastic_power + c.friction_power + c.magnet_power;

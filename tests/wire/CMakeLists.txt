@@ -4,6 +4,7 @@ target_link_libraries(wire_echo_service PRIVATE mushy_wire)
 
 add_executable(wire_test
   protocol_test.cc
+  interface_kind_test.cc
   server_client_test.cc
   child_process_test.cc
   service_args_test.cc)

@@ -570,7 +570,7 @@ std::vector<Vec2> CapsuleSolver::Impl::reported_points() const {
 std::size_t CapsuleSolver::Impl::interface_segments() const {
   std::size_t m = 0;
   for (const unsigned c : chain) m += reported[c] ? 1 : 0;
-  return internal::interface_segment_count(m);
+  return internal::interface_segment_count(m, axisymmetric);
 }
 
 // ------------------------------------------------------------------------------ save/restore
@@ -651,8 +651,8 @@ IncrementReport CapsuleSolver::advance_to(double reduction, std::optional<double
 }
 IncrementReport CapsuleSolver::advance_with_segment_pressures(
     double reduction, const std::vector<double>& segment_pressure) {
-  const std::vector<double> half =
-      internal::half_segment_pressures(segment_pressure, impl_->interface_segments());
+  const std::vector<double> half = internal::half_segment_pressures(
+      segment_pressure, impl_->interface_segments(), impl_->axisymmetric);
   if (half.empty()) return impl_->advance_to(reduction, internal::CavityLoad{});  // no cavity
   // The mean over the interface the pressures were given on, i.e. at the start.
   internal::CavityLoad load;
@@ -699,6 +699,7 @@ std::size_t CapsuleSolver::n_dofs() const {
 }
 
 std::vector<Vec2> CapsuleSolver::interface_polygon() const {
+  if (impl_->axisymmetric) return impl_->reported_points();  // the meridian profile
   return internal::mirrored_polygon(impl_->reported_points());
 }
 

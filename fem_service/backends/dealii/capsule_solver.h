@@ -67,9 +67,10 @@ class CapsuleSolver {
   IncrementReport advance_to(double reduction, std::optional<double> prescribed_pressure = {});
   // The same with a pressure per interface segment instead of the volume constraint (two-way
   // coupling per segment): Pa, compression positive, in the order of interface_polygon()'s
-  // segments (node k to node k + 1, the last back to node 0). The wall under each segment
-  // carries the normal traction -p n (n out of the capsule); the segments of the mirrored half
-  // act through their mean with the modelled one (the model is symmetric). The report's
+  // segments (node k to node k + 1; plane strain, the last back to node 0). The wall under each
+  // segment carries the normal traction -p n (n out of the capsule); in plane strain the
+  // segments of the mirrored half act through their mean with the modelled one (the model is
+  // symmetric), in axisymmetry each meridian segment's pressure acts as given. The report's
   // magnet_pressure is the length- (axisymmetric: area-) weighted mean on the interface at the
   // start of the call. std::invalid_argument when the count is not interface_segments() or a
   // value is not finite.
@@ -81,10 +82,13 @@ class CapsuleSolver {
   double upper_die_height() const;  // y of the upper die face on the axis
   double lower_die_height() const;  // y of the lower die face on the axis (0 unless concave)
 
-  // The magnet cavity as a closed counter-clockwise polygon over the whole width (the modelled
-  // half mirrored); same node count for the whole run. Empty without a cavity.
+  // The magnet cavity: plane strain, a closed counter-clockwise polygon over the whole width
+  // (the modelled half mirrored); axisymmetric, the meridian profile (the modelled half, from the
+  // axis at the bottom to the axis at the top, open). Same node count for the whole run. Empty
+  // without a cavity.
   std::vector<Vec2> interface_polygon() const;
-  std::size_t interface_segments() const;  // = interface_polygon().size()
+  // Plane strain interface_polygon().size(), axisymmetric one less.
+  std::size_t interface_segments() const;
   double magnet_volume() const;
   double capsule_volume() const;
   double mesh_quality() const;

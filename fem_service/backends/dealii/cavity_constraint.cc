@@ -88,8 +88,9 @@ std::vector<Vec2> reported_points(const std::vector<Vec2>& points,
   return p;
 }
 
-std::size_t interface_segment_count(std::size_t reported_nodes) {
-  return reported_nodes < 2 ? 0 : 2 * reported_nodes - 2;
+std::size_t interface_segment_count(std::size_t reported_nodes, bool axisymmetric) {
+  if (reported_nodes < 2) return 0;
+  return axisymmetric ? reported_nodes - 1 : 2 * reported_nodes - 2;
 }
 
 std::vector<Vec2> mirrored_polygon(const std::vector<Vec2>& reported) {
@@ -101,11 +102,12 @@ std::vector<Vec2> mirrored_polygon(const std::vector<Vec2>& reported) {
   return out;
 }
 
-// Segment k of the modelled half (reported node k to k + 1) has its mirror image in segment
-// n - 1 - k of the whole width's polygon; the symmetric model carries their mean (an
-// antisymmetric part would need the whole width modelled).
+// Plane strain: segment k of the modelled half (reported node k to k + 1) has its mirror image in
+// segment n - 1 - k of the whole width's polygon; the symmetric model carries their mean (an
+// antisymmetric part would need the whole width modelled). Axisymmetric: the meridian profile's
+// segments are the half's.
 std::vector<double> half_segment_pressures(const std::vector<double>& segment_pressure,
-                                           std::size_t n) {
+                                           std::size_t n, bool axisymmetric) {
   if (segment_pressure.size() != n)
     throw std::invalid_argument("segment_pressure has " + std::to_string(segment_pressure.size()) +
                                 " values but the interface has " + std::to_string(n) +
@@ -114,6 +116,7 @@ std::vector<double> half_segment_pressures(const std::vector<double>& segment_pr
     if (!std::isfinite(segment_pressure[k]))
       throw std::invalid_argument("segment_pressure[" + std::to_string(k) +
                                   "] is not finite: pressures must be finite numbers (Pa)");
+  if (axisymmetric) return segment_pressure;
   std::vector<double> half(n / 2);
   for (std::size_t k = 0; k < half.size(); ++k)
     half[k] = 0.5 * (segment_pressure[k] + segment_pressure[n - 1 - k]);

@@ -57,14 +57,17 @@ std::vector<Vec2> reported_points(const std::vector<Vec2>& points,
                                   const std::vector<unsigned>& chain,
                                   const std::vector<char>& reported);
 
-// interface_polygon(): the m reported nodes, then the m - 2 mirrored ones between the axis nodes.
-std::size_t interface_segment_count(std::size_t reported_nodes);
+// interface_polygon(): plane strain, the m reported nodes, then the m - 2 mirrored ones between
+// the symmetry-plane nodes (2m - 2 segments, closed); axisymmetric, the meridian profile, the m
+// reported nodes from the axis at the bottom to the axis at the top (m - 1 segments, open).
+std::size_t interface_segment_count(std::size_t reported_nodes, bool axisymmetric);
 std::vector<Vec2> mirrored_polygon(const std::vector<Vec2>& reported);
 
-// The whole width's n segment pressures -> the modelled half's (mean of mirror images), checked
-// (std::invalid_argument) for their count and finiteness.
+// The interface's n segment pressures -> the modelled half's, checked (std::invalid_argument)
+// for their count and finiteness: plane strain, the whole width's mean of mirror images;
+// axisymmetric, the meridian profile's, as they are.
 std::vector<double> half_segment_pressures(const std::vector<double>& segment_pressure,
-                                           std::size_t n);
+                                           std::size_t n, bool axisymmetric);
 // Weighted by the reported segments' lengths (axisymmetric: the areas they sweep about the
 // axis), written as p_0 + mean(p - p_0) so that equal pressures give exactly that pressure.
 double mean_segment_pressure(const std::vector<Vec2>& reported, const std::vector<double>& half,

@@ -142,9 +142,12 @@ v1::InterfaceState DealiiBackend::state(std::uint32_t increment, bool with_mesh)
   s.set_dimension_nodes(2);
   const auto poly = solver_->interface_polygon();
   const auto n = static_cast<std::uint32_t>(poly.size());
+  const bool meridian = setup_.geometry().dimension() == v1::DIMENSION_AXISYMMETRIC;
+  s.set_meridian(meridian);
   for (std::uint32_t i = 0; i < n; ++i) {
     s.add_coords(poly[i].x);
     s.add_coords(poly[i].y);
+    if (meridian && i + 1 == n) break;  // the meridian profile is open; the axis closes it
     s.add_segments(i);
     s.add_segments((i + 1) % n);
   }

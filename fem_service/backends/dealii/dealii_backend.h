@@ -3,13 +3,13 @@
 // capsule::Parameters, runs one CapsuleSolver::advance_to per increment and reports the cavity
 // wall as the interface.
 //
-// Interface convention (same as the kinematic backend): a closed counter-clockwise polygon of
-// the magnet cavity over the whole width, metres, x = 0 on the symmetry plane / axis, the lower
+// Interface convention (same as the kinematic backend): plane strain, a closed counter-clockwise
+// polygon of the magnet cavity over the whole width, metres, x = 0 on the symmetry plane, the lower
 // die through y = 0 where it first touches the capsule; `reduction` is the CAPSULE's height
 // reduction (die stroke / initial capsule height), which is what stroke.final_reduction
 // prescribes here. The node count never changes (the mesh is not rebuilt). Axisymmetric runs
-// report the meridian section (r, z) mirrored about the axis; magnet_volume is then the volume
-// of revolution.
+// report the meridian profile (r, z) as modelled, from the axis at the bottom to the axis at the
+// top (InterfaceState.meridian, no mirroring); magnet_volume is then the volume of revolution.
 //
 // Two-way coupling: FemAdvance.prescribed_pressure replaces the cavity's volume constraint by a
 // uniform pressure; FemAdvance.segment_pressure by one pressure per segment of the interface the

@@ -32,10 +32,29 @@ double revolved_volume(const std::vector<Vec2>& poly) {
   return 2.0 * std::numbers::pi * m / 6.0;
 }
 
+// The undeformed cavity's meridian profile: the nodes x >= 0 of the whole section `poly`, from
+// where it enters x >= 0 at the bottom to where it leaves it at the top, with the axis points
+// added where no node lies on the axis (odd fem.nodes_per_side).
+std::vector<Vec2> meridian_half(const std::vector<Vec2>& poly) {
+  const std::size_t n = poly.size();
+  std::size_t start = 0;
+  while (!(poly[start].x < 0.0 && poly[(start + 1) % n].x >= 0.0)) ++start;
+  std::vector<Vec2> half;
+  for (std::size_t k = 1; k <= n; ++k) {
+    const Vec2 a = poly[(start + k - 1) % n], b = poly[(start + k) % n];
+    if (a.x < 0.0 && b.x > 0.0) half.push_back({0.0, a.y});  // the bottom's axis point
+    if (b.x >= 0.0) half.push_back(b);
+    if (a.x > 0.0 && b.x < 0.0) half.push_back({0.0, a.y});  // the top's
+    if (a.x >= 0.0 && b.x < 0.0) break;
+  }
+  return half;
+}
+
 // The mean of per-segment pressures weighted by the segments' lengths (axisymmetric: by the
-// areas of the frusta they sweep, length × mean radius; the mirrored half counts like the other).
-double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& a, bool axi) {
-  const int m = s.coords_size() / 2;
+// areas of the frusta the meridian profile's segments sweep, length × mean radius).
+double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& a) {
+  const int nodes = s.coords_size() / 2;
+  const int m = s.meridian() ? nodes - 1 : nodes;
   if (a.segment_pressure_size() != m)
     throw std::invalid_argument("fem_advance.segment_pressure has " +
                                 std::to_string(a.segment_pressure_size()) +
@@ -43,10 +62,10 @@ double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& 
                                 " segments: one per segment is needed");
   double pl = 0.0, l = 0.0;
   for (int i = 0; i < m; ++i) {
-    const int j = (i + 1) % m;
+    const int j = (i + 1) % nodes;
     const double len =
         std::hypot(s.coords(2 * j) - s.coords(2 * i), s.coords(2 * j + 1) - s.coords(2 * i + 1)) *
-        (axi ? 0.5 * (std::abs(s.coords(2 * i)) + std::abs(s.coords(2 * j))) : 1.0);
+        (s.meridian() ? 0.5 * (s.coords(2 * i) + s.coords(2 * j)) : 1.0);
     pl += a.segment_pressure(i) * len;
     l += len;
   }
@@ -89,6 +108,7 @@ v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
       const double t = static_cast<double>(i) / n;
       reference_.push_back(corners[side] + (corners[(side + 1) % 4] - corners[side]) * t);
     }
+  if (axi) reference_ = meridian_half(reference_);  // the interface is what the FEM models
   increment_ = 0;
   volume_ratio_ = 1.0;
   return state_at(0, 0.0);
@@ -119,11 +139,14 @@ v1::InterfaceState KinematicBackend::state_at(std::uint32_t increment, double r,
     nodes.push_back({stretch * X.x * lambda * (1.0 + c * (1.0 - sy * sy)), X.y / q});
   }
   const auto m = static_cast<std::uint32_t>(nodes.size());
+  s.set_meridian(axi);
   for (std::uint32_t i = 0; i < m; ++i) {
     s.add_coords(nodes[i].x);
     s.add_coords(nodes[i].y);
-    s.add_segments(i);
-    s.add_segments((i + 1) % m);
+    if (!axi || i + 1 < m) {  // the meridian profile is open; the axis closes it
+      s.add_segments(i);
+      s.add_segments((i + 1) % m);
+    }
     area2 += cross(nodes[i], nodes[(i + 1) % m]);
   }
   s.set_magnet_volume(axi ? revolved_volume(nodes) : 0.5 * area2 * g.thickness());
@@ -151,8 +174,7 @@ v1::InterfaceState KinematicBackend::advance(const v1::FemAdvance& a, wire::Prog
         a.has_prescribed_pressure()
             ? a.prescribed_pressure()
             : mean_segment_pressure(
-                  state_at(increment_, st.final_reduction() * increment_ / n, volume_ratio_), a,
-                  setup_.geometry().dimension() == v1::DIMENSION_AXISYMMETRIC);
+                  state_at(increment_, st.final_reduction() * increment_ / n, volume_ratio_), a);
     if (!std::isfinite(p))
       throw std::invalid_argument("fem_advance: the prescribed cavity pressure is not finite");
     const double dt = st.final_reduction() * setup_.geometry().magnet_height() / st.die_speed() / n;

@@ -8,9 +8,9 @@
 //   y = Y / q,   x = X λ (1 + c (1 − s²)),   s = 2Y/h0 − 1,
 // with the bulge c = β (q − 1) (β = fem.barrelling) and λ = q / (1 + 2c/3), which keeps the
 // cavity's area w0 h0 exactly (∫ width dy = w0 λ h (1 + 2c/3)). β = 0 is homogeneous upsetting.
-// Axisymmetric: x is the radius (the section through the axis is reported, both halves, as the
-// deal.II backend does), λ = √(q / (1 + 4c/3 + 8c²/15)) keeps π ∫ r² dz, and magnet_volume is
-// the polygon's half x >= 0 revolved about the axis.
+// Axisymmetric: x is the radius and the interface the meridian profile (InterfaceState.meridian,
+// from the axis at the bottom to the axis at the top, as the deal.II backend reports it),
+// λ = √(q / (1 + 4c/3 + 8c²/15)) keeps π ∫ r² dz, and magnet_volume is the profile revolved.
 // Without a prescribed pressure the magnet pressure is fem.hold_pressure and the die load is
 // unset. For two-way coupling the backend is a viscous capsule: under a cavity pressure p the
 // volume ratio J = V/V0 grows by Δt (p − p_hold)/μ per increment (μ = fem.capsule_viscosity),
@@ -39,7 +39,7 @@ class KinematicBackend final : public FemBackend {
  private:
   struct Saved;
   v1::FemSetup setup_;
-  std::vector<Vec2> reference_;  // nodes of the undeformed cavity, counter-clockwise
+  std::vector<Vec2> reference_;  // undeformed cavity, counter-clockwise (axisymmetric: the half)
   std::uint32_t increment_ = 0;
   double volume_ratio_ = 1.0;  // J after increment_
 };

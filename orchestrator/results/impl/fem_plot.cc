@@ -87,11 +87,11 @@ void render_fem_mesh(PlotCanvas& c, const FemMeshData& m, const FrameData* frame
       cairo_stroke(cr);
     }
     if (frame->interface_nodes() > 1) {
+      // An axisymmetric run's meridian profile with its mirror image, for display only.
+      const std::vector<double> wall = whole_section(frame->interface);
       cairo_new_path(cr);
-      for (size_t i = 0; i < frame->interface_nodes(); ++i) {
-        cairo_line_to(cr, c.px(kMm * frame->interface[2 * i]),
-                      c.py(kMm * frame->interface[2 * i + 1]));
-      }
+      for (size_t i = 0; i < wall.size() / 2; ++i)
+        cairo_line_to(cr, c.px(kMm * wall[2 * i]), c.py(kMm * wall[2 * i + 1]));
       cairo_close_path(cr);
       set_colour(cr, {0, 0, 0});
       cairo_set_line_width(cr, 1.5);

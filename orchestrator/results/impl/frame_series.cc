@@ -295,14 +295,18 @@ void FrameSeries::write(hid_t file, const Checked& c, const mushy::v1::Frame& fr
   if (c.dimension == 3) write_attribute(id, "dimension", c.dimension);  // 2D: absent
   for (const auto& d : c.grains) write_doubles(id, d.name, d.dims, d.data.data());
   if (c.dimension == 3) {
-    // The section through the axis placed in space, in the plane y = 0: (x, 0, z), for ParaView.
-    std::vector<double> xyz(3 * m);
-    for (size_t i = 0; i < m; ++i) {
-      xyz[3 * i] = iface.coords(static_cast<int>(2 * i));
+    // The section through the axis placed in space, in the plane y = 0: (x, 0, z), for ParaView;
+    // the meridian profile mirrored about the axis for display (whole_section), `interface`
+    // below keeps the profile as the FEM reported it.
+    const std::vector<double> whole = whole_section({iface.coords().begin(), iface.coords().end()});
+    const size_t mw = whole.size() / 2;
+    std::vector<double> xyz(3 * mw);
+    for (size_t i = 0; i < mw; ++i) {
+      xyz[3 * i] = whole[2 * i];
       xyz[3 * i + 1] = 0.0;
-      xyz[3 * i + 2] = iface.coords(static_cast<int>(2 * i + 1));
+      xyz[3 * i + 2] = whole[2 * i + 1];
     }
-    write_doubles(id, "interface_xyz", {m, 3}, xyz.data());
+    write_doubles(id, "interface_xyz", {mw, 3}, xyz.data());
   }
   write_doubles(id, "interface", {m, 2}, iface.coords().data());
   write_attribute(id, "upper_die", dies_known ? iface.upper_die() : kNaN);

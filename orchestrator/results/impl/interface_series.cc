@@ -24,6 +24,7 @@ InterfaceSeries InterfaceSeries::create(hid_t file, const mushy::v1::InterfaceSt
   InterfaceSeries s;
   s.nodes_ = nodes;
   s.segments_.assign(iface.segments().begin(), iface.segments().end());
+  s.meridian_ = iface.meridian();
   if (s.segments_.size() % 2 != 0) {
     throw std::invalid_argument("write_setup: InterfaceState.segments has an odd count (" +
                                 std::to_string(s.segments_.size()) + "); expected index pairs");
@@ -41,6 +42,9 @@ InterfaceSeries InterfaceSeries::create(hid_t file, const mushy::v1::InterfaceSt
     s.coords_.emplace(g.get(), "coords", std::vector<hsize_t>{nodes, 2}, H5T_IEEE_F64LE,
                       H5T_NATIVE_DOUBLE, chunk);
     write_attribute(s.coords_->id(), "unit", std::string("m"));
+    // 1: coords are an axisymmetric run's meridian profile (InterfaceState.meridian), not the
+    // whole section; its segments are the m − 1 pairs (k, k + 1).
+    write_attribute(g.get(), "meridian", iface.meridian());
     write_uint32(g.get(), "segments", {s.segments_.size() / 2, 2}, s.segments_.data());
   }
   return s;
@@ -51,6 +55,10 @@ InterfaceSeries InterfaceSeries::open(hid_t file) {
   if (!exists(file, "interface/coords")) return s;
   s.coords_ = AppendableDataset::open(file, "interface/coords", H5T_NATIVE_DOUBLE);
   s.nodes_ = dataset_dims(file, "interface/coords").at(1);
+  {
+    Handle g(H5Gopen2(file, "interface", H5P_DEFAULT), H5Gclose, "open /interface");
+    s.meridian_ = has_attribute(g.get(), "meridian") && read_double_attribute(g.get(), "meridian");
+  }
   for (double v : read_doubles(file, "interface/segments")) {
     s.segments_.push_back(static_cast<uint32_t>(v));
   }
@@ -59,6 +67,13 @@ InterfaceSeries InterfaceSeries::open(hid_t file) {
 
 void InterfaceSeries::check(const mushy::v1::InterfaceState& iface, int64_t k) const {
   const size_t nodes = interface_nodes(iface, "append_increment");
+  if (nodes > 0 && iface.meridian() != meridian_) {
+    throw std::invalid_argument(
+        "append_increment: the interface at increment " + std::to_string(k) + " is " +
+        (iface.meridian() ? "a meridian profile" : "a whole section") + " but /interface holds " +
+        (meridian_ ? "meridian profiles" : "whole sections (protocol version 1 in axisymmetry)") +
+        "; a run is continued by the version that wrote it");
+  }
   if (nodes != nodes_) {
     throw std::invalid_argument("append_increment: the interface has " + std::to_string(nodes) +
                                 " nodes at increment " + std::to_string(k) + "; it had " +

@@ -29,7 +29,8 @@ class InterfaceSeries {
   static InterfaceSeries open(hid_t file);
 
   // Throws std::invalid_argument unless the interface of increment k keeps the setup's node
-  // count and segments (or sends no segments).
+  // count, segments (or sends no segments) and kind (InterfaceState.meridian: a file of protocol
+  // version 1, a whole section in axisymmetry, is not continued with meridian profiles).
   void check(const mushy::v1::InterfaceState& iface, int64_t k) const;
 
   // A row of /interface/coords (none without an interface).
@@ -42,6 +43,7 @@ class InterfaceSeries {
   std::optional<AppendableDataset> coords_;
   size_t nodes_ = 0;
   std::vector<uint32_t> segments_;
+  bool meridian_ = false;  // /interface@meridian (absent: false)
 };
 
 }  // namespace mushy::results::internal

@@ -123,4 +123,14 @@ double sin_phi_3d(const Vec3& axis) {
   return std::sqrt(std::max(0.0, 1 - nz * nz));
 }
 
+std::vector<double> whole_section(const std::vector<double>& coords) {
+  const size_t m = coords.size() / 2;
+  bool meridian = m >= 2 && coords.size() % 2 == 0 && coords[0] == 0.0 && coords[2 * m - 2] == 0.0;
+  for (size_t i = 0; meridian && i < m; ++i) meridian = coords[2 * i] >= 0.0;
+  if (!meridian) return coords;
+  std::vector<double> out = coords;
+  for (size_t i = m - 1; i-- > 1;) out.insert(out.end(), {-coords[2 * i], coords[2 * i + 1]});
+  return out;
+}
+
 }  // namespace mushy::results::internal

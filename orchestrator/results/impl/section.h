@@ -41,4 +41,11 @@ Quaternion quaternion_from_axis(const Vec3& axis);
 // the unit axis n [2.8]; NaN for a zero or non-finite axis.
 double sin_phi_3d(const Vec3& axis);
 
+// For display only (snapshots, the ParaView view): an axisymmetric interface is stored as its
+// meridian profile (x = ρ >= 0 pairs, from the axis at the bottom to the axis at the top); the
+// pictures show the whole section through the axis, the profile then its mirror image ρ -> −ρ
+// back down without the axis nodes, a closed polygon. Coordinates that are not such a profile
+// (plane strain's whole section, a version-1 file's) come back as they are.
+std::vector<double> whole_section(const std::vector<double>& coords);
+
 }  // namespace mushy::results::internal

@@ -127,9 +127,10 @@ std::vector<std::array<double, 2>> cell_section(const FrameData& f, size_t i) {
 
 std::array<Range, 2> snapshot_extent(const FrameData& f) {
   std::vector<double> xs, ys;
-  for (size_t i = 0; i < f.interface_nodes(); ++i) {
-    xs.push_back(kMm * f.interface[2 * i]);
-    ys.push_back(kMm * f.interface[2 * i + 1]);
+  const std::vector<double> wall = whole_section(f.interface);  // mirrored for display
+  for (size_t i = 0; i < wall.size() / 2; ++i) {
+    xs.push_back(kMm * wall[2 * i]);
+    ys.push_back(kMm * wall[2 * i + 1]);
   }
   for (size_t i = 0; i < f.count; ++i) {
     if (f.three_d()) {  // the grains the section cuts
@@ -213,10 +214,11 @@ void render_snapshot(PlotCanvas& c, const FrameData& f,
     cairo_stroke(cr);
   }
   if (f.interface_nodes() > 1) {
+    // An axisymmetric run's meridian profile is drawn with its mirror image (display only).
+    const std::vector<double> wall = whole_section(f.interface);
     cairo_new_path(cr);
-    for (size_t i = 0; i < f.interface_nodes(); ++i) {
-      cairo_line_to(cr, c.px(kMm * f.interface[2 * i]), c.py(kMm * f.interface[2 * i + 1]));
-    }
+    for (size_t i = 0; i < wall.size() / 2; ++i)
+      cairo_line_to(cr, c.px(kMm * wall[2 * i]), c.py(kMm * wall[2 * i + 1]));
     cairo_close_path(cr);
     set_colour(cr, {0, 0, 0});
     set_dashed(cr, false);
