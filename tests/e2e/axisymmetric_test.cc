@@ -234,6 +234,32 @@ TEST(Axisymmetric, ImplicitCouplingWithSegmentPressures) {
   EXPECT_EQ(results::testing::number_attr(f.id(), "/interface", "meridian"), 1.0);
 }
 
+// A results.h5 of protocol version 1 (no /interface@meridian: its axisymmetric rows were whole
+// sections) replayed: the DEM refuses the interface by name and says what it expects.
+TEST(Axisymmetric, AVersionOneInterfaceIsRefusedByName) {
+  const auto recorded = scratch("axisym_v1"), replay = scratch("axisym_v1_replay");
+  ASSERT_EQ(run("run " + kSmall3D + " --set stroke.increments=1 --set output.plots=false" +
+                " --set run.output_dir=" + recorded.string())
+                .status,
+            0);
+  const std::string h5 = (recorded / "small_spheroids_3d/results.h5").string();
+  {
+    H5File f(h5);
+    EXPECT_EQ(number_attr(f.id(), "/interface", "meridian"), 1.0);
+  }
+  const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Adelete_by_name(f, "/interface", "meridian", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  const Outcome o =
+      run("run " + kSmall3D + " --set stroke.increments=1 --set run.mode=replay" +
+          " --set run.replay_from=" + h5 + " --set run.output_dir=" + replay.string());
+  EXPECT_NE(o.status, 0) << o.output;
+  for (const char* words : {"dem_setup.initial_interface", "whole section", "protocol version 1",
+                            "InterfaceState.meridian = true"})
+    EXPECT_NE(o.output.find(words), std::string::npos) << words << "\n" << o.output;
+}
+
 // Killed after increment 2, `mushy resume` continues from the 3D engine's state file and ends
 // bit for bit where the uninterrupted run does.
 TEST(Axisymmetric, KilledRunResumesToTheUninterruptedResult) {
