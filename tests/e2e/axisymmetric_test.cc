@@ -209,8 +209,8 @@ TEST(Axisymmetric, ImplicitTwoWayCouplingWithSpheroids) {
   }
 }
 
-// The same with a pressure per interface segment: the wall force split by frustum, each of the
-// section's segments given its mirror image's pressure.
+// The same with a pressure per interface segment: the wall force split by frustum, one pressure
+// per segment of the meridian profile.
 TEST(Axisymmetric, ImplicitCouplingWithSegmentPressures) {
   const auto dir = scratch("axisym_segments");
   const Outcome o =
@@ -226,8 +226,38 @@ TEST(Axisymmetric, ImplicitCouplingWithSegmentPressures) {
     EXPECT_EQ(conv[k], 1.0) << k;
     EXPECT_NEAR(v[k] / v[0], 1.0, 1e-3) << k;
   }
-  // One pressure per segment of the section (24 with 6 nodes per side), per increment.
-  EXPECT_EQ(results::testing::dims_of(f.id(), "/coupling/pressure").back(), 24u);
+  // One pressure per segment of the meridian profile (13 nodes with 6 per side of the whole
+  // section: 12 segments), per increment; the stored interface says it is the profile.
+  EXPECT_EQ(results::testing::dims_of(f.id(), "/coupling/pressure").back(), 12u);
+  EXPECT_EQ(results::testing::dims_of(f.id(), "/interface/segments"),
+            (std::vector<hsize_t>{12, 2}));
+  EXPECT_EQ(results::testing::number_attr(f.id(), "/interface", "meridian"), 1.0);
+}
+
+// A results.h5 of protocol version 1 (no /interface@meridian: its axisymmetric rows were whole
+// sections) replayed: the DEM refuses the interface by name and says what it expects.
+TEST(Axisymmetric, AVersionOneInterfaceIsRefusedByName) {
+  const auto recorded = scratch("axisym_v1"), replay = scratch("axisym_v1_replay");
+  ASSERT_EQ(run("run " + kSmall3D + " --set stroke.increments=1 --set output.plots=false" +
+                " --set run.output_dir=" + recorded.string())
+                .status,
+            0);
+  const std::string h5 = (recorded / "small_spheroids_3d/results.h5").string();
+  {
+    H5File f(h5);
+    EXPECT_EQ(number_attr(f.id(), "/interface", "meridian"), 1.0);
+  }
+  const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Adelete_by_name(f, "/interface", "meridian", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  const Outcome o =
+      run("run " + kSmall3D + " --set stroke.increments=1 --set run.mode=replay" +
+          " --set run.replay_from=" + h5 + " --set run.output_dir=" + replay.string());
+  EXPECT_NE(o.status, 0) << o.output;
+  for (const char* words : {"dem_setup.initial_interface", "whole section", "protocol version 1",
+                            "InterfaceState.meridian = true"})
+    EXPECT_NE(o.output.find(words), std::string::npos) << words << "\n" << o.output;
 }
 
 // Killed after increment 2, `mushy resume` continues from the 3D engine's state file and ends
