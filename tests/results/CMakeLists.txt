@@ -2,6 +2,7 @@
 add_executable(results_test
   synthetic_run.cc
   synthetic_run_3d.cc
+  fem_mesh_writer_test.cc
   results_writer_test.cc
   xdmf_test.cc
   plots_test.cc
