@@ -10,7 +10,10 @@ Vec2 mean_value_velocity(const std::vector<Vec2>& nodes, const std::vector<Vec2>
   const std::size_t n = nodes.size();
   // Distances below this (relative to the node's distance scale) count as on the wall.
   constexpr double kOnWall = 1e-12;
-  std::vector<double> r(n);
+  // Called per grain per step: the scratch arrays are reused, not allocated each time.
+  thread_local std::vector<double> r, half_tan;
+  r.resize(n);
+  half_tan.resize(n);
   double scale = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     r[i] = norm(nodes[i] - x);
@@ -20,7 +23,6 @@ Vec2 mean_value_velocity(const std::vector<Vec2>& nodes, const std::vector<Vec2>
     if (r[i] <= kOnWall * scale) return velocity[i];
   // tan(α_i / 2) = (d_i × d_{i+1}) / (|d_i||d_{i+1}| + d_i · d_{i+1}), signed, so the weights
   // hold for either orientation and for a point inside a non-convex cavity.
-  std::vector<double> half_tan(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t j = (i + 1) % n;
     const Vec2 a = nodes[i] - x, b = nodes[j] - x;
