@@ -30,7 +30,7 @@ endif()
 # Cost of a coupling exchange through the wire layer against a bare ZeroMQ round trip; runs the
 # fem_kinematic service executable as one of its peers (hence the dependency).
 if(TARGET fem_kinematic AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling_bench.cc)
-  add_executable(coupling_bench coupling_bench.cc)
+  add_executable(coupling_bench coupling_bench.cc coupling_exchanges.cc)
   target_link_libraries(coupling_bench PRIVATE mushy_fem_kinematic mushy_wire benchmark::benchmark)
   add_dependencies(coupling_bench fem_kinematic)
 endif()

@@ -128,8 +128,8 @@ void run_engine(benchmark::State& state, std::string name, GrainShape shape, Pai
     sum.contact += s.timings.contact;
     sum.liquid += s.timings.liquid;
     sum.integrate += s.timings.integrate;
-    evaluations += s.contact_evaluations;
-    failures += s.contact_failures;
+    evaluations += s.geometry.evaluations;
+    failures += s.geometry.failures;
     total_steps += s.steps;
     benchmark::DoNotOptimize(s);
   }

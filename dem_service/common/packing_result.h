@@ -2,6 +2,8 @@
 // What a packing reports, both engines (the 3D one adds its lattice and geometry counters).
 #include <cstdint>
 
+#include "dem_service/common/measures.h"
+
 namespace mushy::dem {
 
 struct PackingResult {
@@ -16,6 +18,16 @@ struct PackingResult {
   double minor_semi_axis = 0.0;  // r (m)
   double time_step = 0.0;
   double critical_time_step = 0.0;
+
+  // The relaxed state: its measures, and whether the residual met packing.force_tolerance.
+  void set_packed(const Measures& m, double residual, double tolerance) {
+    residual_force = residual;
+    converged = residual < tolerance;
+    max_overlap = m.max_overlap;
+    mean_overlap = m.mean_overlap;
+    solid_fraction = m.solid_fraction;
+    alignment = m.alignment;
+  }
 };
 
 }  // namespace mushy::dem

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "dem_service/common/fire.h"
+#include "dem_service/common/growth_schedule.h"
 #include "dem_service/engine2d/time_step.h"
 #include "dem_service/liquid/cavity_flow.h"
 #include "dem_service/liquid/cells/flow_laws.h"
@@ -321,20 +323,8 @@ void Engine::choose_time_step() {
   const double zeta =
       std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
   dt_critical_ = dem::critical_time_step(particles_, k, zeta).dt;
-  if (params_.time_step) {
-    if (*params_.time_step > dt_critical_) {
-      std::ostringstream m;
-      m << "time.time_step = " << *params_.time_step << " s exceeds the critical time step "
-        << dt_critical_ << " s of this case (stiffness " << 2.0 * k << " N/m, lightest grain "
-        << *std::min_element(particles_.mass.begin(), particles_.mass.end())
-        << " kg after mass scaling): use a step below it, raise time.mass_scaling, or unset "
-           "time.time_step to take time.safety x critical";
-      throw std::invalid_argument(m.str());
-    }
-    dt_ = *params_.time_step;
-  } else {
-    dt_ = params_.safety * dt_critical_;
-  }
+  dt_ = chosen_time_step(params_.time_step, params_.safety, dt_critical_, 2.0 * k,
+                         *std::min_element(particles_.mass.begin(), particles_.mass.end()));
 }
 
 void Engine::place(const Particles& grains, const std::vector<Vec2>& cavity) {
@@ -363,9 +353,7 @@ double Engine::residual_force() const {
   return worst;
 }
 
-// FIRE (Bitzek et al., PRL 97, 170201, 2006): damped dynamics that steer the velocity toward
-// the force and restart on any uphill step; converges to force balance, the only meaning of
-// "stable" for a packing that may have to keep overlaps.
+// FIRE (common/fire.h) over the grains' two velocities and spin.
 template <class Shape>
 std::uint64_t Engine::relax_fire(double scale, double tolerance, std::uint64_t max_steps,
                                  double& residual) {
@@ -375,45 +363,35 @@ std::uint64_t Engine::relax_fire(double scale, double tolerance, std::uint64_t m
     p.b[i] = full_b_[i] * scale;
     p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
   }
-  constexpr int kDelay = 5;
-  constexpr double kGrow = 1.1, kShrink = 0.5, kAlpha0 = 0.1, kAlphaShrink = 0.99;
-  const double dt_max = 0.5 * dt_critical_;
-  double dt = 0.1 * dt_critical_, alpha = kAlpha0;
-  int since_uphill = 0;
+  Fire fire(0.1 * dt_critical_, 0.5 * dt_critical_);
   StepTotals t;
   std::uint64_t n = 0;
   while (n < max_steps) {
-    step<Shape>(packing_model_, dt, t, false);
+    step<Shape>(packing_model_, fire.dt(), t, false);
     ++n;
     if (n % 64 == 0) check_finite("during packing");
     residual = residual_force();
     if (residual < tolerance) break;
-    double power = 0.0, v2 = 0.0, f2 = 0.0, w2 = 0.0, m2 = 0.0;
+    FirePowers s;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i] + p.torque[i] * p.omega[i];
-      v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
-      f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
-      w2 += p.omega[i] * p.omega[i];
-      m2 += p.torque[i] * p.torque[i];
+      s.power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i] + p.torque[i] * p.omega[i];
+      s.v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+      s.f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
+      s.w2 += p.omega[i] * p.omega[i];
+      s.m2 += p.torque[i] * p.torque[i];
     }
-    if (power > 0.0) {
-      const double sv = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
-      const double sw = m2 > 0.0 ? alpha * std::sqrt(w2 / m2) : 0.0;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        p.vx[i] = (1.0 - alpha) * p.vx[i] + sv * p.fx[i];
-        p.vy[i] = (1.0 - alpha) * p.vy[i] + sv * p.fy[i];
-        p.omega[i] = (1.0 - alpha) * p.omega[i] + sw * p.torque[i];
-      }
-      if (++since_uphill > kDelay) {
-        dt = std::min(dt * kGrow, dt_max);
-        alpha *= kAlphaShrink;
-      }
-    } else {
-      since_uphill = 0;
-      dt *= kShrink;
-      alpha = kAlpha0;
-      for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
-    }
+    fire.update(
+        s,
+        [&](double keep, double sv, double sw) {
+          for (std::size_t i = 0; i < p.size(); ++i) {
+            p.vx[i] = keep * p.vx[i] + sv * p.fx[i];
+            p.vy[i] = keep * p.vy[i] + sv * p.fy[i];
+            p.omega[i] = keep * p.omega[i] + sw * p.torque[i];
+          }
+        },
+        [&] {
+          for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
+        });
   }
   return n;
 }
@@ -449,16 +427,11 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
   double residual = 0.0;
   result.steps = relax_packing(scale0, progress, residual);
   end_packing();
-  const Measures m = measure();
+  const Measures2D m = measure();
   neighbours_.clear_history();
   time_ = 0.0;
 
-  result.residual_force = residual;
-  result.converged = residual < params_.packing_force_tolerance;
-  result.max_overlap = m.max_overlap;
-  result.mean_overlap = m.mean_overlap;
-  result.solid_fraction = m.solid_fraction;
-  result.alignment = m.alignment;
+  result.set_packed(m, residual, params_.packing_force_tolerance);
   result.minor_semi_axis = r_;
   result.time_step = dt_;
   result.critical_time_step = dt_critical_;
@@ -516,17 +489,12 @@ std::uint64_t Engine::relax_packing(double scale0, const ProgressFn& progress, d
   with_kernels([&](auto kernel, const auto&) {
     using Shape = decltype(kernel);
     if (params_.packing == PackingMethod::kGrowRelax) {
-      const std::uint32_t stages = params_.packing_stages;
-      for (std::uint32_t k = 0; k <= stages; ++k) {
-        const double s = scale0 + (1.0 - scale0) * k / stages;
-        // Intermediate stages need only be roughly balanced; the last one to the tolerance.
-        const double tol =
-            k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
-        const std::uint64_t left = budget - std::min(budget, steps);
-        const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
-        steps += relax_fire<Shape>(s, tol, share, residual);
-        if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
-      }
+      steps = relax_growing(
+          scale0, params_.packing_stages, params_.packing_force_tolerance, budget, progress,
+          [&](double s, double tol, std::uint64_t share, double& res) {
+            return relax_fire<Shape>(s, tol, share, res);
+          },
+          residual);
     } else {
       steps = relax_quench<Shape>(params_.packing_force_tolerance, budget, residual);
     }
@@ -627,14 +595,13 @@ IncrementStats Engine::run_motion(double span, const ProgressFn& progress) {
   if (!dies_.empty()) dies_.end_motion();
   check_finite("at the end of an increment");
   s.max_overlap = t.max_overlap;
-  s.mean_interface_force = steps ? wall_force_sum / static_cast<double>(steps) : 0.0;
+  s.mean_wall_force = steps ? wall_force_sum / static_cast<double>(steps) : 0.0;
   if (polygon_active_) {
     s.segment_force = segment_force_;
     if (steps)
       for (double& f : s.segment_force) f /= static_cast<double>(steps);
   }
-  s.contact_failures = t.geometry.failures;
-  s.contact_evaluations = t.geometry.evaluations;
+  s.geometry = t.geometry;
   s.drag_guard_hits = t.drag_hits;
   s.timings = t.timings;
   s.triangulation_time = t.triangulation;
@@ -658,8 +625,7 @@ IncrementStats Engine::run(std::uint64_t n) {
   });
   check_finite("after run()");
   s.max_overlap = t.max_overlap;
-  s.contact_failures = t.geometry.failures;
-  s.contact_evaluations = t.geometry.evaluations;
+  s.geometry = t.geometry;
   s.drag_guard_hits = t.drag_hits;
   s.timings = t.timings;
   s.timings.total = seconds_since(t0);

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "dem_service/common/increment_stats.h"
+#include "dem_service/common/measures.h"
 #include "dem_service/common/numerical_error.h"
 #include "dem_service/common/packing_result.h"
 #include "dem_service/common/timings.h"
@@ -35,36 +37,12 @@
 
 namespace mushy::dem {
 
-// What one advance() saw, accumulated over its steps.
-struct IncrementStats {
-  std::uint64_t steps = 0;
-  double time_step = 0.0;
-  double max_overlap = 0.0;           // largest over the increment, fraction of b
-  double mean_interface_force = 0.0;  // N, time average of Σ wall normal forces
-  // N per interface segment (edge e: node e → node e+1), time averaged like
-  // mean_interface_force; a contact at a corner gives half its force to each of its two edges.
-  // Empty without an interface polygon (billet).
-  std::vector<double> segment_force;
-  double dissipated = 0.0;  // J, by dashpots and sliding
-  std::uint64_t contact_failures = 0;
-  std::uint64_t contact_evaluations = 0;
-  std::uint64_t drag_guard_hits = 0;
-  Timings timings;
-  double triangulation_time = 0.0;  // s, liquid cells (part of timings.liquid)
-};
-
-struct Measures {
-  double alignment = 0.0;
-  double alignment_cropped = 0.0;
+// The common measures (common/measures.h) and the plane-strain ones.
+struct Measures2D : Measures {
+  double alignment_cropped = 0.0;  // A inside the crop of [3.1]
   double crop_loss = 0.0;
   Rectangle crop;
   Grid grid;
-  double kinetic_energy = 0.0;
-  double elastic_energy = 0.0;
-  std::uint32_t contacts = 0, wall_contacts = 0;
-  double mean_overlap = 0.0;  // over touching pairs, fraction of b
-  double max_overlap = 0.0;
-  double solid_fraction = 0.0;
   double interface_force = 0.0;  // N, at this instant
   double cavity_area = 0.0;      // capsule: the interface's area; billet: the liquid cells' union
   double perimeter = 0.0;        // length of the walls the grains press on (billet: both dies)
@@ -88,7 +66,7 @@ class Engine {
   // Billet scenes: the dies move linearly to (lower, upper) over `duration` seconds.
   IncrementStats advance_dies(double lower, double upper, double duration,
                               const ProgressFn& progress = {});
-  Measures measure() const;
+  Measures2D measure() const;
 
   // The liquid-cell state is not part of State yet: save() refuses when cells are in use.
   State save() const;

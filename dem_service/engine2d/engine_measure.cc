@@ -77,8 +77,8 @@ double Engine::total_energy() const {
   return k + elastic_energy();
 }
 
-Measures Engine::measure() const {
-  Measures m;
+Measures2D Engine::measure() const {
+  Measures2D m;
   const Particles& p = particles_;
   m.alignment = alignment(p);
   Vec2 lo, hi;

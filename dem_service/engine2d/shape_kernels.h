@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "dem_service/common/geometry_counters.h"
 #include "dem_service/particles/particles.h"
 #include "dem_service/shapes/2d/disc_contact.h"
 #include "dem_service/shapes/2d/ellipse.h"
@@ -15,11 +16,6 @@
 namespace mushy::dem {
 
 enum class PairMethod { kCommonNormal, kPerramWertheim };
-
-struct GeometryCounters {
-  std::uint64_t evaluations = 0;
-  std::uint64_t failures = 0;  // the chosen method did not converge; the robust one was used
-};
 
 struct EllipseKernel {
   static constexpr std::string_view name = "ellipse";

@@ -27,6 +27,8 @@
 #include <utility>
 #include <vector>
 
+#include "dem_service/common/increment_stats.h"
+#include "dem_service/common/measures.h"
 #include "dem_service/common/numerical_error.h"
 #include "dem_service/common/packing_result.h"
 #include "dem_service/common/timings.h"
@@ -60,36 +62,19 @@ struct PackingResult3D : dem::PackingResult {
   GeometryCounters3D geometry;       // of the relaxation
 };
 
-struct IncrementStats3D {
-  std::uint64_t steps = 0;
-  double time_step = 0.0;
-  double max_overlap = 0.0;      // largest over the increment, fraction of b
-  double dissipated = 0.0;       // J, by dashpots, sliding and drag
-  double mean_die_force = 0.0;   // N, time average of the normal force on the upper die
-  double mean_wall_force = 0.0;  // N, time average of Σ normal forces on all walls
-  // N, the revolved profile's share of mean_wall_force (its segments and ring edges).
-  double mean_profile_force = 0.0;
-  // N, time average over the increment of the normal force the grains put on each profile
-  // segment (one per segment of the profile at the end of the increment; empty without a
-  // profile). A ring-edge contact counts half to each of its two segments, so Σ segment_force
-  // = mean_profile_force. Divide by RevolvedProfile::segment_area for a pressure
-  // (Engine3D::segment_pressure).
-  std::vector<double> segment_force;
-  std::uint64_t contact_evaluations = 0, contact_failures = 0;  // = geometry's, kept for callers
-  GeometryCounters3D geometry;
-  Timings timings;
+// The common statistics (common/increment_stats.h) with the wall force split: the upper die's
+// share, and the revolved profile's (its segments and ring edges; Σ segment_force = it). Divide
+// segment_force by RevolvedProfile::segment_area for a pressure (Engine3D::segment_pressure).
+struct IncrementStats3D : dem::IncrementStats {
+  double mean_die_force = 0.0;      // N, time average of the normal force on the upper die
+  double mean_profile_force = 0.0;  // N
 };
 
-struct Measures3D {
-  double alignment = 0.0;
-  double kinetic_energy = 0.0;
-  double elastic_energy = 0.0;
-  double potential_energy = 0.0;  // −Σ m g·x
-  double dissipated = 0.0;        // J, since place() / pack()
-  std::uint32_t contacts = 0, wall_contacts = 0;
-  double max_overlap = 0.0, mean_overlap = 0.0;  // fraction of b
-  double cavity_volume = 0.0;                    // NaN when no wall encloses the grains
-  double solid_fraction = 0.0;                   // NaN with the cavity
+// The common measures (common/measures.h) and what the 3D scenes add.
+struct Measures3D : dem::Measures {
+  double potential_energy = 0.0;     // −Σ m g·x
+  double dissipated = 0.0;           // J, since place() / pack()
+  double cavity_volume = 0.0;        // NaN when no wall encloses the grains
   double die_force[2] = {0.0, 0.0};  // N, elastic normal force on the lower and upper die
   GeometryCounters3D geometry;       // every step since place() / pack (packing excluded)
 };

@@ -143,8 +143,6 @@ IncrementStats3D Engine3D<Kernel>::run_steps(std::uint64_t n, double dt, bool mo
   s.segment_force = std::move(t.segment_force);
   if (n)
     for (double& f : s.segment_force) f /= static_cast<double>(n);
-  s.contact_evaluations = t.geometry.evaluations;
-  s.contact_failures = t.geometry.failures;
   s.geometry = t.geometry;
   geometry_ += t.geometry;
   s.timings = t.timings;

@@ -1,6 +1,8 @@
 #pragma once
 // Engine3D (template definitions, see engine3d_impl.h): packing the cylinder (disposition,
 // FIRE and quench relaxers).
+#include "dem_service/common/fire.h"
+#include "dem_service/common/growth_schedule.h"
 #include "dem_service/engine3d/engine3d_setup_impl.h"
 
 namespace mushy::dem3d {
@@ -39,8 +41,7 @@ std::uint64_t Engine3D<Kernel>::relax_quench(std::uint64_t max_steps, double& re
   return n;
 }
 
-// FIRE (Bitzek et al., PRL 97, 170201, 2006), as in the 2D engine: damped dynamics steering the
-// velocity toward the force, restarting on any uphill step.
+// FIRE (common/fire.h) over the grains' three velocities and three spins.
 template <class Kernel>
 std::uint64_t Engine3D<Kernel>::relax_fire(double scale, double tolerance, std::uint64_t max_steps,
                                            double& residual) {
@@ -51,47 +52,37 @@ std::uint64_t Engine3D<Kernel>::relax_fire(double scale, double tolerance, std::
   }
   for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) std::fill(f->begin(), f->end(), 0.0);
   neighbours_.invalidate();
-  constexpr int kDelay = 5;
-  constexpr double kGrow = 1.1, kShrink = 0.5, kAlpha0 = 0.1, kAlphaShrink = 0.99;
   // Several contacts per grain stiffen the system beyond the one-spring bound of the critical
   // step (12 neighbours in a dense packing): FIRE's growing step is capped at half of it.
-  const double dt_max = 0.5 * dt_critical_;
-  double dt = 0.5 * dt_, alpha = kAlpha0;
-  int since_uphill = 0;
+  dem::Fire fire(0.5 * dt_, 0.5 * dt_critical_);
   StepTotals t;
   std::uint64_t n = 0;
   while (n < max_steps) {
-    step(packing_model_, dt, t, false);
+    step(packing_model_, fire.dt(), t, false);
     ++n;
     if (n % 64 == 0) check_finite("during packing");
     residual = residual_force();
     if (residual < tolerance) break;
-    double power = 0.0, v2 = 0.0, f2 = 0.0, w2 = 0.0, m2 = 0.0;
+    dem::FirePowers s;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      power += dot(p.force(i), p.velocity(i)) + dot(p.torque(i), p.omega(i));
-      v2 += norm2(p.velocity(i));
-      f2 += norm2(p.force(i));
-      w2 += norm2(p.omega(i));
-      m2 += norm2(p.torque(i));
+      s.power += dot(p.force(i), p.velocity(i)) + dot(p.torque(i), p.omega(i));
+      s.v2 += norm2(p.velocity(i));
+      s.f2 += norm2(p.force(i));
+      s.w2 += norm2(p.omega(i));
+      s.m2 += norm2(p.torque(i));
     }
-    if (power > 0.0) {
-      const double sv = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
-      const double sw = m2 > 0.0 ? alpha * std::sqrt(w2 / m2) : 0.0;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        p.set_velocity(i, p.velocity(i) * (1.0 - alpha) + p.force(i) * sv);
-        p.set_omega(i, p.omega(i) * (1.0 - alpha) + p.torque(i) * sw);
-      }
-      if (++since_uphill > kDelay) {
-        dt = std::min(dt * kGrow, dt_max);
-        alpha *= kAlphaShrink;
-      }
-    } else {
-      since_uphill = 0;
-      dt *= kShrink;
-      alpha = kAlpha0;
-      for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
-        std::fill(f->begin(), f->end(), 0.0);
-    }
+    fire.update(
+        s,
+        [&](double keep, double sv, double sw) {
+          for (std::size_t i = 0; i < p.size(); ++i) {
+            p.set_velocity(i, p.velocity(i) * keep + p.force(i) * sv);
+            p.set_omega(i, p.omega(i) * keep + p.torque(i) * sw);
+          }
+        },
+        [&] {
+          for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
+            std::fill(f->begin(), f->end(), 0.0);
+        });
   }
   geometry_ += t.geometry;
   return n;
@@ -148,12 +139,7 @@ PackingResult3D Engine3D<Kernel>::pack_cylinder(double radius, double height,
   result.geometry = geometry_;
   geometry_ = {};
   const Measures3D m = measure();
-  result.residual_force = residual;
-  result.converged = residual < params_.packing_force_tolerance;
-  result.max_overlap = m.max_overlap;
-  result.mean_overlap = m.mean_overlap;
-  result.solid_fraction = m.solid_fraction;
-  result.alignment = m.alignment;
+  result.set_packed(m, residual, params_.packing_force_tolerance);
   result.minor_semi_axis = r;
   result.time_step = dt_;
   result.critical_time_step = dt_critical_;
@@ -168,16 +154,12 @@ std::uint64_t Engine3D<Kernel>::relax_packing(bool grow, double scale0, const Pr
   std::uint64_t steps = 0;
   const std::uint64_t budget = params_.packing_max_steps;
   if (grow) {
-    const std::uint32_t stages = params_.packing_stages;
-    for (std::uint32_t k = 0; k <= stages; ++k) {
-      const double s = scale0 + (1.0 - scale0) * k / stages;
-      const double tol =
-          k == stages ? params_.packing_force_tolerance : 10.0 * params_.packing_force_tolerance;
-      const std::uint64_t left = budget - std::min(budget, steps);
-      const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
-      steps += relax_fire(s, tol, share, residual);
-      if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
-    }
+    steps = dem::relax_growing(
+        scale0, params_.packing_stages, params_.packing_force_tolerance, budget, progress,
+        [&](double s, double tol, std::uint64_t share, double& res) {
+          return relax_fire(s, tol, share, res);
+        },
+        residual);
   } else {
     steps = relax_quench(budget, residual);
     if (progress) progress("packing", 1.0);

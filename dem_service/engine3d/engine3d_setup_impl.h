@@ -105,20 +105,8 @@ void Engine3D<Kernel>::choose_time_step() {
   const double zeta =
       std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
   dt_critical_ = critical_time_step_3d(particles_, k, zeta).dt;
-  if (params_.time_step) {
-    if (*params_.time_step > dt_critical_) {
-      std::ostringstream m;
-      m << "time.time_step = " << *params_.time_step << " s exceeds the critical time step "
-        << dt_critical_ << " s of this case (spring " << k << " N/m, lightest grain "
-        << *std::min_element(particles_.mass.begin(), particles_.mass.end())
-        << " kg after mass scaling): use a step below it, raise time.mass_scaling, or unset "
-           "time.time_step to take time.safety x critical";
-      throw std::invalid_argument(m.str());
-    }
-    dt_ = *params_.time_step;
-  } else {
-    dt_ = params_.safety * dt_critical_;
-  }
+  dt_ = dem::chosen_time_step(params_.time_step, params_.safety, dt_critical_, k,
+                              *std::min_element(particles_.mass.begin(), particles_.mass.end()));
 }
 
 template <class Kernel>

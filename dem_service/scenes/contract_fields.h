@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dem_service/common/increment_stats.h"
+#include "dem_service/common/measures.h"
 #include "dem_service/common/timings.h"
 #include "dem_service/liquid/cells/cell_pressure.h"
 #include "mushy/v1/mushy.pb.h"
@@ -92,6 +94,32 @@ inline void fill_timings(const Timings& s, v1::DemTimings* t) {
   t->set_liquid(s.liquid);
   t->set_integrate(s.integrate);
   t->set_total(s.total);
+}
+
+// The part of a DemReport every scene fills alike: the increment, the grains' state and
+// the engine's counters. `at` is the interface the increment ended on, `time` the DEM's clock.
+inline void fill_grains_report(const IncrementStats& s, const Measures& m,
+                               const v1::InterfaceState& at, double time, v1::DemReport& r) {
+  r.set_increment(at.increment());
+  r.set_time(time);
+  r.set_reduction(at.reduction());
+  r.set_steps(s.steps);
+  r.set_time_step(s.time_step);
+  r.set_alignment(m.alignment);  // [4.26]
+  r.set_kinetic_energy(m.kinetic_energy);
+  r.set_elastic_energy(m.elastic_energy);
+  r.set_energy_ratio(m.elastic_energy > 0.0 ? m.kinetic_energy / m.elastic_energy
+                                            : std::numeric_limits<double>::quiet_NaN());
+  r.set_contacts(m.contacts);
+  r.set_wall_contacts(m.wall_contacts);
+  r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));
+  r.set_mean_overlap(m.mean_overlap);
+  // Every geometry failure counts: the pair method's, its fallback's and the walls'.
+  r.set_contact_failures(s.geometry.all_failures());
+  r.set_contact_evaluations(s.geometry.evaluations);
+  r.set_drag_guard_hits(s.drag_guard_hits);
+  fill_timings(s.timings, r.mutable_timings());
+  r.set_solid_fraction(m.solid_fraction);
 }
 
 // Counts, volumes (× scale: a 2D slice's thickness, 1 in 3D) and the size-weighted mean and

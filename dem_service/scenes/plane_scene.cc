@@ -109,7 +109,7 @@ v1::Frame frame_of(const Particles& p, const liquid::LiquidCells2D* cells) {
   return f;
 }
 
-void fill_distribution(const Measures& m, v1::Distribution* d) {
+void fill_distribution(const Measures2D& m, v1::Distribution* d) {
   d->set_nx(static_cast<std::uint32_t>(m.grid.nx));
   d->set_ny(static_cast<std::uint32_t>(m.grid.ny));
   for (double v : m.grid.alignment) d->add_alignment(v);
@@ -229,31 +229,23 @@ void PlaneScene::read_state(const StateFile& file) {
 }
 
 v1::DemReport PlaneScene::report(const IncrementStats& s, const v1::InterfaceState& at) const {
-  const Measures m = engine_.measure();
+  const Measures2D m = engine_.measure();
   const EngineParams& p = engine_.params();
   v1::DemReport r;
-  r.set_increment(at.increment());
-  r.set_time(engine_.time());
-  r.set_reduction(at.reduction());
-  r.set_steps(s.steps);
-  r.set_time_step(s.time_step);
-  r.set_alignment(m.alignment);
+  fill_grains_report(s, m, at, engine_.time(), r);
   r.set_crop_loss(m.crop_loss);
   r.set_alignment_cropped(m.alignment_cropped);
   for (double v : {m.crop.lo.x, m.crop.lo.y, m.crop.hi.x, m.crop.hi.y}) r.add_crop_rectangle(v);
   fill_distribution(m, r.mutable_distribution());
   // Pressure on the interface: the increment's mean normal wall force per unit wall area.
-  const double pressure = s.mean_interface_force / (m.perimeter * p.thickness);
+  const double pressure = s.mean_wall_force / (m.perimeter * p.thickness);
   r.set_mean_interface_pressure(pressure);
   const double p_liquid =
       liquid_.add_to(r, pressure, cavity_liquid_volume(at, m.solid_fraction, p.thickness));
   // Per segment: the same contact force, per segment area, plus the uniform liquid part, so
   // that their length-weighted mean is mean_interface_pressure.
   for (const double v : engine_.segment_pressure(s)) r.add_segment_pressure(v + p_liquid);
-  r.set_interface_force(s.mean_interface_force);
-  r.set_kinetic_energy(m.kinetic_energy);
-  r.set_elastic_energy(m.elastic_energy);
-  r.set_energy_ratio(m.elastic_energy > 0.0 ? m.kinetic_energy / m.elastic_energy : nan());
+  r.set_interface_force(s.mean_wall_force);
   // Inertial number I = γ̇ d √(ρ/P): below ~1e-3 the flow is quasi-static.
   // Constant die speed: dr/dt = r/t, and the true strain rate is (dr/dt)/(1 − r).
   const double rate = p.time_scaling * (at.time() > 0.0 ? at.reduction() / at.time() : 0.0) /
@@ -261,15 +253,6 @@ v1::DemReport PlaneScene::report(const IncrementStats& s, const v1::InterfaceSta
   const double diameter = 2.0 * engine_.minor_semi_axis() * std::sqrt(p.aspect_ratio);
   r.set_inertial_number(
       pressure > 0.0 ? rate * diameter * std::sqrt(p.density * p.mass_scaling / pressure) : nan());
-  r.set_contacts(m.contacts);
-  r.set_wall_contacts(m.wall_contacts);
-  r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));
-  r.set_mean_overlap(m.mean_overlap);
-  r.set_contact_failures(s.contact_failures);
-  r.set_contact_evaluations(s.contact_evaluations);
-  r.set_drag_guard_hits(s.drag_guard_hits);
-  fill_timings(s.timings, r.mutable_timings());
-  r.set_solid_fraction(m.solid_fraction);
   if (const auto* cells = engine_.liquid_cells())
     fill_liquid_report(*cells, p.thickness, cells->stats().rebuilds, s.triangulation_time,
                        s.timings.liquid - s.triangulation_time, r.mutable_liquid());

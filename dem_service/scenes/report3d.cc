@@ -38,13 +38,8 @@ v1::DemReport grains_report_3d(const dem3d::IncrementStats3D& s, const dem3d::Me
                                const dem3d::GridRZ& g, const v1::InterfaceState& at, double time) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   v1::DemReport r;
-  r.set_increment(at.increment());
-  r.set_time(time);
-  r.set_reduction(at.reduction());
-  r.set_steps(s.steps);
-  r.set_time_step(s.time_step);
-  r.set_alignment(m.alignment);  // [4.26]: mean |sin φ| over all grains
-  r.set_crop_loss(nan);          // the crop of [3.1] is a plane-strain measure
+  fill_grains_report(s, m, at, time, r);
+  r.set_crop_loss(nan);  // the crop of [3.1] is a plane-strain measure
   r.set_alignment_cropped(nan);
   auto* d = r.mutable_distribution();
   d->set_nx(static_cast<std::uint32_t>(g.nr));
@@ -56,19 +51,6 @@ v1::DemReport grains_report_3d(const dem3d::IncrementStats3D& s, const dem3d::Me
   d->set_y0(g.z_lo);
   d->set_x1(g.r_max);
   d->set_y1(g.z_hi);
-  r.set_kinetic_energy(m.kinetic_energy);
-  r.set_elastic_energy(m.elastic_energy);
-  r.set_energy_ratio(m.elastic_energy > 0.0 ? m.kinetic_energy / m.elastic_energy : nan);
-  r.set_contacts(m.contacts);
-  r.set_wall_contacts(m.wall_contacts);
-  r.set_max_overlap(std::max(s.max_overlap, m.max_overlap));
-  r.set_mean_overlap(m.mean_overlap);
-  // Every geometry failure counts: the pair method's, its fallback's and the walls'.
-  r.set_contact_failures(s.geometry.failures + s.geometry.fallback_failures +
-                         s.geometry.wall_failures);
-  r.set_contact_evaluations(s.geometry.evaluations);
-  fill_timings(s.timings, r.mutable_timings());
-  r.set_solid_fraction(m.solid_fraction);
   return r;
 }
 

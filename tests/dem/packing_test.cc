@@ -71,7 +71,7 @@ TEST(Packing, ReachesTheTargetSolidFractionWithoutOverlapBelowJamming) {
   const int n = 1500;
   const double sampled = sampled_union_fraction(p, side, side, n);
   const double sigma = std::sqrt(psi * (1 - psi)) / n;
-  const Measures m = e.measure();
+  const Measures2D m = e.measure();
   double b = 0.0, grains = 0.0;  // the largest minor semi-axis; the grains' total area
   for (std::size_t i = 0; i < p.size(); ++i)
     b = std::max(b, p.b[i]), grains += std::numbers::pi * p.a[i] * p.b[i];

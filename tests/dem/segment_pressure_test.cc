@@ -46,8 +46,8 @@ TEST(SegmentPressure, AGrainOnOneEdgeLoadsOnlyThatSegment) {
   EXPECT_NEAR(p[0] / (force / (side * one_disc().thickness)), 1.0, 1e-9);
   for (std::size_t k = 1; k < 4; ++k) EXPECT_EQ(p[k], 0.0) << "segment " << k;
   EXPECT_NEAR(
-      std::accumulate(s.segment_force.begin(), s.segment_force.end(), 0.0) / s.mean_interface_force,
-      1.0, 1e-12);
+      std::accumulate(s.segment_force.begin(), s.segment_force.end(), 0.0) / s.mean_wall_force, 1.0,
+      1e-12);
   EXPECT_NEAR(g.vx[0], 0.0, 1e-12 * std::abs(g.vy[0]));  // the push is normal to the edge
 }
 
@@ -70,7 +70,7 @@ TEST(SegmentPressure, AGrainOnACornerSplitsItsForceBetweenTheTwoSegments) {
   EXPECT_NEAR(p[2] / (0.5 * force / area), 1.0, 1e-9);
   EXPECT_NEAR(p[3] / (0.5 * force / area), 1.0, 1e-9);
   for (const std::size_t k : {0u, 1u, 4u, 5u}) EXPECT_EQ(p[k], 0.0) << "segment " << k;
-  EXPECT_NEAR((s.segment_force[2] + s.segment_force[3]) / s.mean_interface_force, 1.0, 1e-12);
+  EXPECT_NEAR((s.segment_force[2] + s.segment_force[3]) / s.mean_wall_force, 1.0, 1e-12);
 }
 
 TEST(SegmentPressure, AFreeGrainLoadsNoSegment) {

@@ -79,15 +79,15 @@ void expect_same_stats(const IncrementStats& a, const IncrementStats& b) {
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.time_step, b.time_step);
   EXPECT_EQ(a.max_overlap, b.max_overlap);
-  EXPECT_EQ(a.mean_interface_force, b.mean_interface_force);
+  EXPECT_EQ(a.mean_wall_force, b.mean_wall_force);
   EXPECT_EQ(a.segment_force, b.segment_force);
   EXPECT_EQ(a.dissipated, b.dissipated);
-  EXPECT_EQ(a.contact_failures, b.contact_failures);
-  EXPECT_EQ(a.contact_evaluations, b.contact_evaluations);
+  EXPECT_EQ(a.geometry.failures, b.geometry.failures);
+  EXPECT_EQ(a.geometry.evaluations, b.geometry.evaluations);
   EXPECT_EQ(a.drag_guard_hits, b.drag_guard_hits);
 }
 
-void expect_same_measures(const Measures& a, const Measures& b) {
+void expect_same_measures(const Measures2D& a, const Measures2D& b) {
   EXPECT_EQ(a.alignment, b.alignment);
   EXPECT_EQ(a.kinetic_energy, b.kinetic_energy);
   EXPECT_EQ(a.elastic_energy, b.elastic_energy);
@@ -132,7 +132,7 @@ TEST(StateFile, AFreshEngineRestoredFromTheFileContinuesBitIdentically) {
     EXPECT_EQ(restored.neighbour_builds(), original.neighbour_builds());
     EXPECT_EQ(restored.wall().nodes(), original.wall().nodes());
     EXPECT_GT(a.steps, 100u);
-    EXPECT_GT(a.mean_interface_force, 0.0);  // the grains press on the walls
+    EXPECT_GT(a.mean_wall_force, 0.0);  // the grains press on the walls
   }
   // The comparison had something to compare: the grains moved, and the walls hold contact
   // history that the restore had to carry.
