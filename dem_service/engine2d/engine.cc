@@ -8,6 +8,7 @@
 
 #include "dem_service/common/fire.h"
 #include "dem_service/common/growth_schedule.h"
+#include "dem_service/common/quench.h"
 #include "dem_service/engine2d/time_step.h"
 #include "dem_service/liquid/cavity_flow.h"
 #include "dem_service/liquid/cells/flow_laws.h"
@@ -396,24 +397,22 @@ std::uint64_t Engine::relax_fire(double scale, double tolerance, std::uint64_t m
   return n;
 }
 
-// The thesis's relaxation (spec sections 3 and 5): plain dynamics with the cavity fixed, all
-// velocities zeroed every 50 steps.
+// The thesis's relaxation (common/quench.h).
 template <class Shape>
 std::uint64_t Engine::relax_quench(double tolerance, std::uint64_t max_steps, double& residual) {
   Particles& p = particles_;
   StepTotals t;
-  std::uint64_t n = 0;
-  while (n < max_steps) {
-    step<Shape>(packing_model_, dt_, t, false);
-    ++n;
-    if (n % 50 == 0) {
-      check_finite("during packing");
-      residual = residual_force();
-      if (residual < tolerance) break;
-      for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
-    }
-  }
-  return n;
+  return relax_quenching(
+      params_.quench_interval, tolerance, max_steps,
+      [&] { step<Shape>(packing_model_, dt_, t, false); },
+      [&] {
+        check_finite("during packing");
+        return residual_force();
+      },
+      [&] {
+        for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
+      },
+      residual);
 }
 
 PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& progress) {

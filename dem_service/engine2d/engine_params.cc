@@ -54,6 +54,8 @@ void validate(const EngineParams& p) {
   require(p.packing_initial_scale > 0.0 && p.packing_initial_scale <= 1.0,
           "packing.initial_scale must be in (0, 1]");
   require(p.packing_stages >= 1, "packing.growth_stages must be >= 1");
+  require(p.packing == PackingMethod::kGrowRelax || p.quench_interval >= 1,
+          "packing.quench_interval must be >= 1 with packing.method = random-relax");
   require(p.packing_force_tolerance > 0.0, "packing.force_tolerance must be positive");
   require(p.grid_nx >= 1 && p.grid_ny >= 1, "metrics.grid must be at least 1 x 1");
   require(p.crop_samples >= 2, "metrics.crop_samples must be >= 2");

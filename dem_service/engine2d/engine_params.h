@@ -67,6 +67,7 @@ struct EngineParams {
   double packing_force_tolerance = 1e-3;
   double packing_initial_scale = 0.5;
   std::uint32_t packing_stages = 10;
+  std::uint32_t quench_interval = 50;  // packing.quench_interval: steps between velocity resets
 
   std::uint32_t grid_nx = 4, grid_ny = 4;
   std::uint32_t crop_samples = 400;

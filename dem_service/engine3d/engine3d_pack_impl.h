@@ -3,6 +3,7 @@
 // FIRE and quench relaxers).
 #include "dem_service/common/fire.h"
 #include "dem_service/common/growth_schedule.h"
+#include "dem_service/common/quench.h"
 #include "dem_service/engine3d/engine3d_setup_impl.h"
 
 namespace mushy::dem3d {
@@ -19,24 +20,23 @@ double Engine3D<Kernel>::residual_force() const {
   return worst;
 }
 
-// The thesis's relaxation (spec section 5): plain dynamics with the cavity fixed, all velocities
-// zeroed every quench_interval steps, until the largest net force is below the tolerance.
+// The thesis's relaxation (common/quench.h).
 template <class Kernel>
 std::uint64_t Engine3D<Kernel>::relax_quench(std::uint64_t max_steps, double& residual) {
   Particles3D& p = particles_;
   StepTotals t;
-  std::uint64_t n = 0;
-  while (n < max_steps) {
-    step(packing_model_, dt_, t, false);
-    ++n;
-    if (n % params_.quench_interval == 0) {
-      check_finite("during packing");
-      residual = residual_force();
-      if (residual < params_.packing_force_tolerance) break;
-      for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
-        std::fill(f->begin(), f->end(), 0.0);
-    }
-  }
+  const std::uint64_t n = dem::relax_quenching(
+      params_.quench_interval, params_.packing_force_tolerance, max_steps,
+      [&] { step(packing_model_, dt_, t, false); },
+      [&] {
+        check_finite("during packing");
+        return residual_force();
+      },
+      [&] {
+        for (auto* f : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
+          std::fill(f->begin(), f->end(), 0.0);
+      },
+      residual);
   geometry_ += t.geometry;
   return n;
 }

@@ -58,6 +58,7 @@ void common_params_from(const v1::DemSetup& s, Params& p) {
   p.packing_force_tolerance = k.force_tolerance();
   p.packing_initial_scale = k.initial_scale();
   p.packing_stages = k.growth_stages();
+  p.quench_interval = k.quench_interval();
 }
 
 // contact.method as the engine's enum.

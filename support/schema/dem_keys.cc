@@ -141,7 +141,7 @@ void declare_packing_keys(std::vector<KeySpec>& k) {
                       "grow-relax: stages from packing.initial_scale to full size.")
                   .to_dem("packing.growth_stages"));
   k.push_back(integer("packing", "quench_interval", "50", "[1, 1000000]",
-                      "hcp-quench: steps between the velocity resets. Thesis: 50.")
+                      "random-relax, hcp-quench: steps between velocity resets. Thesis: 50.")
                   .to_dem("packing.quench_interval"));
   k.push_back(integer("packing", "settle_steps", "1000", "[0, 1000000000]",
                       "3D billet: steps with the dies fixed after the packing's side wall is "

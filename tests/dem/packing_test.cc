@@ -137,6 +137,28 @@ TEST(Packing, ThesisQuenchMethodAlsoRelaxesAtModerateFraction) {
   EXPECT_TRUE(r.converged) << "residual " << r.residual_force;
 }
 
+// packing.quench_interval reaches the 2D quench: the residual is looked at only on the
+// interval's multiples, so the steps taken are one of them, and another interval relaxes
+// another way (it was a constant 50 in the 2D engine once, whatever the case said).
+TEST(Packing, TheQuenchIntervalSetsWhenVelocitiesAreReset) {
+  EngineParams p = packing_params(60, 0.6, 2.0);
+  p.packing = PackingMethod::kRandomRelax;
+  p.packing_max_steps = 400000;
+  std::uint64_t steps[2] = {0, 0};
+  const std::uint32_t intervals[2] = {50, 37};
+  for (int k = 0; k < 2; ++k) {
+    p.quench_interval = intervals[k];
+    Engine e(p);
+    const PackingResult r = e.pack(box(4e-3, 4e-3));
+    ASSERT_TRUE(r.converged) << "interval " << intervals[k] << ", residual " << r.residual_force;
+    steps[k] = r.steps;
+    EXPECT_EQ(r.steps % intervals[k], 0u) << "interval " << intervals[k];
+  }
+  EXPECT_NE(steps[0], steps[1]);
+  p.quench_interval = 0;
+  EXPECT_THROW(Engine{p}, std::invalid_argument);
+}
+
 TEST(Packing, RejectsACavityTooSmallForTheGrains) {
   EngineParams p = packing_params(10, 0.5, 2.0);
   Engine e(p);
