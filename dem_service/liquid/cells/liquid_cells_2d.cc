@@ -7,13 +7,12 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
-#include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <string>
 #include <utility>
 #include <vector>
+
+#include "dem_service/liquid/cells/liquid_cells_base.h"
 
 namespace mushy::dem::liquid {
 namespace {
@@ -41,50 +40,13 @@ using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
 using Point = Delaunay::Point;
 using VertexHandle = Delaunay::Vertex_handle;
 using FaceHandle = Delaunay::Face_handle;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-void check_inputs(std::span<const Vec2> centres, std::span<const double> radii,
-                  std::span<const Vec2> velocities, double dt) {
-  const std::size_t n = centres.size();
-  if (radii.size() != n || velocities.size() != n)
-    throw std::invalid_argument(
-        "LiquidCells2D::update: centres, radii and velocities must have "
-        "one entry per grain (got " +
-        std::to_string(n) + ", " + std::to_string(radii.size()) + ", " +
-        std::to_string(velocities.size()) + ")");
-  if (n < 3)
-    throw std::invalid_argument("LiquidCells2D::update: need at least 3 grains, got " +
-                                std::to_string(n));
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("LiquidCells2D::update: dt must be finite and > 0, got " +
-                                std::to_string(dt));
-  for (std::size_t g = 0; g < n; ++g) {
-    if (!std::isfinite(centres[g].x) || !std::isfinite(centres[g].y) ||
-        !std::isfinite(velocities[g].x) || !std::isfinite(velocities[g].y))
-      throw std::invalid_argument("LiquidCells2D::update: grain " + std::to_string(g) +
-                                  " has a non-finite centre or velocity");
-    if (!(radii[g] > 0.0) || !std::isfinite(radii[g]))
-      throw std::invalid_argument("LiquidCells2D::update: grain " + std::to_string(g) +
-                                  " has radius " + std::to_string(radii[g]) +
-                                  "; radii must be finite and > 0");
-  }
-}
 
 }  // namespace
 
-struct LiquidCells2D::Impl {
-  LiquidParameters p;
+struct LiquidCells2D::Impl : LiquidCellsBase<LiquidCells2D::Impl, Vec2, 3> {
+  static constexpr const char* kWho = "LiquidCells2D::update";
   Delaunay dt;
   std::vector<VertexHandle> handle;  // per grain
-  CellMesh<Vec2, 3> mesh;
-  GrainLoads<Vec2> grain_loads;
-  LiquidTotals totals;
-  TopologyStats stats;
-  CellPressureModel<Vec2, 3> model;
   // Scratch of move_in_place(), kept across updates.
   std::vector<Point> old;                         // per grain: its point before this update
   std::vector<char> back;                         // per grain: sent back to old
@@ -111,7 +73,22 @@ struct LiquidCells2D::Impl {
   std::vector<VertexHandle> changed;         // every face whose row changed has one of these
   bool renumber = false;                     // faces were made or deleted: number them again
 
-  void rebuild(std::span<const Vec2> centres) {
+  bool read_all_cells = true;  // keep_triangulation() found the flat arrays invalid
+
+  void begin_update() { read_all_cells = true; }
+
+  const char* keep_triangulation(std::span<const Vec2> centres) {
+    return move_in_place(centres, stats.flips, stats.relocated, &read_all_cells);
+  }
+
+  void read_cells_out(bool rebuilt) {
+    if (read_all_cells || rebuilt)
+      read_cells();
+    else
+      read_changed();
+  }
+
+  void build_triangulation(std::span<const Vec2> centres) {
     flat = false;
     std::vector<std::pair<Point, VertexInfo>> points;
     points.reserve(centres.size());
@@ -123,12 +100,7 @@ struct LiquidCells2D::Impl {
       throw std::invalid_argument(
           "LiquidCells2D::update: the grain centres are all on one "
           "line; the liquid cells need a 2D triangulation");
-    handle.assign(centres.size(), VertexHandle());
-    for (auto v : dt.finite_vertex_handles()) handle[v->info().grain] = v;
-    for (std::size_t g = 0; g < centres.size(); ++g)
-      if (handle[g] == VertexHandle())
-        throw std::invalid_argument("LiquidCells2D::update: grain " + std::to_string(g) +
-                                    " has the same centre as another grain");
+    index_grains(dt, centres.size());
   }
 
   // Moves the vertices to their new centres keeping the triangulation, checked by exact
@@ -290,9 +262,7 @@ struct LiquidCells2D::Impl {
     const FaceHandle loc = dt.locate(p, lt, li, u->face());
     if (lt == Delaunay::VERTEX) {
       if (loc->vertex(li) == u) return;
-      throw std::invalid_argument("LiquidCells2D::update: grain " + std::to_string(g) +
-                                  " has the same centre as grain " +
-                                  std::to_string(loc->vertex(li)->info().grain));
+      throw_same_centre(g, loc->vertex(li)->info().grain);
     }
     const VertexInfo info = u->info();
     auto w = dt.incident_vertices(u);
@@ -476,7 +446,7 @@ struct LiquidCells2D::Impl {
     flat = true;
   }
 
-  void shapes(std::span<const Vec2> centres, std::span<const double> radii) {
+  void cell_shapes(std::span<const Vec2> centres, std::span<const double> radii) {
     const std::size_t n = mesh.size();
     mesh.shape.resize(n);
     for (std::size_t c = 0; c < n; ++c) {
@@ -485,10 +455,6 @@ struct LiquidCells2D::Impl {
                                     {radii[v[0]], radii[v[1]], radii[v[2]]}, p.min_angle_deg,
                                     p.max_angle_deg, p.thickness);
     }
-    double mean_radius = 0.0;
-    for (double r : radii) mean_radius += r;
-    mean_radius /= static_cast<double>(radii.size());
-    CellPressureModel<Vec2, 3>::classify(mesh, p, p.alpha_radius_factor * mean_radius, totals);
   }
 };
 
@@ -502,54 +468,8 @@ LiquidCells2D& LiquidCells2D::operator=(LiquidCells2D&&) noexcept = default;
 
 void LiquidCells2D::update(std::span<const Vec2> centres, std::span<const double> radii,
                            std::span<const Vec2> velocities, double dt) {
-  check_inputs(centres, radii, velocities, dt);
-  Impl& m = *impl_;
-  TopologyStats& s = m.stats;
-  auto t0 = Clock::now();
-  s.flips = 0;
-  s.relocated = 0;
-  s.rebuild_reason = nullptr;
-  bool read_all = true;
-  if (m.handle.empty()) {
-    s.rebuild_reason = "first update";
-  } else if (m.handle.size() != centres.size()) {
-    s.rebuild_reason = "the number of grains changed";
-  } else if (m.p.rebuild_every_step) {
-    s.rebuild_reason = "rebuild_every_step";
-  } else {
-    s.rebuild_reason = m.move_in_place(centres, s.flips, s.relocated, &read_all);
-  }
-  s.rebuilt = s.rebuild_reason != nullptr;
-  if (s.rebuilt) {
-    m.rebuild(centres);
-    ++s.rebuilds;
-  } else {
-    s.rebuild_reason = "";
-    ++s.moves;
-  }
-  s.flips_total += s.flips;
-  s.relocated_total += s.relocated;
-  if (read_all || s.rebuilt)
-    m.read_cells();
-  else
-    m.read_changed();
-  s.triangulation_seconds = seconds_since(t0);
-
-  t0 = Clock::now();
-  m.shapes(centres, radii);
-  s.geometry_seconds = seconds_since(t0);
-
-  t0 = Clock::now();
-  m.model.advance(m.mesh, centres, radii, velocities, dt, m.p, s.rebuilt, m.totals,
-                  &s.reynolds_guard_hits);
-  CellPressureModel<Vec2, 3>::loads(m.mesh, radii, velocities, m.p, m.grain_loads,
-                                    &s.reynolds_guard_hits);
-  s.pressure_seconds = seconds_since(t0);
-
-  ++s.updates;
-  s.triangulation_seconds_total += s.triangulation_seconds;
-  s.geometry_seconds_total += s.geometry_seconds;
-  s.pressure_seconds_total += s.pressure_seconds;
+  Impl::check_inputs(centres, radii, velocities, dt);
+  impl_->update(centres, radii, velocities, dt);
 }
 
 const CellMesh<Vec2, 3>& LiquidCells2D::cells() const {
@@ -573,10 +493,7 @@ void LiquidCells2D::reset() {
   m.dt.clear();
   m.flat = false;
   m.handle.clear();
-  m.mesh.clear();
-  m.model.reset();
-  m.stats = TopologyStats{};
-  m.totals = LiquidTotals{};
+  m.reset_state();
 }
 
 }  // namespace mushy::dem::liquid

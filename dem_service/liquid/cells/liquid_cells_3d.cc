@@ -7,7 +7,6 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -18,6 +17,7 @@
 
 #include "dem_service/liquid/cells/delaunay_margins_3d.h"
 #include "dem_service/liquid/cells/flow_laws.h"
+#include "dem_service/liquid/cells/liquid_cells_base.h"
 
 namespace mushy::dem::liquid {
 namespace {
@@ -39,7 +39,6 @@ using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 using Point = Delaunay::Point;
 using VertexHandle = Delaunay::Vertex_handle;
 using CellHandle = Delaunay::Cell_handle;
-using Clock = std::chrono::steady_clock;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // kVerify's bounding points: their grain index, and their distance from the grains' box centre
@@ -47,43 +46,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kBounding = -2;
 constexpr double kBoundingFactor = 1000.0;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 Vec3 vec(const Point& p) {
   return {p.x(), p.y(), p.z()};
 }
 Point point(Vec3 v) {
   return {v.x, v.y, v.z};
-}
-
-void check_inputs(std::span<const Vec3> centres, std::span<const double> radii,
-                  std::span<const Vec3> velocities, double dt) {
-  const std::size_t n = centres.size();
-  if (radii.size() != n || velocities.size() != n)
-    throw std::invalid_argument(
-        "LiquidCells3D::update: centres, radii and velocities must have one entry per grain "
-        "(got " +
-        std::to_string(n) + ", " + std::to_string(radii.size()) + ", " +
-        std::to_string(velocities.size()) + ")");
-  if (n < 4)
-    throw std::invalid_argument("LiquidCells3D::update: need at least 4 grains, got " +
-                                std::to_string(n));
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("LiquidCells3D::update: dt must be finite and > 0, got " +
-                                std::to_string(dt));
-  for (std::size_t g = 0; g < n; ++g) {
-    const Vec3 x = centres[g], v = velocities[g];
-    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) || !std::isfinite(v.x) ||
-        !std::isfinite(v.y) || !std::isfinite(v.z))
-      throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
-                                  " has a non-finite centre or velocity");
-    if (!(radii[g] > 0.0) || !std::isfinite(radii[g]))
-      throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
-                                  " has radius " + std::to_string(radii[g]) +
-                                  "; radii must be finite and > 0");
-  }
 }
 
 }  // namespace
@@ -105,19 +72,14 @@ void LiquidCells3DOptions::validate() const {
                                 std::to_string(check_fraction));
 }
 
-struct LiquidCells3D::Impl {
-  LiquidParameters p;
+struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
+  static constexpr const char* kWho = "LiquidCells3D::update";
   LiquidCells3DOptions o;
   Delaunay dt;
   std::vector<VertexHandle> handle;  // per grain
   std::vector<Vec3> reference;       // per grain: where its margin is measured from
   std::vector<double> margin;        // per grain (m)
-  CellMesh<Vec3, 4> mesh;
-  GrainLoads<Vec3> grain_loads;
-  LiquidTotals totals;
-  TopologyStats stats;
   MotionStats3D motion;
-  CellPressureModel<Vec3, 4> model;
   std::vector<int> past;                            // scratch: grains past their margin
   std::vector<char> bad;                            // scratch (kVerify): grain marked
   std::vector<int> marked;                          // scratch (kVerify)
@@ -131,7 +93,38 @@ struct LiquidCells3D::Impl {
 
   int grain(VertexHandle v) const { return v->info().grain; }
 
-  void rebuild(std::span<const Vec3> centres) {
+  void begin_update() {
+    flips = 0;
+    motion.past_margin = motion.relocated = motion.new_cells = 0;
+    motion.verify_passes = motion.failed_predicates = 0;
+  }
+
+  const char* keep_triangulation(std::span<const Vec3> centres) {
+    if (outside_box(centres)) return "a grain left the bounding points' box";
+    return move(centres);
+  }
+
+  void end_topology() {
+    stats.relocated = motion.relocated;
+    stats.flips = flips;
+    motion.past_margin_total += motion.past_margin;
+    motion.relocated_total += motion.relocated;
+    motion.min_margin = o.topology == TopologyUpdate3D::kVerify ? 0.0 : smallest_margin();
+  }
+
+  // The cells are read again unless the tetrahedralisation is the same as at the last update.
+  void read_cells_out(bool rebuilt) {
+    const bool changed = rebuilt || motion.relocated > 0 || flips > 0;
+    if (changed || mesh.size() != count_grain_cells()) {
+      read_cells();
+    } else {
+      for (std::size_t c = 0; c < mesh.size(); ++c) mesh.previous[c] = static_cast<int>(c);
+    }
+  }
+
+  void note_loads_seconds(double seconds) { motion.loads_seconds = seconds; }
+
+  void build_triangulation(std::span<const Vec3> centres) {
     std::vector<std::pair<Point, VertexInfo>> points;
     points.reserve(centres.size());
     for (std::size_t g = 0; g < centres.size(); ++g)
@@ -165,13 +158,7 @@ struct LiquidCells3D::Impl {
       throw std::invalid_argument(
           "LiquidCells3D::update: the grain centres are all on one plane; the liquid cells "
           "need a 3D tetrahedralisation");
-    handle.assign(centres.size(), VertexHandle());
-    for (auto v : dt.finite_vertex_handles())
-      if (grain(v) >= 0) handle[grain(v)] = v;
-    for (std::size_t g = 0; g < centres.size(); ++g)
-      if (handle[g] == VertexHandle())
-        throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
-                                    " has the same centre as another grain");
+    index_grains(dt, centres.size());
     reference.assign(centres.begin(), centres.end());
     margin.assign(centres.size(), kInf);
     if (margins_on())
@@ -481,9 +468,7 @@ struct LiquidCells3D::Impl {
     made.clear();
     const VertexHandle v = dt.move_if_no_collision_and_give_new_cells(handle[g], point(centre),
                                                                       std::back_inserter(made));
-    if (grain(v) != -1 && grain(v) != g)
-      throw std::invalid_argument("LiquidCells3D::update: grain " + std::to_string(g) +
-                                  " has the same centre as grain " + std::to_string(grain(v)));
+    if (grain(v) != -1 && grain(v) != g) throw_same_centre(g, grain(v));
     v->info().grain = g;
     handle[g] = v;
     if (dt.dimension() < 3) return "the triangulation lost a dimension";
@@ -555,7 +540,7 @@ struct LiquidCells3D::Impl {
     }
   }
 
-  void shapes(std::span<const Vec3> centres, std::span<const double> radii) {
+  void cell_shapes(std::span<const Vec3> centres, std::span<const double> radii) {
     const std::size_t n = mesh.size();
     mesh.shape.resize(n);
     const bool dihedral = o.min_dihedral_deg > 0.0 || o.max_dihedral_deg < 180.0;
@@ -600,67 +585,8 @@ LiquidCells3D& LiquidCells3D::operator=(LiquidCells3D&&) noexcept = default;
 
 void LiquidCells3D::update(std::span<const Vec3> centres, std::span<const double> radii,
                            std::span<const Vec3> velocities, double dt) {
-  check_inputs(centres, radii, velocities, dt);
-  Impl& m = *impl_;
-  TopologyStats& s = m.stats;
-  MotionStats3D& ms = m.motion;
-  auto t0 = Clock::now();
-  s.flips = 0;
-  m.flips = 0;
-  s.relocated = 0;
-  s.rebuild_reason = nullptr;
-  ms.past_margin = ms.relocated = ms.new_cells = 0;
-  ms.verify_passes = ms.failed_predicates = 0;
-  if (m.handle.empty()) {
-    s.rebuild_reason = "first update";
-  } else if (m.handle.size() != centres.size()) {
-    s.rebuild_reason = "the number of grains changed";
-  } else if (m.p.rebuild_every_step) {
-    s.rebuild_reason = "rebuild_every_step";
-  } else if (m.outside_box(centres)) {
-    s.rebuild_reason = "a grain left the bounding points' box";
-  } else {
-    s.rebuild_reason = m.move(centres);
-  }
-  s.rebuilt = s.rebuild_reason != nullptr;
-  bool changed = true;
-  if (s.rebuilt) {
-    m.rebuild(centres);
-    ++s.rebuilds;
-  } else {
-    s.rebuild_reason = "";
-    ++s.moves;
-    changed = ms.relocated > 0 || m.flips > 0;
-  }
-  s.relocated = ms.relocated;
-  s.flips = m.flips;
-  s.flips_total += m.flips;
-  s.relocated_total += s.relocated;
-  ms.past_margin_total += ms.past_margin;
-  ms.relocated_total += ms.relocated;
-  ms.min_margin = m.o.topology == TopologyUpdate3D::kVerify ? 0.0 : m.smallest_margin();
-  if (changed || m.mesh.size() != m.count_grain_cells()) {
-    m.read_cells();
-  } else {
-    for (std::size_t c = 0; c < m.mesh.size(); ++c) m.mesh.previous[c] = static_cast<int>(c);
-  }
-  s.triangulation_seconds = seconds_since(t0);
-
-  t0 = Clock::now();
-  m.shapes(centres, radii);
-  s.geometry_seconds = seconds_since(t0);
-
-  t0 = Clock::now();
-  m.model.advance(m.mesh, centres, radii, velocities, dt, m.p, s.rebuilt, m.totals, nullptr);
-  const auto t1 = Clock::now();
-  CellPressureModel<Vec3, 4>::loads(m.mesh, radii, velocities, m.p, m.grain_loads, nullptr);
-  ms.loads_seconds = seconds_since(t1);
-  s.pressure_seconds = seconds_since(t0);
-
-  ++s.updates;
-  s.triangulation_seconds_total += s.triangulation_seconds;
-  s.geometry_seconds_total += s.geometry_seconds;
-  s.pressure_seconds_total += s.pressure_seconds;
+  Impl::check_inputs(centres, radii, velocities, dt);
+  impl_->update(centres, radii, velocities, dt);
 }
 
 void LiquidCells3D::update_xyz(std::span<const double> centres_xyz, std::span<const double> radii,
@@ -728,11 +654,8 @@ void LiquidCells3D::reset() {
   m.handle.clear();
   m.reference.clear();
   m.margin.clear();
-  m.mesh.clear();
-  m.model.reset();
-  m.stats = TopologyStats{};
   m.motion = MotionStats3D{};
-  m.totals = LiquidTotals{};
+  m.reset_state();
 }
 
 void viscous_moments_3d(const LiquidParameters& p, std::span<const double> radii,
