@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace mushy::dem {
 namespace {
@@ -35,6 +36,12 @@ TEST(DiscContact, Line) {
   expect_vec(c.normal, {0.0, 1.0});
   expect_vec(c.point, {2.0, -0.125});
   EXPECT_THROW(contact_disc_line({{0, 0}, 1.0}, {0, 0}, {0, 0}), std::invalid_argument);
+  try {  // the message: the routine and two components (the check is shared with 3D)
+    contact_disc_line({{0, 0}, 1.0}, {0, 0}, {0, 0});
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "contact_disc_line: inward_normal must be a finite non-zero vector (got (0, 0))");
+  }
 }
 
 TEST(DiscContact, Segment) {

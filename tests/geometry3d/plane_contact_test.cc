@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "dem_service/shapes/3d/sphere_contact.h"
 #include "dem_service/shapes/3d/spheroid_plane.h"
@@ -100,6 +102,15 @@ TEST(PlaneContact, ZeroNormalThrows) {
   EXPECT_THROW(contact_spheroid_plane(s, {0, 0, 0}, {0, 0, 0}), std::invalid_argument);
   EXPECT_THROW(contact_sphere_plane({{0, 0, 0}, 1}, {0, 0, 0}, {0, 0, 0}), std::invalid_argument);
   EXPECT_THROW(thesis_plane_contact(kAlpha, kR, 0, 0, 0, 1), std::invalid_argument);
+  // The message names the routine and all three components (the check is shared with 2D).
+  try {
+    contact_sphere_plane({{0, 0, 0}, 1}, {0, 0, 0}, {0, 0, std::nan("")});
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "contact_sphere_plane: inward_normal must be a finite non-zero vector (got (0, 0, "
+              "nan))");
+  }
 }
 
 }  // namespace

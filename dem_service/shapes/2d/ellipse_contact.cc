@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "dem_service/shapes/contact_records.h"
+#include "dem_service/shapes/pw_newton.h"
+
 namespace mushy::dem {
 namespace {
 
@@ -13,14 +16,8 @@ double wrap_angle(double t) {
   return std::remainder(t, 2.0 * kPi);
 }
 
-// Record from the two surface points on a normal line (X_i on body 1, X_j on body 2).
 Contact2D make_record(Vec2 n, Vec2 xi, Vec2 xj) {
-  Contact2D c;
-  c.normal = n;
-  c.overlap = dot(xi - xj, n);
-  c.touching = c.overlap > 0.0;
-  c.point = 0.5 * (xi + xj);
-  return c;
+  return internal::record_from_points<Contact2D>(n, xi, xj);
 }
 
 // Coincident centres: no direction is preferred by r; take the candidate axis with the least
@@ -28,15 +25,8 @@ Contact2D make_record(Vec2 n, Vec2 xi, Vec2 xj) {
 Contact2D coincident_centres(const Ellipse& i, const Ellipse& j) {
   const Vec2 e1i = major_axis(i), e1j = major_axis(j);
   const Vec2 candidates[4] = {perp(e1i), perp(e1j), e1i, e1j};
-  Vec2 best = candidates[0];
-  double best_sum = std::numeric_limits<double>::infinity();
-  for (const Vec2 n : candidates) {
-    const double s = support(i, n) + support(j, n);
-    if (s < best_sum) {
-      best_sum = s;
-      best = n;
-    }
-  }
+  const Vec2 best = internal::least_overlap_normal(
+      candidates, [&](Vec2 n) { return support(i, n) + support(j, n); });
   return make_record(best, support_point(i, best), support_point(j, -best));
 }
 
@@ -261,6 +251,18 @@ Vec2 solve(const Sym2& m, Vec2 v) {
   return Vec2{m.yy * v.x - m.xy * v.y, m.xx * v.y - m.xy * v.x} / det;
 }
 
+// C(λ) = (1−λ) A_i⁻¹ + λ A_j⁻¹.
+Sym2 pencil(const Sym2& mi, const Sym2& mj, double lambda) {
+  return {(1.0 - lambda) * mi.xx + lambda * mj.xx, (1.0 - lambda) * mi.xy + lambda * mj.xy,
+          (1.0 - lambda) * mi.yy + lambda * mj.yy};
+}
+
+// Cold start, exact for discs: λ* = R_i / (R_i + R_j).
+double cold_lambda(const Ellipse& i, const Ellipse& j, Vec2 r) {
+  const double hi_r = support(i, r), hj_r = support(j, r);
+  return hi_r / (hi_r + hj_r);
+}
+
 }  // namespace
 
 Contact2D contact_perram_wertheim(const Ellipse& i, const Ellipse& j, const GeometryOptions& opt,
@@ -273,58 +275,20 @@ Contact2D contact_perram_wertheim(const Ellipse& i, const Ellipse& j, const Geom
   const Sym2 mi = inverse_shape(i), mj = inverse_shape(j);
   const Sym2 d{mj.xx - mi.xx, mj.xy - mi.xy, mj.yy - mi.yy};  // dC/dλ
 
-  double lambda;
-  if (warm_lambda && std::isfinite(*warm_lambda) && *warm_lambda > 0.0 && *warm_lambda < 1.0) {
-    lambda = *warm_lambda;
-  } else {
-    // Exact for discs: λ* = R_i / (R_i + R_j).
-    const double hi_r = support(i, r), hj_r = support(j, r);
-    lambda = hi_r / (hi_r + hj_r);
-  }
-  double lo = 0.0, hi = 1.0;
-  bool ok = false;
-  int it = 0;
-  while (it < opt.max_iterations) {
-    ++it;
-    const Sym2 c{(1.0 - lambda) * mi.xx + lambda * mj.xx, (1.0 - lambda) * mi.xy + lambda * mj.xy,
-                 (1.0 - lambda) * mi.yy + lambda * mj.yy};
-    const Vec2 s = solve(c, r);     // C⁻¹ r
-    const Vec2 ds = mul(d, s);      // D C⁻¹ r
-    const double g = dot(r, s);     // rᵀC⁻¹r
-    const double g1 = -dot(s, ds);  // d/dλ
-    const double g2 = 2.0 * dot(ds, solve(c, ds));
-    const double l1 = lambda * (1.0 - lambda);
-    const double f1 = (1.0 - 2.0 * lambda) * g + l1 * g1;                    // F'(λ)
-    const double f2 = -2.0 * g + 2.0 * (1.0 - 2.0 * lambda) * g1 + l1 * g2;  // F''(λ)
-    if (f1 > 0.0) {
-      lo = lambda;
-    } else {
-      hi = lambda;
-    }
-    double next = f2 < 0.0 ? lambda - f1 / f2 : 0.5 * (lo + hi);
-    // A Newton step below the tolerance has converged, even if it rounds onto the bracket's
-    // end (as it does from a warm start that is already the answer).
-    if (f2 < 0.0 && std::abs(next - lambda) < opt.tolerance) {
-      lambda = next;
-      ok = true;
-      break;
-    }
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // safeguard: stay in the bracket
-    const double step = next - lambda;
-    lambda = next;
-    if (std::abs(step) < opt.tolerance || hi - lo < opt.tolerance) {
-      ok = true;
-      break;
-    }
-  }
-  const Sym2 c{(1.0 - lambda) * mi.xx + lambda * mj.xx, (1.0 - lambda) * mi.xy + lambda * mj.xy,
-               (1.0 - lambda) * mi.yy + lambda * mj.yy};
+  const double lambda0 = usable_warm_lambda(warm_lambda) ? *warm_lambda : cold_lambda(i, j, r);
+  const PwNewtonResult pw = maximise_perram_wertheim(lambda0, opt, [&](double lambda) {
+    const Sym2 c = pencil(mi, mj, lambda);
+    const Vec2 s = solve(c, r);  // C⁻¹ r
+    const Vec2 ds = mul(d, s);   // D C⁻¹ r
+    return PwPencilValues{dot(r, s), -dot(s, ds), 2.0 * dot(ds, solve(c, ds))};
+  });
+  const Sym2 c = pencil(mi, mj, pw.lambda);
   const Vec2 n = normalized(solve(c, r));
   // (X_i − X_j)·n with the support points equals h_i(n) + h_j(−n) − r·n.
   Contact2D rec = make_record(n, support_point(i, n), support_point(j, -n));
-  rec.converged = ok;
-  rec.iterations = it;
-  if (warm_lambda) *warm_lambda = lambda;
+  rec.converged = pw.converged;
+  rec.iterations = pw.iterations;
+  if (warm_lambda) *warm_lambda = pw.lambda;
   return rec;
 }
 

@@ -1,24 +1,14 @@
 #pragma once
-// Input checks shared by the wall contacts (ellipse and disc). Internal to shapes/.
+// Input checks shared by the 2D wall contacts (ellipse and disc); unit_wall_normal() is the
+// one of unit_normal.h, shared with 3D. Internal to shapes/.
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "dem_service/shapes/unit_normal.h"
 #include "support/vec2.h"
 
 namespace mushy::dem::internal {
-
-// Unit version of a wall normal; throws when it has no direction.
-inline Vec2 unit_wall_normal(Vec2 n, const char* where) {
-  const double len = norm(n);
-  if (!(len > 0.0) || !std::isfinite(len)) {
-    std::ostringstream msg;
-    msg << where << ": inward_normal must be a finite non-zero vector (got (" << n.x << ", " << n.y
-        << "))";
-    throw std::invalid_argument(msg.str());
-  }
-  return n / len;
-}
 
 // Parameter t of x projected on p0 + t (p1 − p0); checks that n is perpendicular to the segment.
 inline double segment_parameter(Vec2 p0, Vec2 p1, Vec2 unit_n, Vec2 x, const char* where) {

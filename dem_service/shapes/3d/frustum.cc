@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dem_service/shapes/3d/internal/body.h"
+#include "dem_service/shapes/contact_records.h"
 
 namespace mushy::dem {
 namespace {
@@ -82,15 +83,7 @@ Contact3D contact_frustum(const Sphere& s, const FrustumSegment& f) {
 Contact3D contact_ring(const Sphere& s, const RingEdge& ring) {
   const double psi = azimuth(s.centre);
   const Vec3 q{ring.r * std::cos(psi), ring.r * std::sin(psi), ring.z};
-  const Vec3 v = s.centre - q;
-  const double dist = norm(v);
-  const Vec3 n = dist > 0.0 ? v / dist : Vec3{0.0, 0.0, 1.0};
-  Contact3D c;
-  c.normal = n;
-  c.overlap = s.radius - dist;
-  c.touching = c.overlap > 0.0;
-  c.point = 0.5 * (q + (s.centre - s.radius * n));
-  return c;
+  return internal::ball_point<Contact3D>(s.centre, s.radius, q, Vec3{0.0, 0.0, 1.0});
 }
 
 Contact3D contact_frustum(const Spheroid& sp, const FrustumSegment& f, const GeometryOptions& opt) {

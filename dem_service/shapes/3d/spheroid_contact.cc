@@ -6,6 +6,8 @@
 
 #include "dem_service/shapes/3d/capsule_bound.h"
 #include "dem_service/shapes/3d/internal/body.h"
+#include "dem_service/shapes/contact_records.h"
+#include "dem_service/shapes/pw_newton.h"
 
 namespace mushy::dem {
 namespace {
@@ -14,14 +16,8 @@ using internal::Body;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Record from the two surface points on a normal line (X_i on body 1, X_j on body 2).
 Contact3D make_record(Vec3 n, Vec3 xi, Vec3 xj) {
-  Contact3D c;
-  c.normal = n;
-  c.overlap = dot(xi - xj, n);
-  c.touching = c.overlap > 0.0;
-  c.point = 0.5 * (xi + xj);
-  return c;
+  return internal::record_from_points<Contact3D>(n, xi, xj);
 }
 
 // Coincident centres: r prefers no direction; take the candidate with the least overlap.
@@ -29,15 +25,8 @@ Contact3D coincident_centres(const Body& i, const Body& j) {
   const Vec3 ex = cross(i.e, j.e);
   const Vec3 candidates[5] = {any_perpendicular(i.e), any_perpendicular(j.e), i.e, j.e,
                               norm2(ex) > 1e-12 ? normalized(ex) : i.e};
-  Vec3 best = candidates[0];
-  double best_sum = std::numeric_limits<double>::infinity();
-  for (const Vec3 n : candidates) {
-    const double s = i.support(n) + j.support(n);
-    if (s < best_sum) {
-      best_sum = s;
-      best = n;
-    }
-  }
+  const Vec3 best = internal::least_overlap_normal(
+      candidates, [&](Vec3 n) { return i.support(n) + j.support(n); });
   return make_record(best, i.support_point(best), j.support_point(-best));
 }
 
@@ -151,52 +140,22 @@ Contact3D contact_perram_wertheim(const Spheroid& si, const Spheroid& sj,
     return coincident_centres(i, j);
   }
   const Pencil pencil(i, j);
-  double lambda =
-      (warm_lambda && std::isfinite(*warm_lambda) && *warm_lambda > 0.0 && *warm_lambda < 1.0)
-          ? *warm_lambda
-          : initial_lambda(i, j, r);
-  double lo = 0.0, hi = 1.0;
-  bool ok = false;
-  int it = 0;
   const double ri = dot(i.e, r), rj = dot(j.e, r);
-  Vec3 x = pencil.solve(lambda, r, ri, rj);  // C(λ)⁻¹ r at the current λ
-  while (it < opt.max_iterations) {
-    ++it;
-    const Vec3 dx = pencil.derivative(x);                       // C' C⁻¹ r
-    const double g = dot(r, x);                                 // rᵀC⁻¹r
-    const double g1 = -dot(x, dx);                              // d/dλ
-    const double g2 = 2.0 * dot(dx, pencil.solve(lambda, dx));  // d²/dλ²
-    const double l1 = lambda * (1.0 - lambda);
-    const double f1 = (1.0 - 2.0 * lambda) * g + l1 * g1;                    // F'(λ)
-    const double f2 = -2.0 * g + 2.0 * (1.0 - 2.0 * lambda) * g1 + l1 * g2;  // F''(λ)
-    if (f1 > 0.0) {
-      lo = lambda;
-    } else {
-      hi = lambda;
-    }
-    double next = f2 < 0.0 ? lambda - f1 / f2 : 0.5 * (lo + hi);
-    // A Newton step below the tolerance has converged, even if it rounds onto the bracket's end
-    // (as from a warm start that is already the answer): accept it before the safeguard. The
-    // normal is taken from x at the current λ, within the tolerance of the maximiser.
-    if (f2 < 0.0 && std::abs(next - lambda) < opt.tolerance) {
-      lambda = next;
-      ok = true;
-      break;
-    }
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // safeguard: stay in the bracket
-    const double step = next - lambda;
-    lambda = next;
+  Vec3 x{};  // C(λ)⁻¹ r at the last evaluated λ
+  const double lambda0 = usable_warm_lambda(warm_lambda) ? *warm_lambda : initial_lambda(i, j, r);
+  const PwNewtonResult pw = maximise_perram_wertheim(lambda0, opt, [&](double lambda) {
     x = pencil.solve(lambda, r, ri, rj);
-    if (std::abs(step) < opt.tolerance || hi - lo < opt.tolerance) {
-      ok = true;
-      break;
-    }
-  }
+    const Vec3 dx = pencil.derivative(x);  // C' C⁻¹ r
+    return PwPencilValues{dot(r, x), -dot(x, dx), 2.0 * dot(dx, pencil.solve(lambda, dx))};
+  });
+  // An accepted Newton step keeps the normal of the last evaluation (within the tolerance of
+  // the maximiser's); after a bracket step the normal is taken at the final λ.
+  if (!pw.newton_accepted) x = pencil.solve(pw.lambda, r, ri, rj);
   const Vec3 n = normalized(x);
   Contact3D rec = make_record(n, i.support_point(n), j.support_point(-n));
-  rec.converged = ok;
-  rec.iterations = it;
-  if (warm_lambda) *warm_lambda = lambda;
+  rec.converged = pw.converged;
+  rec.iterations = pw.iterations;
+  if (warm_lambda) *warm_lambda = pw.lambda;
   return rec;
 }
 

@@ -4,12 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dem_service/shapes/3d/internal/wall_checks.h"
+#include "dem_service/shapes/unit_normal.h"
 
 namespace mushy::dem {
 
 Contact3D contact_spheroid_plane(const Spheroid& s, Vec3 point_on_plane, Vec3 inward_normal) {
-  const Vec3 n = internal::unit_plane_normal(inward_normal, "contact_spheroid_plane");
+  const Vec3 n = internal::unit_wall_normal(inward_normal, "contact_spheroid_plane");
   const Vec3 x = support_point(s, -n);
   Contact3D c;
   c.normal = n;
