@@ -19,7 +19,8 @@
 // fresh Delaunay triangulation of the centres (where four or more are exactly cocircular, the
 // diagonal kept may be another than a fresh one's). Rebuilt when the hull cannot be made convex by
 // flips or the flips do not end (neither seen in practice). Cost: bench/liquid2d_bench.cc.
-// CGAL stays inside the .cc (pimpl).
+// CGAL stays inside the .cc (pimpl); the input checks and the update's sequence (counting,
+// timing, pressure model, loads) are liquid_cells_base.h's, shared with LiquidCells3D.
 #include <memory>
 #include <span>
 

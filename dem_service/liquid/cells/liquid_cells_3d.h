@@ -33,7 +33,8 @@
 //
 // Degenerate tetrahedra: the thesis's height-ratio bounds (LiquidParameters::height_ratio_min /
 // _max); optional dihedral-angle bounds (off by default: the thesis states none for 3D).
-// CGAL stays inside the .cc (pimpl).
+// CGAL stays inside the .cc (pimpl); the input checks and the update's sequence (counting,
+// timing, pressure model, loads) are liquid_cells_base.h's, shared with LiquidCells2D.
 //
 // Save/restore: LiquidCells2D has none (the engine's save() refuses while liquid cells are in
 // use), and neither has this class. A caller restoring a DEM state should reset() it: the cells
