@@ -1,7 +1,8 @@
 # The DEM service. Building blocks by concern, each a folder: shapes/ (2D and 3D contact
-# geometry), contact/ (laws and their registries), walls/, liquid/ (drag laws, liquid cells),
-# metrics/, particles/, state/ (checkpoint files), common/; the two integrating engines side by
-# side (engine2d/, engine3d/); the scenes a run is made of (scenes/); the service itself.
+# geometry), contact/ (laws and their registries), neighbours/ (the Verlet lists of both
+# dimensions), walls/, liquid/ (drag laws, liquid cells), metrics/, particles/, state/
+# (checkpoint files), common/; the two integrating engines side by side (engine2d/, engine3d/);
+# the scenes a run is made of (scenes/); the service itself.
 add_subdirectory(shapes/2d)
 add_subdirectory(shapes/3d)
 add_subdirectory(liquid/cells)
@@ -22,10 +23,10 @@ add_library(mushy_dem_engine STATIC
   engine2d/engine_measure.cc
   engine2d/engine_params.cc
   engine2d/engine_state.cc
-  engine2d/neighbour_list.cc
   engine2d/time_step.cc
   metrics/alignment.cc
   metrics/crop.cc
+  neighbours/neighbour_list2d.cc
   walls/wall_polygon.cc)
 target_link_libraries(mushy_dem_engine PUBLIC mushy_dem_contact mushy_shapes mushy_liquid_cells
                                               mushy_liquid_flow mushy_dem_state_file)
@@ -35,10 +36,10 @@ target_link_libraries(mushy_dem_engine PUBLIC mushy_dem_contact mushy_shapes mus
 add_library(mushy_dem_engine3d STATIC
   engine3d/engine3d.cc
   engine3d/hcp_lattice.cc
-  engine3d/neighbour_list3d.cc
   engine3d/spheroid_engine3d.cc
   engine3d/time_step3d.cc
   metrics/metrics3d.cc
+  neighbours/neighbour_list3d.cc
   walls/revolved_profile.cc)
 target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_contact mushy_shapes3d mushy_liquid_flow
                                                 mushy_dem_state_file)

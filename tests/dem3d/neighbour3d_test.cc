@@ -5,7 +5,7 @@
 #include <set>
 #include <utility>
 
-#include "dem_service/engine3d/neighbour_list3d.h"
+#include "dem_service/neighbours/neighbour_list3d.h"
 #include "fixture3d.h"
 #include "support/random.h"
 
