@@ -205,20 +205,25 @@ void VerletList<D, Gamma, Kind>::find_pairs(const Coords& x, Radius radius, doub
   std::vector<Pair>& pairs = scratch_pairs_;
   pairs.clear();
   if (n > 0) bin(x, radius, skin);
-  const auto lower = [](std::int64_t c) { return std::max<std::int64_t>(c - 1, 0); };
-  const auto upper = [this](std::int64_t c, int a) { return std::min(c + 1, cells_[a] - 1); };
+  const std::array<std::int64_t, 3> m = cells_;  // locals: the pushes below may alias members
+  const std::int32_t* head = head_.data();
+  const std::int32_t* next = next_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    std::array<std::int64_t, 3> c{0, 0, 0};
-    for (int a = 0; a < D; ++a) c[a] = cell_of(x, i, a);
+    std::array<std::int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};  // the block of cells around i's
+    for (int a = 0; a < D; ++a) {
+      const std::int64_t c = cell_of(x, i, a);
+      lo[a] = std::max<std::int64_t>(c - 1, 0);
+      hi[a] = std::min(c + 1, m[a] - 1);
+    }
     const std::size_t first = pairs.size();
-    for (std::int64_t qz = lower(c[2]); qz <= upper(c[2], 2); ++qz)
-      for (std::int64_t qy = lower(c[1]); qy <= upper(c[1], 1); ++qy)
-        for (std::int64_t qx = lower(c[0]); qx <= upper(c[0], 0); ++qx)
-          for (std::int32_t j =
-                   head_[static_cast<std::size_t>((qz * cells_[1] + qy) * cells_[0] + qx)];
-               j > static_cast<std::int32_t>(i); j = next_[static_cast<std::size_t>(j)]) {
+    const double ri = radius(i);
+    for (std::int64_t qz = lo[2]; qz <= hi[2]; ++qz)
+      for (std::int64_t qy = lo[1]; qy <= hi[1]; ++qy)
+        for (std::int64_t qx = lo[0]; qx <= hi[0]; ++qx)
+          for (std::int32_t j = head[(qz * m[1] + qy) * m[0] + qx];
+               j > static_cast<std::int32_t>(i); j = next[j]) {
             const auto sj = static_cast<std::size_t>(j);
-            const double reach = radius(i) + radius(sj) + skin;
+            const double reach = ri + radius(sj) + skin;
             if (verlet_detail::distance2<D>(x, i, sj) < reach * reach)
               pairs.push_back(pair_entry(i, sj));
           }
