@@ -1,25 +1,15 @@
 #pragma once
 // A granular contact model = one normal sub-model + one tangential sub-model. It sees only the
 // contact record (shapes/contact2d.h), never the shapes that produced it.
+#include "dem_service/contact/contact_kinematics.h"
 #include "dem_service/contact/tangential_laws2d.h"
 #include "dem_service/shapes/2d/contact2d.h"
 #include "support/vec2.h"
 
 namespace mushy::dem {
 
-struct ContactKinematics {
-  Vec2 relative_velocity;  // of body 2 minus body 1, at the contact point
-  double reduced_mass = 0.0;
-  double friction = 0.0;  // μ for this pair
-  double dt = 0.0;
-};
-
-struct ContactLoad {
-  Vec2 force;                 // on body 2 (body 1 gets the opposite)
-  double normal_force = 0.0;  // ≥ 0
-  double dissipation = 0.0;   // power lost (W)
-  double energy = 0.0;        // stored in the springs (J)
-};
+using ContactKinematics = ContactKinematicsOf<Vec2>;
+using ContactLoad = ContactLoadOf<Vec2>;
 
 template <class Normal, class Tangential>
 struct ContactModel {
@@ -42,7 +32,6 @@ struct ContactModel {
     const double elastic = normal.stiffness * c.overlap;
     // The dashpot's share of the normal force does work -(fn - kδ)·vn on the pair.
     load.dissipation = ft.dissipation + (fn - elastic) * (-vn);
-    load.energy = normal.energy(c.overlap) + tangential.energy(gamma);
     return load;
   }
 };

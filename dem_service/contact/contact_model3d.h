@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "dem_service/contact/contact_kinematics.h"
 #include "dem_service/contact/normal_laws.h"
 #include "dem_service/shapes/3d/contact3d.h"
 #include "support/vec3.h"
@@ -65,18 +66,8 @@ struct Frictionless3D {
   double energy(Vec3) const { return 0.0; }
 };
 
-struct ContactKinematics3D {
-  Vec3 relative_velocity;  // of body 2 minus body 1 at the contact point
-  double reduced_mass = 0.0;
-  double friction = 0.0;
-  double dt = 0.0;
-};
-
-struct ContactLoad3D {
-  Vec3 force;                 // on body 2 (body 1 gets the opposite)
-  double normal_force = 0.0;  // ≥ 0
-  double dissipation = 0.0;   // W
-};
+using ContactKinematics3D = dem::ContactKinematicsOf<Vec3>;
+using ContactLoad3D = dem::ContactLoadOf<Vec3>;
 
 template <class Normal, class Tangential>
 struct ContactModel3D {
