@@ -28,6 +28,18 @@ std::string fmt(double v) {
   return s.str();
 }
 
+// Plane strain: a grain is a prism of thickness t and a contact a line of length t, so the
+// springs scale with t as the masses, the drag and the wall areas do; every kinematic result is
+// then independent of t. The case's stiffnesses are per kStiffnessThickness of slice.
+LawParams slice_laws(const EngineParams& p) {
+  validate(p);  // first, so a bad thickness is named as such and not as a bad stiffness
+  LawParams laws = p.laws;
+  const double slices = p.thickness / kStiffnessThickness;
+  laws.normal_stiffness *= slices;
+  laws.tangential_stiffness *= slices;
+  return laws;
+}
+
 }  // namespace
 
 // Per-step sums the loops fill.
@@ -47,10 +59,9 @@ struct Engine::StepTotals {
 
 Engine::Engine(const EngineParams& params)
     : params_(params),
-      model_(make_contact_model<2>(params.normal_law, params.tangential_law, params.laws)),
-      packing_model_(make_packing_model<2>(params.normal_law, params.laws)),
+      model_(make_contact_model<2>(params.normal_law, params.tangential_law, slice_laws(params))),
+      packing_model_(make_packing_model<2>(params.normal_law, slice_laws(params))),
       method_(params.method) {
-  validate(params_);
   drag_ = OseenDrag{params_.liquid_viscosity, params_.liquid_density, params_.reynolds_limit,
                     params_.thickness};
 }

@@ -18,6 +18,12 @@ enum class LiquidKind { kNone, kDrag, kCells, kCellsVolume };
 enum class SceneKind { kCapsule, kBillet };
 enum class PackingMethod { kGrowRelax, kRandomRelax };
 
+// Plane strain: contact.normal_stiffness and contact.tangential_stiffness are the springs of a
+// slice this thick (the thesis's unit thickness in its millimetres: K_n = 65 MN/mm per mm); a
+// slice of thickness t gets K · t / kStiffnessThickness (engine.cc), as its mass, drag and wall
+// area scale with t. The 3D engine takes them as they are.
+inline constexpr double kStiffnessThickness = 1e-3;  // m
+
 struct EngineParams {
   std::uint64_t seed = 1;
   SceneKind scene = SceneKind::kCapsule;
@@ -27,13 +33,13 @@ struct EngineParams {
   double solid_fraction = 0.0;  // of the cavity area
   double aspect_ratio = 1.0;    // α
   double density = 0.0;         // kg/m³
-  double thickness = 1e-3;      // m, plane-strain slice
+  double thickness = 1e-3;      // m, plane-strain slice: scales every force, no kinematics
 
   PairMethod method = PairMethod::kCommonNormal;
   GeometryOptions geometry;
   std::string normal_law = "thesis";  // thesis-half-spring in 2D [2.2]
   std::string tangential_law = "coulomb-spring";
-  LawParams laws;
+  LawParams laws;  // stiffnesses per kStiffnessThickness of slice (above)
   double friction = 0.1;
   double wall_friction = 0.1;
 
