@@ -65,10 +65,13 @@ void declare_contact_keys(std::vector<KeySpec>& k) {
                           "capped by Coulomb friction [2.5]; frictionless: no tangential force.")
                   .to_dem("contact.tangential_law"));
   k.push_back(quantity("contact", "normal_stiffness", kStiffness, "MN/mm", "65 MN/mm", "> 0",
-                       "Normal contact stiffness K_n, written in MN/mm. Thesis: 65 MN/mm.")
+                       "Normal contact stiffness K_n, written in MN/mm. Thesis: 65 MN/mm. In plane "
+                       "strain per mm of thickness: a slice of geometry.thickness t gets "
+                       "K_n t / 1 mm, as its mass and drag scale with t.")
                   .to_dem("contact.normal_stiffness"));
   k.push_back(quantity("contact", "tangential_stiffness", kStiffness, "MN/mm", "15 MN/mm", ">= 0",
-                       "Tangential contact stiffness K_t, written in MN/mm. Thesis: 15 MN/mm.")
+                       "Tangential contact stiffness K_t, written in MN/mm. Thesis: 15 MN/mm. In "
+                       "plane strain per mm of thickness, as contact.normal_stiffness.")
                   .to_dem("contact.tangential_stiffness"));
   k.push_back(number("contact", "friction", "0.1", "[0, 10]",
                      "Coulomb friction coefficient mu between grains. Thesis: 0.1.")

@@ -67,10 +67,13 @@ void declare_geometry_keys(std::vector<KeySpec>& k) {
   k.push_back(quantity("geometry", "magnet_height", kLength, "mm", "10 mm", "> 0",
                        "Initial height h of the magnet, written in mm.")
                   .to_fem("geometry.magnet_height"));
-  k.push_back(quantity("geometry", "thickness", kLength, "mm", "1 mm", "> 0",
-                       "Out-of-plane thickness of the plane-strain slice, written in mm.")
-                  .to_fem("geometry.thickness")
-                  .to_dem("grains.thickness"));
+  k.push_back(
+      quantity("geometry", "thickness", kLength, "mm", "1 mm", "> 0",
+               "Out-of-plane thickness of the plane-strain slice, written in mm. The mass, drag, "
+               "contact springs and liquid forces scale with it; the kinematics, A "
+               "and the pressures do not.")
+          .to_fem("geometry.thickness")
+          .to_dem("grains.thickness"));
 }
 
 // [stroke]: how far and how fast the die moves, in how many increments.
