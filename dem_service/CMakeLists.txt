@@ -53,7 +53,8 @@ add_library(mushy_dem_scenes STATIC
   scenes/make_scene.cc
   scenes/params3d.cc
   scenes/plane_scene.cc
-  scenes/report3d.cc)
+  scenes/report3d.cc
+  scenes/scene_parameters.cc)
 target_link_libraries(mushy_dem_scenes PUBLIC mushy_dem_engine mushy_dem_engine3d
                                               mushy_liquid_cells mushy_wire mushy_proto
                                               mushy_enum_names)

@@ -15,6 +15,15 @@ ProgressFn progress_of(wire::Progress& progress) {
   return [&progress](const std::string& what, double f) { progress.set(what, f); };
 }
 
+// SetupReply.parameters: what the scene built, by key (the contract's echo).
+void echo_parameters(const Scene& scene, v1::SetupReply& out) {
+  for (const auto& [key, value] : scene.parameters()) {
+    auto* p = out.add_parameters();
+    p->set_key(key);
+    p->set_value(value);
+  }
+}
+
 }  // namespace
 
 v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& progress) {
@@ -47,9 +56,11 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
       out->mutable_packing();  // present and empty: nothing was packed
       *out->mutable_frame() = scene_->frame();
       *out->mutable_interface() = interface_;
+      echo_parameters(*scene_, *out);
       return reply;
     }
     *out = scene->pack(s, progress_of(progress));
+    echo_parameters(*scene, *out);
     scene_ = std::move(scene);
   } catch (const std::invalid_argument& e) {
     scene_.reset();

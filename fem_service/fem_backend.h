@@ -11,6 +11,7 @@
 
 #include "mushy/v1/mushy.pb.h"
 #include "proto/wire/progress.h"
+#include "support/param_text.h"
 
 namespace mushy::fem {
 
@@ -23,6 +24,10 @@ class FemBackend {
   // Validate the setup (throw std::invalid_argument naming the key and what is allowed) and
   // return the undeformed interface (increment 0).
   virtual v1::InterfaceState setup(const v1::FemSetup& setup) = 0;
+  // After setup: the case keys the backend took, by key, read back from what it holds (not
+  // from the request), in canonical text (support/param_text.h); FemService echoes them in
+  // SetupReply.parameters.
+  virtual ParamList parameters() const = 0;
   // Solve the next increment; throws std::runtime_error on a numerical failure.
   virtual v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) = 0;
 

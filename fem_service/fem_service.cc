@@ -25,6 +25,11 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
                                "' but this service runs '" + backend_->name() + "'");
       try {
         *reply.mutable_setup_reply()->mutable_interface() = backend_->setup(s);
+        for (const auto& [key, value] : backend_->parameters()) {
+          auto* p = reply.mutable_setup_reply()->add_parameters();
+          p->set_key(key);
+          p->set_value(value);
+        }
         magnet_height_ = s.geometry().magnet_height();
         set_magnet_reduction(*reply.mutable_setup_reply()->mutable_interface());
       } catch (const std::invalid_argument& e) {

@@ -1,25 +1,11 @@
 // Engine: save/restore in memory and the checkpoint (section "engine" of a state file).
-#include <charconv>
 #include <cmath>
-#include <sstream>
 
+#include "dem_service/common/param_text.h"
 #include "dem_service/engine2d/engine.h"
 
 namespace mushy::dem {
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-// Shortest text that reads back as the same double: checkpoints compare parameters exactly.
-std::string exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // The parameters a run's continuation depends on, by their case-file keys. A checkpoint
 // restored into an engine with other values would not continue the run that wrote it. The
@@ -30,32 +16,32 @@ std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& 
       {"scene", p.scene == SceneKind::kBillet ? "billet" : "capsule"},
       {"grains.shape", p.shape == GrainShape::kDisc ? "disc" : "ellipse"},
       {"grains.count", std::to_string(p.count)},
-      {"grains.aspect_ratio", exact(p.aspect_ratio)},
-      {"grains.density", exact(p.density)},
-      {"geometry.thickness", exact(p.thickness)},
+      {"grains.aspect_ratio", param_text(p.aspect_ratio)},
+      {"grains.density", param_text(p.density)},
+      {"geometry.thickness", param_text(p.thickness)},
       {"contact.method",
        p.method == PairMethod::kPerramWertheim ? "perram-wertheim" : "common-normal"},
       {"contact.max_iterations", std::to_string(p.geometry.max_iterations)},
-      {"contact.tolerance", exact(p.geometry.tolerance)},
+      {"contact.tolerance", param_text(p.geometry.tolerance)},
       {"contact.secant_acceleration", p.geometry.secant_acceleration ? "true" : "false"},
       {"contact.normal_law", p.normal_law},
       {"contact.tangential_law", p.tangential_law},
-      {"contact.normal_stiffness", exact(p.laws.normal_stiffness)},
-      {"contact.tangential_stiffness", exact(p.laws.tangential_stiffness)},
-      {"contact.normal_damping_ratio", exact(p.laws.normal_damping_ratio)},
-      {"contact.tangential_damping_ratio", exact(p.laws.tangential_damping_ratio)},
-      {"contact.friction", exact(p.friction)},
-      {"contact.wall_friction", exact(p.wall_friction)},
+      {"contact.normal_stiffness", param_text(p.laws.normal_stiffness)},
+      {"contact.tangential_stiffness", param_text(p.laws.tangential_stiffness)},
+      {"contact.normal_damping_ratio", param_text(p.laws.normal_damping_ratio)},
+      {"contact.tangential_damping_ratio", param_text(p.laws.tangential_damping_ratio)},
+      {"contact.friction", param_text(p.friction)},
+      {"contact.wall_friction", param_text(p.wall_friction)},
       {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
-      {"liquid.density", exact(p.liquid_density)},
-      {"liquid.viscosity", exact(p.liquid_viscosity)},
-      {"liquid.reynolds_limit", exact(p.reynolds_limit)},
-      {"time.safety", exact(p.safety)},
-      {"time.time_step", p.time_step ? exact(*p.time_step) : "unset"},
-      {"time.mass_scaling", exact(p.mass_scaling)},
-      {"time.time_scaling", exact(p.time_scaling)},
-      {"time.neighbour_skin", exact(p.neighbour_skin)},
-      {"time.max_overlap", exact(p.max_overlap)},
+      {"liquid.density", param_text(p.liquid_density)},
+      {"liquid.viscosity", param_text(p.liquid_viscosity)},
+      {"liquid.reynolds_limit", param_text(p.reynolds_limit)},
+      {"time.safety", param_text(p.safety)},
+      {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
+      {"time.mass_scaling", param_text(p.mass_scaling)},
+      {"time.time_scaling", param_text(p.time_scaling)},
+      {"time.neighbour_skin", param_text(p.neighbour_skin)},
+      {"time.max_overlap", param_text(p.max_overlap)},
   };
 }
 
@@ -127,8 +113,9 @@ void Engine::read_state(const StateFile& file) {
                dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
   r.expect_end();
   if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time))
-    r.fail("time_step = " + fmt(dt) + ", critical_time_step = " + fmt(dt_critical) +
-           ", minor_semi_axis = " + fmt(r_min) + ", time = " + fmt(time) +
+    r.fail("time_step = " + message_text(dt) +
+           ", critical_time_step = " + message_text(dt_critical) +
+           ", minor_semi_axis = " + message_text(r_min) + ", time = " + message_text(time) +
            ": needs 0 < time_step <= critical_time_step, a positive semi-axis and a finite time");
   particles_ = std::move(p);
   neighbours_ = std::move(neighbours);

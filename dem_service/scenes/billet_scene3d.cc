@@ -10,6 +10,7 @@
 #include "dem_service/scenes/contract_fields.h"
 #include "dem_service/scenes/params3d.h"
 #include "dem_service/scenes/report3d.h"
+#include "dem_service/scenes/scene_parameters.h"
 #include "proto/wire/errors.h"
 #include "proto/wire/interface_kind.h"
 
@@ -140,6 +141,10 @@ v1::DemReport BilletScene3D::report(const dem3d::IncrementStats3D& s, const v1::
 
 v1::Frame BilletScene3D::frame() const {
   return frame_of_3d(billet_->engine().particles(), &billet_->cells());
+}
+
+ParamList BilletScene3D::parameters() const {
+  return billet3d_parameters(billet_->params(), grid_nr_, grid_nz_, time_scaling_);
 }
 
 void BilletScene3D::save(const std::string&) {

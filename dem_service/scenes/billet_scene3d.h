@@ -20,6 +20,7 @@ class BilletScene3D final : public Scene {
   v1::DemReport advance(const v1::InterfaceState& to, double duration,
                         const ProgressFn& progress) override;
   v1::Frame frame() const override;
+  ParamList parameters() const override;
   // The liquid cells are not part of the engine's state: a restore keeps the grains' and
   // leaves the cells to be rebuilt at their next update (their pressure history is lost), so
   // implicit coupling (which a billet has no use for) is refused.

@@ -11,6 +11,7 @@
 #include "dem_service/scenes/contract_fields.h"
 #include "dem_service/scenes/params3d.h"
 #include "dem_service/scenes/report3d.h"
+#include "dem_service/scenes/scene_parameters.h"
 #include "proto/wire/interface_kind.h"
 
 namespace mushy::dem {
@@ -145,6 +146,12 @@ v1::DemReport CapsuleScene3D<Kernel>::report(const dem3d::IncrementStats3D& s,
 template <class Kernel>
 v1::Frame CapsuleScene3D<Kernel>::frame() const {
   return frame_of_3d(engine_.particles());
+}
+
+template <class Kernel>
+ParamList CapsuleScene3D<Kernel>::parameters() const {
+  return capsule3d_parameters(engine_.params(), Kernel::name, grid_nr_, grid_nz_, time_scaling_,
+                              liquid_.modulus());
 }
 
 template <class Kernel>

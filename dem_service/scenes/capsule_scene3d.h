@@ -25,6 +25,7 @@ class CapsuleScene3D final : public Scene {
   v1::DemReport advance(const v1::InterfaceState& to, double duration,
                         const ProgressFn& progress) override;
   v1::Frame frame() const override;
+  ParamList parameters() const override;
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;
   void write_state(dem::StateWriter& w) const override;

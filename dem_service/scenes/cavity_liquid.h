@@ -16,6 +16,7 @@ class CavityLiquid {
   explicit CavityLiquid(const v1::DemSetup& setup);
 
   bool active() const { return modulus_.has_value(); }
+  const std::optional<double>& modulus() const { return modulus_; }
   // The liquid's volume after packing (m³): the reference of p = K (1 − V/V0).
   void set_reference_volume(double v0) { volume0_ = v0; }
   // With the liquid's volume now (m³): the report's contact and liquid parts, and its mean

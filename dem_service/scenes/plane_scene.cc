@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dem_service/scenes/contract_fields.h"
+#include "dem_service/scenes/scene_parameters.h"
 #include "proto/wire/interface_kind.h"
 
 namespace mushy::dem {
@@ -202,6 +203,10 @@ v1::DemReport PlaneScene::advance(const v1::InterfaceState& to, double duration,
           ? engine_.advance(polygon_of(to), duration, progress)
           : engine_.advance_dies(to.lower_die(), to.upper_die(), duration, progress);
   return report(stats, to);
+}
+
+ParamList PlaneScene::parameters() const {
+  return plane_parameters(engine_.params(), liquid_.modulus());
 }
 
 v1::Frame PlaneScene::frame() const {

@@ -23,6 +23,7 @@ class PlaneScene final : public Scene {
   v1::DemReport advance(const v1::InterfaceState& to, double duration,
                         const ProgressFn& progress) override;
   v1::Frame frame() const override;
+  ParamList parameters() const override;
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;
   void write_state(StateWriter& w) const override;

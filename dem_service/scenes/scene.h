@@ -14,6 +14,7 @@
 #include "dem_service/common/numerical_error.h"
 #include "dem_service/state/state_file.h"
 #include "mushy/v1/mushy.pb.h"
+#include "support/param_text.h"
 
 namespace mushy::dem {
 
@@ -28,6 +29,9 @@ class Scene {
   virtual v1::DemReport advance(const v1::InterfaceState& to, double duration,
                                 const ProgressFn& progress) = 0;
   virtual v1::Frame frame() const = 0;
+  // The case keys this scene took, read back from the parameters it built, in canonical text
+  // (scene_parameters.h); the service echoes them in SetupReply.parameters.
+  virtual ParamList parameters() const = 0;
   // In-memory checkpoints under a tag (implicit coupling). The service checks that a tag was
   // saved before it asks for a restore.
   virtual void save(const std::string& tag) = 0;

@@ -190,7 +190,7 @@ void ResultsWriter::write_setup(const mushy::v1::SetupReply& fem,
   const size_t nodes = internal::interface_nodes(iface, "write_setup (FEM interface)");
   const bool setup_mesh = m.meshes.is_new(iface, "write_setup (FEM interface)");
   m.interface = internal::InterfaceSeries::create(root, iface, nodes);
-  internal::write_setup_group(root, dem);
+  internal::write_setup_group(root, fem, dem);
   m.metrics = internal::MetricSeries::create(root);
   // Without a capsule the FEM reply may still carry the die positions (no coords).
   m.setup_dies_known = nodes > 0 || fem.has_interface();

@@ -7,3 +7,14 @@ target_compile_definitions(e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}
                                             MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(e2e_test mushy dem_service fem_kinematic)
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Every key a service takes, echoed by that service (SetupReply.parameters) with its value.
+add_executable(keys_echo_test keys_echo_test.cc)
+target_link_libraries(keys_echo_test PRIVATE mushy_orchestrator GTest::gtest_main)
+target_compile_definitions(keys_echo_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                  MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(keys_echo_test dem_service fem_kinematic)
+if(TARGET fem_dealii)
+  add_dependencies(keys_echo_test fem_dealii)
+endif()
+gtest_discover_tests(keys_echo_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

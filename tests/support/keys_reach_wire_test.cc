@@ -13,83 +13,12 @@
 #include "orchestrator/setup/wire_fields.h"
 #include "support/case.h"
 #include "support/case_schema.h"
+#include "tests/support/non_default_values.h"
 
 namespace mushy::orchestrator {
 namespace {
 
 namespace pb = google::protobuf;
-
-std::string unquoted(std::string s) {
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
-  return s;
-}
-
-// A quantity or number in the key's display unit, as an override writes it.
-std::string shown(const KeySpec& k, double si) {
-  if (k.kind == KeyKind::kNumber || k.kind == KeyKind::kInteger) return format_double(si);
-  return format_double(si / k.unit_factor) + " " + k.unit;
-}
-
-// Values to try for `k` other than its default, most likely valid first.
-std::vector<std::string> candidates(const KeySpec& k, const Case& base) {
-  const std::string key = k.full_name();
-  std::vector<std::string> out;
-  switch (k.kind) {
-    case KeyKind::kEnum:
-      for (const auto& v : k.allowed)
-        if (v != base.string(key)) out.push_back(v);
-      break;
-    case KeyKind::kBool:
-      out.push_back(base.boolean(key) ? "false" : "true");
-      break;
-    case KeyKind::kString:
-      if (!base.has(key) || unquoted(k.example) != base.string(key))
-        out.push_back(unquoted(k.example));
-      out.push_back("other-value");
-      out.push_back("tcp://127.0.0.1:7777");
-      break;
-    case KeyKind::kQuantity:
-    case KeyKind::kPercent:
-    case KeyKind::kNumber:
-    case KeyKind::kInteger: {
-      if (!base.has(key)) {
-        out.push_back(unquoted(k.example));
-        break;
-      }
-      const double d = k.kind == KeyKind::kInteger  ? static_cast<double>(base.integer(key))
-                       : k.kind == KeyKind::kNumber ? base.number(key)
-                                                    : base.quantity(key);
-      std::vector<double> v = k.kind == KeyKind::kInteger
-                                  ? std::vector<double>{d + 1, d - 1}
-                                  : std::vector<double>{d * 1.5, d * 0.75, d * 1.01};
-      if (k.range.lo && k.range.hi) v.push_back(0.5 * (*k.range.lo + *k.range.hi));
-      for (double x : {1.0, 0.5, 2.0, -1.0}) v.push_back(x * k.unit_factor);
-      for (double x : v)
-        if (x != d && k.range.contains(x) && (k.kind != KeyKind::kInteger || x >= 0))
-          out.push_back(shown(k, x));
-      break;
-    }
-    case KeyKind::kIntegerList: {
-      std::string s = "[";
-      for (auto e : base.integer_list(key)) s += (s.size() > 1 ? ", " : "") + std::to_string(e + 1);
-      out.push_back(s + "]");
-      break;
-    }
-    case KeyKind::kPercentList:
-      out.push_back("[\"0 %\", \"10 %\"]");
-      break;
-  }
-  return out;
-}
-
-// The otherwise default case with `k` = `value`; nullopt when that does not validate alone.
-std::optional<Case> case_with(const KeySpec& k, const std::string& value) {
-  try {
-    return Case::from_string("", "t.toml", {k.full_name() + "=" + value});
-  } catch (const CaseError&) {
-    return std::nullopt;
-  }
-}
 
 const pb::Message& setup_of(WireSetup w, const v1::FemSetup& f, const v1::DemSetup& d) {
   return w == WireSetup::kFem ? static_cast<const pb::Message&>(f) : d;

@@ -130,9 +130,54 @@ capsule::Parameters DealiiBackend::parameters_from(const v1::FemSetup& s) {
   return p;
 }
 
+ParamList DealiiBackend::parameters() const {
+  const capsule::Parameters& p = params_;
+  const bool axi = p.geometry.dimension == capsule::Dimension::kAxisymmetric;
+  const bool coulomb = p.friction.law == capsule::FrictionLaw::kCoulomb;
+  // fem.wall_thickness and fem.capsule_volume_rate are not listed: they become the capsule's
+  // outer size (fem.capsule_width / capsule_height), which is what the solver holds.
+  ParamList out = {
+      {"fem.backend", name()},
+      {"geometry.dimension", axi ? "axisymmetric" : "plane-strain"},
+      {"geometry.magnet_width", param_text(p.geometry.cavity_width)},
+      {"geometry.magnet_height", param_text(p.geometry.cavity_height)},
+      {"stroke.final_reduction", param_text(setup_.stroke().final_reduction())},
+      {"stroke.die_speed", param_text(p.dies.speed)},
+      {"stroke.increments", param_text(setup_.stroke().increments())},
+      {"fem.capsule_width", param_text(p.geometry.width)},
+      {"fem.capsule_height", param_text(p.geometry.height)},
+      {"fem.flow_stress_constant", param_text(p.material.flow_stress_constant)},
+      {"fem.hardening_exponent", param_text(p.material.hardening_exponent)},
+      {"fem.strain_rate_exponent", param_text(p.material.rate_exponent)},
+      {"fem.strain_floor", param_text(p.material.strain_floor)},
+      {"fem.cutoff_strain_rate", param_text(p.material.cutoff_strain_rate)},
+      {"fem.compressibility", param_text(p.material.compressibility)},
+      {"fem.friction_law", coulomb ? "coulomb" : "friction-factor"},
+      {"fem.die_friction", param_text(p.friction.coefficient)},
+      {"fem.friction_regularisation", param_text(p.friction.regularisation)},
+      {"fem.die_angle", param_text(p.dies.angle)},
+      {"fem.element_size", param_text(p.mesh.element_size)},
+      {"fem.min_mesh_quality", param_text(p.mesh.min_quality)},
+      {"fem.remesh_quality", param_text(p.remesh.quality)},
+      {"fem.remesh_min_angle", param_text(p.remesh.min_angle)},
+      {"fem.max_remeshes", param_text(p.remesh.max_remeshes)},
+      {"fem.remesh_volume_tolerance", param_text(p.remesh.volume_tolerance)},
+      {"fem.mesher", p.remesh.mesher},
+      {"fem.velocity_tolerance", param_text(p.newton.velocity_tolerance)},
+      {"fem.force_tolerance", param_text(p.newton.force_tolerance)},
+      {"fem.max_iterations", param_text(p.newton.max_iterations)},
+      {"fem.direct_iterations", param_text(p.newton.direct_iterations)},
+      {"fem.max_cuts", param_text(p.newton.max_cuts)},
+      {"fem.max_reduction_step", param_text(p.newton.max_reduction_step)},
+  };
+  if (!axi) out.emplace_back("geometry.thickness", param_text(p.geometry.thickness));
+  return out;
+}
+
 v1::InterfaceState DealiiBackend::setup(const v1::FemSetup& s) {
   const capsule::Parameters p = parameters_from(s);
   setup_ = s;
+  params_ = p;
   solver_ = std::make_unique<capsule::CapsuleSolver>(p);
   *last_ = capsule::IncrementReport{};
   last_->magnet_volume = solver_->magnet_volume();

@@ -41,6 +41,8 @@ class DealiiBackend final : public FemBackend {
             "friction",     "segment-pressure", "inclined-dies"};
   }
   v1::InterfaceState setup(const v1::FemSetup& setup) override;
+  // From the solver's parameters (params_); the stroke's length and increments from setup_.
+  ParamList parameters() const override;
   v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) override;
   std::unique_ptr<State> save() const override;
   void restore(const State& state) override;
@@ -57,6 +59,7 @@ class DealiiBackend final : public FemBackend {
   v1::InterfaceState state(std::uint32_t increment, bool with_mesh) const;
   void fill_mesh(v1::FemMesh& mesh) const;
   v1::FemSetup setup_;
+  capsule::Parameters params_;  // what the solver was built with
   std::unique_ptr<capsule::CapsuleSolver> solver_;
   std::unique_ptr<capsule::IncrementReport> last_;
   std::uint32_t increment_ = 0;

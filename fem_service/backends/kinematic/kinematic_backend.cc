@@ -74,6 +74,28 @@ double mean_segment_pressure(const v1::InterfaceState& s, const v1::FemAdvance& 
 
 }  // namespace
 
+ParamList KinematicBackend::parameters() const {
+  const auto& g = setup_.geometry();
+  const auto& k = setup_.kinematic();
+  const auto& st = setup_.stroke();
+  const bool axi = g.dimension() == v1::DIMENSION_AXISYMMETRIC;
+  ParamList out = {
+      {"fem.backend", name()},
+      {"geometry.dimension", axi ? "axisymmetric" : "plane-strain"},
+      {"geometry.magnet_width", param_text(g.magnet_width())},
+      {"geometry.magnet_height", param_text(g.magnet_height())},
+      {"stroke.final_reduction", param_text(st.final_reduction())},
+      {"stroke.die_speed", param_text(st.die_speed())},
+      {"stroke.increments", param_text(st.increments())},
+      {"fem.barrelling", param_text(k.barrelling())},
+      {"fem.nodes_per_side", param_text(k.nodes_per_side())},
+      {"fem.hold_pressure", param_text(k.hold_pressure())},
+      {"fem.capsule_viscosity", param_text(k.capsule_viscosity())},
+  };
+  if (!axi) out.emplace_back("geometry.thickness", param_text(g.thickness()));
+  return out;
+}
+
 v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
   const auto& g = s.geometry();
   const auto& k = s.kinematic();

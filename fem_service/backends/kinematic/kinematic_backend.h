@@ -28,6 +28,8 @@ class KinematicBackend final : public FemBackend {
     return {"plane-strain", "axisymmetric", "save-restore", "barrelling", "prescribed-pressure"};
   }
   v1::InterfaceState setup(const v1::FemSetup& setup) override;
+  // Read from the setup this backend keeps and moves the cavity by (setup_).
+  ParamList parameters() const override;
   v1::InterfaceState advance(const v1::FemAdvance& request, wire::Progress& progress) override;
   std::unique_ptr<State> save() const override;
   void restore(const State& state) override;

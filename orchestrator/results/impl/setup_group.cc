@@ -5,10 +5,26 @@
 #include "orchestrator/results/impl/h5.h"
 
 namespace mushy::results::internal {
+namespace {
 
-void write_setup_group(hid_t file, const mushy::v1::SetupReply& dem) {
+// /setup/parameters/<name>: key -> value as the service echoed it (canonical text).
+void write_parameters(hid_t parameters, const char* name, const mushy::v1::SetupReply& r) {
+  if (r.parameters().empty()) return;
+  Handle g = create_group(parameters, name);
+  for (const auto& p : r.parameters()) write_attribute(g.get(), p.key(), p.value());
+}
+
+}  // namespace
+
+void write_setup_group(hid_t file, const mushy::v1::SetupReply& fem,
+                       const mushy::v1::SetupReply& dem) {
   const auto& p = dem.packing();
   Handle setup = create_group(file, "setup");
+  if (!fem.parameters().empty() || !dem.parameters().empty()) {
+    Handle parameters = create_group(setup.get(), "parameters");
+    write_parameters(parameters.get(), "fem", fem);
+    write_parameters(parameters.get(), "dem", dem);
+  }
   write_attribute(setup.get(), "grain_count", uint64_t{dem.frame().count()});
   // Axisymmetric (3D) runs say so; absent means plane strain (2D files stay as they were).
   if (dem.frame().dimension() == 3) write_attribute(setup.get(), "dimension", uint32_t{3});
