@@ -30,7 +30,8 @@ const Overrides kPlane = {"grains.count=12", "fem.backend=\"kinematic\""};
 const Overrides kCapsule3D = {"grains.count=12", "fem.backend=\"kinematic\"",
                               "geometry.dimension=\"axisymmetric\"", "grains.shape=\"spheroid\"",
                               "grains.solid_fraction=\"40 %\""};
-const Overrides kBillet3D = {"grains.count=30",
+const Overrides kBillet3D = {"grains.count=12",
+                             "packing.max_steps=20000",
                              "run.mode=\"none\"",
                              "geometry.dimension=\"axisymmetric\"",
                              "geometry.magnet_width=\"4 mm\"",
