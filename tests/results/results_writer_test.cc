@@ -100,6 +100,33 @@ TEST_F(ResultsWriterTest, PackingReportAttributes) {
   EXPECT_EQ(number_attr(f.id(), "/setup", "grain_count"), kGrains);
 }
 
+// What the services echoed they took (SetupReply.parameters): one string attribute per key.
+TEST_F(ResultsWriterTest, SetupParametersHoldEachServicesEcho) {
+  mushy::v1::SetupReply fem = fem_setup(run_), dem = dem_setup(run_);
+  auto* p = dem.add_parameters();
+  p->set_key("contact.friction");
+  p->set_value("0.2");
+  p = fem.add_parameters();
+  p->set_key("fem.backend");
+  p->set_value("kinematic");
+  {
+    ResultsWriter w(h5_, run_info());
+    w.write_setup(fem, dem);
+    w.set_status("completed");
+  }
+  H5File f(h5_);
+  EXPECT_EQ(string_attr(f.id(), "/setup/parameters/dem", "contact.friction"), "0.2");
+  EXPECT_EQ(string_attr(f.id(), "/setup/parameters/fem", "fem.backend"), "kinematic");
+}
+
+// Services that echo nothing (or no FEM at all): no parameters group.
+TEST_F(ResultsWriterTest, NoEchoMeansNoParametersGroup) {
+  write_run(h5_, run_);
+  H5File f(h5_);
+  EXPECT_TRUE(link_exists(f.id(), "/setup"));
+  EXPECT_FALSE(link_exists(f.id(), "/setup/parameters"));
+}
+
 TEST_F(ResultsWriterTest, EveryMetricHasOneRowPerIncrementPlusThePackedState) {
   write_run(h5_, run_);
   H5File f(h5_);
