@@ -124,16 +124,6 @@ struct Answer {
 };
 
 Answer ask(WireSetup which, const Case& c) {
-  const auto t0 = std::chrono::steady_clock::now();
-  struct Timer {
-    std::chrono::steady_clock::time_point t0;
-    WireSetup w;
-    ~Timer() {
-      if (std::getenv("ECHO_TIMES"))
-        fprintf(stderr, "%s %.3f\n", w == WireSetup::kFem ? "fem" : "dem",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-  } timer{t0, which};
   Answer a{std::nullopt, "", make_fem_setup(c), make_dem_setup(c)};
   try {
     if (which == WireSetup::kFem) {
