@@ -65,7 +65,6 @@ dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
           ": 3D grains allow hcp-quench (the thesis's disposition, spec section 5) or "
           "grow-relax");
   }
-  if (k.quench_interval() > 0) p.quench_interval = k.quench_interval();
   dem3d::validate(p);
   return p;
 }

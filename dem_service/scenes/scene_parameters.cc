@@ -52,7 +52,6 @@ void add_engine3d(const dem3d::Engine3DParams& p, std::string_view kernel, Param
           {"contact.tolerance", param_text(p.contact_tolerance)},
           {"packing.method",
            p.packing == dem3d::PackingMethod3D::kHcpQuench ? "hcp-quench" : "grow-relax"},
-          {"packing.quench_interval", param_text(p.quench_interval)},
       });
 }
 

@@ -40,6 +40,7 @@ void add_engine_parameters(const P& p, ParamList& out) {
                  {"packing.force_tolerance", param_text(p.packing_force_tolerance)},
                  {"packing.initial_scale", param_text(p.packing_initial_scale)},
                  {"packing.growth_stages", param_text(p.packing_stages)},
+                 {"packing.quench_interval", param_text(p.quench_interval)},
              });
 }
 

@@ -49,7 +49,6 @@ const Overrides kDealii = {"fem.backend=\"dealii\""};
 // does: the 3D-only keys. Tested to be exactly the DEM keys the plane scene does not echo.
 const std::map<std::string, const Overrides*>& dem_elsewhere() {
   static const std::map<std::string, const Overrides*> m = {
-      {"packing.quench_interval", &kCapsule3D},    // hcp-quench / 3D settling
       {"liquid.drag_coefficient", &kCapsule3D},    // 3D drag [4.25]
       {"liquid.viscous_moment", &kCapsule3D},      // 3D viscous moment [6.6]
       {"packing.settle_steps", &kBillet3D},        // 3D billet settling

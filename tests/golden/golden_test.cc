@@ -115,17 +115,19 @@ void PrintTo(const GoldenRun& r, std::ostream* os) {
 
 namespace {
 
-TEST_P(Golden, ResultsAreBitIdentical) {
-  const GoldenRun& r = GetParam();
+// Runs r (env prefixed to the command line) and compares its results bit for bit with its
+// golden, or rewrites the golden with MUSHY_REGENERATE_GOLDENS set.
+void check_against_golden(const GoldenRun& r, const std::string& env = "") {
   const auto dir = e2e::scratch("golden_" + r.name);
   const e2e::Outcome o =
       e2e::run("run " + (e2e::kSource / r.case_file).string() +
-               " --set run.output_dir=" + dir.string() + " --set run.name=run" + r.overrides);
+                   " --set run.output_dir=" + dir.string() + " --set run.name=run" + r.overrides,
+               env);
   ASSERT_EQ(o.status, 0) << o.output;
   const Data now = read_results(dir / "run/results.h5");
   ASSERT_FALSE(now.empty());
   if (std::getenv("MUSHY_REGENERATE_GOLDENS") != nullptr) {
-    write_golden(golden_path(r.name), r, now);
+    if (env.empty()) write_golden(golden_path(r.name), r, now);
     GTEST_SKIP() << "regenerated " << golden_path(r.name);
   }
   const Data expected = read_golden(golden_path(r.name));
@@ -146,6 +148,23 @@ TEST_P(Golden, ResultsAreBitIdentical) {
   }
   for (const auto& [path, values] : now)
     EXPECT_TRUE(expected.contains(path)) << path << " is new: regenerate the goldens";
+}
+
+TEST_P(Golden, ResultsAreBitIdentical) {
+  check_against_golden(GetParam());
+}
+
+// Same case, same result, whatever the heap's layout: with glibc's per-thread cache off the
+// services' blocks land elsewhere. The 3D liquid cells once chose which cell of a facet checks
+// it by comparing the cells' addresses, and this run moved by rounding (~1e-16). (Under the
+// address sanitizer, which has its own allocator, the setting has no effect.)
+TEST(GoldenUnderAnotherHeap, TheBilletOfSpheresWithLiquidCellsGivesTheSameResults) {
+  for (const GoldenRun& r : golden_runs())
+    if (r.name == "billet_spheres_3d") {
+      check_against_golden(r, "GLIBC_TUNABLES=glibc.malloc.tcache_count=0");
+      return;
+    }
+  FAIL() << "no golden run named billet_spheres_3d";
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedCases, Golden, ::testing::ValuesIn(golden_runs()),

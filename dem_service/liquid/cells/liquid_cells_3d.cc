@@ -93,6 +93,18 @@ struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
 
   int grain(VertexHandle v) const { return v->info().grain; }
 
+  // Which of the two finite cells of an inner facet takes it when each facet is visited once:
+  // the cell (c, opposite vertex j) whose own vertex comes before the other cell's by grain,
+  // then by position (the bounding points share a grain index). Not by the cells' addresses:
+  // those follow the heap's layout, and the order of the facets found moves the results by
+  // rounding between runs of the same case.
+  bool takes_facet(CellHandle c, int j) const {
+    const VertexHandle u = c->vertex(j), e = dt.mirror_vertex(c, j);
+    if (grain(u) != grain(e)) return grain(u) < grain(e);
+    const CGAL::Comparison_result r = CGAL::compare_xyz(u->point(), e->point());
+    return r == CGAL::EQUAL ? &*c < &*c->neighbor(j) : r == CGAL::SMALLER;
+  }
+
   void begin_update() {
     flips = 0;
     motion.past_margin = motion.relocated = motion.new_cells = 0;
@@ -211,7 +223,7 @@ struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
       for (int j = 0; j < 4; ++j) {
         const CellHandle n = c->neighbor(j);
         if (dt.is_infinite(n)) continue;
-        if (!both_sides && !(&*c < &*n)) continue;
+        if (!both_sides && !takes_facet(c, j)) continue;
         const VertexHandle e = dt.mirror_vertex(c, j);
         lower(std::array<int, 5>{g[0], g[1], g[2], g[3], grain(e)},
               sphere_margin({x[0], x[1], x[2], x[3], vec(e->point())}));
@@ -309,7 +321,7 @@ struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
         }
         for (int j = 0; j < 4; ++j) {
           const CellHandle n = c->neighbor(j);
-          if (dt.is_infinite(n) || !(&*c < &*n)) continue;  // each inner facet once
+          if (dt.is_infinite(n) || !takes_facet(c, j)) continue;  // each inner facet once
           const VertexHandle e = dt.mirror_vertex(c, j);
           if (in_sphere(a, b, q, d, e->point()) == CGAL::ON_POSITIVE_SIDE) {
             ++failed;
