@@ -1,6 +1,7 @@
 // Engine: save/restore in memory and the checkpoint (section "engine" of a state file).
 #include <cmath>
 
+#include "dem_service/common/law_parameters.h"
 #include "dem_service/common/param_text.h"
 #include "dem_service/engine2d/engine.h"
 
@@ -12,7 +13,7 @@ namespace {
 // packing's parameters and the seed are not here: a restored engine does not pack.
 std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& p) {
   static constexpr const char* kLiquid[] = {"none", "drag", "cells", "cells-volume"};
-  return {
+  dem::StateParameters out = {
       {"scene", p.scene == SceneKind::kBillet ? "billet" : "capsule"},
       {"grains.shape", p.shape == GrainShape::kDisc ? "disc" : "ellipse"},
       {"grains.count", std::to_string(p.count)},
@@ -24,25 +25,21 @@ std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& 
       {"contact.max_iterations", std::to_string(p.geometry.max_iterations)},
       {"contact.tolerance", param_text(p.geometry.tolerance)},
       {"contact.secant_acceleration", p.geometry.secant_acceleration ? "true" : "false"},
-      {"contact.normal_law", p.normal_law},
-      {"contact.tangential_law", p.tangential_law},
-      {"contact.normal_stiffness", param_text(p.laws.normal_stiffness)},
-      {"contact.tangential_stiffness", param_text(p.laws.tangential_stiffness)},
-      {"contact.normal_damping_ratio", param_text(p.laws.normal_damping_ratio)},
-      {"contact.tangential_damping_ratio", param_text(p.laws.tangential_damping_ratio)},
-      {"contact.friction", param_text(p.friction)},
-      {"contact.wall_friction", param_text(p.wall_friction)},
-      {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
-      {"liquid.density", param_text(p.liquid_density)},
-      {"liquid.viscosity", param_text(p.liquid_viscosity)},
-      {"liquid.reynolds_limit", param_text(p.reynolds_limit)},
-      {"time.safety", param_text(p.safety)},
-      {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
-      {"time.mass_scaling", param_text(p.mass_scaling)},
-      {"time.time_scaling", param_text(p.time_scaling)},
-      {"time.neighbour_skin", param_text(p.neighbour_skin)},
-      {"time.max_overlap", param_text(p.max_overlap)},
   };
+  add_law_parameters(p, out);
+  out.insert(out.end(), {
+                            {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
+                            {"liquid.density", param_text(p.liquid_density)},
+                            {"liquid.viscosity", param_text(p.liquid_viscosity)},
+                            {"liquid.reynolds_limit", param_text(p.reynolds_limit)},
+                            {"time.safety", param_text(p.safety)},
+                            {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
+                            {"time.mass_scaling", param_text(p.mass_scaling)},
+                            {"time.time_scaling", param_text(p.time_scaling)},
+                            {"time.neighbour_skin", param_text(p.neighbour_skin)},
+                            {"time.max_overlap", param_text(p.max_overlap)},
+                        });
+  return out;
 }
 
 }  // namespace

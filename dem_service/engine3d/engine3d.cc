@@ -1,5 +1,6 @@
 #include "dem_service/engine3d/engine3d.h"
 
+#include "dem_service/common/law_parameters.h"
 #include "dem_service/common/param_text.h"
 #include "dem_service/engine3d/engine3d_impl.h"
 
@@ -10,7 +11,7 @@ using dem::require;
 
 std::vector<std::pair<std::string, std::string>> state_parameters_3d(const Engine3DParams& p,
                                                                      std::string_view kernel) {
-  return {
+  dem::StateParameters out = {
       {"grains.shape", std::string(kernel)},
       {"grains.count", std::to_string(p.count)},
       {"grains.aspect_ratio", param_text(p.aspect_ratio)},
@@ -20,26 +21,23 @@ std::vector<std::pair<std::string, std::string>> state_parameters_3d(const Engin
       {"contact.max_iterations", std::to_string(p.contact_max_iterations)},
       {"contact.tolerance", param_text(p.contact_tolerance)},
       {"contact.secant_acceleration", p.contact_secant_acceleration ? "true" : "false"},
-      {"contact.normal_law", p.normal_law},
-      {"contact.tangential_law", p.tangential_law},
-      {"contact.normal_stiffness", param_text(p.laws.normal_stiffness)},
-      {"contact.tangential_stiffness", param_text(p.laws.tangential_stiffness)},
-      {"contact.normal_damping_ratio", param_text(p.laws.normal_damping_ratio)},
-      {"contact.tangential_damping_ratio", param_text(p.laws.tangential_damping_ratio)},
-      {"contact.friction", param_text(p.friction)},
-      {"contact.wall_friction", param_text(p.wall_friction)},
-      {"liquid.model", p.liquid == LiquidKind3D::kDrag ? "drag" : "none"},
-      {"liquid.viscosity", param_text(p.liquid_viscosity)},
-      {"liquid.drag_coefficient", param_text(p.drag_coefficient)},
-      {"liquid.drag_moment_coefficient", param_text(p.drag_moment_coefficient)},
-      {"gravity",
-       param_text(p.gravity.x) + " " + param_text(p.gravity.y) + " " + param_text(p.gravity.z)},
-      {"time.safety", param_text(p.safety)},
-      {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
-      {"time.mass_scaling", param_text(p.mass_scaling)},
-      {"time.neighbour_skin", param_text(p.neighbour_skin)},
-      {"time.max_overlap", param_text(p.max_overlap)},
   };
+  dem::add_law_parameters(p, out);
+  out.insert(out.end(),
+             {
+                 {"liquid.model", p.liquid == LiquidKind3D::kDrag ? "drag" : "none"},
+                 {"liquid.viscosity", param_text(p.liquid_viscosity)},
+                 {"liquid.drag_coefficient", param_text(p.drag_coefficient)},
+                 {"liquid.drag_moment_coefficient", param_text(p.drag_moment_coefficient)},
+                 {"gravity", param_text(p.gravity.x) + " " + param_text(p.gravity.y) + " " +
+                                 param_text(p.gravity.z)},
+                 {"time.safety", param_text(p.safety)},
+                 {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
+                 {"time.mass_scaling", param_text(p.mass_scaling)},
+                 {"time.neighbour_skin", param_text(p.neighbour_skin)},
+                 {"time.max_overlap", param_text(p.max_overlap)},
+             });
+  return out;
 }
 
 void validate(const Engine3DParams& p) {
