@@ -1,6 +1,7 @@
 // Engine: save/restore in memory and the checkpoint (section "engine" of a state file).
 #include <cmath>
 
+#include "dem_service/common/checkpoint_clock.h"
 #include "dem_service/common/law_parameters.h"
 #include "dem_service/common/param_text.h"
 #include "dem_service/engine2d/engine.h"
@@ -109,11 +110,7 @@ void Engine::read_state(const StateFile& file) {
   const double time = r.get_f64("time"), dt = r.get_f64("time_step"),
                dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
   r.expect_end();
-  if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time))
-    r.fail("time_step = " + message_text(dt) +
-           ", critical_time_step = " + message_text(dt_critical) +
-           ", minor_semi_axis = " + message_text(r_min) + ", time = " + message_text(time) +
-           ": needs 0 < time_step <= critical_time_step, a positive semi-axis and a finite time");
+  check_clock(r, {time, dt, dt_critical, r_min, std::nullopt});
   particles_ = std::move(p);
   neighbours_ = std::move(neighbours);
   wall_ = std::move(wall);

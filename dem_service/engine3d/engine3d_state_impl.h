@@ -1,5 +1,6 @@
 #pragma once
 // Engine3D (template definitions, see engine3d_impl.h): save/restore and the checkpoint.
+#include "dem_service/common/checkpoint_clock.h"
 #include "dem_service/engine3d/engine3d_setup_impl.h"
 
 namespace mushy::dem3d {
@@ -42,12 +43,6 @@ inline constexpr const char* kParticleFields3D[] = {
     "particles.wx", "particles.wy",   "particles.wz",     "particles.fx",    "particles.fy",
     "particles.fz", "particles.tx",   "particles.ty",     "particles.tz",    "particles.a",
     "particles.b",  "particles.mass", "particles.i_axis", "particles.i_perp"};
-inline std::string exact(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 }  // namespace internal
 
 template <class Kernel>
@@ -107,13 +102,7 @@ void Engine3D<Kernel>::read_state(const dem::StateFile& file) {
                dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
   const GeometryCounters3D geometry = internal::get_counters(r);
   r.expect_end();
-  if (!(dt > 0.0) || !(dt_critical >= dt) || !(r_min > 0.0) || !std::isfinite(time) ||
-      !std::isfinite(dissipated))
-    r.fail("time_step = " + internal::exact(dt) + ", critical_time_step = " +
-           internal::exact(dt_critical) + ", minor_semi_axis = " + internal::exact(r_min) +
-           ", time = " + internal::exact(time) + ", dissipated = " + internal::exact(dissipated) +
-           ": needs 0 < time_step <= critical_time_step, a positive semi-axis, a finite time "
-           "and energy");
+  dem::check_clock(r, {time, dt, dt_critical, r_min, dissipated});
   // Commit: moves and copies of plain values only.
   particles_ = std::move(p);
   full_a_ = std::move(full_a);

@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <memory>
 
+#include "dem_service/common/checkpoint_clock.h"
 #include "engine_fixture.h"
 
 namespace mushy::dem {
@@ -257,6 +260,36 @@ TEST(StateFile, ReaderChecksLengthsAgainstTheSection) {
   liar.end_section();
   StateReader l = StateFile::parse(liar.bytes(), "memory").section("s");
   EXPECT_THROW(l.get_doubles("many"), std::invalid_argument);
+}
+
+// The clock both engines restore: a step over the critical one, a non-positive semi-axis, or a
+// time or energy that is not finite is refused with the values; a good clock passes.
+TEST(StateFile, ARestoredClockMustKeepTheStepBelowTheCriticalOne) {
+  StateWriter w;
+  w.begin_section("engine");
+  w.end_section();
+  const StateFile f = StateFile::parse(w.bytes(), "memory");
+  const auto refusal = [&](const CheckpointClock& c) -> std::string {
+    StateReader r = f.section("engine");
+    try {
+      check_clock(r, c);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(refusal({1.0, 1e-6, 2e-6, 1e-4, std::nullopt}), "");
+  EXPECT_EQ(refusal({1.0, 1e-6, 2e-6, 1e-4, 0.5}), "");
+  const std::string over = refusal({1.0, 3e-6, 2e-6, 1e-4, std::nullopt});
+  EXPECT_NE(over.find("time_step = 3e-06, critical_time_step = 2e-06"), std::string::npos) << over;
+  EXPECT_NE(over.find("section engine"), std::string::npos) << over;
+  EXPECT_EQ(over.find("and energy"), std::string::npos) << over;
+  EXPECT_NE(refusal({1.0, 0.0, 2e-6, 1e-4, std::nullopt}), "");
+  EXPECT_NE(refusal({1.0, 1e-6, 2e-6, 0.0, std::nullopt}), "");
+  EXPECT_NE(refusal({std::nan(""), 1e-6, 2e-6, 1e-4, std::nullopt}), "");
+  const std::string energy =
+      refusal({1.0, 1e-6, 2e-6, 1e-4, std::numeric_limits<double>::infinity()});
+  EXPECT_NE(energy.find("dissipated = inf"), std::string::npos) << energy;
 }
 
 TEST(StateFile, LiquidCellsAreNotCoveredYet) {
