@@ -6,6 +6,7 @@
 #include <optional>
 #include <string_view>
 
+#include "dem_service/common/law_parameters.h"
 #include "dem_service/engine2d/engine_params.h"
 #include "dem_service/engine3d/engine3d_params.h"
 #include "dem_service/scenes/billet3d.h"
@@ -16,32 +17,24 @@ namespace mushy::dem {
 // The fields the 2D and 3D engines' parameters share by name.
 template <class P>
 void add_engine_parameters(const P& p, ParamList& out) {
-  out.insert(out.end(),
-             {
-                 {"run.seed", param_text(p.seed)},
-                 {"grains.count", param_text(p.count)},
-                 {"grains.solid_fraction", param_text(p.solid_fraction)},
-                 {"grains.aspect_ratio", param_text(p.aspect_ratio)},
-                 {"grains.density", param_text(p.density)},
-                 {"contact.normal_law", p.normal_law},
-                 {"contact.tangential_law", p.tangential_law},
-                 {"contact.normal_stiffness", param_text(p.laws.normal_stiffness)},
-                 {"contact.tangential_stiffness", param_text(p.laws.tangential_stiffness)},
-                 {"contact.normal_damping_ratio", param_text(p.laws.normal_damping_ratio)},
-                 {"contact.tangential_damping_ratio", param_text(p.laws.tangential_damping_ratio)},
-                 {"contact.friction", param_text(p.friction)},
-                 {"contact.wall_friction", param_text(p.wall_friction)},
-                 {"time.safety", param_text(p.safety)},
-                 {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
-                 {"time.mass_scaling", param_text(p.mass_scaling)},
-                 {"time.neighbour_skin", param_text(p.neighbour_skin)},
-                 {"time.max_overlap", param_text(p.max_overlap)},
-                 {"packing.max_steps", param_text(p.packing_max_steps)},
-                 {"packing.force_tolerance", param_text(p.packing_force_tolerance)},
-                 {"packing.initial_scale", param_text(p.packing_initial_scale)},
-                 {"packing.growth_stages", param_text(p.packing_stages)},
-                 {"packing.quench_interval", param_text(p.quench_interval)},
-             });
+  out.insert(out.end(), {
+                            {"run.seed", param_text(p.seed)},
+                            {"grains.count", param_text(p.count)},
+                            {"grains.solid_fraction", param_text(p.solid_fraction)},
+                            {"grains.aspect_ratio", param_text(p.aspect_ratio)},
+                            {"grains.density", param_text(p.density)},
+                            {"time.safety", param_text(p.safety)},
+                            {"time.time_step", p.time_step ? param_text(*p.time_step) : "unset"},
+                            {"time.mass_scaling", param_text(p.mass_scaling)},
+                            {"time.neighbour_skin", param_text(p.neighbour_skin)},
+                            {"time.max_overlap", param_text(p.max_overlap)},
+                            {"packing.max_steps", param_text(p.packing_max_steps)},
+                            {"packing.force_tolerance", param_text(p.packing_force_tolerance)},
+                            {"packing.initial_scale", param_text(p.packing_initial_scale)},
+                            {"packing.growth_stages", param_text(p.packing_stages)},
+                            {"packing.quench_interval", param_text(p.quench_interval)},
+                        });
+  add_law_parameters(p, out);
 }
 
 // liquid.cavity_bulk_modulus of a capsule scene (CavityLiquid), "unset" without it.

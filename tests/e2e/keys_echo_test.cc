@@ -17,6 +17,7 @@
 #include "proto/wire/client.h"
 #include "proto/wire/errors.h"
 #include "run_command.h"
+#include "service_process.h"
 #include "support/case_schema.h"
 #include "tests/support/non_default_values.h"
 
@@ -67,26 +68,8 @@ const std::set<std::string> kDemPicksScene = {"geometry.dimension", "grains.shap
 // (fem.capsule_width / capsule_height, echoed), the value itself is not held.
 const std::set<std::string> kFemNotHeld = {"fem.wall_thickness", "fem.capsule_volume_rate"};
 
-struct Service {
-  wire::ChildProcess child;
-  wire::Client client;
-  explicit Service(const std::string& exe)
-      : child(wire::ChildProcess::spawn((e2e::kBin / exe).string(), {},
-                                        e2e::scratch("keys_echo") / (exe + ".log"),
-                                        std::chrono::seconds(20))),
-        client(exe, child.endpoint(), options(child)) {}
-  static wire::ClientOptions options(const wire::ChildProcess& c) {
-    wire::ClientOptions o;
-    o.peer_check = c.peer_check();
-    return o;
-  }
-  ~Service() {
-    try {
-      client.shutdown();
-      child.wait(std::chrono::seconds(5));
-    } catch (...) {
-    }
-  }
+struct Service : e2e::ServiceProcess {
+  explicit Service(const std::string& exe) : ServiceProcess(exe, exe, "keys_echo") {}
 };
 
 ParamList echo_of(const v1::SetupReply& r) {
@@ -100,7 +83,7 @@ v1::SetupReply fem_setup_reply(const v1::FemSetup& s) {
   fem.client.hello(v1::ROLE_FEM);
   v1::Envelope e;
   *e.mutable_fem_setup() = s;
-  return fem.client.request(e, wire::Idempotent::kYes).setup_reply();
+  return fem.ask(e).setup_reply();
 }
 
 // The outline the DEM packs in, as a run gives it: the kinematic FEM's undeformed interface,
@@ -133,7 +116,7 @@ Answer ask(WireSetup which, const Case& c) {
       dem.client.hello(v1::ROLE_DEM);
       v1::Envelope e;
       *e.mutable_dem_setup() = a.dem;
-      a.echo = echo_of(dem.client.request(e, wire::Idempotent::kYes).setup_reply());
+      a.echo = echo_of(dem.ask(e).setup_reply());
     }
   } catch (const wire::RemoteError& e) {
     a.error = e.remote_message();

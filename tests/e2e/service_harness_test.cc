@@ -9,31 +9,15 @@
 #include "proto/wire/client.h"
 #include "proto/wire/errors.h"
 #include "run_command.h"
+#include "service_process.h"
 
 namespace mushy::e2e {
 namespace {
 
-struct Service {
-  wire::ChildProcess child;
-  wire::Client client;
+// The real executable as a child process, its scratch log per executable.
+struct Service : ServiceProcess {
   Service(const std::string& exe, const std::string& name)
-      : child(wire::ChildProcess::spawn((kBin / exe).string(), {},
-                                        scratch("harness_" + exe) / (exe + ".log"),
-                                        std::chrono::seconds(20))),
-        client(name, child.endpoint(), options(child)) {}
-  static wire::ClientOptions options(const wire::ChildProcess& c) {
-    wire::ClientOptions o;
-    o.peer_check = c.peer_check();
-    return o;
-  }
-  ~Service() {
-    try {
-      client.shutdown();
-      child.wait(std::chrono::seconds(5));
-    } catch (...) {
-    }
-  }
-  v1::Envelope ask(const v1::Envelope& e) { return client.request(e, wire::Idempotent::kYes); }
+      : ServiceProcess(exe, name, "harness_" + exe) {}
 };
 
 v1::FemSetup fem_setup(double barrelling = 0.0) {
