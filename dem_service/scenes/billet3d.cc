@@ -114,6 +114,19 @@ double Billet3D::bulk_stiffness_bound() const {
 PackingResult3D Billet3D::pack(const ProgressFn& progress) {
   if (packed_) throw std::logic_error("billet3d: pack() was already called");
   const PackingResult3D result = engine_.pack_cylinder(params_.radius, params_.height, progress);
+  start_billet();
+  return result;
+}
+
+void Billet3D::pack_from(const Particles3D& packed) {
+  if (packed_) throw std::logic_error("billet3d: pack() was already called");
+  engine_.place(packed);  // the time step from this billet's engine parameters
+  Particles3D& g = engine_.particles();
+  for (auto* f : {&g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz}) std::fill(f->begin(), f->end(), 0.0);
+  start_billet();
+}
+
+void Billet3D::start_billet() {
   // The billet stands free between the dies: the packing's side wall goes.
   engine_.clear_walls();
   engine_.set_dies(0.0, params_.height);
@@ -161,7 +174,6 @@ PackingResult3D Billet3D::pack(const ProgressFn& progress) {
   engine_.set_external_load(
       [this](Particles3D& grains, double, double dt) { return liquid_load(grains, dt); });
   history_.push_back(record(nullptr, seconds_since(t0)));
-  return result;
 }
 
 void Billet3D::update_cells(const Particles3D& p, double dt) {

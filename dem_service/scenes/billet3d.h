@@ -111,6 +111,10 @@ class Billet3D {
   // Packs, removes the side wall (dies stay at 0 and height), builds the cells; returns the
   // packing's result and records the initial state (reduction 0) as history().front().
   PackingResult3D pack(const ProgressFn& progress = {});
+  // As pack() from grains already packed in this cylinder (e.g. another engine's
+  // pack_cylinder(), to compare billets that differ only after the packing): placed at rest
+  // with this billet's time step, then the side removed, settled and the cells built.
+  void pack_from(const Particles3D& packed);
   // One increment: the upper die to this reduction at die_speed. Needs pack() first.
   const BilletRecord3D& advance_to(double reduction);
   // All increments to final_reduction.
@@ -130,6 +134,7 @@ class Billet3D {
   double bulk_stiffness_bound() const;
 
  private:
+  void start_billet();  // pack()'s steps after the packing
   double liquid_load(Particles3D& p, double dt);
   void update_cells(const Particles3D& p, double dt);
   BilletRecord3D record(const IncrementStats3D* stats, double seconds) const;

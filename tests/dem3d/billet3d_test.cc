@@ -176,18 +176,31 @@ TEST(Billet3D, RefusesABulkModulusTooStiffForTheTimeStep) {
 
 // Issue 13, defect 4, in 3D: the mean pressure of the thesis model's billet per record at the
 // step halved (engine safety 0.15 against 0.3), integrated per unit time (the default
-// liquid.pressure_time) and per step (0): max |Δp| over the records / the peak |p|.
+// liquid.pressure_time) and per step (0): max |Δp| over the records / the peak |p|. Both billets
+// start from one packing (pack_cylinder at safety 0.3, given to both by pack_from) and settle for
+// the same time (the halved step's quench interval and settle steps doubled): the hcp-quench
+// packing and the settle count steps (packing.max_steps, packing.quench_interval, spec section
+// 5), so at another step they leave another billet, and that, not the pressures' integration,
+// was what changed (below).
 double pressure_change_on_halving(double pressure_time) {
+  const Billet3DParams base = small_billet(lq::PressureModel::kThesis);
+  SphereEngine packer(base.engine);
+  packer.pack_cylinder(base.radius, base.height);
   std::vector<double> mean[2];
   const double safety[2] = {0.3, 0.15};
   for (int k = 0; k < 2; ++k) {
-    Billet3DParams p = small_billet(lq::PressureModel::kThesis);
+    Billet3DParams p = base;
     p.final_reduction = 0.1;
     p.increments = 4;
     p.engine.safety = safety[k];
+    p.engine.quench_interval *= 1 + k;
+    p.settle_steps *= 1 + k;
     p.liquid.pressure_time = pressure_time;
     Billet3D b(p);
-    b.pack();
+    b.pack_from(packer.particles());
+    EXPECT_NEAR(b.engine().time_step(), safety[k] / 0.3 * packer.time_step(),
+                1e-12 * packer.time_step());
+    EXPECT_THROW(b.pack_from(packer.particles()), std::logic_error);
     b.upset();
     for (std::size_t i = 1; i < b.history().size(); ++i)
       mean[k].push_back(b.history()[i].mean_pressure);
@@ -206,18 +219,25 @@ double pressure_change_on_halving(double pressure_time) {
   return diff / peak;
 }
 
-// Not yet within a tolerance in 3D (unlike the 2D billet, tests/e2e/pressure_time_step_test.cc):
-// measured (80 grains, 4 increments to 10 %) per time 1.66, per step 3.18; per time the early
-// records' pressure doubles when the step halves, the cause not found yet (open; not the settling:
-// 2000 settle steps at the half step change nothing; the packing, hcp-quench in steps, runs at the
-// halved step too, so the two billets differ before any pressure). Guarded here: per time changes
-// less than per step.
-TEST(Billet3D, HalvingTheStepChangesThePressuresLessPerTimeThanPerStep) {
+// Measured (Release, 80 grains, 4 increments to 10 %, mean pressures about -30 Pa): per time
+// 0.012, per step 0.14. The trajectory's own sensitivity is of that order: the same step with
+// the packed centres' x scaled by 1 + 1e-6 moves the pressures by 0.018 of the peak. Before,
+// each billet packed and settled at its own step: per time 1.66, per step 3.18 (at 0.15 the
+// 20000 packing steps and the 50-step quenches are half the time: the settled billet kept
+// overlaps and twice the grain speed, and from one packing with the settle's quench interval
+// left at 50 steps still 0.73 per time). kStepTolerance is four times the measurement, three
+// times the perturbation's; the per-step reading must exceed it, so the test tells the two apart.
+constexpr double kStepTolerance = 0.05;
+
+TEST(Billet3D, HalvingTheStepKeepsThePressuresPerTimeNotPerStep) {
   const double per_time = pressure_change_on_halving(lq::LiquidParameters{}.pressure_time);
   const double per_step = pressure_change_on_halving(0.0);
-  std::printf("[ measured ] max |dp| / peak on halving the step: per time %.3f, per step %.3f\n",
-              per_time, per_step);
-  EXPECT_LT(per_time, per_step);
+  std::printf(
+      "[ measured ] max |dp| / peak on halving the step: per time %.3f, per step %.3f "
+      "(tolerance %.2f)\n",
+      per_time, per_step, kStepTolerance);
+  EXPECT_LT(per_time, kStepTolerance);
+  EXPECT_GT(per_step, kStepTolerance) << "the per-step reading no longer depends on the step?";
 }
 
 }  // namespace
