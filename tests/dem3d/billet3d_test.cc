@@ -220,14 +220,17 @@ double pressure_change_on_halving(double pressure_time) {
 }
 
 // Measured (Release, 80 grains, 4 increments to 10 %, mean pressures about -30 Pa): per time
-// 0.012, per step 0.14. The trajectory's own sensitivity is of that order: the same step with
-// the packed centres' x scaled by 1 + 1e-6 moves the pressures by 0.018 of the peak. Before,
-// each billet packed and settled at its own step: per time 1.66, per step 3.18 (at 0.15 the
-// 20000 packing steps and the 50-step quenches are half the time: the settled billet kept
-// overlaps and twice the grain speed, and from one packing with the settle's quench interval
-// left at 50 steps still 0.73 per time). kStepTolerance is four times the measurement, three
-// times the perturbation's; the per-step reading must exceed it, so the test tells the two apart.
-constexpr double kStepTolerance = 0.05;
+// 0.011, per step 0.14. The trajectory's own sensitivity is of that order: from the same packing
+// a step 0.1 % shorter (safety 0.2997) moves the pressures by 0.026 per time, 0.040 per step, and
+// the packed centres' x scaled by 1 + 1e-6 by 0.018. Before, each billet packed and settled at
+// its own step: per time 1.66, per step 3.18 (at 0.15 the 20000 packing steps and the 50-step
+// quenches are half the time: the settled billet kept overlaps and twice the grain speed; from
+// one packing with the settle's quench interval left at 50 steps still 0.73). Each packed at its
+// own step but with packing.max_steps, the quench interval and the settle steps doubled at the
+// halved step (the same times): 0.061 per time, 0.15 per step. kStepTolerance: five times the
+// measurement, twice the 0.1 % step change's; the per-step reading must exceed it (2.3 times),
+// so the test tells the two readings apart.
+constexpr double kStepTolerance = 0.06;
 
 TEST(Billet3D, HalvingTheStepKeepsThePressuresPerTimeNotPerStep) {
   const double per_time = pressure_change_on_halving(lq::LiquidParameters{}.pressure_time);

@@ -44,8 +44,10 @@ double relative_change(const std::vector<double>& coarse, const std::vector<doub
 }
 
 // Measured (120 grains, 5 increments to 5 %): per time 0.37, per step 1.74. What remains per time
-// is the grains' own sensitivity to the step (another trajectory), not the integration; per step
-// the pressure at 5 % grows threefold when the step halves.
+// is the grains' own sensitivity to the step (another trajectory), not the integration: the
+// grow-relax packing is the same at both steps (identical packed centres), and a step 0.1 %
+// shorter (safety 0.2997) moves the pressures by 0.62 of the peak; per step the pressure at 5 %
+// grows threefold when the step halves.
 constexpr double kTolerance = 0.5;
 
 TEST(PressureTimeStep, HalvingTheStepKeepsTheBilletsPressuresPerTimeNotPerStep) {
