@@ -6,6 +6,7 @@
 //   Billet3D b(params);         validates; nothing runs yet
 //   b.pack();                   spheres packed in the cylinder (walls: dies + side), the side
 //                               removed, settled, the liquid cells built on the centres
+//   or b.pack_from(grains);     the same from grains packed elsewhere (one packing, two billets)
 //   b.upset();                  the upper die moves down at die_speed to final_reduction in
 //                               `increments` equal increments; one record per increment
 //   b.history(), b.engine(), b.cells()
