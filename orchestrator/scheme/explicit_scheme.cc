@@ -23,10 +23,11 @@ Increment ExplicitScheme::advance(StrokeServices& s, std::uint32_t k) {
   r.iterations = 1;
   r.pressure = pressure_;
   // Not iterated: the residual is the splitting error, what the next increment corrects.
-  r.pressure_residual = residual(pressure_, y, inc.report);
+  const PressureResidual res = pressure_residual(pressure_, y);
+  r.pressure_residual = res.relative();
   r.displacement_change = std::nan("");
   r.converged = true;
-  r.history.push_back({r.pressure_residual, r.displacement_change});
+  r.history.push_back({r.pressure_residual, r.displacement_change, res.difference});
   pressure_ = returned_ = y;
   inc.returned = returned_;
   return inc;

@@ -15,12 +15,14 @@ double largest_move(const v1::InterfaceState& a, const v1::InterfaceState& b) {
   return d;
 }
 
+// Per iterate: |p_dem − p_fem| in MPa (and relative to p_fem) / the displacement change.
 std::string history_text(const results::CouplingRecord& r) {
   std::string s;
-  char b[96];
+  char b[128];
   for (std::size_t i = 0; i < r.history.size(); ++i) {
-    std::snprintf(b, sizeof b, "%s%zu: %.3g / %.3g", i ? ", " : "", i + 1,
-                  r.history[i].pressure_residual, r.history[i].displacement_change);
+    std::snprintf(b, sizeof b, "%s%zu: %.3g MPa (%.3g) / %.3g", i ? ", " : "", i + 1,
+                  1e-6 * r.history[i].pressure_difference, r.history[i].pressure_residual,
+                  r.history[i].displacement_change);
     s += b;
   }
   return s;
@@ -88,15 +90,16 @@ Increment ImplicitScheme::advance(StrokeServices& s, std::uint32_t k) {
     inc.fem_time += seconds_since(t);
     inc.report = s.dem_advance(k, inc.interface);
     y = returned_pressure(inc.report);
-    const double res = residual(x, y, inc.report);
+    const PressureResidual res = pressure_residual(x, y);
     const double move =
         previous ? largest_move(*previous, inc.interface) / magnet_height_ : std::nan("");
-    r.history.push_back({res, move});
+    r.history.push_back({res.relative(), move, res.difference});
     r.iterations = i;
-    r.pressure_residual = res;
+    r.pressure_residual = res.relative();
     r.displacement_change = move;
     // Both measured: the first iterate has no earlier interface to compare with.
-    r.converged = res <= cs.pressure_tolerance && previous && move <= cs.displacement_tolerance;
+    r.converged = res.within(cs.pressure_abs_tolerance, cs.pressure_tolerance) && previous &&
+                  move <= cs.displacement_tolerance;
     r.pressure = x;
     if (r.converged || i >= cs.max_iterations) break;
     if (i == 1 && cs.compliance_first_step && inc.report.has_liquid_volume())
@@ -121,12 +124,14 @@ void ImplicitScheme::not_converged(StrokeServices& s, std::uint32_t k,
                                    const results::CouplingRecord& r) {
   const auto& cs = settings_.coupling;
   ++unconverged_;
-  char b[256];
+  char b[400];
   std::snprintf(b, sizeof b,
                 "increment %u: the implicit coupling did not converge in %u iterates "
-                "(tolerances: pressure %.3g, displacement %.3g of the magnet height); "
-                "pressure / displacement residual per iterate: ",
-                k, r.iterations, cs.pressure_tolerance, cs.displacement_tolerance);
+                "(tolerances: |p_dem - p_fem| <= %.3g MPa + %.3g x |p_fem|, displacement %.3g "
+                "of the magnet height); pressure |p_dem - p_fem| (relative to p_fem) / "
+                "displacement residual per iterate: ",
+                k, r.iterations, 1e-6 * cs.pressure_abs_tolerance, cs.pressure_tolerance,
+                cs.displacement_tolerance);
   const std::string what = b + history_text(r);
   if (cs.fail_on_no_convergence)
     throw std::runtime_error(what +

@@ -1,6 +1,5 @@
 #include "orchestrator/scheme/two_way_scheme.h"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -49,21 +48,6 @@ std::vector<double> TwoWayScheme::returned_pressure(const v1::DemReport& r) cons
     if (!std::isfinite(v))
       throw std::runtime_error("the DEM returned a pressure that is not finite");
   return y;
-}
-
-double TwoWayScheme::residual(const std::vector<double>& x, const std::vector<double>& y,
-                              const v1::DemReport& r) const {
-  // The size of the DEM's pressure: its net value is the difference of two large parts (the
-  // grains' contacts and the liquid's bulk response, each up to ~1 GPa in a fast stroke), and
-  // it is resolved only relative to them; a contact made or lost moves it by that much.
-  double m = std::max({settings_.coupling.pressure_scale, std::abs(r.contact_pressure()),
-                       std::abs(r.liquid_pressure())});
-  double d = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    d = std::max(d, std::abs(y[i] - x[i]));
-    m = std::max(m, std::abs(y[i]));
-  }
-  return d / m;
 }
 
 }  // namespace mushy::orchestrator

@@ -1,6 +1,7 @@
 #pragma once
 // What the two-way schemes share (explicit, implicit): the pressure the FEM takes next and the
 // DEM's last answer, one value (coupling.pressure = mean) or one per interface segment.
+#include "orchestrator/coupling/pressure_residual.h"
 #include "orchestrator/scheme/fem_scheme.h"
 
 namespace mushy::orchestrator {
@@ -18,9 +19,6 @@ class TwoWayScheme : public FemScheme {
   const std::vector<double>* taken(const ResumeFrom& from, std::uint32_t k) const override;
   // The pressure the DEM returned, as coupling.pressure asks (mean or per segment).
   std::vector<double> returned_pressure(const v1::DemReport& r) const;
-  // max_s |y − x| over the size of the DEM's pressure: the relative change the DEM asks for.
-  double residual(const std::vector<double>& x, const std::vector<double>& y,
-                  const v1::DemReport& r) const;
 
   std::vector<double> pressure_;  // what the FEM takes next (implicit: the predictor)
   std::vector<double> returned_;  // the DEM's last answer

@@ -197,6 +197,7 @@ RunSettings make_run_settings(const Case& c) {
   cp.relaxation = c.number("coupling.relaxation");
   cp.max_iterations = u32(c, "coupling.max_iterations");
   cp.pressure_tolerance = c.number("coupling.pressure_tolerance");
+  cp.pressure_abs_tolerance = c.quantity("coupling.pressure_abs_tolerance");
   cp.pressure_scale = c.quantity("coupling.pressure_scale");
   cp.displacement_tolerance = c.number("coupling.displacement_tolerance");
   cp.fail_on_no_convergence = c.string("coupling.on_no_convergence") == "fail";

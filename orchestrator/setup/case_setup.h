@@ -31,8 +31,9 @@ struct CouplingSettings {
   double liquid_bulk_modulus = 0.0;   // Pa, liquid.cavity_bulk_modulus
   double relaxation = 0.5;
   std::uint32_t max_iterations = 30;
-  double pressure_tolerance = 1e-4;      // relative
-  double pressure_scale = 1e6;           // Pa
+  double pressure_tolerance = 1e-2;      // of the pressure the FEM took
+  double pressure_abs_tolerance = 1e5;   // Pa
+  double pressure_scale = 1e6;           // Pa, the compliance probe's smallest step / 1e-3
   double displacement_tolerance = 1e-6;  // of the magnet height
   bool fail_on_no_convergence = true;
   int iqn_reuse = 0;

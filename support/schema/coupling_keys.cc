@@ -43,16 +43,21 @@ void declare_coupling_keys(std::vector<KeySpec>& k) {
           .for_orchestrator());
   k.push_back(number("coupling", "pressure_tolerance", "1e-2", "(0, 1)",
                      "two-way-implicit: converged when the pressure the DEM returns differs from "
-                     "the one the FEM took (max over segments) by less than this times the size "
-                     "of the DEM's pressure: the largest of |p|, its two parts (contacts, liquid) "
-                     "and coupling.pressure_scale. The net pressure is a difference of the parts "
-                     "and is resolved only relative to them; the DEM's response to sub-micrometre "
-                     "changes of the wall is chaotic, which leaves a floor of 1e-3 to 1e-2 in "
-                     "the quasi-static cases (bench/coupling_runs.py).")
+                     "the one the FEM took (max over segments) by at most "
+                     "coupling.pressure_abs_tolerance plus this times the pressure the FEM took "
+                     "(max over segments): the error of the pressure the capsule carries, as a "
+                     "fraction of it.")
+                  .for_orchestrator());
+  k.push_back(quantity("coupling", "pressure_abs_tolerance", kPressure, "MPa", "0.1 MPa", ">= 0",
+                       "two-way-implicit: the part of the pressure tolerance that does not scale "
+                       "with the pressure: the error of the capsule's pressure accepted whatever "
+                       "its size (0.1 MPa: 0.5 % of a 20 MPa holding pressure). It keeps a "
+                       "pressure near 0 from asking for an exact 0.")
                   .for_orchestrator());
   k.push_back(quantity("coupling", "pressure_scale", kPressure, "MPa", "1 MPa", "> 0",
-                       "two-way-implicit: the pressure below which pressure_tolerance is taken "
-                       "as absolute (tolerance x scale).")
+                       "two-way-implicit, coupling.first_step = compliance: the compliance probe "
+                       "lowers the pressure by 0.1 % of the predictor, and by at least 0.1 % of "
+                       "this when the predictor is smaller.")
                   .for_orchestrator());
   k.push_back(number("coupling", "displacement_tolerance", "1e-6", "(0, 1)",
                      "two-way-implicit: ... and the interface moved less than this times "

@@ -1,4 +1,4 @@
-add_executable(coupling_update_test pressure_update_test.cc)
+add_executable(coupling_update_test pressure_update_test.cc pressure_residual_test.cc)
 target_link_libraries(coupling_update_test PRIVATE mushy_coupling GTest::gtest_main)
 gtest_discover_tests(coupling_update_test)
 

@@ -372,19 +372,20 @@ TEST_F(CouplingWriterTest, PressureRowsPerCoupledIncrementAndTheHistoryOfEveryIt
     for (int j = 0; j < kNodes; ++j) EXPECT_EQ(p.at(i * kNodes + j), coupling_pressure(k, j));
     iterates += coupling_iterations(k);
   }
-  ASSERT_EQ(dims_of(f.id(), "/coupling/history"), (Dims{iterates, 4}));
+  ASSERT_EQ(dims_of(f.id(), "/coupling/history"), (Dims{iterates, 5}));
   const auto h = read_all(f.id(), "/coupling/history");
   size_t row = 0;
   for (int k : coupled_increments) {
     for (int i = 1; i <= static_cast<int>(coupling_iterations(k)); ++i, ++row) {
-      EXPECT_EQ(h[4 * row], k);
-      EXPECT_EQ(h[4 * row + 1], i);
-      EXPECT_EQ(h[4 * row + 2], coupling_residual(k, i));
+      EXPECT_EQ(h[5 * row], k);
+      EXPECT_EQ(h[5 * row + 1], i);
+      EXPECT_EQ(h[5 * row + 2], coupling_residual(k, i));
       if (i == 1) {
-        EXPECT_TRUE(std::isnan(h[4 * row + 3])) << "nothing to compare the first iterate with";
+        EXPECT_TRUE(std::isnan(h[5 * row + 3])) << "nothing to compare the first iterate with";
       } else {
-        EXPECT_EQ(h[4 * row + 3], coupling_change(k, i));
+        EXPECT_EQ(h[5 * row + 3], coupling_change(k, i));
       }
+      EXPECT_EQ(h[5 * row + 4], coupling_difference(k, i));
     }
   }
 }
@@ -463,7 +464,7 @@ TEST_F(CouplingWriterTest, BadRecordsAreRefusedWithAMessageAndNothingWritten) {
   H5File f(h5_);
   EXPECT_EQ(dims_of(f.id(), "/metrics/increment"), Dims{3});
   EXPECT_EQ(dims_of(f.id(), "/coupling/pressure"), (Dims{2, kNodes}));
-  EXPECT_EQ(dims_of(f.id(), "/coupling/history"), (Dims{coupling_iterations(1), 4}));
+  EXPECT_EQ(dims_of(f.id(), "/coupling/history"), (Dims{coupling_iterations(1), 5}));
 }
 
 }  // namespace

@@ -315,6 +315,10 @@ double coupling_residual(int k, int iterate) {
   return 1e-2 * k / std::pow(10.0, iterate - 1);
 }
 
+double coupling_difference(int k, int iterate) {
+  return 1e4 * k / std::pow(10.0, iterate - 1);
+}
+
 double coupling_change(int k, int iterate) {
   return iterate == 1 ? std::numeric_limits<double>::quiet_NaN() : 1e-3 * k / iterate;
 }
@@ -326,7 +330,8 @@ std::optional<CouplingRecord> coupling_record(const SyntheticRun& s, int k) {
   CouplingRecord r;
   r.iterations = coupling_iterations(k);
   for (int i = 1; i <= static_cast<int>(r.iterations); ++i) {
-    r.history.push_back({coupling_residual(k, i), coupling_change(k, i)});
+    r.history.push_back(
+        {coupling_residual(k, i), coupling_change(k, i), coupling_difference(k, i)});
   }
   r.pressure_residual = r.history.back().pressure_residual;
   r.displacement_change = r.history.back().displacement_change;

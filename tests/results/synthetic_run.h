@@ -118,7 +118,8 @@ inline double die_stroke(const SyntheticRun& s, int k) {
 }
 
 // Coupling: increment k takes 1 + k % 3 iterates; iterate i (1-based) has pressure residual
-// 1e-2 k / 10^(i-1) and displacement change 1e-3 k / i (NaN at i = 1: nothing to compare with);
+// 1e-2 k / 10^(i-1) (1e4 k / 10^(i-1) Pa) and displacement change 1e-3 k / i (NaN at i = 1:
+// nothing to compare with);
 // the final values are those of the last iterate; pressure value j is coupling_pressure(k, j).
 inline double coupling_pressure(int k, int j) {
   return 1e6 * k + 1e4 * j;
@@ -128,6 +129,7 @@ inline uint32_t coupling_iterations(int k) {
 }
 double coupling_residual(int k, int iterate);
 double coupling_change(int k, int iterate);
+double coupling_difference(int k, int iterate);  // Pa
 // The record of increment k; none when the run has no coupling or k is uncoupled.
 std::optional<CouplingRecord> coupling_record(const SyntheticRun& s, int k);
 

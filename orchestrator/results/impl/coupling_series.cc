@@ -40,7 +40,7 @@ CouplingSeries CouplingSeries::create(hid_t file, size_t width) {
   write_attribute(pressure.id(), "unit", std::string("Pa"));
   AppendableDataset increment(file, "/coupling/increment", {}, H5T_STD_U32LE, H5T_NATIVE_UINT32,
                               256);
-  AppendableDataset history(file, "/coupling/history", {4}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 256);
+  AppendableDataset history(file, "/coupling/history", {5}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 256);
   return CouplingSeries(std::move(pressure), std::move(increment), std::move(history));
 }
 
@@ -60,8 +60,9 @@ std::optional<CouplingSeries> CouplingSeries::open(hid_t file) {
 void CouplingSeries::append(uint64_t increment, const CouplingRecord& r) {
   pressure_.append(r.pressure.data());
   for (size_t i = 0; i < r.history.size(); ++i) {
-    const double row[4] = {static_cast<double>(increment), static_cast<double>(i + 1),
-                           r.history[i].pressure_residual, r.history[i].displacement_change};
+    const double row[5] = {static_cast<double>(increment), static_cast<double>(i + 1),
+                           r.history[i].pressure_residual, r.history[i].displacement_change,
+                           r.history[i].pressure_difference};
     history_.append(row);
   }
   // Last: a row of /coupling/increment marks the record complete (as /metrics/increment does).

@@ -107,7 +107,7 @@ void trim_coupling(hid_t file, uint64_t keep_through) {
     std::vector<hsize_t> dims;
     const auto h = read_doubles(file, "coupling/history", &dims);
     for (; history < dims.at(0); ++history) {
-      if (!(h[4 * history] <= static_cast<double>(keep_through))) break;
+      if (!(h[dims.at(1) * history] <= static_cast<double>(keep_through))) break;
     }
     shrink(file, "coupling/history", history);
   }
