@@ -71,6 +71,53 @@ TEST(TwoWayCoupling, StiffLiquidReproducesTheOneWayResult) {
   EXPECT_EQ(string_attr(h2.id(), "/", "mode"), "two-way-implicit");
 }
 
+// The same limit at the shipped bulk modulus (40 GPa, cases/two_way_capsule_dealii.toml), where
+// the liquid gives way: the kinematic capsule takes the DEM's pressure (mostly inertial here, up
+// to ~800 MPa against the one-way run's 20 MPa holding pressure) and swells by the little the
+// liquid lets it, s ≈ 0.07. Measured (this test's runs): largest node difference 6.2e-7 m
+// = 3.1e-4 h, |ΔA| ≤ 1.2e-3, magnet volume 1 + 5.0e-4 after 4 increments; the bounds below are
+// those with a margin of about 2.5. Each increment's last iterate meets the converged test
+// against the pressure the FEM took, as /coupling records it.
+TEST(TwoWayCoupling, AtTheShippedBulkModulusTwoWayStaysCloseToOneWay) {
+  const auto one = scratch("tw_shipped_oneway"), two = scratch("tw_shipped_implicit");
+  const Outcome a = run(small(one, "one-way", 40000));
+  ASSERT_EQ(a.status, 0) << a.output;
+  const Outcome b = run(small(two, "two-way-implicit", 40000));
+  ASSERT_EQ(b.status, 0) << b.output;
+  H5File h1((one / "small_capsule/results.h5").string());
+  H5File h2((two / "small_capsule/results.h5").string());
+  const double worst = max_abs_difference(read_all(h1.id(), "/interface/coords"),
+                                          read_all(h2.id(), "/interface/coords"));
+  EXPECT_LT(worst / 2e-3, 8e-4) << "largest node difference " << worst << " m";
+  EXPECT_GT(worst, 0.0);  // the FEM did take the DEM's pressure
+  const auto a1 = read_all(h1.id(), "/metrics/alignment");
+  const auto a2 = read_all(h2.id(), "/metrics/alignment");
+  ASSERT_EQ(a2.size(), 5u);
+  for (std::size_t k = 1; k < a2.size(); ++k) EXPECT_NEAR(a2[k], a1[k], 3e-3) << k;
+  const auto v = read_all(h2.id(), "/metrics/magnet_volume");
+  for (double x : v) EXPECT_NEAR(x / v.front(), 1.0, 1.3e-3);
+  // The record: per increment the pressure taken (/coupling/pressure) and, per iterate,
+  // increment, iterate, |Δp|/p, displacement change, |Δp| in Pa (/coupling/history).
+  const auto conv = read_all(h2.id(), "/metrics/coupling_converged");
+  const auto its = read_all(h2.id(), "/metrics/coupling_iterations");
+  const auto taken = read_all(h2.id(), "/coupling/pressure");
+  const auto hist = read_all(h2.id(), "/coupling/history");
+  ASSERT_EQ(taken.size(), 4u);
+  ASSERT_EQ(hist.size() % 5, 0u);
+  std::size_t row = 0;
+  for (std::size_t k = 1; k < conv.size(); ++k) {
+    EXPECT_EQ(conv[k], 1.0) << k;
+    row += static_cast<std::size_t>(its[k]);
+    ASSERT_LE(5 * row, hist.size());
+    const double* last = &hist[5 * (row - 1)];
+    EXPECT_EQ(last[0], static_cast<double>(k));
+    const double p = std::abs(taken[k - 1]);
+    EXPECT_LE(last[4], 0.1e6 + 1e-2 * p) << "increment " << k;  // the shipped tolerances
+    EXPECT_NEAR(last[2], last[4] / p, 1e-12) << k;
+  }
+  EXPECT_EQ(5 * row, hist.size());
+}
+
 // Explicit coupling with a stiff liquid: the map's slope is s ≈ 170, so one exchange per
 // increment amplifies the pressure error by s each increment: the run must stop with a
 // numerical error (the kinematic capsule's volume leaves its range), not carry on.
@@ -134,7 +181,8 @@ TEST(TwoWayCoupling, NonConvergenceFailsWithTheResidualHistoryUnlessAllowed) {
   const auto dir = scratch("tw_strict");
   const std::string strict =
       " --set coupling.max_iterations=2 --set coupling.acceleration=constant "
-      "--set coupling.relaxation=0.05 --set coupling.pressure_tolerance=1e-9";
+      "--set coupling.relaxation=0.05 --set coupling.pressure_tolerance=1e-9 "
+      "--set coupling.pressure_abs_tolerance=0MPa";
   const Outcome o = run(small(dir, "two-way-implicit", 1e7) + strict);
   EXPECT_EQ(o.status, 1) << o.output;
   EXPECT_NE(o.output.find("increment 1: the implicit coupling did not converge in 2 iterates"),
