@@ -1,6 +1,7 @@
 #pragma once
 // The messages coupling_bench exchanges, built as the orchestrator and the services build them
-// for the default case (cases/plane_strain_capsule.toml), and the constants they depend on.
+// for the chapter-2 scene with the kinematic capsule (cases/plane_strain_capsule_kinematic.toml),
+// and the constants they depend on.
 #include <cstdint>
 #include <string>
 
@@ -8,7 +9,7 @@
 
 namespace mushy::bench {
 
-// The default case (cases/plane_strain_capsule.toml): the exchange of increment 25 of 50.
+// cases/plane_strain_capsule_kinematic.toml: the exchange of increment 25 of 50.
 constexpr std::uint32_t kIncrements = 50;
 constexpr std::uint32_t kIncrement = 25;
 // Sequence numbers the orchestrator's clients use for it: hello 1, setup 2, advance k -> k + 2.

@@ -54,7 +54,7 @@ def series(h5, names):
 
 
 def pipeline(repeat):
-    case = "cases/plane_strain_capsule_dealii.toml"
+    case = "cases/plane_strain_capsule.toml"
     # FEM and DEM of similar cost per increment, so that overlapping them can show.
     sets = ["grains.count=40", "stroke.final_reduction=10%", "stroke.increments=10",
             "output.frames_at=[0%]"]
@@ -119,7 +119,7 @@ def main():
     if a.only in (None, "twoway"):
         base = ["grains.count=100", "stroke.final_reduction=10%", "stroke.increments=10",
                 "output.frames_at=[0%]", "liquid.cavity_bulk_modulus=2000MPa"]
-        twoway("cases/plane_strain_capsule.toml",
+        twoway("cases/plane_strain_capsule_kinematic.toml",
                "kinematic capsule, 100 grains, 10 increments to 10 %, K = 2000 MPa",
                base, [("one-way", ["run.mode=one-way"]),
                       ("two-way-explicit", ["run.mode=two-way-explicit"]),
@@ -130,7 +130,7 @@ def main():
         base = ["grains.count=60", "stroke.final_reduction=5%", "stroke.increments=5",
                 "fem.element_size=1mm", "output.frames_at=[0%]",
                 "liquid.cavity_bulk_modulus=2000MPa"]
-        twoway("cases/plane_strain_capsule_dealii.toml",
+        twoway("cases/plane_strain_capsule.toml",
                "deal.II capsule, 60 grains, 5 increments to 5 %, K = 2000 MPa", base,
                [("one-way", ["run.mode=one-way"]),
                 ("two-way-explicit", ["run.mode=two-way-explicit"]),
@@ -138,7 +138,7 @@ def main():
                                               "coupling.acceleration=iqn-ils"]),
                 ("two-way-implicit/aitken", ["run.mode=two-way-implicit"])])
         base[-1] = "liquid.cavity_bulk_modulus=40000MPa"
-        twoway("cases/plane_strain_capsule_dealii.toml",
+        twoway("cases/plane_strain_capsule.toml",
                "deal.II capsule, the same with K = 40 GPa (the shipped two-way case's)", base,
                [("one-way", ["run.mode=one-way"]),
                 ("two-way-implicit/aitken", ["run.mode=two-way-implicit"])])

@@ -254,13 +254,13 @@ TEST(TwoWayCoupling, BackendGivenAsAnEndpointWorksAsAChildWould) {
 TEST(TwoWayCoupling, ImplicitCouplingConvergesOnTheDefaultCase) {
   const auto dir = scratch("tw_default");
   const Outcome o =
-      run("run " + (kSource / "cases/plane_strain_capsule.toml").string() +
+      run("run " + (kSource / "cases/plane_strain_capsule_kinematic.toml").string() +
           " --set run.output_dir=" + dir.string() +
           " --set grains.count=60 --set stroke.final_reduction=4% --set stroke.increments=4 "
           "--set output.frames_at=[0%,4%] --set run.mode=two-way-implicit "
           "--set liquid.cavity_bulk_modulus=40000MPa");
   ASSERT_EQ(o.status, 0) << o.output;
-  H5File h((dir / "plane_strain_capsule/results.h5").string());
+  H5File h((dir / "plane_strain_capsule_kinematic/results.h5").string());
   const auto conv = read_all(h.id(), "/metrics/coupling_converged");
   const auto its = read_all(h.id(), "/metrics/coupling_iterations");
   ASSERT_EQ(conv.size(), 5u);

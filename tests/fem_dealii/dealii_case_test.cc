@@ -42,17 +42,17 @@ double over_cells(hid_t f, const std::string& mesh, Weight weight) {
 // friction (the cavity takes p dV/dt = 0 at constant volume).
 TEST(DealiiCase, PlaneStrainCapsuleRunsShortened) {
   const auto dir = scratch("dealii_case_" + std::to_string(::getpid()));
-  const Outcome o = run("run " + (kSource / "cases/plane_strain_capsule_dealii.toml").string() +
+  const Outcome o = run("run " + (kSource / "cases/plane_strain_capsule.toml").string() +
                         " --set run.output_dir=" + dir.string() +
                         " --set grains.count=60 --set stroke.final_reduction=10% "
                         "--set stroke.increments=5 --set output.progress=false");
   ASSERT_EQ(o.status, 0) << o.output;
-  std::ifstream in(dir / "plane_strain_capsule_dealii/summary.txt");
+  std::ifstream in(dir / "plane_strain_capsule/summary.txt");
   const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(summary.find("FEM dealii"), std::string::npos) << summary;
   EXPECT_NE(summary.find("completed"), std::string::npos) << summary;
 
-  const auto h5 = dir / "plane_strain_capsule_dealii/results.h5";
+  const auto h5 = dir / "plane_strain_capsule/results.h5";
   const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   using results::testing::read_all;

@@ -26,7 +26,7 @@ std::string dealii(const std::filesystem::path& out, const std::string& mode, do
                 "--set stroke.final_reduction=3%% --set stroke.increments=3 "
                 "--set fem.element_size=1mm --set output.frames_at=[0%%] --set output.plots=false",
                 k_mpa, mode.c_str());
-  return "run " + (kSource / "cases/plane_strain_capsule_dealii.toml").string() +
+  return "run " + (kSource / "cases/plane_strain_capsule.toml").string() +
          " --set run.output_dir=" + out.string() + b;
 }
 
@@ -35,7 +35,7 @@ struct Series {
 };
 
 Series read_run(const std::filesystem::path& dir,
-                const std::string& name = "plane_strain_capsule_dealii") {
+                const std::string& name = "plane_strain_capsule") {
   const auto h5 = dir / name / "results.h5";
   const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_GE(f, 0) << h5;
@@ -91,7 +91,7 @@ TEST(DealiiCoupling, KilledImplicitRunResumesToTheUninterruptedResult) {
   const Outcome o =
       run(dealii(broken, "two-way-implicit", 1e10), "MUSHY_FAULT=dem_advance:3:kill:2");
   ASSERT_EQ(o.status, 1) << o.output;
-  const Outcome r = run("resume " + (broken / "plane_strain_capsule_dealii").string() +
+  const Outcome r = run("resume " + (broken / "plane_strain_capsule").string() +
                         " --set output.progress=true");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("resumed after increment 2 of 3 (the FEM re-advanced to it, largest "

@@ -21,7 +21,7 @@ inline std::vector<GoldenRun> golden_runs() {
   const std::string small = "cases/tests/small_capsule.toml";
   return {
       {"plane_strain_capsule", "cases/plane_strain_capsule.toml", short2d},
-      {"plane_strain_capsule_dealii", "cases/plane_strain_capsule_dealii.toml", short2d},
+      {"plane_strain_capsule_kinematic", "cases/plane_strain_capsule_kinematic.toml", short2d},
       {"two_way_capsule_dealii", "cases/two_way_capsule_dealii.toml", short2d},
       {"axisymmetric_capsule_fem", "cases/axisymmetric_capsule_fem.toml",
        " --set stroke.final_reduction=10% --set stroke.increments=4"

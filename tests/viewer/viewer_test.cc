@@ -277,7 +277,7 @@ TEST_F(Viewer, AxisymmetricSpheroidsRenderAndLoadWithTheRecipe) {
 
 TEST_F(Viewer, DealiiCapsuleWithItsMeshRendersAndLoadsWithTheRecipe) {
   if (!std::filesystem::exists(kBin / "fem_dealii")) GTEST_SKIP() << "fem_dealii not built";
-  const auto dir = run_case("dealii", "cases/plane_strain_capsule_dealii.toml",
+  const auto dir = run_case("dealii", "cases/plane_strain_capsule.toml",
                             "--set grains.count=60 --set stroke.final_reduction=3% "
                             "--set stroke.increments=3 --set fem.element_size=1mm "
                             "--set output.frames_at=[0%,1%,2%,3%]");
