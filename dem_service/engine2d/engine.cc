@@ -284,13 +284,18 @@ void Engine::liquid_cells(double dt, StepTotals& t) {
         << " s: the liquid response is too stiff for the time step (liquid.bulk_modulus)";
       throw NumericalError(m.str());
     }
+  // liquid.flow = cells: [5.5] on the velocity relative to the liquid moving with the cells.
+  const std::vector<Vec2>* u = nullptr;
+  if (params_.liquid_follows_cells) u = &cell_flow_.compute(cells_->cells(), centres_, velocities_);
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 f = loads.pressure_force[i] + loads.drag_force[i];
+    const Vec2 drag = u ? liquid::drag_force_2d(lp, p.b[i], velocities_[i] - (*u)[i], nullptr)
+                        : loads.drag_force[i];
+    const Vec2 f = loads.pressure_force[i] + drag;
     p.fx[i] += f.x;
     p.fy[i] += f.y;
     const double m = liquid::viscous_moment_2d(lp, p.b[i], p.omega[i]);
     p.torque[i] += m;
-    t.dissipation -= dot(loads.drag_force[i], velocities_[i]) + m * p.omega[i];
+    t.dissipation -= dot(drag, velocities_[i]) + m * p.omega[i];
   }
   t.triangulation += cells_->stats().triangulation_seconds;
   t.timings.liquid += seconds_since(t0);

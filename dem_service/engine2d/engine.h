@@ -25,6 +25,7 @@
 #include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine2d/engine_params.h"
+#include "dem_service/liquid/cells/cell_liquid_velocity.h"
 #include "dem_service/liquid/cells/liquid_cells_2d.h"
 #include "dem_service/liquid/oseen_drag.h"
 #include "dem_service/metrics/alignment.h"
@@ -100,6 +101,8 @@ class Engine {
   bool has_polygon() const { return polygon_active_; }
   // The liquid cells, when the liquid model has them (else null).
   const liquid::LiquidCells2D* liquid_cells() const { return cells_.get(); }
+  // liquid.flow = cells: the liquid's velocity at each grain at the last step; else empty.
+  const std::vector<Vec2>& cell_liquid_velocity() const { return cell_flow_.velocity(); }
   const EngineParams& params() const { return params_; }
   double time() const { return time_; }
   double time_step() const { return dt_; }
@@ -156,7 +159,8 @@ class Engine {
   DiePlanes dies_;
   bool polygon_active_ = true;  // the interface polygon is a wall (always but in billet strokes)
   std::unique_ptr<liquid::LiquidCells2D> cells_;
-  std::vector<Vec2> centres_, velocities_;  // buffers for the liquid cells
+  std::vector<Vec2> centres_, velocities_;         // buffers for the liquid cells
+  liquid::CellLiquidVelocity<Vec2, 3> cell_flow_;  // liquid.flow = cells: the cells' liquid
   std::vector<double> full_a_, full_b_;
   std::vector<double> segment_force_;  // Σ over the increment's steps, sized once per increment
   double time_ = 0.0;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "dem_service/common/liquid_flow.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine2d/shape_kernels.h"
 #include "dem_service/liquid/cells/liquid_parameters.h"
@@ -44,10 +45,14 @@ struct EngineParams {
   double wall_friction = 0.1;
 
   LiquidKind liquid = LiquidKind::kDrag;
-  // Drag on the velocity relative to the liquid moving with the capsule's cavity
-  // (liquid/cavity_flow.h), or to a liquid at rest (the thesis's [2.6] as written). A billet's
-  // liquid has no cavity: at rest either way.
+  // liquid.flow as sent (echoed) and what it resolves to in the scene: the drag [2.6] on the
+  // velocity relative to the liquid moving with the capsule's cavity (liquid/cavity_flow.h), the
+  // cells' drag [5.5] relative to the liquid moving with the liquid cells
+  // (liquid/cells/cell_liquid_velocity.h), else relative to a liquid at rest (the thesis as
+  // written). The scene sets both from the contract; the C++ default of the cells' is at rest.
+  LiquidFlow liquid_flow = LiquidFlow::kAuto;
   bool liquid_follows_cavity = true;
+  bool liquid_follows_cells = false;
   double liquid_density = 0.0;
   double liquid_viscosity = 0.0;
   double reynolds_limit = 1.0;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "dem_service/common/liquid_flow.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine3d/math3d.h"
 
@@ -47,9 +48,11 @@ struct Engine3DParams {
 
   LiquidKind3D liquid = LiquidKind3D::kNone;
   // Drag relative to the liquid moving with the revolved cavity (liquid/cavity_flow.h), or to a
-  // liquid at rest; without a profile (between dies only) at rest either way.
+  // liquid at rest; without a profile (between dies only) at rest either way. A billet of spheres
+  // applies its own drag (Billet3DParams::liquid_follows_cells).
   bool liquid_follows_cavity = true;
-  double liquid_viscosity = 0.0;                     // η (Pa s)
+  dem::LiquidFlow liquid_flow = dem::LiquidFlow::kAuto;  // liquid.flow as sent, for the echo
+  double liquid_viscosity = 0.0;                         // η (Pa s)
   double drag_coefficient = 6.0 * std::numbers::pi;  // [4.25]: 6π, Stokes: drag alone, no cells
   double drag_moment_coefficient = 0.0;              // [6.6]: 8π to apply; 0 = off
 

@@ -196,6 +196,16 @@ void Billet3D::update_cells(const Particles3D& p, double dt) {
   relocated_ += st.relocated;
 }
 
+const std::vector<lq::Vec3>& Billet3D::cell_velocity(const Particles3D& p) {
+  centres_.resize(p.size());
+  velocities_.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    centres_[i] = to_liquid(p.position(i));
+    velocities_[i] = to_liquid(p.velocity(i));
+  }
+  return cell_flow_.compute(cells_->cells(), centres_, velocities_);
+}
+
 double Billet3D::liquid_load(Particles3D& p, double dt) {
   const auto t0 = Clock::now();
   elapsed_ += dt;
@@ -205,10 +215,13 @@ double Billet3D::liquid_load(Particles3D& p, double dt) {
     elapsed_ = 0.0;
   }
   const lq::LiquidParameters& lp = cells_->parameters();
+  const std::vector<lq::Vec3>* u = params_.liquid_follows_cells ? &cell_velocity(p) : nullptr;
   double power = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 v = p.velocity(i);
-    const Vec3 drag = from_liquid(lq::drag_force_3d(lp, p.b[i], to_liquid(v)));  // [6.5]
+    // [6.5] on the velocity relative to the liquid: moving with the cells, or at rest.
+    const lq::Vec3 relative = u ? to_liquid(v) - (*u)[i] : to_liquid(v);
+    const Vec3 drag = from_liquid(lq::drag_force_3d(lp, p.b[i], relative));  // [6.5]
     p.add_force(i, pressure_force_[i] + drag);
     power -= dot(drag, v);
     if (params_.viscous_moment) {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "dem_service/engine3d/engine3d.h"
+#include "dem_service/liquid/cells/cell_liquid_velocity.h"
 #include "dem_service/liquid/cells/liquid_cells_3d.h"
 #include "dem_service/liquid/cells/liquid_parameters.h"
 
@@ -46,6 +47,10 @@ struct Billet3DParams {
   std::uint32_t increments = 10;
   std::uint32_t update_interval = 1;  // DEM steps per liquid-cell update (1: the thesis)
   bool viscous_moment = true;         // [6.6] M_f = −8π η r³ ω
+  // The drag [6.5] on the velocity relative to the liquid moving with the liquid cells
+  // (liquid/cells/cell_liquid_velocity.h), else to a liquid at rest (the thesis as written). The
+  // contract's default (liquid.flow = auto) is the cells'; the C++ default stays at rest.
+  bool liquid_follows_cells = false;
   // After the side wall goes: DEM steps with the dies fixed, velocities zeroed every
   // engine.quench_interval steps, so the packing's stored elastic energy is spent before the
   // cells take their reference volumes (the thesis states no such step; 0 = none).
@@ -125,12 +130,17 @@ class Billet3D {
     return *cells_;
   }
   const Billet3DParams& params() const { return params_; }
+  // liquid_follows_cells: the liquid's velocity at each grain at the last step; else empty.
+  const std::vector<dem::liquid::Vec3>& cell_liquid_velocity() const {
+    return cell_flow_.velocity();
+  }
   // The bulk response's spring per grain, bounded above (N/m): 0 for the thesis model. The
   // per-cell term, plus (once pack() has taken the billet's liquid L0) the billet-wide one.
   double bulk_stiffness_bound() const;
 
  private:
   double liquid_load(Particles3D& p, double dt);
+  const std::vector<dem::liquid::Vec3>& cell_velocity(const Particles3D& p);
   void update_cells(const Particles3D& p, double dt);
   BilletRecord3D record(const IncrementStats3D* stats, double seconds) const;
 
@@ -143,6 +153,10 @@ class Billet3D {
   double elapsed_ = 0.0;  // s since the last cell update
   std::vector<double> xyz_, vxyz_;
   std::vector<Vec3> pressure_force_;  // [6.7] of the last update, held between updates
+  // liquid_follows_cells: the cells' liquid velocity at the grains, from the last update's
+  // cells and this step's grains.
+  dem::liquid::CellLiquidVelocity<dem::liquid::Vec3, 4> cell_flow_;
+  std::vector<dem::liquid::Vec3> centres_, velocities_;
   // This increment's counters.
   std::uint64_t updates_ = 0, rebuilds_ = 0, flips_ = 0, relocated_ = 0;
   double triangulation_s_ = 0.0, pressure_s_ = 0.0, hook_s_ = 0.0;

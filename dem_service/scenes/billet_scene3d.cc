@@ -36,6 +36,7 @@ dem3d::Billet3DParams billet3d_params_from(const v1::DemSetup& s) {
         "a 3D billet needs its liquid: liquid.model must be cells or cells-volume");
   dem3d::Billet3DParams b;
   b.engine = engine3d_params_from(s);
+  b.liquid_follows_cells = flow_follows_cells(b.engine.liquid_flow, false, true);
   b.liquid.viscosity = l.viscosity();
   b.liquid.density = l.density();
   b.liquid.reynolds_limit = l.reynolds_limit();

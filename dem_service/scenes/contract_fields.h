@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "dem_service/common/increment_stats.h"
+#include "dem_service/common/liquid_flow.h"
 #include "dem_service/common/measures.h"
 #include "dem_service/common/timings.h"
 #include "dem_service/liquid/cells/cell_pressure.h"
@@ -17,16 +18,30 @@
 
 namespace mushy::dem {
 
-// liquid.flow: whether the drag acts relative to the liquid moving with the cavity.
-inline bool liquid_follows_cavity(const v1::LiquidParams& l) {
+// liquid.flow as sent, checked against the scene: cavity needs a capsule's cavity (a billet has
+// none), cells needs liquid cells (liquid.model = cells or cells-volume).
+inline LiquidFlow liquid_flow(const v1::LiquidParams& l, bool capsule, bool cells) {
   switch (l.flow()) {
-    case v1::LIQUID_FLOW_CAVITY:
-      return true;
+    case v1::LIQUID_FLOW_AUTO:
+      return LiquidFlow::kAuto;
     case v1::LIQUID_FLOW_AT_REST:
-      return false;
+      return LiquidFlow::kAtRest;
+    case v1::LIQUID_FLOW_CAVITY:
+      if (!capsule)
+        throw std::invalid_argument(
+            "liquid.flow = cavity needs a capsule's cavity, and a billet (run.mode = none) has "
+            "none: use cells (the liquid moving with the liquid cells, the billet's default "
+            "under auto) or at-rest");
+      return LiquidFlow::kCavity;
+    case v1::LIQUID_FLOW_CELLS:
+      if (!cells)
+        throw std::invalid_argument(
+            "liquid.flow = cells needs liquid cells (liquid.model = cells or cells-volume): use "
+            "auto, cavity (a capsule) or at-rest");
+      return LiquidFlow::kCells;
     default:
       contract::require_key_value(l.flow(), "liquid.flow");  // throws
-      return false;
+      return LiquidFlow::kAuto;
   }
 }
 

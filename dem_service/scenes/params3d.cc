@@ -47,7 +47,11 @@ dem3d::Engine3DParams engine3d_params_from(const v1::DemSetup& s) {
       throw std::invalid_argument("liquid.model must be none, drag, cells or cells-volume");
   }
   p.liquid_viscosity = l.viscosity();
-  p.liquid_follows_cavity = liquid_follows_cavity(l);
+  const bool capsule = s.scene() != v1::SCENE_BILLET;
+  const bool cells =
+      l.model() == v1::LIQUID_MODEL_CELLS || l.model() == v1::LIQUID_MODEL_CELLS_VOLUME;
+  p.liquid_flow = liquid_flow(l, capsule, cells);
+  p.liquid_follows_cavity = flow_follows_cavity(p.liquid_flow, capsule);
   if (l.has_drag_coefficient()) p.drag_coefficient = l.drag_coefficient();
   if (l.has_drag_moment_coefficient()) p.drag_moment_coefficient = l.drag_moment_coefficient();
 

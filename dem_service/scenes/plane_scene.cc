@@ -76,7 +76,11 @@ void liquid_params_from(const v1::LiquidParams& l, EngineParams& p) {
   if (l.alpha_radius_factor() > 0.0) p.alpha_radius_factor = l.alpha_radius_factor();
   p.atmospheric_pressure = l.atmospheric_pressure();
   if (l.has_pressure_time()) p.pressure_time = l.pressure_time();
-  p.liquid_follows_cavity = liquid_follows_cavity(l);
+  const bool capsule = p.scene == SceneKind::kCapsule;
+  const bool cells = p.liquid == LiquidKind::kCells || p.liquid == LiquidKind::kCellsVolume;
+  p.liquid_flow = liquid_flow(l, capsule, cells);
+  p.liquid_follows_cavity = flow_follows_cavity(p.liquid_flow, capsule);
+  p.liquid_follows_cells = flow_follows_cells(p.liquid_flow, capsule, cells);
   p.liquid_density = l.density();
   p.liquid_viscosity = l.viscosity();
   p.reynolds_limit = l.reynolds_limit();

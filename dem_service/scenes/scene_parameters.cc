@@ -13,10 +13,6 @@ std::string method_text(bool perram_wertheim) {
   return perram_wertheim ? "perram-wertheim" : "common-normal";
 }
 
-std::string flow_text(bool follows_cavity) {
-  return follows_cavity ? "cavity" : "at-rest";
-}
-
 // The liquid-cell and drag parameters of the 2D engine (liquid.*), SI as on the wire.
 void add_plane_liquid(const EngineParams& p, ParamList& out) {
   static constexpr const char* kLiquid[] = {"none", "drag", "cells", "cells-volume"};
@@ -25,7 +21,7 @@ void add_plane_liquid(const EngineParams& p, ParamList& out) {
   out.insert(out.end(),
              {
                  {"liquid.model", kLiquid[static_cast<int>(p.liquid)]},
-                 {"liquid.flow", flow_text(p.liquid_follows_cavity)},
+                 {"liquid.flow", liquid_flow_text(p.liquid_flow)},
                  {"liquid.density", param_text(p.liquid_density)},
                  {"liquid.viscosity", param_text(p.liquid_viscosity)},
                  {"liquid.reynolds_limit", param_text(p.reynolds_limit)},
@@ -92,7 +88,7 @@ ParamList capsule3d_parameters(const dem3d::Engine3DParams& p, std::string_view 
                  {"metrics.grid", grid_text(grid_nr, grid_nz)},
                  {"liquid.cavity_bulk_modulus", optional_text(cavity_modulus)},
                  {"liquid.model", p.liquid == dem3d::LiquidKind3D::kDrag ? "drag" : "none"},
-                 {"liquid.flow", flow_text(p.liquid_follows_cavity)},
+                 {"liquid.flow", liquid_flow_text(p.liquid_flow)},
                  {"liquid.viscosity", param_text(p.liquid_viscosity)},
                  {"liquid.drag_coefficient", param_text(p.drag_coefficient)},
                  {"liquid.viscous_moment", param_text(p.drag_moment_coefficient)},
@@ -116,6 +112,7 @@ ParamList billet3d_parameters(const dem3d::Billet3DParams& b, std::uint32_t grid
           {"packing.settle_steps", param_text(b.settle_steps)},
           {"liquid.model",
            l.model == lq::PressureModel::kVolumeConstancy ? "cells-volume" : "cells"},
+          {"liquid.flow", liquid_flow_text(b.engine.liquid_flow)},
           {"liquid.density", param_text(l.density)},
           {"liquid.viscosity", param_text(l.viscosity)},
           {"liquid.reynolds_limit", param_text(l.reynolds_limit)},

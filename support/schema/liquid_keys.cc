@@ -46,12 +46,16 @@ void declare_liquid_keys(std::vector<KeySpec>& k) {
                "Liquid cells: triangles with an angle above this are dropped. Thesis: 170 deg.")
           .to_dem("liquid.max_angle"));
   k.push_back(
-      enumeration("liquid", "flow", v1::LiquidFlow_descriptor(), "cavity",
+      enumeration("liquid", "flow", v1::LiquidFlow_descriptor(), "auto",
                   "What the drag acts relative to. cavity: the liquid moves with the sealed "
                   "capsule, its velocity the mean-value interpolation of the interface's (exact "
-                  "for an affine motion of the cavity); at-rest: a liquid at rest, as [2.6] and "
-                  "[4.25] are written, which pulls the grains back against the motion of the "
-                  "whole magnet. A billet's liquid has no cavity: at rest either way.")
+                  "for an affine motion of the cavity; capsules only); cells: the liquid moves "
+                  "with the liquid cells, at each grain the affine fit of its cell neighbours' "
+                  "velocities (exact for an affine motion of the grains; needs liquid.model = "
+                  "cells or cells-volume); at-rest: a liquid at rest, as [2.6], [4.25], [5.5] and "
+                  "[6.5] are written, which pulls the grains back against the motion of the "
+                  "whole magnet; auto: cavity in a capsule, cells in a billet with liquid cells, "
+                  "else at-rest.")
           .to_dem("liquid.flow"));
   k.push_back(enumeration("liquid", "free_surface", v1::FreeSurface_descriptor(), "flood-fill",
                           "Liquid cells on the outside. flood-fill: cells reachable from outside "

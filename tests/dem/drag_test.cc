@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "dem_service/liquid/oseen_drag.h"
 #include "engine_fixture.h"
@@ -109,6 +110,56 @@ TEST(CavityFlowDrag, AContactFreeGrainMovesWithTheAffinelyDeformingCavity) {
     else
       EXPECT_GT(error, 0.99) << "end (" << end.x << ", " << end.y << ")";
   }
+}
+
+}  // namespace
+}  // namespace mushy::dem
+
+namespace mushy::dem {
+namespace {
+
+// A billet's liquid moves with its liquid cells (liquid.flow = cells): a packed billet of discs
+// set moving rigidly sees, at every grain inside the liquid, a liquid moving with it, so the
+// cells' drag [5.5] acts on a zero relative velocity; at rest (the C++ default) nothing is
+// computed and the drag is the thesis's.
+TEST(CellFlowDrag, ARigidlyMovingBilletSeesItsLiquidMovingWithIt) {
+  EngineParams p = testing::thesis_params();
+  p.scene = SceneKind::kBillet;
+  p.shape = GrainShape::kDisc;
+  p.aspect_ratio = 1.0;
+  p.count = 30;
+  p.solid_fraction = 0.65;
+  p.safety = 0.3;
+  p.liquid = LiquidKind::kCells;
+  p.packing_stages = 4;
+  p.liquid_follows_cells = true;
+  Engine e(p);
+  e.pack(testing::box(2e-3, 2e-3));
+  const Vec2 V{0.003, -0.002};
+  Particles& g = e.particles();
+  for (std::size_t i = 0; i < g.size(); ++i) g.vx[i] = V.x, g.vy[i] = V.y;
+  e.run(1);
+  const auto& u = e.cell_liquid_velocity();
+  ASSERT_EQ(u.size(), g.size());
+  ASSERT_NE(e.liquid_cells(), nullptr);
+  const auto& mesh = e.liquid_cells()->cells();
+  std::vector<int> cells_on(g.size(), 0);
+  for (std::size_t c = 0; c < mesh.size(); ++c)
+    if (liquid::is_active(mesh.status[c]))
+      for (int k : mesh.vertices[c]) ++cells_on[k];
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (cells_on[i] < 2) continue;
+    EXPECT_LT(norm(u[i] - V), 1e-12 * norm(V)) << "grain " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, g.size() / 2);
+
+  p.liquid_follows_cells = false;
+  Engine rest(p);
+  rest.pack(testing::box(2e-3, 2e-3));
+  rest.run(1);
+  EXPECT_TRUE(rest.cell_liquid_velocity().empty());
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "dem_service/liquid/cells/flow_laws.h"
+
 namespace mushy::dem3d {
 namespace {
 
@@ -156,6 +158,40 @@ TEST(Billet3D, RefusesBadParametersAndUseBeforePacking) {
   Billet3D b(small_billet(lq::PressureModel::kThesis));
   EXPECT_THROW(b.advance_to(0.1), std::logic_error);
   EXPECT_THROW(b.cells(), std::logic_error);
+}
+
+// liquid_follows_cells (issue 13, defect 2): the drag [6.5] acts relative to the liquid moving
+// with the cells. A packed billet set moving rigidly: the liquid the drag sees moves with it at
+// every grain in the liquid, so the drag is zero there; at rest (the thesis) it is not.
+TEST(Billet3D, TheLiquidMovesWithTheCellsSoARigidTranslationIsNotDragged) {
+  Billet3DParams p = small_billet(lq::PressureModel::kThesis);
+  p.liquid_follows_cells = true;
+  Billet3D b(p);
+  b.pack();
+  const Vec3 V{0.002, -0.001, 0.003};
+  Particles3D& g = b.engine().particles();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = V.x, g.vy[i] = V.y, g.vz[i] = V.z;
+  }
+  b.engine().run(1);
+  const auto& u = b.cell_liquid_velocity();
+  ASSERT_EQ(u.size(), g.size());
+  std::vector<bool> on(g.size(), false);
+  const auto& mesh = b.cells().cells();
+  for (std::size_t c = 0; c < mesh.size(); ++c)
+    if (lq::is_active(mesh.status[c]))
+      for (int k : mesh.vertices[c]) on[k] = true;
+  const lq::LiquidParameters& lp = b.cells().parameters();
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (!on[i]) continue;
+    const lq::Vec3 relative{V.x - u[i].x, V.y - u[i].y, V.z - u[i].z};
+    EXPECT_LT(norm(lq::drag_force_3d(lp, g.b[i], relative)),
+              1e-12 * norm(lq::drag_force_3d(lp, g.b[i], {V.x, V.y, V.z})))
+        << "grain " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, kGrains / 2);
 }
 
 // A bulk modulus whose spring beats the contacts' critical step is refused with a message

@@ -4,6 +4,7 @@
 if(TARGET mushy_liquid_cells)
   add_executable(mushy_liquid_tests
     cavity_flow_test.cc
+    cell_liquid_velocity_test.cc
     cells_2d_test.cc
     laws_test.cc
   )

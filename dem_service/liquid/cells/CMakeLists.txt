@@ -2,6 +2,7 @@
 # kept inside the .cc files), the pressure model, the loads on the grains.
 add_library(mushy_liquid_cells STATIC
   cell_geometry.cc
+  cell_liquid_velocity.cc
   cell_pressure.cc
   flow_laws.cc
   liquid_cells_2d.cc
