@@ -138,3 +138,60 @@ TEST(CaseKeysReachTheScenes, ThreeDimensionalScenesTakeTheSchemasDefaultsAndChec
 
 }  // namespace
 }  // namespace mushy::dem
+
+namespace mushy::dem {
+namespace {
+
+// liquid.flow through the chain (issue 13, defect 2): auto is the cavity's liquid in a capsule
+// and the cells' in a billet; at-rest is kept selectable; cavity without a cavity and cells
+// without cells are refused naming the key.
+TEST(CaseLiquidFlow, AutoFollowsTheCavityInACapsuleAndTheCellsInABillet) {
+  const EngineParams capsule = PlaneScene::params_from(
+      orchestrator::make_dem_setup(Case::load(kSource + "/cases/plane_strain_capsule.toml")));
+  EXPECT_EQ(capsule.liquid_flow, LiquidFlow::kAuto);
+  EXPECT_TRUE(capsule.liquid_follows_cavity);
+  EXPECT_FALSE(capsule.liquid_follows_cells);
+  const std::string discs = kSource + "/cases/billet_discs_2d.toml";
+  const EngineParams billet =
+      PlaneScene::params_from(orchestrator::make_dem_setup(Case::load(discs)));
+  EXPECT_FALSE(billet.liquid_follows_cavity);
+  EXPECT_TRUE(billet.liquid_follows_cells);
+  const EngineParams rest = PlaneScene::params_from(
+      orchestrator::make_dem_setup(Case::load(discs, {"liquid.flow=\"at-rest\""})));
+  EXPECT_EQ(rest.liquid_flow, LiquidFlow::kAtRest);
+  EXPECT_FALSE(rest.liquid_follows_cells);
+  const std::string spheres = kSource + "/cases/billet_spheres_3d.toml";
+  EXPECT_TRUE(billet_params(Case::load(spheres)).liquid_follows_cells);
+  EXPECT_FALSE(
+      billet_params(Case::load(spheres, {"liquid.flow=\"at-rest\""})).liquid_follows_cells);
+}
+
+TEST(CaseLiquidFlow, CavityInABilletAndCellsWithoutCellsAreRefused) {
+  const auto refused = [](const auto& make, const std::string& what) {
+    try {
+      make();
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  const std::string discs = kSource + "/cases/billet_discs_2d.toml";
+  const std::string spheres = kSource + "/cases/billet_spheres_3d.toml";
+  refused(
+      [&] {
+        PlaneScene::params_from(
+            orchestrator::make_dem_setup(Case::load(discs, {"liquid.flow=\"cavity\""})));
+      },
+      "liquid.flow = cavity needs a capsule's cavity");
+  refused([&] { billet_params(Case::load(spheres, {"liquid.flow=\"cavity\""})); },
+          "liquid.flow = cavity needs a capsule's cavity");
+  refused(
+      [&] {
+        PlaneScene::params_from(orchestrator::make_dem_setup(
+            Case::load(kSource + "/cases/plane_strain_capsule.toml", {"liquid.flow=\"cells\""})));
+      },
+      "liquid.flow = cells needs liquid cells");
+}
+
+}  // namespace
+}  // namespace mushy::dem
