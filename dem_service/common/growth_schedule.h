@@ -10,19 +10,24 @@
 
 namespace mushy::dem {
 
+// packing.growth_stages' range, as the schema declares it (support/schema/dem_keys.cc).
+inline constexpr std::uint32_t kMaxGrowthStages = 1000;
+
 // relax(scale, tolerance, max_steps, residual) -> steps taken. Returns the steps of all stages.
 template <class Relax>
 std::uint64_t relax_growing(double scale0, std::uint32_t stages, double tolerance,
                             std::uint64_t budget, const ProgressFn& progress, Relax&& relax,
                             double& residual) {
   std::uint64_t steps = 0;
-  for (std::uint32_t k = 0; k <= stages; ++k) {
-    const double s = scale0 + (1.0 - scale0) * k / stages;
-    const double tol = k == stages ? tolerance : 10.0 * tolerance;
+  // 64-bit counters: stages + 1 must not wrap to 0 (a division by zero) whatever `stages` is.
+  const std::uint64_t n = stages;
+  for (std::uint64_t k = 0; k <= n; ++k) {
+    const double s = n == 0 ? 1.0 : scale0 + (1.0 - scale0) * static_cast<double>(k) / n;
+    const double tol = k == n ? tolerance : 10.0 * tolerance;
     const std::uint64_t left = budget - std::min(budget, steps);
-    const std::uint64_t share = k == stages ? left : left / (stages + 1 - k);
+    const std::uint64_t share = k == n ? left : left / (n + 1 - k);
     steps += relax(s, tol, share, residual);
-    if (progress) progress("packing", static_cast<double>(k + 1) / (stages + 1));
+    if (progress) progress("packing", static_cast<double>(k + 1) / static_cast<double>(n + 1));
   }
   return steps;
 }

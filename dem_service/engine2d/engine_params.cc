@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem_service/common/growth_schedule.h"
 #include "dem_service/common/param_text.h"
 #include "dem_service/liquid/oseen_drag.h"
 
@@ -11,7 +12,7 @@ namespace mushy::dem {
 
 void validate(const EngineParams& p) {
   require(p.count >= 1, "grains.count must be at least 1");
-  require(p.solid_fraction > 0.0 && p.solid_fraction <= 0.95,
+  require(p.solid_fraction > 0.0 && at_most(p.solid_fraction, 0.95),
           "grains.solid_fraction = " + message_text(p.solid_fraction) + ": must be in (0, 0.95]");
   require(p.aspect_ratio >= 1.0,
           "grains.aspect_ratio = " + message_text(p.aspect_ratio) + ": must be >= 1");
@@ -43,7 +44,9 @@ void validate(const EngineParams& p) {
   require(p.max_overlap > 0.0 && p.max_overlap <= 1.0, "time.max_overlap must be in (0, 1]");
   require(p.packing_initial_scale > 0.0 && p.packing_initial_scale <= 1.0,
           "packing.initial_scale must be in (0, 1]");
-  require(p.packing_stages >= 1, "packing.growth_stages must be >= 1");
+  require(p.packing_stages >= 1 && p.packing_stages <= kMaxGrowthStages,
+          "packing.growth_stages = " + std::to_string(p.packing_stages) + ": must be in [1, " +
+              std::to_string(kMaxGrowthStages) + "]");
   require(p.packing == PackingMethod::kGrowRelax || p.quench_interval >= 1,
           "packing.quench_interval must be >= 1 with packing.method = random-relax");
   require(p.packing_force_tolerance > 0.0, "packing.force_tolerance must be positive");

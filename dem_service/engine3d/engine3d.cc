@@ -1,5 +1,6 @@
 #include "dem_service/engine3d/engine3d.h"
 
+#include "dem_service/common/growth_schedule.h"
 #include "dem_service/common/law_parameters.h"
 #include "dem_service/common/param_text.h"
 #include "dem_service/engine3d/engine3d_impl.h"
@@ -41,7 +42,7 @@ std::vector<std::pair<std::string, std::string>> state_parameters_3d(const Engin
 }
 
 void validate(const Engine3DParams& p) {
-  require(p.solid_fraction >= 0.0 && p.solid_fraction <= 0.74,
+  require(p.solid_fraction >= 0.0 && dem::at_most(p.solid_fraction, 0.74),
           "grains.solid_fraction = " + message_text(p.solid_fraction) +
               ": must be in [0, 0.74] (0.74 is full close packing in 3D)");
   require(p.aspect_ratio >= 1.0,
@@ -72,7 +73,9 @@ void validate(const Engine3DParams& p) {
           "packing.wall_margin = " + message_text(p.packing_wall_margin) + ": must be in [0, 1]");
   require(p.packing_initial_scale > 0.0 && p.packing_initial_scale <= 1.0,
           "packing.initial_scale must be in (0, 1]");
-  require(p.packing_stages >= 1, "packing.growth_stages must be >= 1");
+  require(p.packing_stages >= 1 && p.packing_stages <= dem::kMaxGrowthStages,
+          "packing.growth_stages = " + std::to_string(p.packing_stages) + ": must be in [1, " +
+              std::to_string(dem::kMaxGrowthStages) + "]");
 }
 
 template class Engine3D<SphereKernel>;

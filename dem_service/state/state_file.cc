@@ -1,14 +1,14 @@
 #include "dem_service/state/state_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,6 +20,9 @@ static_assert(std::endian::native == std::endian::little,
 
 constexpr char kMagic[8] = {'M', 'U', 'S', 'H', 'Y', 'D', 'E', 'M'};
 constexpr std::size_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+// Far above any engine's state (a million grains take ~0.2 GB): a header announcing more is
+// corrupted, whatever the file (a pipe, a device) claims to hold.
+constexpr std::uint64_t kMaxPayload = std::uint64_t{16} << 30;
 
 std::uint64_t fnv1a(std::string_view data) {
   std::uint64_t h = 14695981039346656037ull;
@@ -32,6 +35,22 @@ std::uint64_t fnv1a(std::string_view data) {
 
 [[noreturn]] void fail_file(const std::string& path, const std::string& message) {
   throw std::invalid_argument("state file '" + path + "': " + message);
+}
+
+// Bytes of the file as they may appear in a message (valid UTF-8): printable ASCII as is, any
+// other byte as \xNN, at most 80 of them.
+std::string printable(std::string_view raw) {
+  std::string s;
+  for (const unsigned char c : raw.substr(0, 80)) {
+    if (c >= 0x20 && c < 0x7f) {
+      s += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      s += hex;
+    }
+  }
+  return raw.size() > 80 ? s + "..." : s;
 }
 
 std::string errno_text() {
@@ -226,17 +245,54 @@ void StateReader::expect_end() const {
 
 // ---------------------------------------------------------------- file
 
+// Reads at most what the header announces (and, for a regular file, no more than it holds):
+// a device such as /dev/zero or a file of noise is refused after its first bytes, never read
+// whole into memory.
 StateFile StateFile::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_file(path, "cannot open it: " + errno_text());
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail_file(path, "cannot read it: " + errno_text());
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail_file(path, "cannot open it: " + errno_text());
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  std::string bytes;
+  // Appends up to n bytes; false at the end of the file.
+  auto read_more = [&](std::size_t n) {
+    const std::size_t want = bytes.size() + n;
+    while (bytes.size() < want) {
+      char chunk[1 << 16];
+      const ssize_t got = ::read(fd, chunk, std::min(sizeof chunk, want - bytes.size()));
+      if (got < 0 && errno == EINTR) continue;
+      if (got < 0) fail_file(path, "cannot read it: " + errno_text());
+      if (got == 0) return false;
+      bytes.append(chunk, static_cast<std::size_t>(got));
+    }
+    return true;
+  };
+  read_more(kHeader);
+  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    return parse(std::move(bytes), path);  // refused there: not a state file, or truncated
+  const auto size = load<std::uint64_t>(bytes, sizeof kMagic + sizeof(std::uint32_t));
+  struct stat st {};
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  const std::uint64_t holds = regular && static_cast<std::uint64_t>(st.st_size) >= kHeader + 8
+                                  ? static_cast<std::uint64_t>(st.st_size) - kHeader - 8
+                                  : 0;
+  if ((regular && size != holds) || size > kMaxPayload)
+    fail_file(path, "truncated or padded: the header announces " + std::to_string(size) +
+                        " payload bytes, the file holds " +
+                        (regular ? std::to_string(holds) : std::string("an unknown number")));
+  if (!read_more(static_cast<std::size_t>(size) + sizeof(std::uint64_t)) || read_more(1))
+    fail_file(path, "truncated or padded: the header announces " + std::to_string(size) +
+                        " payload bytes, the file holds " +
+                        std::to_string(bytes.size() - std::min(bytes.size(), kHeader + 8)));
   return parse(std::move(bytes), path);
 }
 
 StateFile StateFile::parse(std::string bytes, const std::string& path) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    fail_file(path, "not a DEM state file (it does not start with the magic string \"MUSHYDEM\")");
+    fail_file(path,
+              "not a mushy DEM state file (it does not start with the magic string \"MUSHYDEM\")");
   if (bytes.size() < kHeader + sizeof(std::uint64_t))
     fail_file(path, "truncated: " + std::to_string(bytes.size()) +
                         " bytes, shorter than the header and checksum");
@@ -270,7 +326,7 @@ StateReader StateFile::section(const std::string& name) const {
   const auto it = sections_.find(name);
   if (it == sections_.end()) {
     std::string have;
-    for (const auto& [s, unused] : sections_) have += (have.empty() ? "" : ", ") + s;
+    for (const auto& [s, unused] : sections_) have += (have.empty() ? "" : ", ") + printable(s);
     fail_file(path_,
               "has no section '" + name + "' (it has: " + (have.empty() ? "none" : have) + ")");
   }
@@ -293,10 +349,10 @@ void StateReader::expect_parameters(const StateParameters& expected) {
          std::to_string(expected.size()));
   for (const auto& [key, value] : expected) {
     const std::string k = get_string("a parameter name"), v = get_string("a parameter value");
-    if (k != key) fail("parameter '" + k + "' where this build expects '" + key + "'");
+    if (k != key) fail("parameter '" + printable(k) + "' where this build expects '" + key + "'");
     if (v != value)
-      fail("written with " + key + " = " + v + ", but this engine has " + key + " = " + value +
-           ": resume with the case that wrote the file");
+      fail("written with " + key + " = " + printable(v) + ", but this engine has " + key + " = " +
+           value + ": resume with the case that wrote the file");
   }
 }
 

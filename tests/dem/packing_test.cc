@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine_fixture.h"
@@ -157,6 +158,35 @@ TEST(Packing, TheQuenchIntervalSetsWhenVelocitiesAreReset) {
   EXPECT_NE(steps[0], steps[1]);
   p.quench_interval = 0;
   EXPECT_THROW(Engine{p}, std::invalid_argument);
+}
+
+std::string refusal(const EngineParams& p) {
+  try {
+    Engine e(p);
+  } catch (const std::invalid_argument& x) {
+    return x.what();
+  }
+  return "accepted";
+}
+
+// Issue 17: 4294967295 growth stages made stages + 1 wrap to 0 (SIGFPE in the schedule); the
+// engine takes the schema's range [1, 1000]. And "95 %" as a case reads it, 95 × 0.01 =
+// 0.9500000000000001, passes validate, so the engine's bound 0.95 must take it too.
+TEST(Packing, GrowthStagesAndSolidFractionAreTakenInTheSchemasRanges) {
+  EngineParams p = packing_params(10, 0.5, 2.0);
+  p.packing_stages = 4294967295u;
+  EXPECT_EQ(refusal(p), "packing.growth_stages = 4294967295: must be in [1, 1000]");
+  p.packing_stages = 0;
+  EXPECT_EQ(refusal(p), "packing.growth_stages = 0: must be in [1, 1000]");
+  p.packing_stages = 1000;
+  EXPECT_EQ(refusal(p), "accepted");
+  p.solid_fraction = 95 * 0.01;
+  ASSERT_GT(p.solid_fraction, 0.95);  // the float noise this is about
+  EXPECT_EQ(refusal(p), "accepted");
+  p.solid_fraction = 95.1 * 0.01;
+  EXPECT_NE(refusal(p).find("grains.solid_fraction = 0.951: must be in (0, 0.95]"),
+            std::string::npos)
+      << refusal(p);
 }
 
 TEST(Packing, RejectsACavityTooSmallForTheGrains) {

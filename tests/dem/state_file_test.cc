@@ -209,6 +209,61 @@ TEST(StateFile, BadFilesAreRefusedWithTheReason) {
   expect_refused(other, good, "contact.normal_stiffness");
 }
 
+// The message of reading `path`, which must be refused; it must be ASCII (no raw bytes of the
+// file in it, which could be invalid UTF-8).
+std::string refusal(const fs::path& path) {
+  try {
+    StateFile::read(path.string());
+  } catch (const std::invalid_argument& x) {
+    const std::string m = x.what();
+    for (const unsigned char c : m) EXPECT_LT(c, 0x80) << "a raw byte in: " << m;
+    return m;
+  }
+  ADD_FAILURE() << "accepted " << path;
+  return "";
+}
+
+// Issue 17: /dev/zero was read whole (bad_alloc). A device, a file of noise, or a header
+// announcing more than the file holds is refused after its first bytes.
+TEST(StateFile, EndlessOrRandomBytesAreRefusedWithoutReadingThemWhole) {
+  EXPECT_NE(refusal("/dev/zero").find("not a mushy DEM state file"), std::string::npos);
+  std::string noise(1 << 16, '\0');
+  std::uint64_t x = 88172645463325252ull;
+  for (char& c : noise) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    c = static_cast<char>(x);
+  }
+  const fs::path random = scratch("random.state");
+  spit(random, noise);
+  EXPECT_NE(refusal(random).find("not a mushy DEM state file"), std::string::npos);
+  // The magic and version right, then a size of noise: 2^63 payload bytes announced.
+  std::string header = "MUSHYDEM";
+  const std::uint32_t version = kStateFileVersion;
+  const std::uint64_t huge = std::uint64_t{1} << 63;
+  header.append(reinterpret_cast<const char*>(&version), sizeof version);
+  header.append(reinterpret_cast<const char*>(&huge), sizeof huge);
+  const fs::path liar = scratch("liar.state");
+  spit(liar, header + noise);
+  const std::string m = refusal(liar);
+  EXPECT_NE(m.find("the header announces 9223372036854775808 payload bytes, the file holds " +
+                   std::to_string(noise.size() - 8)),
+            std::string::npos)
+      << m;
+  // Section names of raw bytes (sound framing) are shown escaped.
+  StateWriter w;
+  w.begin_section("\xff\xfe\x01");
+  w.end_section();
+  const fs::path odd = scratch("odd.state");
+  w.write_file(odd.string());
+  Engine e(run_params());
+  try {
+    e.restore_file(odd.string());
+    ADD_FAILURE() << "restored " << odd;
+  } catch (const std::invalid_argument& x) {
+    EXPECT_NE(std::string(x.what()).find("\\xff\\xfe\\x01"), std::string::npos) << x.what();
+  }
+}
+
 // A file whose framing is sound (size, checksum) but whose engine section ends early: the
 // reader names the field it could not read.
 TEST(StateFile, AShortSectionNamesTheMissingField) {
