@@ -1,6 +1,13 @@
 #include "support/schema/key_builders.h"
 
+#include <linux/magic.h>
+#include <sys/vfs.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "proto/enum_names.h"
@@ -55,6 +62,7 @@ Range interval(std::string_view text, double factor) {
   return r;
 }
 
+// Called qualified: <filesystem> brings std::quoted, which argument lookup would prefer.
 std::string quoted(std::string_view s) {
   std::string q = "\"";  // built by appending: GCC 12 warns falsely (-Wrestrict) on "x" + str
   q += s;
@@ -79,7 +87,7 @@ KeySpec quantity(std::string section, std::string name, Dimension dim, std::stri
   k.dim = dim;
   k.unit_factor = parse_unit(unit).factor;
   k.unit = std::move(unit);
-  k.default_text = quoted(dflt);
+  k.default_text = schema::quoted(dflt);
   k.example = k.default_text;
   k.range = interval(range, k.unit_factor);
   return k;
@@ -122,7 +130,7 @@ KeySpec integer(std::string section, std::string name, std::string dflt, std::st
 KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
                     std::string help) {
   KeySpec k = base(std::move(section), std::move(name), KeyKind::kEnum, std::move(help));
-  k.default_text = quoted(allowed.front());  // the first allowed value is the default
+  k.default_text = schema::quoted(allowed.front());  // the first allowed value is the default
   k.example = k.default_text;
   k.allowed = std::move(allowed);
   return k;
@@ -131,7 +139,7 @@ KeySpec enumeration(std::string section, std::string name, std::vector<std::stri
 KeySpec enumeration(std::string section, std::string name, std::vector<std::string> allowed,
                     std::string dflt, std::string help) {
   KeySpec k = enumeration(std::move(section), std::move(name), std::move(allowed), std::move(help));
-  k.default_text = quoted(dflt);
+  k.default_text = schema::quoted(dflt);
   k.example = k.default_text;
   return k;
 }
@@ -160,7 +168,7 @@ KeySpec boolean(std::string section, std::string name, bool dflt, std::string he
 KeySpec string(std::string section, std::string name, std::string dflt, std::string help,
                std::function<std::string(const std::string&)> check) {
   KeySpec k = base(std::move(section), std::move(name), KeyKind::kString, std::move(help));
-  k.default_text = quoted(dflt);
+  k.default_text = schema::quoted(dflt);
   k.example = k.default_text;
   k.check = std::move(check);
   return k;
@@ -204,15 +212,51 @@ std::string check_not_empty(const std::string& s) {
 // A run name becomes a folder name: keep it portable.
 std::string check_run_name(const std::string& s) {
   if (s.empty()) return "must not be empty";
+  if (s.size() > kMaxFolderName)
+    return "has " + std::to_string(s.size()) + " characters; at most " +
+           std::to_string(kMaxFolderName) + " (it names the results folder)";
   for (const char c : s) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '-' || c == '_' || c == '.';
     if (!ok) {
-      return std::string("contains '") + c +
-             "'; use letters, digits, '-', '_' and '.' (it names the results folder)";
+      // Not the byte itself when it is part of a multi-byte character (the message stays UTF-8).
+      const std::string what = static_cast<unsigned char>(c) < 0x80
+                                   ? "'" + std::string(1, c) + "'"
+                                   : std::string("a non-ASCII character");
+      return "contains " + what +
+             "; use letters, digits, '-', '_' and '.' (it names the results folder)";
     }
   }
   if (s == "." || s == "..") return "must not be '.' or '..'";
+  return "";
+}
+
+// What can be known without making anything: each folder name short enough, and the nearest
+// existing ancestor a writable folder on a file system where folders can be made.
+std::string check_output_dir(const std::string& s) {
+  namespace fs = std::filesystem;
+  if (s.empty()) return "must not be empty";
+  const fs::path p(s);
+  for (const fs::path& part : p)
+    if (part.native().size() > kMaxFolderName)
+      return "has a folder name of " + std::to_string(part.native().size()) +
+             " characters; at most " + std::to_string(kMaxFolderName) + " each";
+  std::error_code ec;
+  const fs::path full = fs::absolute(p, ec).lexically_normal();
+  if (ec) return "cannot be resolved: " + ec.message();
+  fs::path at = full;
+  while (!fs::exists(at, ec) && at.has_relative_path()) at = at.parent_path();
+  const std::string allowed = "; give a folder that exists or can be made, and is writable";
+  if (!fs::is_directory(at, ec))
+    return (at == full ? "exists and is not a folder" : "'" + at.string() + "' is not a folder") +
+           allowed;
+  struct statfs fs_info {};
+  if (::statfs(at.c_str(), &fs_info) == 0 &&
+      (fs_info.f_type == PROC_SUPER_MAGIC || fs_info.f_type == SYSFS_MAGIC))
+    return "'" + at.string() + "' is on a kernel file system (/proc, /sys): no folder can be made" +
+           allowed;
+  if (::access(at.c_str(), W_OK | X_OK) != 0)
+    return "'" + at.string() + "' is not writable (" + std::strerror(errno) + ")" + allowed;
   return "";
 }
 

@@ -57,7 +57,11 @@ KeySpec integer_list(std::string section, std::string name, std::string dflt, st
 
 // String checks: "" when the value is fine, else what is wrong and what is allowed.
 std::string check_not_empty(const std::string& s);
+// The longest folder name most file systems take (NAME_MAX).
+inline constexpr std::size_t kMaxFolderName = 255;
 std::string check_run_name(const std::string& s);
+// run.output_dir: refuses what cannot hold the run's folder (checked without making anything).
+std::string check_output_dir(const std::string& s);
 std::string check_endpoint(const std::string& s);
 
 }  // namespace mushy::schema

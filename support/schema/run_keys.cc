@@ -46,8 +46,9 @@ void declare_run_keys(std::vector<KeySpec>& k) {
                   .for_orchestrator());
   k.push_back(
       string("run", "output_dir", "results",
-             "Folder in which the run's folder is made (relative to the working directory).",
-             check_not_empty)
+             "Folder in which the run's folder is made (relative to the working directory); made "
+             "if missing, it must be writable.",
+             check_output_dir)
           .for_orchestrator());
 }
 

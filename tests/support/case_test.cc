@@ -177,6 +177,16 @@ INSTANTIATE_TEST_SUITE_P(
                  "expected a stiffness (force/length) such as '65 MN/mm'"}},
         BadFile{"solid_fraction_120.toml",
                 {"grains.solid_fraction = 120 %: must be in (0 %, 95 %]"}},
+        BadFile{"solid_fraction_95_1.toml",
+                {"grains.solid_fraction = 95.1 %: must be in (0 %, 95 %]"}},
+        BadFile{"run_name_300_characters.toml",
+                {"run.name = '" + std::string(300, 'r') +
+                 "': has 300 characters; at most 255 (it names the results folder)"}},
+        BadFile{"output_dir_proc.toml",
+                {"run.output_dir = '/proc': '/proc' is on a kernel file system (/proc, /sys): no "
+                 "folder can be made; give a folder that exists or can be made, and is writable"}},
+        BadFile{"output_dir_not_a_folder.toml",
+                {"run.output_dir = '/dev/null': exists and is not a folder; give a folder"}},
         BadFile{"negative_stiffness.toml",
                 {"contact.normal_stiffness = -65 MN/mm: must be > 0 MN/mm"}},
         BadFile{"bad_enum.toml",
@@ -282,6 +292,39 @@ TEST(CaseErrors, TypesAndRanges) {
                   "run.name = 'a/b': contains '/'");
   EXPECT_CONTAINS(std::string(error_of("[fem]\nendpoint = \"localhost:5\"\n").what()),
                   "fem.endpoint = 'localhost:5': must be a ZeroMQ endpoint");
+}
+
+// Issue 17: what could not hold the run's folder is refused by validate, naming the key; the
+// run itself aborted on it (an uncaught filesystem_error) before.
+TEST(CaseErrors, OutputFolderThatCannotBeMadeIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "mushy_case_test_output_dir";
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "a-file").string();
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  auto refused = [](const std::string& value) {
+    return std::string(error_of("[run]\noutput_dir = \"" + value + "\"\n").what());
+  };
+  EXPECT_CONTAINS(refused(file), "run.output_dir = '" + file + "': exists and is not a folder");
+  EXPECT_CONTAINS(refused(file + "/below"), "'" + file + "' is not a folder");
+  EXPECT_CONTAINS(refused("/proc/x/y"), "'/proc' is on a kernel file system");
+  EXPECT_CONTAINS(refused("a/" + std::string(256, 'd')),
+                  "run.output_dir = 'a/" + std::string(256, 'd') +
+                      "': has a folder name of 256 characters; at most 255 each");
+  // A folder to be made under a writable one, or the writable one itself, is fine.
+  EXPECT_EQ(Case::from_string("[run]\noutput_dir = \"" + (dir / "new" / "deeper").string() + "\"\n",
+                              "ok.toml")
+                .string("run.output_dir"),
+            (dir / "new" / "deeper").string());
+  EXPECT_CONTAINS(std::string(error_of("[run]\nname = \"" + std::string(256, 'n') + "\"\n").what()),
+                  "has 256 characters; at most 255");
+  EXPECT_EQ(Case::from_string("[run]\nname = \"" + std::string(255, 'n') + "\"\n", "ok.toml")
+                .string("run.name"),
+            std::string(255, 'n'));
+  // A non-ASCII character is named as such, not as a broken byte of it.
+  EXPECT_CONTAINS(std::string(error_of("[run]\nname = \"caf\u00e9\"\n").what()),
+                  "contains a non-ASCII character;");
 }
 
 TEST(CaseErrors, BadFileStemAsDefaultName) {
