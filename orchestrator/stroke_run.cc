@@ -238,7 +238,19 @@ void StrokeRun::finish(const std::string& status) {
 }
 
 int StrokeRun::run() {
-  std::filesystem::create_directories(dir_);
+  // Before anything starts: a folder that cannot be made (validate checks what it can without
+  // making one; a file of the run's name in run.output_dir, a full disk, a race remain).
+  std::error_code made;
+  std::filesystem::create_directories(dir_, made);
+  if (made || !std::filesystem::is_directory(dir_)) {
+    std::fprintf(stderr,
+                 "mushy: cannot make the run's folder %s (run.output_dir = '%s', run.name = "
+                 "'%s'): %s; give run.output_dir a writable folder and run.name a name not taken "
+                 "there by a file. Nothing was started.\n",
+                 dir_.c_str(), settings_.output_dir.c_str(), settings_.name.c_str(),
+                 made ? made.message().c_str() : "it exists and is not a folder");
+    return 2;
+  }
   progress_.message("mushy: " + std::string(resume_ ? "resuming " : "running ") + case_.source() +
                     " (mode " + case_.string("run.mode") + ") into " + dir_.string());
   if (resume_ && resume_->iqn_memory_lost)

@@ -190,6 +190,7 @@ TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {
   };
   for (const Bad& b : {Bad{"unknown_key.toml", "unknown key"}, Bad{"bad_unit.toml", "unit"},
                        Bad{"solid_fraction_120.toml", "120 %"},
+                       Bad{"solid_fraction_95_1.toml", "grains.solid_fraction = 95.1 %"},
                        Bad{"negative_stiffness.toml", "normal_stiffness"}}) {
     const auto dir = scratch(std::string("bad_") + b.file);
     const Outcome o = run("run " + (kSource / "cases/bad" / b.file).string() + out_flag(dir));
@@ -197,6 +198,54 @@ TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {
     EXPECT_NE(o.output.find(b.message), std::string::npos) << b.file << ": " << o.output;
     EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a refused case must not start a run";
   }
+}
+
+// Issue 17: these aborted `mushy run` with an uncaught filesystem_error, and validate took them.
+// Now both refuse them naming the key; nothing is made or started.
+TEST(EndToEnd, OutputFolderThatCannotBeMadeIsRefusedByValidateAndRun) {
+  struct Bad {
+    std::string set, message;
+  };
+  const std::string long_name(300, 'r');
+  for (const Bad& b :
+       {Bad{"run.name=" + long_name, "run.name = '" + long_name + "': has 300 characters"},
+        Bad{"run.output_dir=/proc", "run.output_dir = '/proc': '/proc' is on a kernel file"},
+        Bad{"run.output_dir=/dev/null", "run.output_dir = '/dev/null': exists and is not a"}}) {
+    for (const char* command : {"validate ", "run "}) {
+      const Outcome o = run(command + kSmall + " --set " + b.set);
+      EXPECT_EQ(o.status, 2) << command << b.set << ": " << o.output;
+      EXPECT_NE(o.output.find(b.message), std::string::npos) << command << b.set << o.output;
+      EXPECT_EQ(o.output.find("filesystem"), std::string::npos) << o.output;
+    }
+  }
+  // What validate cannot see: a file where the run's folder would be. The run refuses it
+  // before it starts a service.
+  const auto dir = scratch("taken_name");
+  std::FILE* f = std::fopen((dir / "taken").c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set run.name=taken");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("cannot make the run's folder " + (dir / "taken").string() +
+                          " (run.output_dir = '" + dir.string() + "', run.name = 'taken')"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("Nothing was started"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("starting"), std::string::npos) << o.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "taken"));
+}
+
+// Issue 17: "95 %" passed validate and the DEM refused it (95 x 0.01 is an ulp above 0.95); now
+// the two agree: 95 % runs, 95.1 % is refused by validate naming the key.
+TEST(EndToEnd, NinetyFivePercentSolidFractionRunsAndJustAboveIsRefused) {
+  const auto dir = scratch("solid_fraction_95");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set grains.solid_fraction=95%");
+  EXPECT_EQ(o.status, 0) << o.output;
+  const Outcome over = run("validate " + kSmall + " --set grains.solid_fraction=95.1%");
+  EXPECT_EQ(over.status, 2) << over.output;
+  EXPECT_NE(over.output.find("grains.solid_fraction = 95.1 %: must be in (0 %, 95 %]"),
+            std::string::npos)
+      << over.output;
 }
 
 TEST(EndToEnd, BadOverrideIsRefusedLikeTheFile) {

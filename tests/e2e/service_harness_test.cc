@@ -455,6 +455,66 @@ TEST(DemServiceHarness, SegmentPressuresAverageToTheInterfacePressure) {
   }
 }
 
+// Issue 17: packing.growth_stages = 4294967295 killed the service (SIGFPE: stages + 1 wrapped to
+// 0 in a division). It is refused where it enters, naming the key and its range, and the service
+// stays alive: a sound setup afterwards packs.
+TEST(DemServiceHarness, OutOfRangeGrowthStagesAreRefusedAndTheServiceLives) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  setup.mutable_dem_setup()->mutable_packing()->set_growth_stages(4294967295u);
+  try {
+    dem.ask(setup);
+    FAIL() << "4294967295 growth stages were accepted";
+  } catch (const wire::RemoteError& e) {
+    EXPECT_EQ(e.code(), v1::ERROR_CODE_INVALID_SETUP) << e.what();
+    EXPECT_NE(e.remote_message().find("packing.growth_stages = 4294967295: must be in [1, 1000]"),
+              std::string::npos)
+        << e.what();
+  }
+  setup.mutable_dem_setup()->mutable_packing()->set_growth_stages(5);
+  const v1::SetupReply ok = dem.ask(setup).setup_reply();
+  EXPECT_GT(ok.packing().steps(), 0u);
+  EXPECT_EQ(dem.child.exit_reason(), std::nullopt);
+}
+
+// Issue 17: restoring from /dev/zero threw bad_alloc (the read was unbounded); it and a file of
+// noise are refused as not a state file, and the service answers on.
+TEST(DemServiceHarness, EndlessOrRandomStateFilesAreRefused) {
+  const auto dir = scratch("dem_noise_state_file");
+  const std::string noise = (dir / "noise.state").string();
+  {
+    std::FILE* f = std::fopen(noise.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    for (unsigned x = 12345, i = 0; i < 4096; ++i)
+      std::fputc((x = x * 1103515245 + 12345) >> 16, f);
+    std::fclose(f);
+  }
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  dem.ask(setup);
+  for (const std::string& path : {std::string("/dev/zero"), noise}) {
+    v1::Envelope restore;
+    restore.mutable_restore_state()->set_tag("t");
+    restore.mutable_restore_state()->set_path(path);
+    try {
+      dem.ask(restore);
+      ADD_FAILURE() << "restored " << path;
+    } catch (const wire::RemoteError& e) {
+      EXPECT_EQ(e.code(), v1::ERROR_CODE_BAD_REQUEST) << e.what();
+      EXPECT_NE(e.remote_message().find("'" + path + "': not a mushy DEM state file"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(dem.child.exit_reason(), std::nullopt);
+}
+
 TEST(DemServiceHarness, InvalidSetupIsRefusedWithTheReason) {
   Service dem("dem_service", "dem_service");
   dem.client.hello(v1::ROLE_DEM);
