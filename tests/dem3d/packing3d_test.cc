@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "dem_service/engine3d/hcp_lattice.h"
 #include "dem_service/metrics/metrics3d.h"
@@ -88,6 +90,24 @@ void check_packing(const SphereEngine& e, const PackingResult3D& r, double fract
     EXPECT_LT(p.z[i], height - 0.98 * b);
   }
   EXPECT_NEAR(r.alignment, std::numbers::pi / 4, 4 * 0.223 / std::sqrt(double(p.size())));
+}
+
+// Issue 17: 4294967295 growth stages made stages + 1 wrap to 0 (SIGFPE in the schedule); the
+// engine takes the schema's range [1, 1000].
+TEST(Packing3D, GrowthStagesAreTakenInTheSchemasRange) {
+  Engine3DParams p = packing_params(0.4, 10);
+  for (const std::uint32_t stages : {0u, 1001u, 4294967295u}) {
+    p.packing_stages = stages;
+    try {
+      SphereEngine e(p);
+      ADD_FAILURE() << stages << " growth stages accepted";
+    } catch (const std::invalid_argument& x) {
+      EXPECT_EQ(std::string(x.what()),
+                "packing.growth_stages = " + std::to_string(stages) + ": must be in [1, 1000]");
+    }
+  }
+  p.packing_stages = 1000;
+  EXPECT_NO_THROW(SphereEngine{p});
 }
 
 TEST(Packing3D, HcpInACylinderReachesTheTargetSolidFraction) {
