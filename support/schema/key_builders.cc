@@ -212,9 +212,6 @@ std::string check_not_empty(const std::string& s) {
 // A run name becomes a folder name: keep it portable.
 std::string check_run_name(const std::string& s) {
   if (s.empty()) return "must not be empty";
-  if (s.size() > kMaxFolderName)
-    return "has " + std::to_string(s.size()) + " characters; at most " +
-           std::to_string(kMaxFolderName) + " (it names the results folder)";
   for (const char c : s) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '-' || c == '_' || c == '.';
@@ -228,6 +225,10 @@ std::string check_run_name(const std::string& s) {
     }
   }
   if (s == "." || s == "..") return "must not be '.' or '..'";
+  // All ASCII by now: the bytes are the characters.
+  if (s.size() > kMaxFolderName)
+    return "has " + std::to_string(s.size()) + " characters; at most " +
+           std::to_string(kMaxFolderName) + " (it names the results folder)";
   return "";
 }
 
