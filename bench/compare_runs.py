@@ -57,14 +57,18 @@ def main():
     ga, sa = grid_rows(args.a)
     gb, sb = grid_rows(args.b)
     n = args.grid
+    red = runs[0]["/metrics/reduction"]  # /distribution row j is /metrics row j + 1
     rows = min(len(ga), len(gb)) // n
-    for f in range(rows):
-        da = [gb[f * n + i] - ga[f * n + i] for i in range(n)]
-        ds = [sb[f * n + i] - sa[f * n + i] for i in range(n)]
-        print("frame %d: grid A: max |B - A| %.4f, mean A %.4f vs %.4f; grid solid fraction: "
-              "max |B - A| %.4f" % (f, max(abs(v) for v in da), sum(ga[f * n:(f + 1) * n]) / n,
-                                    sum(gb[f * n:(f + 1) * n]) / n, max(abs(v) for v in ds)))
-
+    print("grid (each run's own %d cells over its magnet's bounding box):" % n)
+    for target in (float(v) for v in args.at.split(",")):
+        j = min(range(rows), key=lambda i: abs(red[i + 1] * 100 - target))
+        da = [gb[j * n + i] - ga[j * n + i] for i in range(n)]
+        ds = [sb[j * n + i] - sa[j * n + i] for i in range(n)]
+        print("  r %4.1f %%: A per cell max |B - A| %.4f (cell means %.4f, %.4f); solid "
+              "fraction per cell max |B - A| %.4f" % (red[j + 1] * 100, max(abs(v) for v in da),
+                                                     sum(ga[j * n:(j + 1) * n]) / n,
+                                                     sum(gb[j * n:(j + 1) * n]) / n,
+                                                     max(abs(v) for v in ds)))
 
 if __name__ == "__main__":
     main()
