@@ -63,6 +63,12 @@ void ServiceHandle::stop() {
   if (stopped_) return;
   stopped_ = true;
   if (child_ && child_->exit_reason()) return;  // already gone: nothing to ask
+  if (client_->lost()) {
+    // Found silent (hung, stopped): a Shutdown would wait out liveness × attempts again and a
+    // stopped process ignores SIGTERM, so the run ends within one liveness of the verdict.
+    if (child_) child_->terminate(std::chrono::milliseconds::zero());
+    return;
+  }
   try {
     client_->shutdown();
   } catch (const std::exception&) {

@@ -26,6 +26,7 @@ struct Client::Impl {
   std::string endpoint;
   ClientOptions options;
   uint64_t next_sequence;
+  bool lost = false;
   zmq::context_t context{1};
   zmq::socket_t dealer{context, zmq::socket_type::dealer};
 
@@ -72,6 +73,9 @@ const std::string& Client::endpoint() const {
 uint64_t Client::next_sequence() const {
   return impl_->next_sequence;
 }
+bool Client::lost() const {
+  return impl_->lost;
+}
 
 v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
                              const std::function<void(const v1::Heartbeat&)>& on_heartbeat) {
@@ -92,7 +96,8 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
   const unsigned attempts_allowed = idempotent == Idempotent::kYes ? c.options.retries + 1 : 1;
   unsigned attempts = 1;
   c.dealer.send(zmq::buffer(bytes), zmq::send_flags::none);
-  Clock::time_point last_heard = Clock::now();
+  const Clock::time_point first_sent = Clock::now();
+  Clock::time_point last_heard = first_sent;
 
   while (true) {
     std::vector<zmq::pollitem_t> items = {{static_cast<void*>(c.dealer), 0, ZMQ_POLLIN, 0}};
@@ -134,6 +139,7 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
     }
     if (c.options.peer_check) {
       if (auto reason = c.options.peer_check()) {
+        c.lost = true;
         throw PeerLost(c.service + " " + *reason + " while serving " + what);
       }
     }
@@ -145,10 +151,16 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
         last_heard = Clock::now();
         continue;
       }
-      std::string message = c.service + " did not answer " + what + " for " +
-                            seconds(c.options.liveness) + ": no heartbeat";
-      if (attempts > 1) message += " (" + std::to_string(attempts) + " attempts)";
+      // The time waited, over all attempts: what the user sat through.
+      const auto waited =
+          std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - first_sent);
+      std::string message =
+          c.service + " did not answer " + what + " for " + seconds(waited) + ": no heartbeat";
+      if (attempts > 1)
+        message +=
+            " (" + std::to_string(attempts) + " attempts of " + seconds(c.options.liveness) + ")";
       message += "; endpoint " + c.endpoint;
+      c.lost = true;
       throw PeerLost(message);
     }
   }

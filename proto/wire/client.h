@@ -54,7 +54,8 @@ class Client {
   // Fills protocol_version, sequence (the next one) and sender; sends; waits for the reply of
   // that sequence. Heartbeats reset the silence timer and are passed to on_heartbeat; replies
   // of older sequences are dropped. Throws PeerLost (silence past liveness with no retries
-  // left, or peer_check reported a reason), RemoteError (Error payload), ProtocolError.
+  // left, or peer_check reported a reason; its message states the time waited over all
+  // attempts), RemoteError (Error payload), ProtocolError.
   v1::Envelope request(v1::Envelope req, Idempotent idempotent,
                        const std::function<void(const v1::Heartbeat&)>& on_heartbeat = {});
 
@@ -73,6 +74,9 @@ class Client {
   const std::string& endpoint() const;
   // The sequence the next request will carry.
   uint64_t next_sequence() const;
+  // True once a request ended in PeerLost: asking that peer again (Shutdown) would only wait
+  // out liveness once more.
+  bool lost() const;
 
  private:
   struct Impl;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 
 #include "run_command.h"
 #include "tests/results/h5_read.h"
@@ -181,6 +182,55 @@ TEST(EndToEnd, SilentDemServiceIsDetectedWithinTheLivenessBound) {
                        "--set transport.retries=0");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(s, 30.0);
+}
+
+// Issue 17: a DEM stopped with SIGSTOP (the "hang" fault) was declared dead after 3 attempts
+// of transport.liveness, but mushy exited only 11 s later (Shutdown retried against the
+// stopped service, a 3 s wait, a 2 s SIGTERM grace), and the message said "for 2.0 s" after
+// 6 s. Now: exit within one liveness of the verdict, the stated wait the measured one, and no
+// dem_service left behind.
+TEST(EndToEnd, StoppedDemServiceEndsTheRunWithinOneLivenessOfTheVerdict) {
+  const double liveness = 2.0;
+  const auto dir = scratch("stopped_dem");
+  std::vector<TimedLine> lines;
+  const Outcome o = run_timed("run " + kSmall + out_flag(dir) +
+                                  " --set output.progress=true --set transport.liveness=2s "
+                                  "--set transport.heartbeat=0.2s --set transport.retries=2",
+                              "MUSHY_FAULT=dem_advance:3:hang", lines);
+  double before_hang = -1.0, verdict = -1.0;
+  long pid = -1;
+  std::string failure;
+  for (const TimedLine& l : lines) {
+    const auto at = l.text.find("dem_service (backend ");
+    if (at != std::string::npos && l.text.find(", pid ") != std::string::npos)
+      pid = std::stol(l.text.substr(l.text.find(", pid ") + 6));
+    if (l.text.rfind("increment 2/4", 0) == 0) before_hang = l.at;
+    if (l.text.find("mushy: run failed") != std::string::npos) {
+      verdict = l.at;
+      failure = l.text;
+    }
+  }
+  // No orphan: the stopped service is gone once mushy has exited (else clean it up here).
+  ASSERT_GT(pid, 0) << o.output;
+  const bool orphan = std::filesystem::exists("/proc/" + std::to_string(pid));
+  if (orphan) {
+    ::kill(static_cast<pid_t>(pid), SIGCONT);
+    ::kill(static_cast<pid_t>(pid), SIGKILL);
+  }
+  EXPECT_FALSE(orphan) << "dem_service pid " << pid << " outlived mushy";
+  EXPECT_EQ(o.status, 1) << o.output;
+  ASSERT_GE(before_hang, 0.0) << o.output;
+  ASSERT_GE(verdict, 0.0) << o.output;
+  // The verdict comes after the three attempts; mushy exits within one liveness of it.
+  const double waited = verdict - before_hang;
+  EXPECT_GT(waited, 3 * liveness - 0.3) << o.output;
+  EXPECT_LT(o.seconds - verdict, liveness) << o.output;
+  // The message states the time waited: ~6 s, not one liveness.
+  const std::string head = "did not answer 'dem_advance' (sequence 8) for ";
+  ASSERT_NE(failure.find(head), std::string::npos) << failure;
+  const double stated = std::stod(failure.substr(failure.find(head) + head.size()));
+  EXPECT_NEAR(stated, waited, 0.5) << failure;
+  EXPECT_NE(failure.find("(3 attempts of 2.0 s)"), std::string::npos) << failure;
 }
 
 TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {

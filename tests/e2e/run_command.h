@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace mushy::e2e {
 
@@ -32,6 +33,35 @@ inline Outcome run(const std::string& args, const std::string& env = "") {
   const int st = pclose(pipe);
   o.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+// A line of output and when it arrived, in s since the command started.
+struct TimedLine {
+  double at = 0.0;
+  std::string text;
+};
+
+// run(), with each line's arrival time (the services' progress and failure lines are flushed
+// as they happen, so these time the run's stages).
+inline Outcome run_timed(const std::string& args, const std::string& env,
+                         std::vector<TimedLine>& lines) {
+  const std::string cmd = env + " timeout 300 " + (kBin / "mushy").string() + " " + args + " 2>&1";
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since = [&t0] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  Outcome o;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return o;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) {
+    o.output += buf.data();
+    lines.push_back({since(), buf.data()});
+  }
+  const int st = pclose(pipe);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  o.seconds = since();
   return o;
 }
 

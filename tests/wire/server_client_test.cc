@@ -315,10 +315,13 @@ TEST(WireServerClient, SilentServerGivesPeerLostAfterRetries) {
     FAIL() << "a silent server answered";
   } catch (const PeerLost& e) {
     const auto elapsed = Clock::now() - start;
-    EXPECT_TRUE(
-        contains(e.what(), "fem_service did not answer 'fem_advance' (sequence 1) for 0.2 s"))
-        << e.what();
-    EXPECT_TRUE(contains(e.what(), "no heartbeat (3 attempts)")) << e.what();
+    // Issue 17: the message said "for 0.2 s" (one liveness) after 0.6 s; it states the wait.
+    const std::string head = "fem_service did not answer 'fem_advance' (sequence 1) for ";
+    const std::string what = e.what();
+    ASSERT_TRUE(contains(what, head)) << what;
+    const double stated = std::stod(what.substr(what.find(head) + head.size()));
+    EXPECT_NEAR(stated, std::chrono::duration<double>(elapsed).count(), 0.15) << what;
+    EXPECT_TRUE(contains(what, "no heartbeat (3 attempts of 0.2 s)")) << what;
     // Three silences of 200 ms; the upper bound only guards against a hang.
     EXPECT_GE(elapsed, 600ms);
     EXPECT_LT(elapsed, 600ms + 5s);
