@@ -11,9 +11,31 @@
 namespace mushy::orchestrator {
 namespace {
 
-std::string line_of(const CheckpointLog::Entry& e) {
-  std::string s = std::to_string(e.increment) + " " +
-                  (e.state_file.empty() ? std::string("-") : e.state_file.string());
+// A state file in the run's folder is written relative to it, so a run folder moved or copied
+// still resumes; one elsewhere (not written by mushy) stays as it is.
+std::string stored_path(const std::filesystem::path& file, const std::filesystem::path& folder) {
+  if (file.empty()) return "-";
+  const auto rel = std::filesystem::absolute(file).lexically_normal().lexically_relative(
+      std::filesystem::absolute(folder).lexically_normal());
+  if (!rel.empty() && *rel.begin() != ".." && !rel.has_root_path()) return rel.string();
+  return file.string();
+}
+
+// The state file a stored path names. Relative: in the log's folder. Absolute (logs before
+// issue 17): as written, unless the folder was moved or copied since, and the file of that
+// name beside the log is then the run's own.
+std::filesystem::path resolved_path(const std::filesystem::path& stored,
+                                    const std::filesystem::path& folder) {
+  const auto here = std::filesystem::absolute(folder);
+  if (stored.is_relative()) return (here / stored).lexically_normal();
+  if (stored.parent_path().lexically_normal() != here.lexically_normal() &&
+      std::filesystem::exists(here / stored.filename()))
+    return here / stored.filename();
+  return stored;
+}
+
+std::string line_of(const CheckpointLog::Entry& e, const std::filesystem::path& folder) {
+  std::string s = std::to_string(e.increment) + " " + stored_path(e.state_file, folder);
   char b[64];
   for (const auto* v : {&e.taken, &e.returned}) {
     s += " " + std::to_string(v->size());
@@ -25,12 +47,13 @@ std::string line_of(const CheckpointLog::Entry& e) {
   return s + " end\n";
 }
 
-std::optional<CheckpointLog::Entry> parse(const std::string& line) {
+std::optional<CheckpointLog::Entry> parse(const std::string& line,
+                                          const std::filesystem::path& folder) {
   std::istringstream in(line);
   CheckpointLog::Entry e;
   std::string file;
   if (!(in >> e.increment >> file)) return std::nullopt;
-  if (file != "-") e.state_file = file;
+  if (file != "-") e.state_file = resolved_path(file, folder);
   for (auto* v : {&e.taken, &e.returned}) {
     std::size_t n = 0;
     if (!(in >> n) || n > 1000000) return std::nullopt;
@@ -51,7 +74,7 @@ std::optional<CheckpointLog::Entry> parse(const std::string& line) {
 }  // namespace
 
 void CheckpointLog::append(const Entry& e) const {
-  const std::string s = line_of(e);
+  const std::string s = line_of(e, file_.parent_path());
   const int fd = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot open the checkpoint log " + file_.string());
   const bool ok =
@@ -66,7 +89,7 @@ std::vector<CheckpointLog::Entry> CheckpointLog::entries() const {
   if (!in) return out;
   std::string line;
   while (std::getline(in, line)) {
-    if (auto e = parse(line)) {
+    if (auto e = parse(line, file_.parent_path())) {
       if (!out.empty() && e->increment <= out.back().increment)
         throw std::runtime_error(file_.string() + ": increments out of order (" +
                                  std::to_string(e->increment) + " after " +
@@ -90,7 +113,7 @@ std::optional<CheckpointLog::Entry> CheckpointLog::last() const {
 void CheckpointLog::truncate_after(std::uint32_t increment) const {
   std::string kept;
   for (const auto& e : entries())
-    if (e.increment <= increment) kept += line_of(e);
+    if (e.increment <= increment) kept += line_of(e, file_.parent_path());
   const auto tmp = file_.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);

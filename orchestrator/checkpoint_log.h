@@ -5,6 +5,10 @@
 //
 //   <increment> <state file> <n> <x_1 .. x_n> <m> <y_1 .. y_m> end
 //
+// The state file is relative to the log's folder (the run's), so a moved or copied run folder
+// resumes; logs written before that hold absolute paths and are still read. Entries returned
+// hold absolute paths (the DEM runs in another working directory).
+//
 // x: the pressure the FEM took, y: what the DEM returned (Pa, hexadecimal floating point so the
 // values come back exactly; n = m = 0 outside two-way runs). A line is complete only with its
 // final "end": a line torn by a kill is ignored. The DEM alternates between two state files so
@@ -21,7 +25,7 @@ class CheckpointLog {
  public:
   struct Entry {
     std::uint32_t increment = 0;
-    std::filesystem::path state_file;  // empty: no DEM in the run
+    std::filesystem::path state_file;  // absolute once read; empty: no DEM in the run
     std::vector<double> taken, returned;
   };
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "proto/wire/child_process.h"
 #include "run_command.h"
@@ -272,6 +273,47 @@ TEST(TwoWayCoupling, KilledOneWayRunResumesToTheUninterruptedResult) {
   for (const char* series :
        {"/metrics/alignment", "/interface/coords", "/frames/frame_0002/position"})
     EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
+}
+
+// Issue 17: checkpoint.log held absolute paths, so a run folder moved (or copied) elsewhere
+// could not resume ("state file '…/dem_state_1.bin': cannot open it"). Now the paths are the
+// run folder's own; a log of before (absolute paths into the old place) still resumes.
+TEST(TwoWayCoupling, MovedRunFolderResumesToTheUninterruptedResult) {
+  const auto whole = scratch("mv_whole"), broken = scratch("mv_broken");
+  const auto moved = scratch("mv_moved"), old_log = scratch("mv_old_log");
+  ASSERT_EQ(run("run " + kSmall + " --set run.output_dir=" + whole.string()).status, 0);
+  ASSERT_EQ(run("run " + kSmall + " --set run.output_dir=" + broken.string(),
+                "MUSHY_FAULT=dem_advance:4:kill")
+                .status,
+            1);
+  const auto from = broken / "small_capsule";
+  std::ifstream in(from / "checkpoint.log");
+  const std::string log((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(log.find(from.string()), std::string::npos) << log;
+  EXPECT_NE(log.find("3 dem_state_1.bin "), std::string::npos) << log;
+  // A copy whose log is written as before: absolute paths into the folder about to be moved.
+  std::filesystem::copy(from, old_log / "small_capsule", std::filesystem::copy_options::recursive);
+  {
+    std::string absolute;
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);) {
+      const auto space = line.find(' ');
+      absolute += line.substr(0, space + 1) + (from / "").string() + line.substr(space + 1) + "\n";
+    }
+    std::ofstream(old_log / "small_capsule/checkpoint.log", std::ios::trunc) << absolute;
+  }
+  std::filesystem::rename(from, moved / "small_capsule");
+  H5File a((whole / "small_capsule/results.h5").string());
+  for (const auto& dir : {moved, old_log}) {
+    const Outcome r = run("resume " + (dir / "small_capsule").string());
+    ASSERT_EQ(r.status, 0) << dir << ": " << r.output;
+    H5File b((dir / "small_capsule/results.h5").string());
+    EXPECT_EQ(string_attr(b.id(), "/", "status"), "completed");
+    for (const char* series :
+         {"/metrics/alignment", "/interface/coords", "/frames/frame_0002/position"})
+      EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series)))
+          << dir << " " << series;
+  }
 }
 
 // An FEM backend given as an endpoint of a process the test started: the run connects instead of
