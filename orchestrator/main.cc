@@ -59,6 +59,27 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
   return p;
 }
 
+// Why `mushy resume DIR` has nothing to continue when DIR has no results.h5. A folder with no
+// results.h5 is one a run made and stopped in before its set-up wrote the file: no checkpoint,
+// and the case it ran is not stored anywhere, so the way on is `mushy run` again.
+std::string no_results_message(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir))
+    return dir.string() +
+           " is not a folder: give the folder of a run, <run.output_dir>/<run.name> "
+           "(e.g. results/plane_strain_capsule)";
+  std::string logs;
+  for (const char* log : {"fem_service.log", "dem_service.log"})
+    if (std::filesystem::exists(dir / log)) logs += (logs.empty() ? "" : ", ") + std::string(log);
+  const std::string parent = dir.parent_path().empty() ? "." : dir.parent_path().string();
+  return "the run in " + dir.string() +
+         " never started: it stopped before its set-up wrote results.h5 (while starting or "
+         "setting up its services" +
+         (logs.empty() ? std::string() : "; see " + logs + " there") +
+         "), so there is nothing to resume. Start it again with `mushy run <case file> --set "
+         "run.output_dir=" +
+         parent + " --set run.name=" + dir.filename().string() + "`";
+}
+
 // mushy resume: the case as the run stored it, the run's own directory, its last checkpoint.
 int resume_run(const std::filesystem::path& dir, const std::vector<std::string>& sets) {
   std::optional<Case> loaded;
@@ -66,8 +87,7 @@ int resume_run(const std::filesystem::path& dir, const std::vector<std::string>&
   orchestrator::ResumeFrom from;
   try {
     const auto h5 = dir / "results.h5";
-    if (!std::filesystem::exists(h5))
-      throw std::runtime_error(h5.string() + " does not exist: give the directory of a run");
+    if (!std::filesystem::exists(h5)) throw std::runtime_error(no_results_message(dir));
     for (const auto& s : sets)
       if (!(s.starts_with("output.") || s.starts_with("transport.")))
         throw std::runtime_error("--set " + s +

@@ -233,6 +233,33 @@ TEST(EndToEnd, StoppedDemServiceEndsTheRunWithinOneLivenessOfTheVerdict) {
   EXPECT_NE(failure.find("(3 attempts of 2.0 s)"), std::string::npos) << failure;
 }
 
+// Issue 17: resuming a run that stopped before its results.h5 existed said "…/results.h5 does
+// not exist: give the directory of a run", though it was the directory of a run. Now it says
+// the run never started and how to start it; a folder that is not there is told apart.
+TEST(EndToEnd, ResumeOfARunThatNeverStartedSaysHowToStartIt) {
+  const auto dir = scratch("never_started");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set fem.executable=/bin/false");
+  ASSERT_EQ(o.status, 1) << o.output;
+  const auto run_dir = dir / "small_capsule";
+  ASSERT_TRUE(std::filesystem::is_directory(run_dir));
+  ASSERT_FALSE(std::filesystem::exists(run_dir / "results.h5"));
+  const Outcome r = run("resume " + run_dir.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("the run in " + run_dir.string() + " never started"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("see fem_service.log there"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("`mushy run <case file> --set run.output_dir=" + dir.string() +
+                          " --set run.name=small_capsule`"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("give the directory of a run"), std::string::npos) << r.output;
+  const Outcome missing = run("resume " + (dir / "no_such_run").string());
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_NE(missing.output.find((dir / "no_such_run").string() + " is not a folder"),
+            std::string::npos)
+      << missing.output;
+}
+
 TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {
   struct Bad {
     const char* file;
