@@ -333,6 +333,17 @@ void distribution_section(const internal::ResultsFile& f, const Line& line) {
         "%s %.3f..%.3f mm)",
         d->nx, d->ny, three_d ? ", rings of the meridian half-plane" : "", three_d ? "r" : "x",
         1e3 * d->x0, 1e3 * d->x1, three_d ? "z" : "y", 1e3 * d->y0, 1e3 * d->y1));
+    // A grid wider or taller than a screen is no table to read (a 1000 x 1000 grid made a
+    // 21 MB summary): the values are in results.h5.
+    constexpr uint32_t kMaxColumns = 24, kMaxRows = 40;
+    if (d->nx > kMaxColumns || d->ny > kMaxRows) {
+      line(
+          format("  (more than %u x %u cells: not printed here; the values are in results.h5, "
+                 "/distribution/alignment, count%s)",
+                 kMaxColumns, kMaxRows, d->solid_fraction.empty() ? "" : ", solid_fraction"));
+      line("");
+      return;
+    }
     grid_lines(line, *d, d->alignment, "%.3f");
     line("grains per cell:");
     grid_lines(line, *d, d->count, "%.0f");

@@ -159,7 +159,27 @@ v1::DemSetup make_dem_setup(const Case& c) {
   return s;
 }
 
+namespace {
+
+// A grid of more cells than grains has empty cells by construction and only makes
+// results.h5 and summary.txt large (issue 17: [1000, 1000] on 40 grains wrote 320 MB): the
+// schema's range per side stays, the product is bounded by the grain count here.
+void check_metrics_grid(const Case& c) {
+  if (to_coupling_mode(c.string("run.mode")) == CouplingMode::kFemOnly) return;
+  const auto grid = c.integer_list("metrics.grid");
+  const std::int64_t grains = c.integer("grains.count");
+  if (grid.size() != 2 || grid[0] * grid[1] <= grains) return;
+  throw std::invalid_argument(
+      "metrics.grid = [" + std::to_string(grid[0]) + ", " + std::to_string(grid[1]) + "] has " +
+      std::to_string(grid[0] * grid[1]) + " cells, more than the " + std::to_string(grains) +
+      " grains (grains.count): at most " + std::to_string(grains) +
+      " cells (nx x ny <= grains.count), or more grains");
+}
+
+}  // namespace
+
 RunSettings make_run_settings(const Case& c) {
+  check_metrics_grid(c);
   RunSettings r;
   r.name = c.string("run.name");
   r.seed = static_cast<std::uint64_t>(c.integer("run.seed"));

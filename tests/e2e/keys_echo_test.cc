@@ -26,12 +26,13 @@ namespace {
 
 using Overrides = std::vector<std::string>;
 
-// Small setups: few grains pack in well under a second.
-const Overrides kPlane = {"grains.count=12", "fem.backend=\"kinematic\""};
-const Overrides kCapsule3D = {"grains.count=12", "fem.backend=\"kinematic\"",
+// Small setups: few grains pack in well under a second (16: the default 4 x 4 metrics.grid
+// needs as many grains as cells).
+const Overrides kPlane = {"grains.count=16", "fem.backend=\"kinematic\""};
+const Overrides kCapsule3D = {"grains.count=16", "fem.backend=\"kinematic\"",
                               "geometry.dimension=\"axisymmetric\"", "grains.shape=\"spheroid\"",
                               "grains.solid_fraction=\"40 %\""};
-const Overrides kBillet3D = {"grains.count=12",
+const Overrides kBillet3D = {"grains.count=16",
                              "packing.max_steps=20000",
                              "run.mode=\"none\"",
                              "geometry.dimension=\"axisymmetric\"",

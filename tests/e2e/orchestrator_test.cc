@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <fstream>
 
 #include "run_command.h"
 #include "tests/results/h5_read.h"
@@ -258,6 +259,42 @@ TEST(EndToEnd, ResumeOfARunThatNeverStartedSaysHowToStartIt) {
   EXPECT_NE(missing.output.find((dir / "no_such_run").string() + " is not a folder"),
             std::string::npos)
       << missing.output;
+}
+
+// Issue 17: metrics.grid = [1000, 1000] on 40 grains was taken and wrote a 320 MB results.h5
+// and a 21 MB summary.txt. Now a grid of more cells than grains is refused before anything
+// runs, naming the key and the maximum, and summary.txt prints only a grid that can be read.
+TEST(EndToEnd, MetricsGridIsBoundedByTheGrainsAndTheSummaryStaysReadable) {
+  const auto refused = scratch("grid_refused");
+  for (const char* command : {"validate ", "run "}) {
+    const Outcome o = run(command + kSmall + out_flag(refused) + " --set metrics.grid=[1000,1000]");
+    EXPECT_EQ(o.status, 2) << command << o.output;
+    EXPECT_NE(o.output.find("metrics.grid = [1000, 1000] has 1000000 cells, more than the 40 "
+                            "grains (grains.count): at most 40 cells"),
+              std::string::npos)
+        << command << o.output;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(refused)) << "a refused case must not start a run";
+  // As many cells as grains is allowed; too wide to read, the summary says where they are.
+  const auto dir = scratch("grid_wide");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set metrics.grid=[40,1]");
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto summary = dir / "small_capsule/summary.txt";
+  std::ifstream in(summary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("Distribution of A at the end (40 x 1 cells"), std::string::npos) << text;
+  EXPECT_NE(text.find("(more than 24 x 40 cells: not printed here; the values are in "
+                      "results.h5, /distribution/alignment, count"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("grains per cell:"), std::string::npos) << text;
+  EXPECT_LT(std::filesystem::file_size(summary), 20000u);
+  // The default 4 x 4 grid is still printed.
+  const auto small = scratch("grid_default");
+  ASSERT_EQ(run("run " + kSmall + out_flag(small)).status, 0);
+  std::ifstream in4(small / "small_capsule/summary.txt");
+  const std::string text4((std::istreambuf_iterator<char>(in4)), {});
+  EXPECT_NE(text4.find("grains per cell:"), std::string::npos) << text4;
 }
 
 TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {

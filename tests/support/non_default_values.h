@@ -62,9 +62,13 @@ inline std::vector<std::string> candidates(const KeySpec& k, const Case& base) {
       break;
     }
     case KeyKind::kIntegerList: {
-      std::string s = "[";
-      for (auto e : base.integer_list(key)) s += (s.size() > 1 ? ", " : "") + std::to_string(e + 1);
-      out.push_back(s + "]");
+      // Each element one up, then one down (metrics.grid is bounded by the grain count too).
+      for (const int step : {1, -1}) {
+        std::string s = "[";
+        for (auto e : base.integer_list(key))
+          s += (s.size() > 1 ? ", " : "") + std::to_string(e + step);
+        out.push_back(s + "]");
+      }
       break;
     }
     case KeyKind::kPercentList:
