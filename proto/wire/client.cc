@@ -1,6 +1,8 @@
 #include "proto/wire/client.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <vector>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -52,6 +54,12 @@ Client::Client(std::string service_name, std::string endpoint, ClientOptions opt
   impl_->options = std::move(options);
   impl_->next_sequence = impl_->options.first_sequence;
   impl_->dealer.set(zmq::sockopt::linger, 0);
+  // ZeroMQ drops a larger inbound message before it is read into memory (decode() would only
+  // check it once whole); the connection is reset and the request looks unanswered.
+  impl_->dealer.set(zmq::sockopt::maxmsgsize,
+                    static_cast<int64_t>(std::min<std::size_t>(
+                        impl_->options.max_message_bytes,
+                        static_cast<std::size_t>(std::numeric_limits<int64_t>::max()))));
   try {
     impl_->dealer.connect(impl_->endpoint);
   } catch (const zmq::error_t& e) {
@@ -159,7 +167,9 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
       if (attempts > 1)
         message +=
             " (" + std::to_string(attempts) + " attempts of " + seconds(c.options.liveness) + ")";
-      message += "; endpoint " + c.endpoint;
+      message += "; endpoint " + c.endpoint + " (a reply above this client's limit of " +
+                 std::to_string(c.options.max_message_bytes) +
+                 " bytes is dropped unread and looks the same)";
       c.lost = true;
       throw PeerLost(message);
     }

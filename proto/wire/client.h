@@ -27,9 +27,10 @@ struct ClientOptions {
   std::chrono::milliseconds poll_tick{100};
   // Resends of an idempotent request after silence, before PeerLost.
   unsigned retries = 2;
-  // Outbound requests and inbound replies above this are refused with ProtocolError. Keep it
-  // equal to the service's limit: a request above the service's limit is dropped by ZeroMQ
-  // on the service side and only shows as silence.
+  // Outbound requests above this are refused with ProtocolError; inbound replies above it are
+  // dropped by ZeroMQ (ZMQ_MAXMSGSIZE) before they are read and show as silence (PeerLost).
+  // Keep it equal to the service's limit: a request above the service's limit is dropped by
+  // ZeroMQ on the service side and only shows as silence too.
   std::size_t max_message_bytes = kDefaultMaxMessageBytes;
   // Returns a reason ("exited with status 3", "killed by signal 9") once the peer is known
   // dead; polled every tick. Typically ChildProcess::peer_check().

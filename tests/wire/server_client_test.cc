@@ -468,6 +468,27 @@ TEST(WireServerClient, OversizeMessagesAreRefused) {
   EXPECT_EQ(calls, 2);
 }
 
+// Issue 17: the client set no ZMQ_MAXMSGSIZE, so a reply above its limit was read whole into
+// memory and only then refused (ProtocolError "sent a bad reply"). Now the socket refuses it
+// unread: the connection drops, the reply never arrives, and PeerLost says what may be why.
+TEST(WireServerClient, OversizeReplyIsRefusedByTheClientSocket) {
+  ServerThread server([](const v1::Envelope&, Progress&) { return big_advance_reply(4096); });
+  ClientOptions small = quick(300ms, 0);
+  small.max_message_bytes = 4096;
+  Client client("fem_service", server.endpoint(), small);
+  client.hello(v1::ROLE_FEM);
+  try {
+    client.request(fem_advance(1), Idempotent::kNo);
+    FAIL() << "an oversize reply was taken";
+  } catch (const PeerLost& e) {
+    EXPECT_TRUE(contains(e.what(), "did not answer 'fem_advance' (sequence 2)")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "a reply above this client's limit of 4096 bytes is dropped"))
+        << e.what();
+  } catch (const std::exception& e) {
+    FAIL() << "refused after it was read: " << e.what();
+  }
+}
+
 TEST(WireServerClient, ProgressIsClamped) {
   Progress progress;
   progress.set("packing", 1.5);
