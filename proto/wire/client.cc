@@ -1,6 +1,8 @@
 #include "proto/wire/client.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <vector>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -26,6 +28,7 @@ struct Client::Impl {
   std::string endpoint;
   ClientOptions options;
   uint64_t next_sequence;
+  bool lost = false;
   zmq::context_t context{1};
   zmq::socket_t dealer{context, zmq::socket_type::dealer};
 
@@ -51,6 +54,12 @@ Client::Client(std::string service_name, std::string endpoint, ClientOptions opt
   impl_->options = std::move(options);
   impl_->next_sequence = impl_->options.first_sequence;
   impl_->dealer.set(zmq::sockopt::linger, 0);
+  // ZeroMQ drops a larger inbound message before it is read into memory (decode() would only
+  // check it once whole); the connection is reset and the request looks unanswered.
+  impl_->dealer.set(zmq::sockopt::maxmsgsize,
+                    static_cast<int64_t>(std::min<std::size_t>(
+                        impl_->options.max_message_bytes,
+                        static_cast<std::size_t>(std::numeric_limits<int64_t>::max()))));
   try {
     impl_->dealer.connect(impl_->endpoint);
   } catch (const zmq::error_t& e) {
@@ -72,6 +81,9 @@ const std::string& Client::endpoint() const {
 uint64_t Client::next_sequence() const {
   return impl_->next_sequence;
 }
+bool Client::lost() const {
+  return impl_->lost;
+}
 
 v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
                              const std::function<void(const v1::Heartbeat&)>& on_heartbeat) {
@@ -92,7 +104,8 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
   const unsigned attempts_allowed = idempotent == Idempotent::kYes ? c.options.retries + 1 : 1;
   unsigned attempts = 1;
   c.dealer.send(zmq::buffer(bytes), zmq::send_flags::none);
-  Clock::time_point last_heard = Clock::now();
+  const Clock::time_point first_sent = Clock::now();
+  Clock::time_point last_heard = first_sent;
 
   while (true) {
     std::vector<zmq::pollitem_t> items = {{static_cast<void*>(c.dealer), 0, ZMQ_POLLIN, 0}};
@@ -134,6 +147,7 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
     }
     if (c.options.peer_check) {
       if (auto reason = c.options.peer_check()) {
+        c.lost = true;
         throw PeerLost(c.service + " " + *reason + " while serving " + what);
       }
     }
@@ -145,10 +159,18 @@ v1::Envelope Client::request(v1::Envelope req, Idempotent idempotent,
         last_heard = Clock::now();
         continue;
       }
-      std::string message = c.service + " did not answer " + what + " for " +
-                            seconds(c.options.liveness) + ": no heartbeat";
-      if (attempts > 1) message += " (" + std::to_string(attempts) + " attempts)";
-      message += "; endpoint " + c.endpoint;
+      // The time waited, over all attempts: what the user sat through.
+      const auto waited =
+          std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - first_sent);
+      std::string message =
+          c.service + " did not answer " + what + " for " + seconds(waited) + ": no heartbeat";
+      if (attempts > 1)
+        message +=
+            " (" + std::to_string(attempts) + " attempts of " + seconds(c.options.liveness) + ")";
+      message += "; endpoint " + c.endpoint + " (a reply above this client's limit of " +
+                 std::to_string(c.options.max_message_bytes) +
+                 " bytes is dropped unread and looks the same)";
+      c.lost = true;
       throw PeerLost(message);
     }
   }

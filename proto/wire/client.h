@@ -27,9 +27,10 @@ struct ClientOptions {
   std::chrono::milliseconds poll_tick{100};
   // Resends of an idempotent request after silence, before PeerLost.
   unsigned retries = 2;
-  // Outbound requests and inbound replies above this are refused with ProtocolError. Keep it
-  // equal to the service's limit: a request above the service's limit is dropped by ZeroMQ
-  // on the service side and only shows as silence.
+  // Outbound requests above this are refused with ProtocolError; inbound replies above it are
+  // dropped by ZeroMQ (ZMQ_MAXMSGSIZE) before they are read and show as silence (PeerLost).
+  // Keep it equal to the service's limit: a request above the service's limit is dropped by
+  // ZeroMQ on the service side and only shows as silence too.
   std::size_t max_message_bytes = kDefaultMaxMessageBytes;
   // Returns a reason ("exited with status 3", "killed by signal 9") once the peer is known
   // dead; polled every tick. Typically ChildProcess::peer_check().
@@ -54,7 +55,8 @@ class Client {
   // Fills protocol_version, sequence (the next one) and sender; sends; waits for the reply of
   // that sequence. Heartbeats reset the silence timer and are passed to on_heartbeat; replies
   // of older sequences are dropped. Throws PeerLost (silence past liveness with no retries
-  // left, or peer_check reported a reason), RemoteError (Error payload), ProtocolError.
+  // left, or peer_check reported a reason; its message states the time waited over all
+  // attempts), RemoteError (Error payload), ProtocolError.
   v1::Envelope request(v1::Envelope req, Idempotent idempotent,
                        const std::function<void(const v1::Heartbeat&)>& on_heartbeat = {});
 
@@ -73,6 +75,9 @@ class Client {
   const std::string& endpoint() const;
   // The sequence the next request will carry.
   uint64_t next_sequence() const;
+  // True once a request ended in PeerLost: asking that peer again (Shutdown) would only wait
+  // out liveness once more.
+  bool lost() const;
 
  private:
   struct Impl;

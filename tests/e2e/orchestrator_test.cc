@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
+#include <fstream>
 
 #include "run_command.h"
 #include "tests/results/h5_read.h"
@@ -181,6 +183,118 @@ TEST(EndToEnd, SilentDemServiceIsDetectedWithinTheLivenessBound) {
                        "--set transport.retries=0");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(s, 30.0);
+}
+
+// Issue 17: a DEM stopped with SIGSTOP (the "hang" fault) was declared dead after 3 attempts
+// of transport.liveness, but mushy exited only 11 s later (Shutdown retried against the
+// stopped service, a 3 s wait, a 2 s SIGTERM grace), and the message said "for 2.0 s" after
+// 6 s. Now: exit within one liveness of the verdict, the stated wait the measured one, and no
+// dem_service left behind.
+TEST(EndToEnd, StoppedDemServiceEndsTheRunWithinOneLivenessOfTheVerdict) {
+  const double liveness = 2.0;
+  const auto dir = scratch("stopped_dem");
+  std::vector<TimedLine> lines;
+  const Outcome o = run_timed("run " + kSmall + out_flag(dir) +
+                                  " --set output.progress=true --set transport.liveness=2s "
+                                  "--set transport.heartbeat=0.2s --set transport.retries=2",
+                              "MUSHY_FAULT=dem_advance:3:hang", lines);
+  double before_hang = -1.0, verdict = -1.0;
+  long pid = -1;
+  std::string failure;
+  for (const TimedLine& l : lines) {
+    const auto at = l.text.find("dem_service (backend ");
+    if (at != std::string::npos && l.text.find(", pid ") != std::string::npos)
+      pid = std::stol(l.text.substr(l.text.find(", pid ") + 6));
+    if (l.text.rfind("increment 2/4", 0) == 0) before_hang = l.at;
+    if (l.text.find("mushy: run failed") != std::string::npos) {
+      verdict = l.at;
+      failure = l.text;
+    }
+  }
+  // No orphan: the stopped service is gone once mushy has exited (else clean it up here).
+  ASSERT_GT(pid, 0) << o.output;
+  const bool orphan = std::filesystem::exists("/proc/" + std::to_string(pid));
+  if (orphan) {
+    ::kill(static_cast<pid_t>(pid), SIGCONT);
+    ::kill(static_cast<pid_t>(pid), SIGKILL);
+  }
+  EXPECT_FALSE(orphan) << "dem_service pid " << pid << " outlived mushy";
+  EXPECT_EQ(o.status, 1) << o.output;
+  ASSERT_GE(before_hang, 0.0) << o.output;
+  ASSERT_GE(verdict, 0.0) << o.output;
+  // The verdict comes after the three attempts; mushy exits within one liveness of it.
+  const double waited = verdict - before_hang;
+  EXPECT_GT(waited, 3 * liveness - 0.3) << o.output;
+  EXPECT_LT(o.seconds - verdict, liveness) << o.output;
+  // The message states the time waited: ~6 s, not one liveness.
+  const std::string head = "did not answer 'dem_advance' (sequence 8) for ";
+  ASSERT_NE(failure.find(head), std::string::npos) << failure;
+  const double stated = std::stod(failure.substr(failure.find(head) + head.size()));
+  EXPECT_NEAR(stated, waited, 0.5) << failure;
+  EXPECT_NE(failure.find("(3 attempts of 2.0 s)"), std::string::npos) << failure;
+}
+
+// Issue 17: resuming a run that stopped before its results.h5 existed said "…/results.h5 does
+// not exist: give the directory of a run", though it was the directory of a run. Now it says
+// the run never started and how to start it; a folder that is not there is told apart.
+TEST(EndToEnd, ResumeOfARunThatNeverStartedSaysHowToStartIt) {
+  const auto dir = scratch("never_started");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set fem.executable=/bin/false");
+  ASSERT_EQ(o.status, 1) << o.output;
+  const auto run_dir = dir / "small_capsule";
+  ASSERT_TRUE(std::filesystem::is_directory(run_dir));
+  ASSERT_FALSE(std::filesystem::exists(run_dir / "results.h5"));
+  const Outcome r = run("resume " + run_dir.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("the run in " + run_dir.string() + " never started"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("see fem_service.log there"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("`mushy run <case file> --set run.output_dir=" + dir.string() +
+                          " --set run.name=small_capsule`"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("give the directory of a run"), std::string::npos) << r.output;
+  const Outcome missing = run("resume " + (dir / "no_such_run").string());
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_NE(missing.output.find((dir / "no_such_run").string() + " is not a folder"),
+            std::string::npos)
+      << missing.output;
+}
+
+// Issue 17: metrics.grid = [1000, 1000] on 40 grains was taken and wrote a 320 MB results.h5
+// and a 21 MB summary.txt. Now a grid of more cells than grains is refused before anything
+// runs, naming the key and the maximum, and summary.txt prints only a grid that can be read.
+TEST(EndToEnd, MetricsGridIsBoundedByTheGrainsAndTheSummaryStaysReadable) {
+  const auto refused = scratch("grid_refused");
+  for (const char* command : {"validate ", "run "}) {
+    const Outcome o = run(command + kSmall + out_flag(refused) + " --set metrics.grid=[1000,1000]");
+    EXPECT_EQ(o.status, 2) << command << o.output;
+    EXPECT_NE(o.output.find("metrics.grid = [1000, 1000] has 1000000 cells, more than the 40 "
+                            "grains (grains.count): at most 40 cells"),
+              std::string::npos)
+        << command << o.output;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(refused)) << "a refused case must not start a run";
+  // As many cells as grains is allowed; too wide to read, the summary says where they are.
+  const auto dir = scratch("grid_wide");
+  const Outcome o = run("run " + kSmall + out_flag(dir) + " --set metrics.grid=[40,1]");
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto summary = dir / "small_capsule/summary.txt";
+  std::ifstream in(summary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("Distribution of A at the end (40 x 1 cells"), std::string::npos) << text;
+  EXPECT_NE(text.find("(more than 24 x 40 cells: not printed here; the values are in "
+                      "results.h5, /distribution/alignment, count"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("grains per cell:"), std::string::npos) << text;
+  EXPECT_LT(std::filesystem::file_size(summary), 20000u);
+  // The default 4 x 4 grid is still printed.
+  const auto small = scratch("grid_default");
+  ASSERT_EQ(run("run " + kSmall + out_flag(small)).status, 0);
+  std::ifstream in4(small / "small_capsule/summary.txt");
+  const std::string text4((std::istreambuf_iterator<char>(in4)), {});
+  EXPECT_NE(text4.find("grains per cell:"), std::string::npos) << text4;
 }
 
 TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {

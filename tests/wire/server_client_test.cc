@@ -315,10 +315,13 @@ TEST(WireServerClient, SilentServerGivesPeerLostAfterRetries) {
     FAIL() << "a silent server answered";
   } catch (const PeerLost& e) {
     const auto elapsed = Clock::now() - start;
-    EXPECT_TRUE(
-        contains(e.what(), "fem_service did not answer 'fem_advance' (sequence 1) for 0.2 s"))
-        << e.what();
-    EXPECT_TRUE(contains(e.what(), "no heartbeat (3 attempts)")) << e.what();
+    // Issue 17: the message said "for 0.2 s" (one liveness) after 0.6 s; it states the wait.
+    const std::string head = "fem_service did not answer 'fem_advance' (sequence 1) for ";
+    const std::string what = e.what();
+    ASSERT_TRUE(contains(what, head)) << what;
+    const double stated = std::stod(what.substr(what.find(head) + head.size()));
+    EXPECT_NEAR(stated, std::chrono::duration<double>(elapsed).count(), 0.15) << what;
+    EXPECT_TRUE(contains(what, "no heartbeat (3 attempts of 0.2 s)")) << what;
     // Three silences of 200 ms; the upper bound only guards against a hang.
     EXPECT_GE(elapsed, 600ms);
     EXPECT_LT(elapsed, 600ms + 5s);
@@ -463,6 +466,27 @@ TEST(WireServerClient, OversizeMessagesAreRefused) {
   }
   EXPECT_EQ(client.request(fem_advance(3), Idempotent::kNo).interface_state().increment(), 3u);
   EXPECT_EQ(calls, 2);
+}
+
+// Issue 17: the client set no ZMQ_MAXMSGSIZE, so a reply above its limit was read whole into
+// memory and only then refused (ProtocolError "sent a bad reply"). Now the socket refuses it
+// unread: the connection drops, the reply never arrives, and PeerLost says what may be why.
+TEST(WireServerClient, OversizeReplyIsRefusedByTheClientSocket) {
+  ServerThread server([](const v1::Envelope&, Progress&) { return big_advance_reply(4096); });
+  ClientOptions small = quick(300ms, 0);
+  small.max_message_bytes = 4096;
+  Client client("fem_service", server.endpoint(), small);
+  client.hello(v1::ROLE_FEM);
+  try {
+    client.request(fem_advance(1), Idempotent::kNo);
+    FAIL() << "an oversize reply was taken";
+  } catch (const PeerLost& e) {
+    EXPECT_TRUE(contains(e.what(), "did not answer 'fem_advance' (sequence 2)")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "a reply above this client's limit of 4096 bytes is dropped"))
+        << e.what();
+  } catch (const std::exception& e) {
+    FAIL() << "refused after it was read: " << e.what();
+  }
 }
 
 TEST(WireServerClient, ProgressIsClamped) {
