@@ -12,17 +12,10 @@
 
 #include "dem_service/liquid/cells/flow_laws.h"
 #include "dem_service/liquid/cells/liquid_cells_2d.h"
+#include "tests/liquid/quiet_liquid.h"
 
 namespace mushy::dem::liquid {
 namespace {
-
-LiquidParameters quiet() {
-  LiquidParameters p;
-  p.pressure_time = 0.0;
-  p.viscosity = 8e-3;
-  p.density = 6900;
-  return p;
-}
 
 // An n x n square lattice of spacing d, each centre moved by up to `amplitude` d at random.
 std::vector<Vec2> jittered(int n, double d, double amplitude, unsigned seed) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dem_service/liquid/cells/liquid_cells_2d.h"
+#include "tests/liquid/quiet_liquid.h"
 
 namespace mushy::dem::liquid {
 namespace {
@@ -76,16 +77,6 @@ std::set<std::array<int, 3>> keys(const CellMesh<Vec2, 3>& m) {
     s.insert(v);
   }
   return s;
-}
-
-// The thesis's per-step reading (pressure_time = 0) unless a test says otherwise: one update is
-// one step of [5.1]-[5.3] / [6.1]-[6.3] whatever dt.
-LiquidParameters quiet() {
-  LiquidParameters p;
-  p.pressure_time = 0.0;
-  p.viscosity = 8e-3;
-  p.density = 6900;
-  return p;
 }
 
 TEST(LiquidCells2D, SquareLatticeGivesTwoTrianglesPerSquare) {
