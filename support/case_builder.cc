@@ -288,6 +288,13 @@ std::optional<double> CaseBuilder::check_quantity(const KeySpec& spec, const tom
                        " such as " + example);
     return std::nullopt;
   }
+  // Overflow in the unit's factor ("1e300 MN/mm") or a NaN must not reach a service as inf.
+  if (!std::isfinite(q.si)) {
+    problems.push_back(label + " = '" + text + "': is " + format_short(q.si) +
+                       " in SI units, not a finite number; expected " + noun + " " +
+                       spec.range.describe(spec.unit_factor, spec.unit));
+    return std::nullopt;
+  }
   if (q.dim != spec.dim) {
     if (q.dim.dimensionless()) {
       problems.push_back(label + " = '" + text + "': missing unit; expected " + noun + " such as " +

@@ -70,6 +70,50 @@ std::string quoted(std::string_view s) {
   return q;
 }
 
+// What a forming case can have, per quantity, in SI: the smallest magnitude a positive value may
+// take and the largest any value may take. Beyond them a value is a typo or a unit slip, and
+// would overflow or underflow the engines' arithmetic later (issue 17), where the key is unknown.
+struct PhysicalBounds {
+  Dimension dim;
+  double min_positive;
+  double max;
+};
+constexpr PhysicalBounds kPhysical[] = {
+    {dims::kLength, 1e-9, 100.0},     // 1 nm .. 100 m
+    {dims::kTime, 1e-15, 1e7},        // 1 fs .. 4 months
+    {dims::kSpeed, 1e-9, 1e3},        // 1 nm/s .. 1 km/s
+    {dims::kFrequency, 1e-12, 1e12},  // strain rates
+    {dims::kStiffness, 1e-6, 1e16},   // 65 MN/mm is 6.5e10 N/m
+    {dims::kPressure, 1e-6, 1e14},    // 1 µPa .. 100 TPa (a stiff global modulus: 10 TPa)
+    {dims::kDensity, 1e-2, 1e6},      // kg/m^3: lighter than air .. 100 × steel
+    {dims::kViscosity, 1e-9, 1e16},   // Pa s: gases .. the capsule's 1e4 MPa s × 1e6
+};
+
+// Narrows a declared range to the quantity's physical bounds: an open "> 0" becomes
+// ">= min_positive", a missing upper end the largest magnitude, a missing lower end its negative.
+void narrow_to_physical(Range& r, Dimension dim, std::string& help, double factor,
+                        const std::string& unit) {
+  for (const PhysicalBounds& b : kPhysical) {
+    if (b.dim != dim) continue;
+    bool narrowed = false;
+    if (!r.lo) {
+      r.lo = -b.max;
+      narrowed = true;
+    } else if (*r.lo == 0.0 && r.lo_open) {
+      r.lo = b.min_positive;
+      r.lo_open = false;
+      narrowed = true;
+    }
+    if (!r.hi) {
+      r.hi = b.max;
+      narrowed = true;
+    }
+    if (narrowed)
+      help += " Bounded to what a forming case can have: " + r.describe(factor, unit) + ".";
+    return;
+  }
+}
+
 KeySpec base(std::string section, std::string name, KeyKind kind, std::string help) {
   KeySpec k;
   k.section = std::move(section);
@@ -90,6 +134,7 @@ KeySpec quantity(std::string section, std::string name, Dimension dim, std::stri
   k.default_text = schema::quoted(dflt);
   k.example = k.default_text;
   k.range = interval(range, k.unit_factor);
+  narrow_to_physical(k.range, dim, k.help, k.unit_factor, k.unit);
   return k;
 }
 

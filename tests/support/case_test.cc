@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -143,6 +144,41 @@ TEST(CaseSchema, RangesAreOpenOrClosedAsDeclared) {
   EXPECT_EQ(find_key_spec("grains"), nullptr);
 }
 
+// Issue 17: a quantity whose declared range is open at an end is bounded there by what a
+// forming case can have, so 1e-300 and 1e300 are refused at load, naming the key.
+TEST(CaseSchema, EveryLengthSpeedDensityViscosityIsBoundedBothWays) {
+  int bounded = 0;
+  for (const KeySpec& k : case_schema()) {
+    if (k.kind != KeyKind::kQuantity) continue;
+    for (const Dimension d : {dims::kLength, dims::kSpeed, dims::kDensity, dims::kViscosity,
+                              dims::kStiffness, dims::kPressure, dims::kTime}) {
+      if (k.dim != d) continue;
+      ++bounded;
+      EXPECT_TRUE(k.range.lo && k.range.hi) << k.full_name();
+      EXPECT_FALSE(k.range.contains(1e300)) << k.full_name();
+      // Zero, where the range takes it, stays allowed (no tangential stiffness, no modulus).
+      if (!k.range.contains(0.0)) {
+        EXPECT_FALSE(k.range.contains(1e-300)) << k.full_name();
+      }
+      EXPECT_FALSE(k.range.contains(-1e300)) << k.full_name();
+      EXPECT_FALSE(k.range.contains(std::numeric_limits<double>::infinity())) << k.full_name();
+      EXPECT_CONTAINS(k.help, "Bounded to what a forming case can have") << k.full_name();
+    }
+  }
+  EXPECT_GE(bounded, 20);
+}
+
+TEST(CaseErrors, QuantityOverflowingToInfNamesTheKeyTheTextAndTheRange) {
+  try {
+    Case::from_string("[grains]\ndensity = \"1e308 kg/mm^3\"\n", "t.toml");
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_CONTAINS(e.what(),
+                    "grains.density = '1e308 kg/mm^3': is inf in SI units, not a "
+                    "finite number; expected a density in [1e-08 g/mm^3, 1 g/mm^3]");
+  }
+}
+
 // ------------------------------------------------------------------ invalid files
 
 struct BadFile {
@@ -188,7 +224,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"output_dir_not_a_folder.toml",
                 {"run.output_dir = '/dev/null': exists and is not a folder; give a folder"}},
         BadFile{"negative_stiffness.toml",
-                {"contact.normal_stiffness = -65 MN/mm: must be > 0 MN/mm"}},
+                {"contact.normal_stiffness = -65 MN/mm: must be in [1e-15 MN/mm, 10000000 MN/mm]"}},
         BadFile{"bad_enum.toml",
                 {"contact.method = 'perram_wertheim': must be one of common-normal, "
                  "perram-wertheim; did you mean 'perram-wertheim'?"}},
@@ -206,6 +242,23 @@ INSTANTIATE_TEST_SUITE_P(
                 {"grains.shape = 'disc' requires grains.aspect_ratio = 1; got "
                  "grains.aspect_ratio = 2.0 (default); set grains.aspect_ratio = 1"}},
         BadFile{"bad_syntax.toml", {"bad_syntax.toml:3:", "not valid TOML"}},
+        // Issue 17: values that passed validate and failed later without naming the key.
+        BadFile{"stiffness_overflow.toml",
+                {"contact.normal_stiffness = '1e300 MN/mm': is inf in SI units, not a finite "
+                 "number; expected a stiffness (force/length) in [1e-15 MN/mm, 10000000 MN/mm]"}},
+        BadFile{"pressure_overflow.toml",
+                {"fem.flow_stress_constant = '1e308 GPa': is inf in SI units, not a finite "
+                 "number; expected a pressure in [1e-12 MPa, 100000000 MPa]"}},
+        BadFile{"die_speed_1e-300.toml",
+                {"stroke.die_speed = 1e-300 mm/s: must be in [1e-06 mm/s, 1000000 mm/s]"}},
+        BadFile{"width_1e300.toml",
+                {"fem.capsule_width = 1e+300 mm: must be in [1e-06 mm, 100000 mm]"}},
+        BadFile{"density_1e-300.toml",
+                {"grains.density = 1e-300 g/mm^3: must be in [1e-08 g/mm^3, 1 g/mm^3]"}},
+        BadFile{"viscosity_1e300.toml",
+                {"liquid.viscosity = 1e+300 mPa*s: must be in [1e-06 mPa*s, 1e+19 mPa*s]"}},
+        BadFile{"thickness_1e-300.toml",
+                {"geometry.thickness = 1e-300 mm: must be in [1e-06 mm, 100000 mm]"}},
         BadFile{"many_errors.toml",
                 {"case '", "5 errors", "many_errors.toml:3: run.seed = -1: must be >= 0",
                  "many_errors.toml:6: grains.solid_fraction = '80': missing unit",
