@@ -3,7 +3,9 @@
 #include <filesystem>
 
 #include "dem_service/common/numerical_error.h"
+#include "dem_service/common/param_text.h"
 #include "proto/wire/errors.h"
+#include "proto/wire/finite_fields.h"
 #include "support/fault_injection.h"
 
 namespace mushy::dem {
@@ -45,6 +47,10 @@ v1::Envelope DemService::handle(const v1::Envelope& request, wire::Progress& pro
 
 v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) {
   if (scene_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "dem_setup was already served");
+  // The contract is an entry point too: every number finite before any of it is used.
+  if (const std::string bad = wire::first_non_finite(s, ""); !bad.empty())
+    throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, "dem_setup: " + bad);
+  max_overlap_ = s.time().max_overlap();
   v1::Envelope reply;
   auto* out = reply.mutable_setup_reply();
   try {
@@ -81,11 +87,15 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
                        "dem_advance for increment " + std::to_string(a.increment()) +
                            ", expected " + std::to_string(interface_.increment() + 1));
   maybe_inject_fault("dem_advance", a.increment());
+  // A target at inf once ran an increment of 0 steps; a coordinate at inf, a pressure of 0.
+  if (const std::string bad = wire::first_non_finite(a, "dem_advance"); !bad.empty())
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, bad);
   const double duration = a.target().time() - interface_.time();
   if (!(duration > 0.0))
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
-                       "interface time must increase between increments (got a step of " +
-                           std::to_string(duration) + " s)");
+                       "dem_advance.target.time must be after the current time " +
+                           message_text(interface_.time()) + " s (got a step of " +
+                           message_text(duration) + " s)");
   v1::Envelope reply;
   try {
     *reply.mutable_dem_report() = scene_->advance(a.target(), duration, progress_of(progress));
@@ -95,9 +105,22 @@ v1::Envelope DemService::advance(const v1::DemAdvance& a, wire::Progress& progre
   } catch (const std::invalid_argument& e) {
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
   }
+  check_overlap(reply.dem_report());
   interface_ = a.target();
   if (a.want_frame()) *reply.mutable_dem_report()->mutable_frame() = scene_->frame();
   return reply;
+}
+
+// The engines check the overlap at every step; an increment whose grains end beyond the limit
+// (0 steps taken, or a wall that moved past them) must not be reported as a good one.
+void DemService::check_overlap(const v1::DemReport& r) const {
+  if (!(r.max_overlap() > max_overlap_)) return;
+  throw ServiceError(v1::ERROR_CODE_NUMERICAL,
+                     "increment " + std::to_string(r.increment()) + ": the grains end with a " +
+                         "max overlap of " + message_text(r.max_overlap()) +
+                         " of the minor semi-axis after " + std::to_string(r.steps()) +
+                         " DEM steps (limit time.max_overlap = " + message_text(max_overlap_) +
+                         "): the walls moved into the grains faster than the steps resolved");
 }
 
 v1::Envelope DemService::save_state(const v1::SaveState& s) {

@@ -32,8 +32,10 @@ class DemService {
   // was when it throws.
   void write_state_file(const std::string& path) const;
   void read_state_file(const std::string& path);
+  void check_overlap(const v1::DemReport& r) const;  // throws NUMERICAL beyond time.max_overlap
 
   std::unique_ptr<Scene> scene_;
+  double max_overlap_ = 0.0;                     // time.max_overlap of the setup
   v1::InterfaceState interface_;                 // where the scene's walls are now
   wire::Checkpoints<v1::InterfaceState> saved_;  // the interface per saved tag
 };

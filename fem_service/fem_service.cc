@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "proto/wire/errors.h"
+#include "proto/wire/finite_fields.h"
 #include "proto/wire/server.h"
 #include "proto/wire/service_main.h"
 #include "support/fault_injection.h"
@@ -19,6 +20,9 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
     case v1::Envelope::kFemSetup: {
       if (set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "fem_setup was already served");
       const auto& s = request.fem_setup();
+      // The contract is an entry point too: every number finite before a backend reads it.
+      if (const std::string bad = wire::first_non_finite(s, ""); !bad.empty())
+        throw ServiceError(v1::ERROR_CODE_INVALID_SETUP, "fem_setup: " + bad);
       if (!s.backend().empty() && s.backend() != backend_->name())
         throw ServiceError(v1::ERROR_CODE_INVALID_SETUP,
                            "the case asks for FEM backend '" + s.backend() +
@@ -42,6 +46,8 @@ v1::Envelope FemService::handle(const v1::Envelope& request, wire::Progress& pro
       if (!set_up_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "fem_advance before fem_setup");
       const auto& a = request.fem_advance();
       maybe_inject_fault("fem_advance", a.increment());
+      if (const std::string bad = wire::first_non_finite(a, "fem_advance"); !bad.empty())
+        throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, bad);
       if (a.increment() != increment_ + 1)
         throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
                            "fem_advance for increment " + std::to_string(a.increment()) +

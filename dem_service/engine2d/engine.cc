@@ -9,6 +9,7 @@
 #include "dem_service/common/fire.h"
 #include "dem_service/common/growth_schedule.h"
 #include "dem_service/common/quench.h"
+#include "dem_service/common/step_budget.h"
 #include "dem_service/engine2d/time_step.h"
 #include "dem_service/liquid/cavity_flow.h"
 #include "dem_service/liquid/cells/flow_laws.h"
@@ -580,8 +581,8 @@ IncrementStats Engine::advance_dies(double lower, double upper, double duration,
 
 IncrementStats Engine::run_motion(double span, const ProgressFn& progress) {
   const auto t0 = Clock::now();
-  const auto steps = static_cast<std::uint64_t>(std::ceil(span / dt_ * (1.0 - 1e-12)));
-  const double dt = span / static_cast<double>(std::max<std::uint64_t>(steps, 1));
+  const std::uint64_t steps = increment_steps(span, dt_);
+  const double dt = span / static_cast<double>(steps);
   IncrementStats s;
   s.steps = steps;
   s.time_step = dt;

@@ -1,6 +1,7 @@
 #pragma once
 // Engine3D (template definitions, see engine3d_impl.h): one step (forces, integration) and
 // the runs of steps an advance is made of.
+#include "dem_service/common/step_budget.h"
 #include "dem_service/engine3d/engine3d_setup_impl.h"
 
 namespace mushy::dem3d {
@@ -89,6 +90,7 @@ template <class Kernel>
 IncrementStats3D Engine3D<Kernel>::advance(std::optional<std::pair<double, double>> dies,
                                            const std::vector<Vec2>* profile, double duration) {
   if (!(duration > 0.0)) throw std::invalid_argument("advance: the duration must be positive");
+  const std::uint64_t n = dem::increment_steps(duration, dt_);  // before any wall moves
   if (dies) {
     if (dies_.empty()) throw std::invalid_argument("advance: this scene has no dies to move");
     if (!(dies->second > dies->first))
@@ -100,8 +102,6 @@ IncrementStats3D Engine3D<Kernel>::advance(std::optional<std::pair<double, doubl
       throw std::invalid_argument("advance: this scene has no revolved profile to move");
     profile_.begin_motion(*profile, time_, duration);
   }
-  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / dt_ * (1.0 - 1e-12)));
-  const std::uint64_t n = std::max<std::uint64_t>(steps, 1);
   IncrementStats3D s = run_steps(n, duration / static_cast<double>(n), true);
   profile_.end_motion();
   dies_.end_motion();

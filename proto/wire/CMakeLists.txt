@@ -4,6 +4,7 @@ add_library(mushy_wire STATIC
   protocol.cc
   interface_kind.cc
   errors.cc
+  finite_fields.cc
   progress.cc
   server.cc
   worker.cc

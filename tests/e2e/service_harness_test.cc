@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
+#include <vector>
 
 #include "proto/wire/child_process.h"
 #include "proto/wire/client.h"
@@ -532,6 +535,151 @@ TEST(DemServiceHarness, InvalidSetupIsRefusedWithTheReason) {
   v1::Envelope restore;
   restore.mutable_restore_state()->set_tag("never saved");
   EXPECT_THROW(dem.ask(restore), wire::RemoteError);
+}
+
+// Issue 17: the contract is an entry point too. A setup field at inf or NaN was taken
+// (aspect_ratio = inf, normal_stiffness = inf, friction = inf, tolerance = NaN); each is
+// refused naming its field (the case key), and a good setup is served after them.
+TEST(DemServiceHarness, NonFiniteSetupFieldsAreRefusedNamingTheField) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Bad {
+    std::function<void(v1::DemSetup&)> set;
+    std::string message;
+  };
+  const std::vector<Bad> bad{
+      {[&](v1::DemSetup& s) { s.mutable_grains()->set_aspect_ratio(inf); },
+       "dem_setup: grains.aspect_ratio = inf: must be a finite number"},
+      {[&](v1::DemSetup& s) { s.mutable_contact()->set_normal_stiffness(inf); },
+       "dem_setup: contact.normal_stiffness = inf: must be a finite number"},
+      {[&](v1::DemSetup& s) { s.mutable_contact()->set_friction(inf); },
+       "dem_setup: contact.friction = inf: must be a finite number"},
+      {[&](v1::DemSetup& s) { s.mutable_contact()->set_tolerance(nan); },
+       "dem_setup: contact.tolerance = nan: must be a finite number"},
+      {[&](v1::DemSetup& s) { s.mutable_initial_interface()->set_coords(2, -inf); },
+       "dem_setup: initial_interface.coords[2] = -inf: must be a finite number"},
+  };
+  for (const Bad& b : bad) {
+    v1::Envelope setup;
+    *setup.mutable_dem_setup() = dem_setup();
+    *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+    b.set(*setup.mutable_dem_setup());
+    try {
+      dem.ask(setup);
+      ADD_FAILURE() << "accepted: " << b.message;
+    } catch (const wire::RemoteError& e) {
+      EXPECT_EQ(e.code(), v1::ERROR_CODE_INVALID_SETUP) << e.what();
+      EXPECT_NE(e.remote_message().find(b.message), std::string::npos) << e.what();
+    }
+  }
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  EXPECT_GT(dem.ask(setup).setup_reply().packing().steps(), 0u);
+  EXPECT_EQ(dem.child.exit_reason(), std::nullopt);
+}
+
+// Issue 17: a target time of inf or 1e300 s returned a report of 0 steps, a coordinate at inf
+// a pressure of 0. Each is refused naming the field; then the increment is served.
+TEST(DemServiceHarness, AdvancesThatCannotBeSteppedAreRefusedNamingTheField) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  dem.ask(setup);
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Bad {
+    std::function<void(v1::InterfaceState&)> set;
+    std::string message;
+  };
+  const std::vector<Bad> bad{
+      {[&](v1::InterfaceState& t) { t.set_time(inf); },
+       "dem_advance.target.time = inf: must be a finite number"},
+      {[&](v1::InterfaceState& t) { t.set_time(1e300); },
+       "dem_advance.target.time: the increment of 1e+300 s (DEM clock) needs"},
+      {[&](v1::InterfaceState& t) { t.set_time(0.0); },
+       "dem_advance.target.time must be after the current time 0 s"},
+      {[&](v1::InterfaceState& t) { t.set_coords(3, inf); },
+       "dem_advance.target.coords[3] = inf: must be a finite number"},
+  };
+  for (const Bad& b : bad) {
+    v1::Envelope a;
+    a.mutable_dem_advance()->set_increment(1);
+    *a.mutable_dem_advance()->mutable_target() = square(2e-3, 0.05, 1);
+    b.set(*a.mutable_dem_advance()->mutable_target());
+    try {
+      const v1::DemReport r = dem.ask(a).dem_report();
+      ADD_FAILURE() << "served with " << r.steps() << " steps: " << b.message;
+    } catch (const wire::RemoteError& e) {
+      EXPECT_EQ(e.code(), v1::ERROR_CODE_BAD_REQUEST) << e.what();
+      EXPECT_NE(e.remote_message().find(b.message), std::string::npos) << e.what();
+    }
+  }
+  v1::Envelope a;
+  a.mutable_dem_advance()->set_increment(1);
+  *a.mutable_dem_advance()->mutable_target() = square(2e-3, 0.05, 1);
+  EXPECT_GT(dem.ask(a).dem_report().steps(), 0u);
+}
+
+// Issue 17: the engines check the overlap before each step's move, so the grains could end an
+// increment beyond time.max_overlap (a wall closing into them faster than the steps resolve)
+// and the report said nothing. Such an increment is a NUMERICAL failure naming the limit.
+TEST(DemServiceHarness, AnIncrementEndingBeyondTheOverlapLimitIsANumericalFailure) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  dem.ask(setup);
+  v1::Envelope a;
+  a.mutable_dem_advance()->set_increment(1);
+  v1::InterfaceState target = square(2e-3, 0.3, 1);
+  target.set_time(1e-12);  // one step: the wall jumps 30 % into the grains
+  *a.mutable_dem_advance()->mutable_target() = target;
+  try {
+    const v1::DemReport r = dem.ask(a).dem_report();
+    ADD_FAILURE() << "served: " << r.steps() << " steps, max overlap " << r.max_overlap();
+  } catch (const wire::RemoteError& e) {
+    EXPECT_EQ(e.code(), v1::ERROR_CODE_NUMERICAL) << e.what();
+    EXPECT_NE(e.remote_message().find("(limit time.max_overlap = 0.5)"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Issue 17: nodes_per_side >= 2^31 made an interface of 0 nodes; a width at inf was taken.
+TEST(FemServiceHarness, OutOfRangeOrNonFiniteSetupIsRefusedNamingTheKey) {
+  Service fem("fem_kinematic", "fem_service");
+  fem.client.hello(v1::ROLE_FEM);
+  struct Bad {
+    std::function<void(v1::FemSetup&)> set;
+    std::string message;
+  };
+  const std::vector<Bad> bad{
+      {[](v1::FemSetup& s) { s.mutable_kinematic()->set_nodes_per_side(2147483648u); },
+       "fem.nodes_per_side = 2147483648: must be in [2, 10000]"},
+      {[](v1::FemSetup& s) {
+         s.mutable_geometry()->set_magnet_width(std::numeric_limits<double>::infinity());
+       },
+       "fem_setup: geometry.magnet_width = inf: must be a finite number"},
+  };
+  for (const Bad& b : bad) {
+    v1::Envelope setup;
+    *setup.mutable_fem_setup() = fem_setup();
+    b.set(*setup.mutable_fem_setup());
+    try {
+      fem.ask(setup);
+      ADD_FAILURE() << "accepted: " << b.message;
+    } catch (const wire::RemoteError& e) {
+      EXPECT_EQ(e.code(), v1::ERROR_CODE_INVALID_SETUP) << e.what();
+      EXPECT_NE(e.remote_message().find(b.message), std::string::npos) << e.what();
+    }
+  }
+  v1::Envelope setup;
+  *setup.mutable_fem_setup() = fem_setup();
+  EXPECT_GT(fem.ask(setup).setup_reply().interface().coords_size(), 0);
 }
 
 }  // namespace

@@ -113,7 +113,10 @@ v1::InterfaceState KinematicBackend::setup(const v1::FemSetup& s) {
   if (st.increments() < 1) throw std::invalid_argument("stroke.increments must be at least 1");
   if (!(k.barrelling() >= 0.0 && k.barrelling() <= 1.0))
     throw std::invalid_argument("fem.barrelling must be in [0, 1]");
-  if (k.nodes_per_side() < 1) throw std::invalid_argument("fem.nodes_per_side must be >= 1");
+  // The schema's range; above it the node count overflows int (2^31 gave an interface of 0 nodes).
+  if (k.nodes_per_side() < 2 || k.nodes_per_side() > 10000)
+    throw std::invalid_argument("fem.nodes_per_side = " + std::to_string(k.nodes_per_side()) +
+                                ": must be in [2, 10000]");
   if (!(k.capsule_viscosity() >= 0.0) || !std::isfinite(k.hold_pressure()))
     throw std::invalid_argument(
         "fem.capsule_viscosity must be positive (0: no pressure response) and fem.hold_pressure "
