@@ -84,7 +84,7 @@ constexpr PhysicalBounds kPhysical[] = {
     {dims::kSpeed, 1e-9, 1e3},        // 1 nm/s .. 1 km/s
     {dims::kFrequency, 1e-12, 1e12},  // strain rates
     {dims::kStiffness, 1e-6, 1e16},   // 65 MN/mm is 6.5e10 N/m
-    {dims::kPressure, 1e-6, 1e14},    // 1 µPa .. 100 TPa (a stiff global modulus: 10 TPa)
+    {dims::kPressure, 1e-6, 1e18},    // 1 µPa .. moduli used as volume penalties (1e16 Pa)
     {dims::kDensity, 1e-2, 1e6},      // kg/m^3: lighter than air .. 100 × steel
     {dims::kViscosity, 1e-9, 1e16},   // Pa s: gases .. the capsule's 1e4 MPa s × 1e6
 };

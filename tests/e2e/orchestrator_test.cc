@@ -191,7 +191,10 @@ TEST(EndToEnd, BadCaseFilesAreRefusedWithTheirMessageAndNoRun) {
   for (const Bad& b : {Bad{"unknown_key.toml", "unknown key"}, Bad{"bad_unit.toml", "unit"},
                        Bad{"solid_fraction_120.toml", "120 %"},
                        Bad{"solid_fraction_95_1.toml", "grains.solid_fraction = 95.1 %"},
-                       Bad{"negative_stiffness.toml", "normal_stiffness"}}) {
+                       Bad{"negative_stiffness.toml", "normal_stiffness"},
+                       // Issue 17: ran to "completed" with 0 DEM steps per increment.
+                       Bad{"die_speed_1e-300.toml", "stroke.die_speed = 1e-300 mm/s: must be in"},
+                       Bad{"stiffness_overflow.toml", "is inf in SI units, not a finite number"}}) {
     const auto dir = scratch(std::string("bad_") + b.file);
     const Outcome o = run("run " + (kSource / "cases/bad" / b.file).string() + out_flag(dir));
     EXPECT_EQ(o.status, 2) << b.file << ": " << o.output;

@@ -624,9 +624,10 @@ TEST(DemServiceHarness, AdvancesThatCannotBeSteppedAreRefusedNamingTheField) {
   EXPECT_GT(dem.ask(a).dem_report().steps(), 0u);
 }
 
-// Issue 17: the engines check the overlap before each step's move, so the grains could end an
-// increment beyond time.max_overlap (a wall closing into them faster than the steps resolve)
-// and the report said nothing. Such an increment is a NUMERICAL failure naming the limit.
+// Issue 17: an increment of 0 steps ended with the grains 3.79 minor semi-axes into the wall
+// and reported it as a good one. The step budget now makes 0 steps impossible; a wall that
+// jumps into the grains in one step must still be a NUMERICAL failure naming the limit (the
+// engines' per-step check, and behind it the service's end-of-increment check).
 TEST(DemServiceHarness, AnIncrementEndingBeyondTheOverlapLimitIsANumericalFailure) {
   Service dem("dem_service", "dem_service");
   dem.client.hello(v1::ROLE_DEM);

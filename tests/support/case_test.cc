@@ -248,7 +248,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "number; expected a stiffness (force/length) in [1e-15 MN/mm, 10000000 MN/mm]"}},
         BadFile{"pressure_overflow.toml",
                 {"fem.flow_stress_constant = '1e308 GPa': is inf in SI units, not a finite "
-                 "number; expected a pressure in [1e-12 MPa, 100000000 MPa]"}},
+                 "number; expected a pressure in [1e-12 MPa, 1e+12 MPa]"}},
         BadFile{"die_speed_1e-300.toml",
                 {"stroke.die_speed = 1e-300 mm/s: must be in [1e-06 mm/s, 1000000 mm/s]"}},
         BadFile{"width_1e300.toml",
