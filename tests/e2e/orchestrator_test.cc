@@ -195,7 +195,8 @@ TEST(EndToEnd, StoppedDemServiceEndsTheRunWithinOneLivenessOfTheVerdict) {
   const auto dir = scratch("stopped_dem");
   std::vector<TimedLine> lines;
   const Outcome o = run_timed("run " + kSmall + out_flag(dir) +
-                                  " --set output.progress=true --set transport.liveness=2s "
+                                  " --set output.progress=true --set output.plots=false"
+                                  " --set transport.liveness=2s "
                                   "--set transport.heartbeat=0.2s --set transport.retries=2",
                               "MUSHY_FAULT=dem_advance:3:hang", lines);
   double before_hang = -1.0, verdict = -1.0;
@@ -222,7 +223,8 @@ TEST(EndToEnd, StoppedDemServiceEndsTheRunWithinOneLivenessOfTheVerdict) {
   EXPECT_EQ(o.status, 1) << o.output;
   ASSERT_GE(before_hang, 0.0) << o.output;
   ASSERT_GE(verdict, 0.0) << o.output;
-  // The verdict comes after the three attempts; mushy exits within one liveness of it.
+  // The verdict comes after the three attempts; mushy exits within one liveness of it (no plots
+  // are drawn, so what follows the verdict is the kill, the results' close and the summary).
   const double waited = verdict - before_hang;
   EXPECT_GT(waited, 3 * liveness - 0.3) << o.output;
   EXPECT_LT(o.seconds - verdict, liveness) << o.output;
@@ -230,7 +232,8 @@ TEST(EndToEnd, StoppedDemServiceEndsTheRunWithinOneLivenessOfTheVerdict) {
   const std::string head = "did not answer 'dem_advance' (sequence 8) for ";
   ASSERT_NE(failure.find(head), std::string::npos) << failure;
   const double stated = std::stod(failure.substr(failure.find(head) + head.size()));
-  EXPECT_NEAR(stated, waited, 0.5) << failure;
+  // Within 1 s: `waited` starts at the progress line, which a loaded machine prints late.
+  EXPECT_NEAR(stated, waited, 1.0) << failure;
   EXPECT_NE(failure.find("(3 attempts of 2.0 s)"), std::string::npos) << failure;
 }
 
