@@ -98,6 +98,10 @@ int resume_run(const std::filesystem::path& dir, const std::vector<std::string>&
       throw std::runtime_error("the run in " + dir.string() + " has completed: nothing to resume");
     std::vector<std::string> overrides = point.info.overrides;
     overrides.insert(overrides.end(), sets.begin(), sets.end());
+    // The run's folder is where it is now, not where it was made: validate that one.
+    overrides.push_back("run.output_dir=" + (dir.parent_path().empty()
+                                                 ? std::string(".")
+                                                 : dir.parent_path().string()));
     loaded.emplace(
         Case::from_string(point.info.case_text, (dir / "case.toml").string(), overrides));
     settings = orchestrator::make_run_settings(*loaded);

@@ -23,6 +23,11 @@ PressureResidual pressure_residual(const std::vector<double>& x, const std::vect
                                 " pressures taken for " + std::to_string(y.size()) + " returned");
   PressureResidual r;
   for (std::size_t i = 0; i < x.size(); ++i) {
+    // A NaN would fall out of std::max and read as converged.
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+      throw std::invalid_argument("pressure_residual: pressure " + std::to_string(i) +
+                                  " is not finite (taken " + std::to_string(x[i]) +
+                                  " Pa, returned " + std::to_string(y[i]) + " Pa)");
     r.difference = std::max(r.difference, std::abs(y[i] - x[i]));
     r.taken = std::max(r.taken, std::abs(x[i]));
   }

@@ -168,12 +168,14 @@ void check_metrics_grid(const Case& c) {
   if (to_coupling_mode(c.string("run.mode")) == CouplingMode::kFemOnly) return;
   const auto grid = c.integer_list("metrics.grid");
   const std::int64_t grains = c.integer("grains.count");
-  if (grid.size() != 2 || grid[0] * grid[1] <= grains) return;
+  // The default grid [4, 4] stays allowed for any grain count.
+  constexpr std::int64_t kDefaultCells = 16;
+  if (grid.size() != 2 || grid[0] * grid[1] <= std::max(grains, kDefaultCells)) return;
   throw std::invalid_argument(
       "metrics.grid = [" + std::to_string(grid[0]) + ", " + std::to_string(grid[1]) + "] has " +
       std::to_string(grid[0] * grid[1]) + " cells, more than the " + std::to_string(grains) +
-      " grains (grains.count): at most " + std::to_string(grains) +
-      " cells (nx x ny <= grains.count), or more grains");
+      " grains (grains.count): at most " + std::to_string(std::max(grains, kDefaultCells)) +
+      " cells (nx x ny <= grains.count, or the default 16), or more grains");
 }
 
 }  // namespace

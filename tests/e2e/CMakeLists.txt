@@ -6,6 +6,10 @@ target_include_directories(e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                             MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(e2e_test mushy dem_service fem_kinematic)
+if(TARGET fem_dealii)
+  # The default case (EndToEnd.DefaultCaseRunsShortened) runs the deal.II capsule.
+  add_dependencies(e2e_test fem_dealii)
+endif()
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Every key a service takes, echoed by that service (SetupReply.parameters) with its value.

@@ -303,6 +303,9 @@ TEST(TwoWayCoupling, MovedRunFolderResumesToTheUninterruptedResult) {
     std::ofstream(old_log / "small_capsule/checkpoint.log", std::ios::trunc) << absolute;
   }
   std::filesystem::rename(from, moved / "small_capsule");
+  // Where the run was made is now a file: resume checks the folder the run is in now.
+  std::filesystem::remove_all(broken);
+  std::ofstream(broken) << "not a folder";
   H5File a((whole / "small_capsule/results.h5").string());
   for (const auto& dir : {moved, old_log}) {
     const Outcome r = run("resume " + (dir / "small_capsule").string());
