@@ -10,6 +10,7 @@
 
 #include "dem_service/liquid/cells/cell_geometry.h"
 #include "dem_service/liquid/cells/liquid_cells_3d.h"
+#include "tests/liquid/quiet_liquid.h"  // quiet(): the cell tests' liquid
 
 namespace mushy::dem::liquid::test3d {
 
@@ -65,16 +66,6 @@ inline std::set<std::array<int, 4>> keys(const CellMesh<Vec3, 4>& m) {
     s.insert(v);
   }
   return s;
-}
-
-// The thesis's per-step reading (pressure_time = 0) unless a test says otherwise: one update is
-// one step of [5.1]-[5.3] / [6.1]-[6.3] whatever dt.
-inline LiquidParameters quiet() {
-  LiquidParameters p;
-  p.pressure_time = 0.0;
-  p.viscosity = 8e-3;
-  p.density = 6900;
-  return p;
 }
 
 inline double det3(Vec3 a, Vec3 b, Vec3 c) {
