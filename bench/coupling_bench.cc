@@ -159,10 +159,11 @@ wire::ChildProcess spawn(const std::string& executable, std::vector<std::string>
                                    kStartupTimeout);
 }
 
-// Service arguments as ServiceHandle passes them (transport defaults).
+// Service arguments as ServiceHandle passes them (transport defaults), but unauthenticated:
+// a run's children are keyed (CURVE), whose cost these numbers leave out.
 std::vector<std::string> service_args() {
-  return {"--bind",           kTransport, "--heartbeat-ms",    "500",
-          "--max-message-mb", "256",      "--exit-with-parent"};
+  return {"--bind",           kTransport, "--heartbeat-ms",     "500",
+          "--max-message-mb", "256",      "--exit-with-parent", "--insecure"};
 }
 
 wire::ClientOptions client_options(const std::optional<wire::ChildProcess>& child) {
@@ -650,8 +651,9 @@ int main(int argc, char** argv) {
     try {
       const Exchange& x = exchange(argv[2]);
       // argv + 2: the exchange's name stands where the service arguments expect the program.
-      return mushy::wire::run_service(argc - 2, argv + 2, "coupling_bench --serve-wire",
-                                      canned_identity(x), canned_handler(x));
+      return mushy::wire::run_service(
+          argc - 2, argv + 2, "coupling_bench --serve-wire", canned_identity(x),
+          [&x](const mushy::wire::ServiceArgs&) { return canned_handler(x); });
     } catch (const std::exception& e) {
       std::fprintf(stderr, "coupling_bench --serve-wire: %s\n", e.what());
       return 2;

@@ -57,8 +57,9 @@ v1::Envelope DemService::setup(const v1::DemSetup& s, wire::Progress& progress) 
     std::unique_ptr<Scene> scene = make_scene(s);
     if (!s.state_file().empty()) {
       // Resumed: the grains, the walls, the clock and the interface come from the file.
+      const auto file = states_.resolve(s.state_file(), "dem_setup.state_file");
       scene_ = std::move(scene);
-      read_state_file(s.state_file());
+      read_state_file(file.string());
       out->mutable_packing();  // present and empty: nothing was packed
       *out->mutable_frame() = scene_->frame();
       *out->mutable_interface() = interface_;
@@ -127,7 +128,7 @@ v1::Envelope DemService::save_state(const v1::SaveState& s) {
   if (!scene_) throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, "save_state before dem_setup");
   try {
     // The file first: a failed write must not look like a saved state.
-    if (!s.path().empty()) write_state_file(s.path());
+    if (!s.file().empty()) write_state_file(states_.resolve(s.file(), "save_state.file").string());
   } catch (const std::invalid_argument& e) {
     throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, e.what());
   }
@@ -137,14 +138,15 @@ v1::Envelope DemService::save_state(const v1::SaveState& s) {
 
 v1::Envelope DemService::restore_state(const v1::RestoreState& s) {
   const std::string& tag = s.tag();
-  if (const std::string& path = s.path(); !path.empty()) {
+  if (!s.file().empty()) {
+    const std::string path = states_.resolve(s.file(), "restore_state.file").string();
     if (!scene_)
       throw ServiceError(v1::ERROR_CODE_BAD_REQUEST,
-                         "restore_state from '" + path +
+                         "restore_state from '" + s.file() +
                              "' before dem_setup: set up the run first, or resume it with "
                              "dem_setup.state_file");
     if (!std::filesystem::exists(path))
-      throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no state file '" + path + "'");
+      throw ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no state file '" + s.file() + "'");
     try {
       read_state_file(path);
     } catch (const std::invalid_argument& e) {

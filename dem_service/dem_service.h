@@ -15,11 +15,15 @@
 #include "mushy/v1/mushy.pb.h"
 #include "proto/wire/checkpoints.h"
 #include "proto/wire/progress.h"
+#include "proto/wire/state_folder.h"
 
 namespace mushy::dem {
 
 class DemService {
  public:
+  // State files are read and written only inside `states` (the --state-dir folder).
+  explicit DemService(wire::StateFolder states = {}) : states_(std::move(states)) {}
+
   // The server's handler: one request in, one reply out. Throws wire::ServiceError.
   v1::Envelope handle(const v1::Envelope& request, wire::Progress& progress);
 
@@ -34,6 +38,7 @@ class DemService {
   void read_state_file(const std::string& path);
   void check_overlap(const v1::DemReport& r) const;  // throws NUMERICAL beyond time.max_overlap
 
+  wire::StateFolder states_;
   std::unique_ptr<Scene> scene_;
   double max_overlap_ = 0.0;                     // time.max_overlap of the setup
   v1::InterfaceState interface_;                 // where the scene's walls are now

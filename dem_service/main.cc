@@ -1,10 +1,11 @@
 // dem_service: the distinct element side of the mushy contract, as its own process.
+#include <memory>
+
 #include "dem_service/dem_service.h"
 #include "proto/wire/service_main.h"
 
 int main(int argc, char** argv) {
   using namespace mushy;
-  dem::DemService service;
   return wire::run_service(
       argc, argv, "dem_service",
       {v1::ROLE_DEM,
@@ -13,7 +14,10 @@ int main(int argc, char** argv) {
         "axisymmetric", "spheroid", "sphere", "stokes-drag", "liquid-cells-3d"},
        "dem_service",
        ""},
-      [&](const v1::Envelope& req, wire::Progress& progress) {
-        return service.handle(req, progress);
+      [](const wire::ServiceArgs& args) -> wire::Server::Handler {
+        auto service = std::make_shared<dem::DemService>(args.state_folder());
+        return [service](const v1::Envelope& req, wire::Progress& progress) {
+          return service->handle(req, progress);
+        };
       });
 }

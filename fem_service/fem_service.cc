@@ -94,10 +94,12 @@ int run_fem_service(int argc, char** argv, std::unique_ptr<FemBackend> backend) 
                                  "fem_service", ""};
   const std::string program = "fem_" + backend->name();
   FemService service(std::move(backend));
-  return run_service(argc, argv, program, identity,
-                     [&](const v1::Envelope& req, wire::Progress& progress) {
-                       return service.handle(req, progress);
-                     });
+  // The FEM keeps its saved states in memory only: it takes no state folder.
+  return run_service(argc, argv, program, identity, [&](const wire::ServiceArgs&) {
+    return [&](const v1::Envelope& req, wire::Progress& progress) {
+      return service.handle(req, progress);
+    };
+  });
 }
 
 }  // namespace mushy::fem

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -16,6 +17,7 @@
 #include "orchestrator/results/resume_point.h"
 #include "orchestrator/setup/case_setup.h"
 #include "orchestrator/stroke_run.h"
+#include "proto/wire/run_keys.h"
 #include "support/case.h"
 #include "support/case_schema.h"
 
@@ -211,6 +213,25 @@ int view_run(const std::filesystem::path& dir, const std::string& png, const std
 
 }  // namespace
 
+// `mushy keygen DIR`: one service's CURVE keys, for a service started by hand.
+int keygen_files(const std::string& dir) {
+  try {
+    std::filesystem::create_directories(dir);
+    const wire::RunKeys k = wire::RunKeys::generate();
+    const std::filesystem::path service = std::filesystem::path(dir) / "service.keys";
+    const std::filesystem::path client = std::filesystem::path(dir) / "client.keys";
+    wire::write_key_file(service, k.service.text());
+    wire::write_key_file(client, k.client.text());
+    std::cout << "wrote " << service.string() << " (start the service with --keys "
+              << service.string() << ") and " << client.string()
+              << " (the case's fem.keys or dem.keys, with its endpoint)\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "mushy keygen: " << e.what() << "\n";
+    return 2;
+  }
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "mushy: grain-by-grain simulation of mushy-state forming (FEM capsule + DEM grains)"};
@@ -247,6 +268,11 @@ int main(int argc, char** argv) {
                    "With --png: the reduction to show, a fraction (0.25); default the last frame");
   view->add_option("--size", size, "With --png: WIDTHxHEIGHT in pixels (default 1600x1000)");
   auto* keys = app.add_subcommand("keys", "List every case key with its default, range and help");
+  std::string keygen_dir;
+  auto* keygen = app.add_subcommand(
+      "keygen", "Make the keys of a service started elsewhere: DIR/service.keys, DIR/client.keys");
+  keygen->add_option("dir", keygen_dir, "A folder to write the two key files into (mode 600)")
+      ->required();
   auto* resume = app.add_subcommand(
       "resume", "Continue a stopped run (killed, a service crashed) from its last checkpoint");
   resume->add_option("results", results_dir, "The run's directory, e.g. results/<run>")->required();
@@ -259,6 +285,7 @@ int main(int argc, char** argv) {
     std::cout << schema_help();
     return 0;
   }
+  if (keygen->parsed()) return keygen_files(keygen_dir);
   if (plot->parsed()) return plot_run(results_dir, movie, movie_options, size);
   if (view->parsed()) return view_run(results_dir, png, view_time, size);
 

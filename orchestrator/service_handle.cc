@@ -4,6 +4,8 @@
 
 #include <array>
 
+#include "proto/wire/errors.h"
+
 namespace mushy::orchestrator {
 
 std::filesystem::path executable_dir() {
@@ -16,7 +18,8 @@ std::filesystem::path executable_dir() {
 ServiceHandle::ServiceHandle(std::string name, v1::Role role, const ServiceLocation& where,
                              const std::string& default_executable,
                              const std::filesystem::path& log_file,
-                             const TransportSettings& transport)
+                             const TransportSettings& transport,
+                             const std::filesystem::path& state_dir)
     : name_(std::move(name)) {
   wire::ClientOptions options;
   options.liveness = transport.liveness;
@@ -25,20 +28,41 @@ ServiceHandle::ServiceHandle(std::string name, v1::Role role, const ServiceLocat
   std::string endpoint;
   if (where.endpoint) {
     endpoint = *where.endpoint;
+    if (where.keys) options.keys = wire::read_client_keys(*where.keys);
   } else {
     const std::string exe = where.executable ? *where.executable : default_executable;
     const auto mib = std::max<std::size_t>(1, transport.max_message_size >> 20);
-    child_ =
-        wire::ChildProcess::spawn(exe,
-                                  {"--bind", "tcp://127.0.0.1:*", "--heartbeat-ms",
-                                   std::to_string(transport.heartbeat.count()), "--max-message-mb",
-                                   std::to_string(mib), "--exit-with-parent"},
-                                  log_file, transport.startup_timeout);
+    // Keys made for this run and this service alone, handed over on the child's stdin: only
+    // this orchestrator can command it.
+    const wire::RunKeys keys = wire::RunKeys::generate();
+    options.keys = keys.client;
+    std::vector<std::string> args = {"--bind",
+                                     "tcp://127.0.0.1:*",
+                                     "--heartbeat-ms",
+                                     std::to_string(transport.heartbeat.count()),
+                                     "--max-message-mb",
+                                     std::to_string(mib),
+                                     "--exit-with-parent",
+                                     "--keys-stdin"};
+    if (!state_dir.empty()) {
+      args.push_back("--state-dir");
+      args.push_back(state_dir.string());
+    }
+    child_ = wire::ChildProcess::spawn(exe, std::move(args), log_file, transport.startup_timeout,
+                                       keys.service.text());
     endpoint = child_->endpoint();
     options.peer_check = child_->peer_check();
   }
   client_ = std::make_unique<wire::Client>(name_, endpoint, options);
-  hello_ = client_->hello(role);
+  try {
+    hello_ = client_->hello(role);
+  } catch (const wire::PeerLost& e) {
+    if (!where.endpoint) throw;
+    // A keyed service refuses other keys at the handshake, which looks like silence here.
+    const std::string section = name_.substr(0, name_.find('_'));
+    throw wire::PeerLost(std::string(e.what()) + "; a service started with --keys answers only " +
+                         "the client holding its client.keys: check " + section + ".keys");
+  }
 }
 
 ServiceHandle::~ServiceHandle() {

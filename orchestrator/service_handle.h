@@ -17,10 +17,12 @@ namespace mushy::orchestrator {
 class ServiceHandle {
  public:
   // name: "fem_service" / "dem_service"; default_executable is used when the location names
-  // neither an executable nor an endpoint. Logs of a child go to log_file.
+  // neither an executable nor an endpoint. Logs of a child go to log_file; a child's state
+  // files are named in state_dir (empty: none). A child gets keys made for it; an endpoint is
+  // reached with the location's key file, if any.
   ServiceHandle(std::string name, v1::Role role, const ServiceLocation& where,
                 const std::string& default_executable, const std::filesystem::path& log_file,
-                const TransportSettings& transport);
+                const TransportSettings& transport, const std::filesystem::path& state_dir = {});
   ~ServiceHandle();
 
   wire::Client& client() { return *client_; }

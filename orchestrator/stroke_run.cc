@@ -49,7 +49,7 @@ void StrokeRun::start_services() {
     services_.stage("starting dem_service");
     services_.set_dem(std::make_unique<ServiceHandle>(
         "dem_service", v1::ROLE_DEM, settings_.dem, (exe_dir / "dem_service").string(),
-        dir_ / "dem_service.log", settings_.transport));
+        dir_ / "dem_service.log", settings_.transport, std::filesystem::absolute(dir_)));
     progress_.message("  " + services_.dem()->describe());
   }
 
@@ -117,6 +117,19 @@ void StrokeRun::set_up() {
   if (!resume_) checkpoint(0, nullptr);
 }
 
+// The name the DEM knows a checkpoint's state file by: relative to the run folder, its state
+// folder. A log naming a file elsewhere is refused.
+std::string StrokeRun::state_file_name(const std::filesystem::path& file) const {
+  const std::filesystem::path rel =
+      std::filesystem::absolute(file).lexically_normal().lexically_relative(
+          std::filesystem::absolute(dir_).lexically_normal());
+  if (rel.empty() || *rel.begin() == "..")
+    throw std::runtime_error("the checkpoint's DEM state " + file.string() +
+                             " is outside the run folder " + dir_.string() +
+                             ": the DEM reads states from its run folder only");
+  return rel.generic_string();
+}
+
 void StrokeRun::resume(const v1::InterfaceState& fem_interface) {
   const std::uint32_t kc = resume_->checkpoint.increment;
   services_.set_increment(kc);
@@ -124,7 +137,7 @@ void StrokeRun::resume(const v1::InterfaceState& fem_interface) {
     services_.stage("dem_setup (from the checkpoint " + resume_->checkpoint.state_file.string() +
                     ")");
     v1::Envelope dem_req = dem_setup_request(fem_interface);
-    dem_req.mutable_dem_setup()->set_state_file(resume_->checkpoint.state_file.string());
+    dem_req.mutable_dem_setup()->set_state_file(state_file_name(resume_->checkpoint.state_file));
     const v1::Envelope rep =
         dem->client().request_expecting(dem_req, v1::Envelope::kSetupReply, wire::Idempotent::kYes);
     if (rep.setup_reply().interface().increment() != kc)
@@ -166,11 +179,12 @@ void StrokeRun::checkpoint(std::uint32_t k, const Increment* increment) {
   e.increment = k;
   if (services_.dem()) {
     services_.stage("save_state (checkpoint)");
-    // Two files in turn: the one the last complete log line names is never overwritten.
-    e.state_file =
-        std::filesystem::absolute(dir_ / ("dem_state_" + std::to_string(k % 2) + ".bin"));
+    // Two files in turn: the one the last complete log line names is never overwritten. The
+    // DEM is told the name; its state folder is this run's folder.
+    const std::string name = "dem_state_" + std::to_string(k % 2) + ".bin";
+    e.state_file = std::filesystem::absolute(dir_ / name);
     try {
-      services_.save_dem_state("checkpoint", e.state_file.string());
+      services_.save_dem_state("checkpoint", name);
     } catch (const wire::RemoteError& err) {
       // A DEM on another machine cannot write into this run's folder: the run goes on, without
       // checkpoints, and says so (a dead service is not a RemoteError and still ends the run).

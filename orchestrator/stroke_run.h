@@ -52,6 +52,7 @@ class StrokeRun {
   void set_up();
   // mushy resume: the DEM from its checkpoint, the FEM and the scheme brought to it.
   void resume(const v1::InterfaceState& fem_interface);
+  std::string state_file_name(const std::filesystem::path& file) const;
   // DemSetup from the case, with the interface the grains are packed in.
   v1::Envelope dem_setup_request(const v1::InterfaceState& fem_interface) const;
   void pack_grains(const v1::SetupReply& fem_setup);

@@ -11,16 +11,17 @@ namespace {
 
 enum class Checkpoint { kSave, kRestore };
 
-// SaveState / RestoreState under `tag` (and with `path`, to or from that file).
+// SaveState / RestoreState under `tag` (and with `file`, a name in the service's state
+// folder, to or from that file).
 void state_request(ServiceHandle& s, Checkpoint what, const std::string& tag,
-                   const std::string& path = "") {
+                   const std::string& file = "") {
   v1::Envelope req;
   if (what == Checkpoint::kSave) {
     req.mutable_save_state()->set_tag(tag);
-    req.mutable_save_state()->set_path(path);
+    req.mutable_save_state()->set_file(file);
   } else {
     req.mutable_restore_state()->set_tag(tag);
-    req.mutable_restore_state()->set_path(path);
+    req.mutable_restore_state()->set_file(file);
   }
   s.client().request_expecting(req, v1::Envelope::kStateAck, wire::Idempotent::kYes);
 }
@@ -104,8 +105,8 @@ void StrokeServices::restore_fem(const std::string& tag) {
   state_request(*fem_, Checkpoint::kRestore, tag);
 }
 
-void StrokeServices::save_dem_state(const std::string& tag, const std::string& path) {
-  state_request(*dem_, Checkpoint::kSave, tag, path);
+void StrokeServices::save_dem_state(const std::string& tag, const std::string& file) {
+  state_request(*dem_, Checkpoint::kSave, tag, file);
 }
 
 void StrokeServices::stop() {

@@ -45,8 +45,8 @@ class StrokeServices {
   void save(const std::string& tag);
   void restore(const std::string& tag);
   void restore_fem(const std::string& tag);
-  // The DEM's state written to `path` (a checkpoint).
-  void save_dem_state(const std::string& tag, const std::string& path);
+  // The DEM's state written to `file` (a checkpoint), a name in its state folder (the run's).
+  void save_dem_state(const std::string& tag, const std::string& file);
   void stop();
 
   // What the run is doing, for the message of a failure.

@@ -114,6 +114,12 @@ ServiceLocation location(const Case& c, const std::string& service) {
   ServiceLocation l;
   if (c.has(service + ".executable")) l.executable = c.string(service + ".executable");
   if (c.has(service + ".endpoint")) l.endpoint = c.string(service + ".endpoint");
+  if (c.has(service + ".keys")) {
+    if (!l.endpoint)
+      throw std::invalid_argument(service + ".keys is for a service at " + service +
+                                  ".endpoint; a service the run starts gets keys of its own");
+    l.keys = c.string(service + ".keys");
+  }
   return l;
 }
 

@@ -45,6 +45,7 @@ struct CouplingSettings {
 struct ServiceLocation {
   std::optional<std::string> executable;
   std::optional<std::string> endpoint;
+  std::optional<std::string> keys;  // the client key file for `endpoint`
 };
 
 struct TransportSettings {

@@ -11,6 +11,9 @@ add_library(mushy_wire STATIC
   client.cc
   child_process.cc
   service_args.cc
+  run_keys.cc
+  connection_guard.cc
+  state_folder.cc
   service_main.cc)
 target_link_libraries(mushy_wire PUBLIC mushy_proto PkgConfig::ZMQ Threads::Threads)
 # HelloReply.software_version defaults to the project version.

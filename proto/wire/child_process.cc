@@ -238,7 +238,8 @@ std::string ChildProcess::describe_status(int status) {
 
 ChildProcess ChildProcess::spawn(std::string executable, std::vector<std::string> args,
                                  std::filesystem::path log_file,
-                                 std::chrono::milliseconds startup_timeout) {
+                                 std::chrono::milliseconds startup_timeout,
+                                 const std::optional<std::string>& stdin_text) {
   auto impl = std::make_shared<Impl>();
   impl->executable = executable;
   impl->log_file = log_file;
@@ -262,12 +263,20 @@ ChildProcess ChildProcess::spawn(std::string executable, std::vector<std::string
   }
   impl->stop_read = stop[0];
   impl->stop_write = stop[1];
+  int in[2] = {-1, -1};
+  if (stdin_text && ::pipe2(in, O_CLOEXEC) != 0) {
+    ::close(out[1]);
+    throw SpawnError("cannot start '" + executable + "': pipe: " + std::strerror(errno));
+  }
   ::fcntl(impl->stdout_fd, F_SETFL, ::fcntl(impl->stdout_fd, F_GETFL) | O_NONBLOCK);
 
   // posix_spawn (vfork-like in glibc) is safe in a multithreaded parent, unlike fork + malloc.
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  if (stdin_text)
+    posix_spawn_file_actions_adddup2(&actions, in[0], 0);
+  else
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, out[1], 1);
   posix_spawn_file_actions_adddup2(&actions, impl->log_fd, 2);
   // The child starts with default dispositions and no blocked signals, whatever the parent
@@ -292,6 +301,21 @@ ChildProcess ChildProcess::spawn(std::string executable, std::vector<std::string
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   ::close(out[1]);
+  if (stdin_text) {
+    // Small (a few hundred bytes, below the pipe's buffer): written whole without blocking, and
+    // while our read end is still open, so no SIGPIPE even if the child died at once.
+    if (rc == 0) {
+      std::size_t done = 0;
+      while (done < stdin_text->size()) {
+        const ssize_t n = ::write(in[1], stdin_text->data() + done, stdin_text->size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        done += static_cast<std::size_t>(n);
+      }
+    }
+    ::close(in[1]);
+    ::close(in[0]);
+  }
   if (rc != 0) {
     throw SpawnError("cannot start '" + executable + "': " + std::strerror(rc));
   }

@@ -15,13 +15,15 @@ namespace mushy::wire {
 class ChildProcess {
  public:
   // Starts `executable` (looked up in PATH when it has no '/') with `args`, stdin from
-  // /dev/null, stderr appended to log_file (parent folders are created), stdout piped back.
-  // Waits up to startup_timeout for the MUSHY_ENDPOINT line; stdout lines before and after it
-  // are forwarded into the log by a reader thread. Throws SpawnError naming the executable
-  // (with its exit status and the last lines of the log when it died first).
+  // /dev/null (or a pipe carrying stdin_text, then closed: how a child gets its keys), stderr
+  // appended to log_file (parent folders are created), stdout piped back. Waits up to
+  // startup_timeout for the MUSHY_ENDPOINT line; stdout lines before and after it are forwarded
+  // into the log by a reader thread. Throws SpawnError naming the executable (with its exit status
+  // and the last lines of the log when it died first).
   static ChildProcess spawn(std::string executable, std::vector<std::string> args,
                             std::filesystem::path log_file,
-                            std::chrono::milliseconds startup_timeout);
+                            std::chrono::milliseconds startup_timeout,
+                            const std::optional<std::string>& stdin_text = std::nullopt);
 
   // Terminates (SIGTERM, SIGKILL after 2 s) and reaps the child if still running.
   ~ChildProcess();

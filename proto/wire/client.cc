@@ -60,6 +60,18 @@ Client::Client(std::string service_name, std::string endpoint, ClientOptions opt
                     static_cast<int64_t>(std::min<std::size_t>(
                         impl_->options.max_message_bytes,
                         static_cast<std::size_t>(std::numeric_limits<int64_t>::max()))));
+  if (const auto& k = impl_->options.keys) {
+    // CURVE client: the service's public key, our pair (Z85 with its terminating NUL).
+    const auto set_key = [&](int option, const std::string& key, const char* what) {
+      (void)decode_key(key, what);
+      if (zmq_setsockopt(impl_->dealer.handle(), option, key.c_str(), key.size() + 1) != 0)
+        throw WireError("client of " + impl_->service + ": cannot take " + what + ": " +
+                        zmq_strerror(zmq_errno()));
+    };
+    set_key(ZMQ_CURVE_SERVERKEY, k->server_public, "the server public key");
+    set_key(ZMQ_CURVE_PUBLICKEY, k->client_public, "the client public key");
+    set_key(ZMQ_CURVE_SECRETKEY, k->client_secret, "the client secret key");
+  }
   try {
     impl_->dealer.connect(impl_->endpoint);
   } catch (const zmq::error_t& e) {

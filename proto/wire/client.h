@@ -13,6 +13,7 @@
 
 #include "mushy/v1/mushy.pb.h"
 #include "proto/wire/protocol.h"
+#include "proto/wire/run_keys.h"
 
 namespace mushy::wire {
 
@@ -39,6 +40,9 @@ struct ClientOptions {
   v1::Role role = v1::ROLE_ORCHESTRATOR;
   // Sequence number of the first request.
   uint64_t first_sequence = 1;
+  // CURVE keys for a keyed service (ServerOptions::keys). A keyed service refuses a client
+  // without them, or with other ones, at the handshake: that shows here as silence (PeerLost).
+  std::optional<ClientKeys> keys;
 };
 
 class Client {

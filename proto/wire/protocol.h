@@ -14,8 +14,9 @@ namespace mushy::wire {
 // Bumped on any breaking change of mushy.v1 (see the evolution rules in mushy.proto).
 // 2: the enumerated setup fields (friction law, contact laws, free surface, packing method, the
 // liquid's flow) are proto enums, no longer strings; the axisymmetric interface is the meridian
-// profile (InterfaceState.meridian).
-inline constexpr uint32_t kProtocolVersion = 2;
+// profile (InterfaceState.meridian). 3: a state file is a name in the service's state folder
+// (SaveState.file, RestoreState.file, DemSetup.state_file), no longer a path.
+inline constexpr uint32_t kProtocolVersion = 3;
 
 // Default cap on one encoded envelope (a DEM frame of ~10^6 grains fits well below it).
 inline constexpr std::size_t kDefaultMaxMessageBytes = std::size_t{256} << 20;

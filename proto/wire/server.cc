@@ -9,6 +9,7 @@
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
+#include "proto/wire/connection_guard.h"
 #include "proto/wire/errors.h"
 #include "proto/wire/worker.h"
 
@@ -68,6 +69,7 @@ struct Server::Impl {
   ServerOptions options;
   zmq::context_t context{1};
   zmq::socket_t router{context, zmq::socket_type::router};
+  std::unique_ptr<ConnectionGuard> guard;  // with keys only
   std::string endpoint;
   Progress progress;
   std::optional<Served> last_served;
@@ -340,6 +342,10 @@ Server::Server(std::string bind_endpoint, ServiceIdentity identity, ServerOption
   auto& router = impl_->router;
   router.set(zmq::sockopt::linger, static_cast<int>(options.linger.count()));
   router.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(options.max_message_bytes));
+  if (options.keys) {
+    impl_->guard = std::make_unique<ConnectionGuard>(impl_->context, router, *options.keys,
+                                                     impl_->service_label());
+  }
   try {
     router.bind(bind_endpoint);
   } catch (const zmq::error_t& e) {
@@ -369,7 +375,9 @@ void Server::serve(Handler handler) {
         {static_cast<void*>(impl_->router), 0, ZMQ_POLLIN, 0},
         {static_cast<void*>(serving.done), 0, ZMQ_POLLIN, 0},
     };
+    if (impl_->guard) impl_->guard->add_poll_items(items);
     poll_retrying(items, serving.poll_timeout());
+    if (impl_->guard) impl_->guard->on_ready(items, 2);
     if (items[1].revents & ZMQ_POLLIN) serving.on_reply_ready();
     if ((items[0].revents & ZMQ_POLLIN) && serving.drain_requests()) return;
     serving.heartbeat_if_due();

@@ -12,7 +12,10 @@
 //   * the handler runs on a worker thread while serve() sends Heartbeat envelopes (same
 //     sequence, activity and fraction from Progress) every heartbeat interval;
 //   * a handler's ServiceError becomes an Error with its code, any other exception an Error
-//     INTERNAL with its what().
+//     INTERNAL with its what();
+//   * with keys (ServerOptions::keys), only the client holding the run's client key can
+//     connect (CURVE, with a ZAP handler that accepts that one public key); every refused
+//     connection is logged on stderr, so a foreign client is never served at all.
 // Replies carry protocol_version, the request's sequence and sender = the service's role.
 #pragma once
 
@@ -20,12 +23,14 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mushy/v1/mushy.pb.h"
 #include "proto/wire/progress.h"
 #include "proto/wire/protocol.h"
+#include "proto/wire/run_keys.h"
 
 namespace mushy::wire {
 
@@ -46,6 +51,9 @@ struct ServerOptions {
   bool require_hello = true;
   // How long a last reply (ShutdownAck) may take to leave when the server is destroyed.
   std::chrono::milliseconds linger{2000};
+  // CURVE security: the server's secret key and the one client key it accepts. Without them
+  // the server is unauthenticated (anyone reaching the endpoint can command it).
+  std::optional<ServiceKeys> keys;
 };
 
 class Server {

@@ -20,6 +20,13 @@ void declare_dem_keys(std::vector<KeySpec>& k) {
                               "connects instead of starting a process. Excludes dem.executable.",
                               check_endpoint)
                   .for_orchestrator());
+  k.push_back(optional_string("dem", "keys", "results/keys/client.keys",
+                              "Client key file for the service at dem.endpoint, made with "
+                              "`mushy keygen DIR` (its service.keys goes to the service's --keys). "
+                              "Unset: connect without keys, which only a service started with "
+                              "--insecure answers. Only with dem.endpoint.",
+                              check_not_empty)
+                  .for_orchestrator());
 }
 
 // [grains]: shape, number, solid fraction and density of the grains.

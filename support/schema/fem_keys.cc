@@ -26,6 +26,13 @@ void declare_fem_service_keys(std::vector<KeySpec>& k) {
                               "connects instead of starting a process. Excludes fem.executable.",
                               check_endpoint)
                   .for_orchestrator());
+  k.push_back(optional_string("fem", "keys", "results/keys/client.keys",
+                              "Client key file for the service at fem.endpoint, made with "
+                              "`mushy keygen DIR` (its service.keys goes to the service's --keys). "
+                              "Unset: connect without keys, which only a service started with "
+                              "--insecure answers. Only with fem.endpoint.",
+                              check_not_empty)
+                  .for_orchestrator());
 }
 
 // kinematic backend: the prescribed cavity motion and its stand-in resistance.

@@ -319,16 +319,27 @@ TEST(TwoWayCoupling, MovedRunFolderResumesToTheUninterruptedResult) {
   }
 }
 
-// An FEM backend given as an endpoint of a process the test started: the run connects instead of
-// starting one, and gets the result a child gives.
+// An FEM backend given as an endpoint of a process the test started, keyed the way a user keys
+// one (`mushy keygen`, --keys, fem.keys): the run connects instead of starting one, and gets
+// the result a child gives. Without the keys the service refuses the run (and logs it).
 TEST(TwoWayCoupling, BackendGivenAsAnEndpointWorksAsAChildWould) {
-  auto fem =
-      wire::ChildProcess::spawn((kBin / "fem_kinematic").string(), {},
-                                scratch("tw_endpoint_log") / "fem.log", std::chrono::seconds(20));
+  const auto keys = scratch("tw_endpoint_keys") / "k";
+  const Outcome made = run("keygen " + keys.string());
+  ASSERT_EQ(made.status, 0) << made.output;
+  const auto log = scratch("tw_endpoint_log") / "fem.log";
+  auto fem = wire::ChildProcess::spawn((kBin / "fem_kinematic").string(),
+                                       {"--keys", (keys / "service.keys").string()}, log,
+                                       std::chrono::seconds(20));
   const auto child = scratch("tw_child"), remote = scratch("tw_remote");
   ASSERT_EQ(run(small(child, "two-way-implicit", 1e7)).status, 0);
-  const Outcome o = run(small(remote, "two-way-implicit", 1e7) +
-                        " --set fem.endpoint=" + fem.endpoint() + " --set output.progress=true");
+  const Outcome refused = run(small(scratch("tw_no_keys"), "two-way-implicit", 1e7) +
+                              " --set fem.endpoint=" + fem.endpoint() +
+                              " --set transport.liveness=\"3 s\" --set transport.retries=0");
+  EXPECT_NE(refused.status, 0) << refused.output;
+  EXPECT_NE(refused.output.find("check fem.keys"), std::string::npos) << refused.output;
+  const Outcome o =
+      run(small(remote, "two-way-implicit", 1e7) + " --set fem.endpoint=" + fem.endpoint() +
+          " --set fem.keys=" + (keys / "client.keys").string() + " --set output.progress=true");
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("fem_service (backend kinematic, pid " + std::to_string(fem.pid()) +
                           ") at " + fem.endpoint()),
@@ -339,6 +350,9 @@ TEST(TwoWayCoupling, BackendGivenAsAnEndpointWorksAsAChildWould) {
   H5File b((remote / "small_capsule/results.h5").string());
   for (const char* series : {"/metrics/alignment", "/interface/coords", "/coupling/pressure"})
     EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("refused a connection"), std::string::npos) << text;
 }
 
 // Implicit coupling converges on the default case (shortened like

@@ -4,13 +4,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "proto/wire/child_process.h"
 #include "proto/wire/client.h"
 #include "proto/wire/errors.h"
+#include "proto/wire/protocol.h"
+#include "proto/wire/run_keys.h"
 #include "run_command.h"
 #include "service_process.h"
 
@@ -19,8 +26,9 @@ namespace {
 
 // The real executable as a child process, its scratch log per executable.
 struct Service : ServiceProcess {
-  Service(const std::string& exe, const std::string& name)
-      : ServiceProcess(exe, name, "harness_" + exe) {}
+  Service(const std::string& exe, const std::string& name,
+          const std::filesystem::path& state_dir = {})
+      : ServiceProcess(exe, name, "harness_" + exe, state_dir) {}
 };
 
 v1::FemSetup fem_setup(double barrelling = 0.0) {
@@ -316,11 +324,12 @@ std::string repeatable(v1::DemReport r) {
 
 // Kill after increment k, resume from the state file: the same run.
 TEST(DemServiceHarness, ResumesFromAStateFileIdentically) {
-  const auto path = (scratch("dem_state_file") / "k2.state").string();
+  const auto states = scratch("dem_state_file");
+  const std::string path = "k2.state";  // a name in the service's state folder
   std::vector<v1::DemReport> uninterrupted;
   v1::Frame frame2;
   {
-    Service dem("dem_service", "dem_service");
+    Service dem("dem_service", "dem_service", states);
     dem.client.hello(v1::ROLE_DEM);
     v1::Envelope setup;
     *setup.mutable_dem_setup() = dem_setup_with_liquid();
@@ -328,18 +337,19 @@ TEST(DemServiceHarness, ResumesFromAStateFileIdentically) {
     for (std::uint32_t k = 1; k <= 2; ++k) frame2 = dem.ask(advance_to(k)).dem_report().frame();
     v1::Envelope save;
     save.mutable_save_state()->set_tag("k2");
-    save.mutable_save_state()->set_path(path);
+    save.mutable_save_state()->set_file(path);
     EXPECT_EQ(dem.ask(save).state_ack().increment(), 2u);
+    EXPECT_TRUE(std::filesystem::is_regular_file(states / path));
     for (std::uint32_t k = 3; k <= 4; ++k)
       uninterrupted.push_back(dem.ask(advance_to(k)).dem_report());
 
     // The same service goes back to the file (and then knows it by its tag too).
     v1::Envelope restore;
     restore.mutable_restore_state()->set_tag("from file");
-    restore.mutable_restore_state()->set_path(path);
+    restore.mutable_restore_state()->set_file(path);
     EXPECT_EQ(dem.ask(restore).state_ack().increment(), 2u);
     EXPECT_EQ(repeatable(dem.ask(advance_to(3)).dem_report()), repeatable(uninterrupted[0]));
-    restore.mutable_restore_state()->clear_path();
+    restore.mutable_restore_state()->clear_file();
     EXPECT_EQ(dem.ask(restore).state_ack().increment(), 2u);
     EXPECT_EQ(repeatable(dem.ask(advance_to(3)).dem_report()), repeatable(uninterrupted[0]));
   }
@@ -347,7 +357,7 @@ TEST(DemServiceHarness, ResumesFromAStateFileIdentically) {
   EXPECT_GT(uninterrupted[1].liquid_pressure(), 0.0);  // the service's own state matters
   EXPECT_GT(uninterrupted[1].contact_pressure(), 0.0);
 
-  Service dem("dem_service", "dem_service");
+  Service dem("dem_service", "dem_service", states);
   const v1::HelloReply hello = dem.client.hello(v1::ROLE_DEM);
   EXPECT_NE(std::find(hello.capabilities().begin(), hello.capabilities().end(), "state-file"),
             hello.capabilities().end());
@@ -368,10 +378,10 @@ TEST(DemServiceHarness, ResumesFromAStateFileIdentically) {
 
 TEST(DemServiceHarness, MissingOrBadStateFilesAreRefusedWithThePath) {
   const auto dir = scratch("dem_bad_state_file");
-  const std::string missing = (dir / "missing.state").string();
-  const std::string bad = (dir / "bad.state").string();
+  const std::string missing = "missing.state";
+  const std::string bad = "bad.state";
   {
-    std::FILE* f = std::fopen(bad.c_str(), "wb");
+    std::FILE* f = std::fopen((dir / bad).c_str(), "wb");
     ASSERT_NE(f, nullptr);
     std::fputs("not a checkpoint", f);
     std::fclose(f);
@@ -387,7 +397,7 @@ TEST(DemServiceHarness, MissingOrBadStateFilesAreRefusedWithThePath) {
     }
   };
   {
-    Service dem("dem_service", "dem_service");
+    Service dem("dem_service", "dem_service", dir);
     dem.client.hello(v1::ROLE_DEM);
     v1::Envelope setup;
     *setup.mutable_dem_setup() = dem_setup();
@@ -396,7 +406,7 @@ TEST(DemServiceHarness, MissingOrBadStateFilesAreRefusedWithThePath) {
     setup.mutable_dem_setup()->set_state_file(bad);
     expect_error(dem, setup, v1::ERROR_CODE_INVALID_SETUP, bad);
   }
-  Service dem("dem_service", "dem_service");
+  Service dem("dem_service", "dem_service", dir);
   dem.client.hello(v1::ROLE_DEM);
   v1::Envelope setup;
   *setup.mutable_dem_setup() = dem_setup();
@@ -404,14 +414,78 @@ TEST(DemServiceHarness, MissingOrBadStateFilesAreRefusedWithThePath) {
   dem.ask(setup);
   v1::Envelope restore;
   restore.mutable_restore_state()->set_tag("t");
-  restore.mutable_restore_state()->set_path(missing);
+  restore.mutable_restore_state()->set_file(missing);
   expect_error(dem, restore, v1::ERROR_CODE_UNKNOWN_STATE, missing);
-  restore.mutable_restore_state()->set_path(bad);
+  restore.mutable_restore_state()->set_file(bad);
   expect_error(dem, restore, v1::ERROR_CODE_BAD_REQUEST, bad);
   v1::Envelope save;
   save.mutable_save_state()->set_tag("t");
-  save.mutable_save_state()->set_path((dir / "no-such-dir" / "x.state").string());
-  expect_error(dem, save, v1::ERROR_CODE_BAD_REQUEST, (dir / "no-such-dir" / "x.state").string());
+  save.mutable_save_state()->set_file("no-such-dir/x.state");
+  expect_error(dem, save, v1::ERROR_CODE_BAD_REQUEST, "no-such-dir/x.state");
+}
+
+// Issue 17: mutated SaveState paths made the DEM write files at /t, /tm and elsewhere outside
+// its run. A state file is now a name in the service's state folder: an absolute path, a '..'
+// or an odd character is refused naming what is allowed, nothing is written, the service lives;
+// and a service started without a state folder takes no file at all.
+TEST(DemServiceHarness, StateFilesOnlyInsideTheStateFolder) {
+  const auto root = scratch("dem_state_folder");
+  const auto states = root / "run";
+  std::filesystem::create_directories(states);
+  Service dem("dem_service", "dem_service", states);
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  dem.ask(setup);
+  const std::vector<std::string> refused = {(root / "outside.state").string(),
+                                            "../outside.state",
+                                            "a/../../outside.state",
+                                            "./x",
+                                            "a//b",
+                                            "x\n",
+                                            std::string("x\0y", 3),
+                                            "sp ace",
+                                            std::string(256, 'a'),
+                                            "/t"};
+  for (const std::string& name : refused) {
+    v1::Envelope save;
+    save.mutable_save_state()->set_tag("t");
+    save.mutable_save_state()->set_file(name);
+    try {
+      dem.ask(save);
+      ADD_FAILURE() << "saved to '" << name << "'";
+    } catch (const wire::RemoteError& e) {
+      EXPECT_EQ(e.code(), v1::ERROR_CODE_BAD_REQUEST) << e.what();
+      EXPECT_NE(e.remote_message().find("save_state.file"), std::string::npos) << e.what();
+      EXPECT_NE(e.remote_message().find("refused"), std::string::npos) << e.what();
+    }
+  }
+  std::size_t files = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(root))
+    files += f.is_regular_file();
+  EXPECT_EQ(files, 0u) << "a refused name wrote a file";
+  // Inside the folder, a sub-folder name is fine.
+  std::filesystem::create_directories(states / "sub");
+  v1::Envelope save;
+  save.mutable_save_state()->set_tag("t");
+  save.mutable_save_state()->set_file("sub/k0.state");
+  EXPECT_EQ(dem.ask(save).state_ack().increment(), 0u);
+  EXPECT_TRUE(std::filesystem::is_regular_file(states / "sub" / "k0.state"));
+  EXPECT_EQ(dem.child.exit_reason(), std::nullopt);
+
+  Service bare("dem_service", "dem_service");  // no --state-dir
+  bare.client.hello(v1::ROLE_DEM);
+  bare.ask(setup);
+  save.mutable_save_state()->set_file("k0.state");
+  try {
+    bare.ask(save);
+    ADD_FAILURE() << "a service without a state folder wrote a file";
+  } catch (const wire::RemoteError& e) {
+    EXPECT_NE(e.remote_message().find("without --state-dir"), std::string::npos) << e.what();
+  }
+  save.mutable_save_state()->clear_file();
+  EXPECT_EQ(bare.ask(save).state_ack().increment(), 0u);  // in memory still works
 }
 
 // The per-segment pressures of a real run average, weighted by segment length, to the mean
@@ -487,30 +561,32 @@ TEST(DemServiceHarness, OutOfRangeGrowthStagesAreRefusedAndTheServiceLives) {
 // noise are refused as not a state file, and the service answers on.
 TEST(DemServiceHarness, EndlessOrRandomStateFilesAreRefused) {
   const auto dir = scratch("dem_noise_state_file");
-  const std::string noise = (dir / "noise.state").string();
+  const std::string noise = "noise.state";
+  // /dev/zero itself is no name; a link to it inside the state folder is the same read.
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.state");
   {
-    std::FILE* f = std::fopen(noise.c_str(), "wb");
+    std::FILE* f = std::fopen((dir / noise).c_str(), "wb");
     ASSERT_NE(f, nullptr);
     for (unsigned x = 12345, i = 0; i < 4096; ++i)
       std::fputc((x = x * 1103515245 + 12345) >> 16, f);
     std::fclose(f);
   }
-  Service dem("dem_service", "dem_service");
+  Service dem("dem_service", "dem_service", dir);
   dem.client.hello(v1::ROLE_DEM);
   v1::Envelope setup;
   *setup.mutable_dem_setup() = dem_setup();
   *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
   dem.ask(setup);
-  for (const std::string& path : {std::string("/dev/zero"), noise}) {
+  for (const std::string& path : {std::string("zero.state"), noise}) {
     v1::Envelope restore;
     restore.mutable_restore_state()->set_tag("t");
-    restore.mutable_restore_state()->set_path(path);
+    restore.mutable_restore_state()->set_file(path);
     try {
       dem.ask(restore);
       ADD_FAILURE() << "restored " << path;
     } catch (const wire::RemoteError& e) {
       EXPECT_EQ(e.code(), v1::ERROR_CODE_BAD_REQUEST) << e.what();
-      EXPECT_NE(e.remote_message().find("'" + path + "': not a mushy DEM state file"),
+      EXPECT_NE(e.remote_message().find("/" + path + "': not a mushy DEM state file"),
                 std::string::npos)
           << e.what();
     }
@@ -681,6 +757,84 @@ TEST(FemServiceHarness, OutOfRangeOrNonFiniteSetupIsRefusedNamingTheKey) {
   v1::Envelope setup;
   *setup.mutable_fem_setup() = fem_setup();
   EXPECT_GT(fem.ask(setup).setup_reply().interface().coords_size(), 0);
+}
+
+}  // namespace
+}  // namespace mushy::e2e
+
+namespace mushy::e2e {
+namespace {
+
+// Issue 17: a second local client connected to a running DEM got SaveState to a path of its
+// choosing and Shutdown acknowledged. Now a service answers only the client holding its run's
+// keys: a foreign client (no keys; its own keys; this run's client key but the wrong service
+// key) gets no answer to hello, save, restore, advance or shutdown, nothing is written, the
+// service logs each refusal and serves its run on, bit for bit as if nobody had knocked.
+TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
+  const auto states = scratch("dem_foreign_states");
+  Service dem("dem_service", "dem_service", states);
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-3, 0.0, 0);
+  dem.ask(setup);
+  v1::Envelope a1;
+  a1.mutable_dem_advance()->set_increment(1);
+  *a1.mutable_dem_advance()->mutable_target() = square(2e-3, 0.05, 1);
+  const v1::DemReport r1 = dem.ask(a1).dem_report();
+
+  const wire::RunKeys other = wire::RunKeys::generate();
+  std::vector<std::pair<std::string, std::optional<wire::ClientKeys>>> foreigners = {
+      {"no keys", std::nullopt},
+      {"its own client keys",
+       wire::ClientKeys{dem.keys.client.server_public, other.client.client_public,
+                        other.client.client_secret}},
+      {"the run's client key, another service key",
+       wire::ClientKeys{other.client.server_public, dem.keys.client.client_public,
+                        dem.keys.client.client_secret}}};
+  std::vector<v1::Envelope> requests(5);
+  requests[0].mutable_hello()->set_role(v1::ROLE_ORCHESTRATOR);
+  requests[1].mutable_save_state()->set_tag("x");
+  requests[1].mutable_save_state()->set_file("stolen.state");
+  requests[2].mutable_restore_state()->set_tag("x");
+  requests[3] = a1;
+  requests[3].mutable_dem_advance()->set_increment(2);
+  requests[4].mutable_shutdown();
+  for (const auto& [who, keys] : foreigners) {
+    wire::ClientOptions o;
+    o.liveness = std::chrono::milliseconds(700);
+    o.retries = 0;
+    o.keys = keys;
+    for (const v1::Envelope& r : requests) {
+      wire::Client foreign("dem_service", dem.child.endpoint(), o);
+      EXPECT_THROW(foreign.request(r, wire::Idempotent::kYes), wire::PeerLost)
+          << who << ": '" << wire::payload_name(r) << "' was answered";
+    }
+  }
+  EXPECT_EQ(dem.child.exit_reason(), std::nullopt);
+  EXPECT_TRUE(std::filesystem::is_empty(states)) << "a foreign client made a file";
+
+  // The run goes on where it was: increment 2 as an undisturbed service gives it.
+  v1::Envelope a2 = a1;
+  a2.mutable_dem_advance()->set_increment(2);
+  *a2.mutable_dem_advance()->mutable_target() = square(2e-3, 0.10, 2);
+  const v1::DemReport r2 = dem.ask(a2).dem_report();
+  std::ifstream in(dem.child.log_file());
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  {
+    ServiceProcess quiet("dem_service", "dem_service", "harness_dem_service_quiet");
+    quiet.client.hello(v1::ROLE_DEM);
+    quiet.ask(setup);
+    EXPECT_EQ(repeatable(quiet.ask(a1).dem_report()), repeatable(r1));
+    EXPECT_EQ(repeatable(quiet.ask(a2).dem_report()), repeatable(r2));
+  }
+  std::size_t refusals = 0;
+  for (auto at = log.find("refused a connection"); at != std::string::npos;
+       at = log.find("refused a connection", at + 1))
+    ++refusals;
+  EXPECT_GE(refusals, 3u) << log;
+  EXPECT_NE(log.find("its client key is not this run's"), std::string::npos) << log;
+  EXPECT_NE(log.find("the security handshake failed"), std::string::npos) << log;
 }
 
 }  // namespace

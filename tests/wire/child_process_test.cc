@@ -138,8 +138,8 @@ TEST(WireChildProcess, MissingExecutableIsNamed) {
 }
 
 TEST(WireChildProcess, EchoServiceEndToEnd) {
-  ChildProcess child =
-      ChildProcess::spawn(WIRE_ECHO_SERVICE, {"--heartbeat-ms", "50"}, log_path("echo"), 10s);
+  ChildProcess child = ChildProcess::spawn(
+      WIRE_ECHO_SERVICE, {"--insecure", "--heartbeat-ms", "50"}, log_path("echo"), 10s);
   Client client("echo_service", child.endpoint(), watching(child));
   const v1::HelloReply hello = client.hello(v1::ROLE_FEM);
   EXPECT_EQ(hello.pid(), child.pid());
@@ -154,7 +154,8 @@ TEST(WireChildProcess, EchoServiceEndToEnd) {
 }
 
 TEST(WireChildProcess, EchoServiceCrashNamesTheRequest) {
-  ChildProcess child = ChildProcess::spawn(WIRE_ECHO_SERVICE, {}, log_path("crash"), 10s);
+  ChildProcess child =
+      ChildProcess::spawn(WIRE_ECHO_SERVICE, {"--insecure"}, log_path("crash"), 10s);
   Client client("echo_service", child.endpoint(), watching(child));
   client.hello(v1::ROLE_FEM);
   try {
@@ -189,7 +190,8 @@ std::size_t open_fds() {
 TEST(WireChildProcess, LeavesNoFileDescriptorsBehind) {
   const std::size_t before = open_fds();
   {
-    ChildProcess child = ChildProcess::spawn(WIRE_ECHO_SERVICE, {}, log_path("fds"), 10s);
+    ChildProcess child =
+        ChildProcess::spawn(WIRE_ECHO_SERVICE, {"--insecure"}, log_path("fds"), 10s);
     Client client("echo_service", child.endpoint(), watching(child));
     client.hello(v1::ROLE_FEM);
     client.shutdown();

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   wire::ServiceArgs args;
   try {
     args = wire::parse_service_args(argc, argv);
+    args.load_keys();
   } catch (const std::exception& e) {
     std::cerr << "wire_echo_service: " << e.what() << "\n";
     return 2;

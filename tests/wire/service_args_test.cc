@@ -29,7 +29,7 @@ std::string error_of(std::vector<std::string> args) {
 }
 
 TEST(WireServiceArgs, Defaults) {
-  const ServiceArgs args = parse({});
+  const ServiceArgs args = parse({"--insecure"});
   EXPECT_EQ(args.bind, "tcp://127.0.0.1:*");
   EXPECT_EQ(args.heartbeat_interval, 500ms);
   EXPECT_EQ(args.max_message_bytes, std::size_t{256} << 20);
@@ -62,6 +62,31 @@ TEST(WireServiceArgs, BadValuesAreRefused) {
   EXPECT_NE(error_of({"--max-message-mb"}).find("needs a value"), std::string::npos);
   EXPECT_NE(error_of({"stray"}).find("unexpected argument 'stray'"), std::string::npos);
   EXPECT_NE(error_of({"--bind="}).find("--bind needs an endpoint"), std::string::npos);
+}
+
+// Issue 17: a service obeys only its run. It starts only with keys, or with --insecure on an
+// endpoint no other machine reaches.
+TEST(WireServiceArgs, KeysAreRequiredAndInsecureStaysLocal) {
+  EXPECT_NE(error_of({}).find("no keys given"), std::string::npos) << error_of({});
+  EXPECT_NE(error_of({}).find("--keys FILE"), std::string::npos);
+  EXPECT_NE(error_of({"--insecure", "--keys-stdin"}).find("more than one key flag"),
+            std::string::npos);
+  const std::string open = error_of({"--insecure", "--bind", "tcp://0.0.0.0:5556"});
+  EXPECT_NE(open.find("may listen only on a loopback"), std::string::npos) << open;
+  for (const char* remote : {"tcp://192.168.1.4:5556", "tcp://*:5556", "tcp://eth0:5556",
+                             "tcp://127.evil.example:5556", "tcp://[::]:5556"})
+    EXPECT_NE(error_of({"--insecure", "--bind", remote}).find("loopback"), std::string::npos)
+        << remote;
+  for (const char* local : {"tcp://127.0.0.1:*", "tcp://127.0.0.2:5556", "tcp://localhost:5556",
+                            "tcp://[::1]:5556", "ipc:///tmp/mushy-dem", "inproc://dem"}) {
+    EXPECT_TRUE(is_local_endpoint(local)) << local;
+    EXPECT_TRUE(parse({"--insecure", "--bind", local}).insecure) << local;
+  }
+  const ServiceArgs keyed = parse({"--keys", "/some/service.keys", "--bind", "tcp://0.0.0.0:1"});
+  EXPECT_EQ(keyed.keys_file, "/some/service.keys");
+  EXPECT_TRUE(parse({"--keys-stdin", "--state-dir", "/tmp"}).keys_stdin);
+  EXPECT_NE(error_of({"--insecure", "--state-dir="}).find("--state-dir needs a folder"),
+            std::string::npos);
 }
 
 TEST(WireServiceArgs, UsageListsTheFlags) {
