@@ -217,6 +217,10 @@ struct Server::Impl::Serving {
     const uint64_t sequence = request->sequence();
     const std::string kind = payload_name(*request);
     if (refuse_other_version(route, *request, kind)) return false;
+    if (busy && request->has_shutdown() && s.options.on_shutdown_while_busy) {
+      interrupt_for_shutdown(route, sequence);
+      return true;  // not reached: the callback ends the process
+    }
     if (busy) {
       answer_while_busy(std::move(route), sequence, bytes, kind);
       return false;
@@ -252,6 +256,24 @@ struct Server::Impl::Serving {
                          std::to_string(request.protocol_version()) + " but " + s.service_label() +
                          " speaks protocol version " + std::to_string(kProtocolVersion));
     return true;
+  }
+
+  // Shutdown while a request runs: acknowledged, the busy request answered with an Error that
+  // says why, the socket closed (its linger sends both), then the owner's callback ends the
+  // process: a handler cannot be stopped from outside, and a service told to shut down must.
+  void interrupt_for_shutdown(const Route& route, uint64_t sequence) {
+    v1::Envelope ack;
+    ack.mutable_shutdown_ack();
+    s.send(route, s.stamp(std::move(ack), sequence));
+    s.send(busy->route,
+           s.stamp(make_error(v1::ERROR_CODE_INTERNAL,
+                              "'" + busy->kind + "' (sequence " + std::to_string(busy->sequence) +
+                                  ") interrupted: the service was told to shut down"),
+                   busy->sequence));
+    std::cerr << s.service_label() << ": shutdown requested while serving '" << busy->kind
+              << "': interrupted" << std::endl;
+    s.router.close();
+    s.options.on_shutdown_while_busy();
   }
 
   // A retry of the request being served gets a heartbeat; anything else is refused.

@@ -5,7 +5,9 @@
 //   * every envelope's protocol_version is checked (mismatch -> Error VERSION_MISMATCH);
 //   * Hello is answered from the ServiceIdentity (Error ROLE_MISMATCH if the client expects
 //     another role); with require_hello, anything but Hello or Shutdown before it is refused;
-//   * Shutdown is answered with ShutdownAck, then serve() returns;
+//   * Shutdown is answered with ShutdownAck, then serve() returns; while a request runs, with
+//     on_shutdown_while_busy set, it is acknowledged and the process ends (the request's
+//     client gets an Error saying it was interrupted);
 //   * a request whose sequence equals the last one served is answered from the cached reply,
 //     never executed twice (that makes client retries safe); a retry is recognised by equal
 //     bytes, so a new client that counts from 1 again is served, not answered from the cache;
@@ -54,6 +56,10 @@ struct ServerOptions {
   // CURVE security: the server's secret key and the one client key it accepts. Without them
   // the server is unauthenticated (anyone reaching the endpoint can command it).
   std::optional<ServiceKeys> keys;
+  // Called after a Shutdown that came while a request was running has been acknowledged (and
+  // the running request answered with an Error): it must end the process, within the linger
+  // (run_service's does). Unset: such a Shutdown is refused as busy, like any other request.
+  std::function<void()> on_shutdown_while_busy;
 };
 
 class Server {

@@ -1,7 +1,10 @@
 #include "proto/wire/service_main.h"
 
+#include <chrono>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <thread>
 
 namespace mushy::wire {
 
@@ -26,7 +29,15 @@ int run_service(int argc, char** argv, const std::string& program, const Service
     std::cerr << program << ": --insecure: any client reaching " << args.bind
               << " can command this service\n";
   try {
-    Server server(args.bind, identity, args.server_options());
+    ServerOptions options = args.server_options();
+    options.on_shutdown_while_busy = [] {
+      // The closed socket's acknowledgements leave on ZeroMQ's I/O thread; terminating the
+      // context would wait for them but also for the running handler. Loopback needs well
+      // under this pause; a lost acknowledgement only makes the client see the exit instead.
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      std::_Exit(0);
+    };
+    Server server(args.bind, identity, options);
     server.announce();
     server.serve(handler);
   } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <optional>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -835,6 +836,56 @@ TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
   EXPECT_GE(refusals, 3u) << log;
   EXPECT_NE(log.find("its client key is not this run's"), std::string::npos) << log;
   EXPECT_NE(log.find("the security handshake failed"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace mushy::e2e
+
+namespace mushy::e2e {
+namespace {
+
+// Issue 17: a busy service ignored everything, Shutdown included, until its request ended (more
+// than 20 s for absurd inputs). Now Shutdown interrupts: it is acknowledged at once, the busy
+// request's client gets an Error saying why, and the process exits.
+TEST(DemServiceHarness, ShutdownInterruptsALongRequest) {
+  Service dem("dem_service", "dem_service");
+  dem.client.hello(v1::ROLE_DEM);
+  v1::Envelope setup;
+  *setup.mutable_dem_setup() = dem_setup();
+  *setup.mutable_dem_setup()->mutable_initial_interface() = square(2e-2, 0.0, 0);
+  setup.mutable_dem_setup()->mutable_grains()->set_count(20000);  // minutes of packing
+  setup.mutable_dem_setup()->mutable_packing()->set_force_tolerance(1e-12);
+  setup.mutable_dem_setup()->mutable_packing()->set_max_steps(100000000);
+  std::string busy_outcome;
+  std::thread busy([&] {
+    try {
+      dem.client.request(setup, wire::Idempotent::kNo, {});
+      busy_outcome = "answered";
+    } catch (const wire::RemoteError& e) {
+      busy_outcome = e.remote_message();
+    } catch (const std::exception& e) {
+      busy_outcome = std::string("lost: ") + e.what();
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // well into the packing
+  EXPECT_EQ(dem.child.exit_reason(), std::nullopt);
+  wire::ClientOptions o;
+  o.keys = dem.keys.client;
+  o.liveness = std::chrono::milliseconds(3000);
+  o.retries = 0;
+  wire::Client other("dem_service", dem.child.endpoint(), o);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NO_THROW(other.shutdown());
+  const auto exited = dem.child.wait(std::chrono::seconds(5));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  busy.join();
+  ASSERT_TRUE(exited.has_value()) << "still running 5 s after Shutdown";
+  EXPECT_EQ(*exited, "exited with status 0");
+  EXPECT_LT(seconds, 3.0);
+  RecordProperty("shutdown_to_exit_s", std::to_string(seconds));
+  EXPECT_NE(busy_outcome.find("interrupted: the service was told to shut down"), std::string::npos)
+      << busy_outcome;
 }
 
 }  // namespace
