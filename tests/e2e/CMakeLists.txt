@@ -22,3 +22,12 @@ if(TARGET fem_dealii)
   add_dependencies(keys_echo_test fem_dealii)
 endif()
 gtest_discover_tests(keys_echo_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The wire fuzzer (issue 17): 10^4 messages per service here; MUSHY_FUZZ_MESSAGES=100000 for the
+# long campaign (see the file's header).
+add_executable(wire_fuzz_test wire_fuzz_test.cc)
+target_link_libraries(wire_fuzz_test PRIVATE mushy_orchestrator GTest::gtest_main)
+target_compile_definitions(wire_fuzz_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                  MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(wire_fuzz_test dem_service fem_kinematic)
+gtest_discover_tests(wire_fuzz_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
