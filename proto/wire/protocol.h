@@ -37,7 +37,11 @@ std::string encode(const v1::Envelope& envelope, std::size_t max_bytes = kDefaul
 v1::Envelope decode(std::string_view bytes, std::size_t max_bytes = kDefaultMaxMessageBytes);
 
 // An Error envelope (no protocol_version / sequence / sender; the caller fills them).
+// An Error envelope; the message is made valid UTF-8 (valid_utf8) on the way.
 v1::Envelope make_error(v1::ErrorCode code, std::string message);
+
+// `s` with every byte that does not belong to a well-formed UTF-8 sequence replaced by '?'.
+std::string valid_utf8(std::string_view s);
 
 // "12.5 MiB", for messages about sizes.
 std::string format_bytes(std::size_t bytes);

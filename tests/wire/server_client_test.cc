@@ -512,3 +512,44 @@ TEST(WireServerClient, BadOptionsAreRefused) {
 
 }  // namespace
 }  // namespace mushy::wire
+
+namespace mushy::wire {
+namespace {
+
+// Issue 17: error texts that quoted raw bytes (of a corrupted state file) made replies no
+// protobuf could parse. Any Error a handler raises reaches the client as valid UTF-8, the
+// well-formed characters kept.
+TEST(WireServerClient, ErrorsWithRawBytesArriveAsValidUtf8) {
+  const std::string raw = std::string("bad \xff\xfe byte, cut \xe2\x82 and fine \xe2\x82\xac ") +
+                          std::string("\xed\xa0\x80 surrogate \xc0\xaf overlong");
+  ServerThread server([&](const v1::Envelope&, Progress&) -> v1::Envelope {
+    throw ServiceError(v1::ERROR_CODE_BAD_REQUEST, raw);
+  });
+  Client client("fem_service", server.endpoint());
+  client.hello(v1::ROLE_FEM);
+  try {
+    client.request(fem_advance(1), Idempotent::kYes);
+    FAIL() << "no error";
+  } catch (const RemoteError& e) {
+    EXPECT_EQ(e.remote_message(),
+              "bad ?? byte, cut ?? and fine \xe2\x82\xac ??? surrogate ?? overlong");
+  }
+}
+
+TEST(WireProtocolText, ValidUtf8KeepsCharactersAndReplacesTheRest) {
+  EXPECT_EQ(valid_utf8("plain ascii"), "plain ascii");
+  EXPECT_EQ(valid_utf8("\xc3\xa9t\xc3\xa9 \xf0\x9f\x98\x80"), "\xc3\xa9t\xc3\xa9 \xf0\x9f\x98\x80");
+  EXPECT_EQ(valid_utf8("\x80"), "?");
+  EXPECT_EQ(valid_utf8("\xf4\x90\x80\x80"), "????");  // above U+10FFFF
+  EXPECT_EQ(valid_utf8("\xe0\x80\xaf"), "???");       // overlong
+  EXPECT_EQ(valid_utf8(std::string("a\0b", 3)), std::string("a\0b", 3));
+  // Every byte string comes out as something protobuf takes as a string field.
+  std::string all;
+  for (int b = 0; b < 256; ++b) all += static_cast<char>(b);
+  v1::Envelope e = make_error(v1::ERROR_CODE_INTERNAL, all + all);
+  v1::Envelope back;
+  EXPECT_TRUE(back.ParseFromString(e.SerializeAsString()));
+}
+
+}  // namespace
+}  // namespace mushy::wire
