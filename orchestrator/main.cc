@@ -64,7 +64,10 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
 // Why `mushy resume DIR` has nothing to continue when DIR has no results.h5. A folder with no
 // results.h5 is one a run made and stopped in before its set-up wrote the file: no checkpoint,
 // and the case it ran is not stored anywhere, so the way on is `mushy run` again.
-std::string no_results_message(const std::filesystem::path& dir) {
+std::string no_results_message(const std::filesystem::path& dir,
+                               const std::string& why =
+                                   "it stopped before its set-up wrote "
+                                   "results.h5") {
   if (!std::filesystem::is_directory(dir))
     return dir.string() +
            " is not a folder: give the folder of a run, <run.output_dir>/<run.name> "
@@ -73,9 +76,8 @@ std::string no_results_message(const std::filesystem::path& dir) {
   for (const char* log : {"fem_service.log", "dem_service.log"})
     if (std::filesystem::exists(dir / log)) logs += (logs.empty() ? "" : ", ") + std::string(log);
   const std::string parent = dir.parent_path().empty() ? "." : dir.parent_path().string();
-  return "the run in " + dir.string() +
-         " never started: it stopped before its set-up wrote results.h5 (while starting or "
-         "setting up its services" +
+  return "the run in " + dir.string() + " never started: " + why +
+         " (while starting or setting up its services" +
          (logs.empty() ? std::string() : "; see " + logs + " there") +
          "), so there is nothing to resume. Start it again with `mushy run <case file> --set "
          "run.output_dir=" +
@@ -95,7 +97,17 @@ int resume_run(const std::filesystem::path& dir, const std::vector<std::string>&
         throw std::runtime_error("--set " + s +
                                  ": a resumed run may change only output.* and transport.* keys "
                                  "(the others would change the result it continues)");
-    const results::ResumePoint point = results::read_resume_point(h5);
+    const orchestrator::CheckpointLog log(dir / "checkpoint.log");
+    results::ResumePoint point;
+    try {
+      point = results::read_resume_point(h5);
+    } catch (const std::exception& e) {
+      // Killed while results.h5 was being made: no checkpoint either, so nothing was lost.
+      if (!log.last())
+        throw std::runtime_error(no_results_message(
+            dir, std::string("its results.h5 is incomplete (") + e.what() + ")"));
+      throw;
+    }
     if (point.status == "completed")
       throw std::runtime_error("the run in " + dir.string() + " has completed: nothing to resume");
     std::vector<std::string> overrides = point.info.overrides;
@@ -109,12 +121,12 @@ int resume_run(const std::filesystem::path& dir, const std::vector<std::string>&
     settings = orchestrator::make_run_settings(*loaded);
     settings.output_dir = dir.parent_path().empty() ? "." : dir.parent_path();
     settings.name = dir.filename().string();
-    const orchestrator::CheckpointLog log(dir / "checkpoint.log");
     const auto last = log.last();
     if (!last)
-      throw std::runtime_error("no checkpoint in " + dir.string() +
-                               " (checkpoint.log is missing or empty: the run stopped before "
-                               "its setup finished, or its DEM could not save its state)");
+      throw std::runtime_error(no_results_message(
+          dir,
+          "it has no checkpoint (checkpoint.log is missing or empty: it stopped before its "
+          "set-up finished, or its DEM could not save its state)"));
     if (last->increment > point.completed)
       throw std::runtime_error("checkpoint.log is at increment " + std::to_string(last->increment) +
                                " but results.h5 ends at " + std::to_string(point.completed) +

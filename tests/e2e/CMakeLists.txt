@@ -31,3 +31,12 @@ target_compile_definitions(wire_fuzz_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINAR
                                                   MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(wire_fuzz_test dem_service fem_kinematic)
 gtest_discover_tests(wire_fuzz_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The kill campaign (issue 17): label "long" (not under the sanitizers); MUSHY_KILL_TRIALS for more.
+add_executable(kill_campaign_test kill_campaign_test.cc)
+target_link_libraries(kill_campaign_test PRIVATE ${HDF5_LIBRARIES} GTest::gtest_main)
+target_include_directories(kill_campaign_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(kill_campaign_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                      MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(kill_campaign_test mushy dem_service fem_kinematic)
+gtest_discover_tests(kill_campaign_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS long)

@@ -267,6 +267,24 @@ TEST(EndToEnd, ResumeOfARunThatNeverStartedSaysHowToStartIt) {
       << missing.output;
 }
 
+// Found by the kill campaign: the orchestrator killed while it was creating results.h5 left a
+// 96-byte file; resume then failed with HDF5's diagnostic stack. It says the run never started
+// (nothing was checkpointed), how to start it, and prints no HDF5 noise.
+TEST(EndToEnd, ResumeAfterAKillDuringTheFirstWritesSaysTheRunNeverStarted) {
+  const auto dir = scratch("killed_while_creating");
+  ASSERT_EQ(run("run " + kSmall + out_flag(dir)).status, 0);
+  const auto run_dir = dir / "small_capsule";
+  std::filesystem::resize_file(run_dir / "results.h5", 96);
+  std::filesystem::remove(run_dir / "checkpoint.log");
+  const Outcome r = run("resume " + run_dir.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("never started: its results.h5 is incomplete"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("truncated or damaged"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Start it again with `mushy run"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("HDF5-DIAG"), std::string::npos) << r.output;
+}
+
 // Issue 17: metrics.grid = [1000, 1000] on 40 grains was taken and wrote a 320 MB results.h5
 // and a 21 MB summary.txt. Now a grid of more cells than grains is refused before anything
 // runs, naming the key and the maximum, and summary.txt prints only a grid that can be read.

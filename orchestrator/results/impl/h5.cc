@@ -129,8 +129,18 @@ Handle open_file_readonly(const std::filesystem::path& path) {
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     throw std::runtime_error(path.string() + " is not an HDF5 file (so not a mushy results file)");
   }
-  return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
-                "open " + path.string());
+  // A damaged file (a run killed while creating it) is reported by our message alone, not by
+  // HDF5's diagnostic stack on stderr as well.
+  hid_t id = -1;
+  H5E_BEGIN_TRY {
+    id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (id < 0)
+    throw std::runtime_error(path.string() +
+                             " cannot be opened: it is truncated or damaged (a run killed while "
+                             "it was being written leaves it so)");
+  return Handle(id, H5Fclose, "open " + path.string());
 }
 
 Handle open_file_readwrite(const std::filesystem::path& path) {
