@@ -108,8 +108,17 @@ int resume_run(const std::filesystem::path& dir, const std::vector<std::string>&
             dir, std::string("its results.h5 is incomplete (") + e.what() + ")"));
       throw;
     }
-    if (point.status == "completed")
-      throw std::runtime_error("the run in " + dir.string() + " has completed: nothing to resume");
+    if (point.status == "completed") {
+      // Stopped after its last increment, while writing the XDMF, plots or summary.
+      const bool outputs = std::filesystem::exists(dir / "summary.txt") &&
+                           std::filesystem::exists(dir / "results.xdmf");
+      throw std::runtime_error(
+          "the run in " + dir.string() + " has completed: nothing to resume" +
+          (outputs ? std::string()
+                   : "; its summary or XDMF is missing (it stopped while writing them): `mushy "
+                     "plot " +
+                         dir.string() + "` writes them"));
+    }
     std::vector<std::string> overrides = point.info.overrides;
     overrides.insert(overrides.end(), sets.begin(), sets.end());
     // The run's folder is where it is now, not where it was made: validate that one.

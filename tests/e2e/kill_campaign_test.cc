@@ -172,8 +172,18 @@ TEST(KillCampaign, EveryKillEndsNamedWithoutOrphansAndResumesBitIdentical) {
         EXPECT_NE(r.output.find("never started"), std::string::npos) << r.output;
         continue;
       }
-      ASSERT_EQ(r.status, 0) << r.output;
-      ++resumed;
+      if (r.output.find("has completed") != std::string::npos) {
+        // Killed after its last increment, while writing its outputs: the results are whole,
+        // and resume says how to write what is missing.
+        ++finished_first;
+        --killed;
+        if (!std::filesystem::exists(run_dir / "summary.txt")) {
+          EXPECT_NE(r.output.find("`mushy plot "), std::string::npos) << r.output;
+        }
+      } else {
+        ASSERT_EQ(r.status, 0) << r.output;
+        ++resumed;
+      }
     }
     H5File b((run_dir / "results.h5").string());
     EXPECT_EQ(string_attr(b.id(), "/", "status"), "completed");

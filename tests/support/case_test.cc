@@ -242,6 +242,25 @@ INSTANTIATE_TEST_SUITE_P(
                 {"grains.shape = 'disc' requires grains.aspect_ratio = 1; got "
                  "grains.aspect_ratio = 2.0 (default); set grains.aspect_ratio = 1"}},
         BadFile{"bad_syntax.toml", {"bad_syntax.toml:3:", "not valid TOML"}},
+        // Issue 17: values the services once took over the contract, refused in the case.
+        BadFile{"aspect_ratio_inf.toml",
+                {"aspect_ratio_inf.toml:3: grains.aspect_ratio = inf: must be a finite number in "
+                 "[1, 20]"}},
+        BadFile{"friction_inf.toml",
+                {"friction_inf.toml:3: contact.friction = inf: must be a finite number in [0, "
+                 "10]"}},
+        BadFile{"tolerance_nan.toml",
+                {"tolerance_nan.toml:3: contact.tolerance = nan: must be a finite number in (0, "
+                 "0.01]"}},
+        BadFile{"nodes_per_side_2_31.toml",
+                {"nodes_per_side_2_31.toml:3: fem.nodes_per_side = 2147483648: must be in [2, "
+                 "10000]"}},
+        BadFile{"growth_stages_2_32.toml",
+                {"growth_stages_2_32.toml:3: packing.growth_stages = 4294967295: must be in [1, "
+                 "1000]"}},
+        BadFile{"mass_scaling_inf.toml",
+                {"mass_scaling_inf.toml:3: time.mass_scaling = inf: must be a finite number in "
+                 "[1, 1e+20]"}},
         // Issue 17: values that passed validate and failed later without naming the key.
         BadFile{"stiffness_overflow.toml",
                 {"contact.normal_stiffness = '1e300 MN/mm': is inf in SI units, not a finite "
