@@ -3,7 +3,7 @@ add_subdirectory(results)
 add_subdirectory(coupling)
 
 add_library(mushy_orchestrator STATIC stroke_run.cc progress_line.cc service_handle.cc
-                                      checkpoint_log.cc)
+                                      checkpoint_log.cc quasi_static_watch.cc)
 target_link_libraries(mushy_orchestrator PUBLIC mushy_setup mushy_results mushy_coupling mushy_wire)
 target_compile_definitions(mushy_orchestrator PRIVATE MUSHY_SOFTWARE_VERSION="${PROJECT_VERSION}")
 add_subdirectory(scheme)

@@ -29,7 +29,8 @@ StrokeRun::StrokeRun(const Case& c, RunSettings settings, std::optional<ResumeFr
       services_(settings_, progress_),
       scheme_(make_coupling_scheme(case_, settings_)),
       resume_(std::move(resume)),
-      log_(dir_ / "checkpoint.log") {}
+      log_(dir_ / "checkpoint.log"),
+      watch_(inertial_limit(case_)) {}
 
 void StrokeRun::start_services() {
   const auto exe_dir = executable_dir();
@@ -224,8 +225,19 @@ void StrokeRun::stroke() {
     checkpoint(k, &inc);
     dem_wall_ += times.dem;
     total_wall_ += times.total;
+    const bool grains = scheme_->uses_dem();
+    const double nan = std::nan("");
     progress_.increment(k, n, inc.report.reduction(), inc.report.alignment(), inc.report.steps(),
-                        times.dem);
+                        times.dem, grains ? inc.report.inertial_number() : nan,
+                        grains ? inc.report.energy_ratio() : nan);
+    // After the increment is recorded and checkpointed: an InertialExcess (on_inertial_excess =
+    // error) ends the run like a numerical failure, with increment k on disk.
+    if (grains) {
+      services_.stage("quasi-static watch");
+      if (const auto warning =
+              watch_.observe(k, inc.report.inertial_number(), inc.report.energy_ratio()))
+        progress_.warning(*warning);
+    }
     if (inc.report.contact_failures() > 0 && k == n)
       progress_.message("  note: " + std::to_string(inc.report.contact_failures()) +
                         " contact evaluations in the last increment fell back to the robust "
@@ -233,6 +245,8 @@ void StrokeRun::stroke() {
   }
   const std::string summary = scheme_->summary(n - first + 1);
   if (!summary.empty()) progress_.message(summary);
+  const std::string quasi_static = watch_.summary();
+  if (!quasi_static.empty()) progress_.message(quasi_static);
 }
 
 void StrokeRun::finish(const std::string& status) {

@@ -27,6 +27,7 @@
 
 #include "orchestrator/checkpoint_log.h"
 #include "orchestrator/progress_line.h"
+#include "orchestrator/quasi_static_watch.h"
 #include "orchestrator/results/interface_history.h"
 #include "orchestrator/results/results.h"
 #include "orchestrator/scheme/coupling_scheme.h"
@@ -70,6 +71,7 @@ class StrokeRun {
   std::optional<ResumeFrom> resume_;
   std::vector<v1::InterfaceState> recorded_;  // resume: the interfaces 1..k the run had recorded
   CheckpointLog log_;
+  QuasiStaticWatch watch_;  // time.max_inertial_number over the increments of this run
   bool checkpoints_ = false;
   bool set_up_ = false;
   double dem_wall_ = 0.0, total_wall_ = 0.0;

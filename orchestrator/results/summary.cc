@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "orchestrator/results/impl/results_file.h"
+#include "orchestrator/results/quasi_static.h"
 
 namespace mushy::results {
 namespace {
@@ -237,6 +238,28 @@ void alignment_section(const internal::ResultsFile& f, const Line& line, double 
   line("");
 }
 
+// The quasi-static watch: the inertial number and the kinetic / elastic energy ratio at the end
+// and at their largest over the increments (row 0, the packing, has neither), and whether the
+// run stayed below the quasi-static bound (quasi_static.h).
+void quasi_static_section(const internal::ResultsFile& f, const Line& line) {
+  const auto increment = f.metric("increment");
+  auto series = [&](const char* what, const std::vector<double>& v) {
+    const bool any = v.size() > 1;
+    const auto i = extreme(v, false);
+    line(format("  %-26s", what) + (any ? value("%.3g", v.back(), 0) : std::string("-")) +
+         " at the end, largest " +
+         (i ? format("%.3g at increment %.0f", v[*i], increment.at(*i)) : std::string("-")));
+    return i;
+  };
+  line("Quasi-static watch (I = strain rate x grain size x sqrt(scaled density / pressure))");
+  const auto inertial = f.metric("inertial_number");
+  const auto i = series("inertial number I", inertial);
+  series("kinetic / elastic energy", f.metric("energy_ratio"));
+  line("  " + (i ? quasi_static_verdict(inertial[*i], static_cast<std::uint32_t>(increment.at(*i)))
+                 : quasi_static_verdict(std::nan(""), 0)));
+  line("");
+}
+
 // The liquid cells every `every` of reduction, when the run has them.
 void liquid_section(const internal::ResultsFile& f, const Line& line, double every) {
   const auto active = f.metric("liquid_active_cells");
@@ -390,6 +413,7 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
   if (f.number_attribute("/setup", "grain_count") > 0) {
     packing_section(f, line);
     alignment_section(f, line, every);
+    quasi_static_section(f, line);
   } else {
     line("Grains: none (run.mode = fem-only: the capsule FEM alone)");
     line("");

@@ -126,6 +126,23 @@ void declare_time_keys(std::vector<KeySpec>& k) {
           "time", "max_overlap", "0.5", "(0, 1]",
           "Largest overlap allowed, as a fraction of the minor semi-axis; beyond it the run stops.")
           .to_dem("time.max_overlap"));
+  // The quasi-static watch (orchestrator/quasi_static_watch.h): the orchestrator compares the
+  // inertial number the DEM reports per increment; I <= 1e-3 is quasi-static (GDR MiDi 2004).
+  KeySpec max_inertial =
+      number("time", "max_inertial_number", "1e-3", "> 0",
+             "Largest inertial number I = strain rate x grain size x sqrt(density x "
+             "time.mass_scaling / pressure) an increment may reach (1e-3: the quasi-static "
+             "bound); beyond it time.on_inertial_excess acts. Unset: no check (the summary "
+             "still says whether the run stayed below 1e-3).")
+          .for_orchestrator();
+  max_inertial.default_kind = DefaultKind::kUnset;  // no check unless asked
+  max_inertial.default_text.clear();
+  k.push_back(std::move(max_inertial));
+  k.push_back(enumeration("time", "on_inertial_excess", {"warn", "error"}, "warn",
+                          "When an increment's inertial number exceeds time.max_inertial_number. "
+                          "warn: say so once and go on; error: stop the run there (every "
+                          "finished increment stays in results.h5, its status says why).")
+                  .for_orchestrator());
 }
 
 // [packing]: how the initial packing is made and settled.

@@ -5,3 +5,7 @@ gtest_discover_tests(coupling_update_test)
 add_executable(coupling_scheme_test coupling_scheme_test.cc)
 target_link_libraries(coupling_scheme_test PRIVATE mushy_orchestrator GTest::gtest_main)
 gtest_discover_tests(coupling_scheme_test)
+
+add_executable(quasi_static_watch_test quasi_static_watch_test.cc)
+target_link_libraries(quasi_static_watch_test PRIVATE mushy_orchestrator GTest::gtest_main)
+gtest_discover_tests(quasi_static_watch_test)

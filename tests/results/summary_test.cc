@@ -100,6 +100,23 @@ TEST_F(SummaryTest, AlignmentIsInterpolatedAtEveryFivePercentUpToTheFinalReducti
       << "a row past the final reduction: " << lines_[head + 10];
 }
 
+// The synthetic run reports I = 1e-4 k and an energy ratio of 1e-3 at increments k = 1..6: at
+// the end and at its largest 6e-4 (increment 6), below the quasi-static bound 1e-3.
+TEST_F(SummaryTest, StatesTheInertialNumberAndWhetherTheRunStayedQuasiStatic) {
+  const size_t head = find_line(lines_, "Quasi-static watch");
+  ASSERT_LT(head + 3, lines_.size());
+  const std::string inertial = lines_[head + 1], energy = lines_[head + 2];
+  EXPECT_NE(inertial.find("inertial number I"), std::string::npos) << inertial;
+  EXPECT_EQ(numbers_in(inertial), (std::vector<double>{6e-4, 6e-4, 6})) << inertial;
+  EXPECT_NE(energy.find("kinetic / elastic energy"), std::string::npos) << energy;
+  const auto e = numbers_in(energy);
+  ASSERT_EQ(e.size(), 3u) << energy;
+  EXPECT_EQ(e[0], 1e-3);
+  EXPECT_EQ(e[1], 1e-3);
+  EXPECT_NE(lines_[head + 3].find("the run stayed quasi-static"), std::string::npos)
+      << lines_[head + 3];
+}
+
 TEST_F(SummaryTest, FinalDistributionIsPrintedTopRowFirst) {
   const size_t head = find_line(lines_, "Distribution of A at the end");
   EXPECT_NE(lines_[head].find("4 x 4"), std::string::npos);
