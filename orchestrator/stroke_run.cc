@@ -82,14 +82,11 @@ void StrokeRun::start_services() {
 }
 
 void StrokeRun::decide_checkpoints() {
-  const std::string liquid = case_.string("liquid.model");
   std::string no_checkpoint;
   if (const ServiceHandle* dem = services_.dem()) {
     const auto& caps = dem->hello().capabilities();
     if (std::find(caps.begin(), caps.end(), "state-file") == caps.end())
       no_checkpoint = "the DEM service cannot write its state to a file";
-    else if (liquid == "cells" || liquid == "cells-volume")
-      no_checkpoint = "the liquid cells are not part of the DEM's saved state yet";
   }
   checkpoints_ = no_checkpoint.empty();
   if (!checkpoints_)

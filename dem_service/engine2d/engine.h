@@ -14,6 +14,7 @@
 // run and compiled into the loop (std::visit once per call, not per pair).
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ class Engine {
     WallPolygon wall;
     DiePlanes dies;
     double time = 0.0;
+    // The liquid cells (liquid.model = cells / cells-volume) as the bytes of a state file's
+    // section: CGAL's triangulation must keep its storage order to continue bit for bit.
+    std::shared_ptr<const std::string> cells;
   };
 
   explicit Engine(const EngineParams& params);
@@ -69,15 +73,15 @@ class Engine {
                               const ProgressFn& progress = {});
   Measures2D measure() const;
 
-  // The liquid-cell state is not part of State yet: save() refuses when cells are in use.
+  // With liquid cells, their whole state too (the kept triangulation, the pressure history).
   State save() const;
   void restore(const State& s);
 
   // The checkpoint: section "engine" of a state file. Everything advance() continues from
   // (grains, neighbour lists with their contact history, walls, clock, time step, critical step,
-  // minor semi-axis, whether the polygon is a wall). Refuses (std::invalid_argument) when liquid
-  // cells are in use, as save() does. read_state() checks that the file was written with the
-  // same physical parameters and sizes, and leaves the engine unchanged when it throws.
+  // minor semi-axis, whether the polygon is a wall), and with liquid cells the section
+  // "liquid_cells" (LiquidCells2D::write_state). read_state() checks that the file was written with
+  // the same physical parameters and sizes, and leaves the engine unchanged when it throws.
   void write_state(StateWriter& w) const;
   void read_state(const StateFile& file);
   // A file holding only the engine's section, written atomically.
@@ -147,6 +151,10 @@ class Engine {
   Contact2D pair_geometry(const PairEntry& e) const;
   Contact2D wall_geometry(const WallEntry& w) const;
   void check_finite(const char* where) const;
+  void write_cells(StateWriter& w) const;  // section "liquid_cells"
+  // Section "liquid_cells" read into new cells (the engine is not touched).
+  std::unique_ptr<liquid::LiquidCells2D> read_cells(const StateFile& file) const;
+  bool uses_cells() const;  // liquid.model = cells / cells-volume
 
   EngineParams params_;
   ContactModelVariant<2> model_;

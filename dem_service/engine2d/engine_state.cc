@@ -1,5 +1,7 @@
-// Engine: save/restore in memory and the checkpoint (section "engine" of a state file).
+// Engine: save/restore in memory and the checkpoint (section "engine" of a state file, and
+// "liquid_cells" with liquid.model = cells / cells-volume).
 #include <cmath>
+#include <numbers>
 
 #include "dem_service/common/checkpoint_clock.h"
 #include "dem_service/common/law_parameters.h"
@@ -43,22 +45,69 @@ std::vector<std::pair<std::string, std::string>> physics_of(const EngineParams& 
   return out;
 }
 
+// The liquid cells' own parameters (beyond liquid.model and the liquid, in physics_of).
+dem::StateParameters cell_physics_of(const EngineParams& p) {
+  constexpr double kDegree = 180.0 / std::numbers::pi;
+  return {
+      {"liquid.flow", liquid_flow_text(p.liquid_flow)},
+      {"liquid.bulk_modulus", param_text(p.bulk_modulus)},
+      {"liquid.min_angle", param_text(p.min_angle / kDegree)},
+      {"liquid.max_angle", param_text(p.max_angle / kDegree)},
+      {"liquid.free_surface", p.alpha_shape_surface ? "alpha-shape" : "flood-fill"},
+      {"liquid.alpha_radius_factor", param_text(p.alpha_radius_factor)},
+      {"liquid.atmospheric_pressure", param_text(p.atmospheric_pressure)},
+      {"liquid.pressure_time", param_text(p.pressure_time)},
+  };
+}
+
+constexpr const char* kCellsSection = "liquid_cells";
+
 }  // namespace
 
 Engine::State Engine::save() const {
-  if (cells_)
-    throw std::invalid_argument(
-        "save/restore of the liquid-cell state is not implemented: a billet run with liquid "
-        "cells cannot be checkpointed yet");
-  return {particles_, neighbours_, wall_, dies_, time_};
+  State s{particles_, neighbours_, wall_, dies_, time_, nullptr};
+  if (cells_) {  // as in a state file: CGAL's triangulation is not copied but laid out again
+    StateWriter w;
+    write_cells(w);
+    s.cells = std::make_shared<const std::string>(w.bytes());
+  }
+  return s;
 }
 
 void Engine::restore(const State& s) {
+  if (s.cells && !uses_cells())
+    throw std::logic_error("Engine::restore: a state with liquid cells into a run without");
+  // Before the packing's end there are no cells to restore.
+  cells_ = s.cells ? read_cells(StateFile::parse(*s.cells, "the saved state")) : nullptr;
   particles_ = s.particles;
   neighbours_ = s.neighbours;
   wall_ = s.wall;
   dies_ = s.dies;
   time_ = s.time;
+}
+
+void Engine::write_cells(StateWriter& w) const {
+  w.begin_section(kCellsSection);
+  w.put_parameters(cell_physics_of(params_));
+  cells_->write_state(w);
+  w.end_section();
+}
+
+bool Engine::uses_cells() const {
+  return params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume;
+}
+
+std::unique_ptr<liquid::LiquidCells2D> Engine::read_cells(const StateFile& file) const {
+  if (!file.has(kCellsSection))
+    throw std::invalid_argument("state file '" + file.path() + "' has no liquid cells (section " +
+                                kCellsSection +
+                                "), but this run has liquid.model = cells / cells-volume");
+  StateReader r = file.section(kCellsSection);
+  r.expect_parameters(cell_physics_of(params_));
+  auto cells = std::make_unique<liquid::LiquidCells2D>(liquid_parameters());
+  cells->read_state(r);
+  r.expect_end();
+  return cells;
 }
 
 namespace {
@@ -69,10 +118,6 @@ constexpr const char* kParticleFields[] = {
 }  // namespace
 
 void Engine::write_state(StateWriter& w) const {
-  if (cells_)
-    throw std::invalid_argument(
-        "a state file of the liquid-cell state is not implemented: a run with liquid cells "
-        "(liquid.model = cells / cells-volume) cannot be checkpointed to a file yet");
   w.begin_section("engine");
   w.put_parameters(physics_of(params_));
   for (const auto* f : particles_.fields()) w.put_doubles(*f);
@@ -85,13 +130,10 @@ void Engine::write_state(StateWriter& w) const {
   w.put_f64(dt_critical_);
   w.put_f64(r_);
   w.end_section();
+  if (cells_) write_cells(w);
 }
 
 void Engine::read_state(const StateFile& file) {
-  if (params_.liquid == LiquidKind::kCells || params_.liquid == LiquidKind::kCellsVolume)
-    throw std::invalid_argument("state file '" + file.path() +
-                                "': restoring a run with liquid cells (liquid.model = cells / "
-                                "cells-volume) from a file is not implemented yet");
   StateReader r = file.section("engine");
   r.expect_parameters(physics_of(params_));
   // Everything into locals first: a failed read leaves the engine as it was.
@@ -111,6 +153,14 @@ void Engine::read_state(const StateFile& file) {
                dt_critical = r.get_f64("critical_time_step"), r_min = r.get_f64("minor_semi_axis");
   r.expect_end();
   check_clock(r, {time, dt, dt_critical, r_min, std::nullopt});
+  std::unique_ptr<liquid::LiquidCells2D> cells;
+  if (uses_cells()) {
+    cells = read_cells(file);
+  } else if (file.has(kCellsSection)) {
+    r.fail(std::string("the file holds liquid cells (section ") + kCellsSection +
+           "), this run has none");
+  }
+  cells_ = std::move(cells);
   particles_ = std::move(p);
   neighbours_ = std::move(neighbours);
   wall_ = std::move(wall);

@@ -9,6 +9,8 @@
 #include <string>
 
 #include "dem_service/liquid/cells/flow_laws.h"
+#include "dem_service/scenes/scene_parameters.h"
+#include "dem_service/state/state_file.h"
 
 namespace mushy::dem3d {
 namespace {
@@ -336,6 +338,80 @@ BilletRecord3D Billet3D::record(const IncrementStats3D* stats, double seconds) c
   r.total_seconds = seconds;
   r.rest_seconds = std::max(0.0, seconds - triangulation_s_ - pressure_s_ - r.coupling_seconds);
   return r;
+}
+
+namespace {
+constexpr const char* kBilletSection = "billet3d";
+}  // namespace
+
+// The liquid's keys of the case (the engine's are checked by its own section).
+dem::StateParameters Billet3D::cell_parameters() const {
+  dem::StateParameters out;
+  for (auto& [key, value] : dem::billet3d_parameters(params_, 0, 0, 1.0))
+    if (key.rfind("liquid.", 0) == 0) out.emplace_back(key, value);
+  return out;
+}
+
+void Billet3D::write_state(dem::StateWriter& w) const {
+  if (!packed_) throw std::invalid_argument("billet3d: nothing to checkpoint before pack()");
+  engine_.write_state(w);
+  w.begin_section(kBilletSection);
+  w.put_parameters(cell_parameters());
+  w.put_f64(cells_->parameters().pressure_time);
+  w.put_u64(since_update_);
+  w.put_f64(elapsed_);
+  std::vector<double> f;
+  for (const Vec3& x : pressure_force_) f.insert(f.end(), {x.x, x.y, x.z});
+  w.put_doubles(f);
+  for (const std::uint64_t k : {updates_, rebuilds_, flips_, relocated_}) w.put_u64(k);
+  cells_->write_state(w);
+  w.end_section();
+}
+
+void Billet3D::read_state(const dem::StateFile& file) {
+  if (!file.has(kBilletSection))
+    throw std::invalid_argument("state file '" + file.path() +
+                                "' holds no 3D billet with liquid cells (section " +
+                                kBilletSection + "): resume with the case that wrote it");
+  dem::StateReader r = file.section(kBilletSection);
+  r.expect_parameters(cell_parameters());
+  lq::LiquidParameters lp = params_.liquid;
+  const double pressure_time = r.get_f64("pressure_time");
+  if (lp.pressure_time == 0.0 && params_.update_interval > 1) lp.pressure_time = pressure_time;
+  if (lp.pressure_time != pressure_time) r.fail("pressure_time: not this case's");
+  const std::uint64_t since = r.get_u64("since_update");
+  const double elapsed = r.get_f64("elapsed");
+  const std::size_t n = params_.engine.count;
+  const std::vector<double> f = r.get_doubles("pressure_force", 3 * n);
+  std::uint64_t counters[4];
+  for (std::uint64_t& k : counters) k = r.get_u64("increment counters");
+  lq::LiquidCells3D cells(lp, params_.cells);
+  cells.read_state(r);
+  r.expect_end();
+  engine_.read_state(file);  // leaves the engine as it was when it throws
+  cells_.emplace(std::move(cells));
+  since_update_ = since;
+  elapsed_ = elapsed;
+  pressure_force_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) pressure_force_[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
+  updates_ = counters[0];
+  rebuilds_ = counters[1];
+  flips_ = counters[2];
+  relocated_ = counters[3];
+  if (!packed_)
+    engine_.set_external_load(
+        [this](Particles3D& grains, double, double dt) { return liquid_load(grains, dt); });
+  packed_ = true;
+}
+
+std::string Billet3D::save() const {
+  dem::StateWriter w;
+  write_state(w);
+  return w.bytes();
+}
+
+void Billet3D::restore(const std::string& bytes) {
+  read_state(dem::StateFile::parse(bytes, "the saved state"));
 }
 
 }  // namespace mushy::dem3d

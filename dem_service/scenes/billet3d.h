@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dem_service/engine3d/engine3d.h"
@@ -143,7 +144,19 @@ class Billet3D {
   // per-cell term, plus (once pack() has taken the billet's liquid L0) the billet-wide one.
   double bulk_stiffness_bound() const;
 
+  // The checkpoint, between increments: the engine's section "engine3d", then "billet3d" (the
+  // liquid keys, the liquid cells with their kept tetrahedralisation and pressure history, the
+  // [6.7] force held between updates, the update schedule, this increment's counters). A billet
+  // restored from it (packed or not) continues bit-identically; history() is not part of it.
+  // read_state() leaves the billet as it was when it throws.
+  void write_state(dem::StateWriter& w) const;
+  void read_state(const dem::StateFile& file);
+  // The same as the bytes of a state file, for a restore in memory.
+  std::string save() const;
+  void restore(const std::string& bytes);
+
  private:
+  dem::StateParameters cell_parameters() const;
   void start_billet();  // pack()'s steps after the packing
   double liquid_load(Particles3D& p, double dt);
   const std::vector<dem::liquid::Vec3>& cell_velocity(const Particles3D& p);

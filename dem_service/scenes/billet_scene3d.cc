@@ -148,24 +148,23 @@ ParamList BilletScene3D::parameters() const {
   return billet3d_parameters(billet_->params(), grid_nr_, grid_nz_, time_scaling_);
 }
 
-void BilletScene3D::save(const std::string&) {
-  throw wire::ServiceError(v1::ERROR_CODE_BAD_REQUEST,
-                           "the 3D billet cannot save its state: its liquid cells are not part of "
-                           "it (a billet runs one-way; implicit coupling needs a capsule)");
+void BilletScene3D::save(const std::string& tag) {
+  saved_[tag] = billet_->save();
 }
 
 void BilletScene3D::restore(const std::string& tag) {
-  throw wire::ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no saved state '" + tag + "'");
+  const auto it = saved_.find(tag);
+  if (it == saved_.end())
+    throw wire::ServiceError(v1::ERROR_CODE_UNKNOWN_STATE, "no saved state '" + tag + "'");
+  billet_->restore(it->second);
 }
 
-void BilletScene3D::write_state(dem::StateWriter&) const {
-  throw std::invalid_argument(
-      "the 3D billet has no state file yet: its liquid cells are not part of it");
+void BilletScene3D::write_state(dem::StateWriter& w) const {
+  billet_->write_state(w);
 }
 
-void BilletScene3D::read_state(const dem::StateFile&) {
-  throw std::invalid_argument(
-      "the 3D billet has no state file yet: its liquid cells are not part of it");
+void BilletScene3D::read_state(const dem::StateFile& file) {
+  billet_->read_state(file);  // leaves the billet as it was when it throws
 }
 
 }  // namespace mushy::dem

@@ -3,6 +3,7 @@
 // packing, settling and liquid cells, with the dies moved to each increment's positions over
 // the increment's duration (the orchestrator's clock, like the 2D billet).
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -21,13 +22,10 @@ class BilletScene3D final : public Scene {
                         const ProgressFn& progress) override;
   v1::Frame frame() const override;
   ParamList parameters() const override;
-  // The liquid cells are not part of the engine's state: a restore keeps the grains' and
-  // leaves the cells to be rebuilt at their next update (their pressure history is lost), so
-  // implicit coupling (which a billet has no use for) is refused.
+  // The whole state, the liquid cells included (Billet3D::write_state): in memory by tag, and
+  // as a state file (sections "engine3d" and "billet3d"). Either continues bit-identically.
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;
-  // Not yet: the liquid cells are not in a state file (write_state throws
-  // std::invalid_argument saying so; read_state too).
   void write_state(dem::StateWriter& w) const override;
   void read_state(const dem::StateFile& file) override;
 
@@ -37,6 +35,7 @@ class BilletScene3D final : public Scene {
 
   dem3d::Billet3DParams params_;
   std::unique_ptr<dem3d::Billet3D> billet_;
+  std::map<std::string, std::string> saved_;  // save(tag): the state file's bytes
   std::uint32_t grid_nr_ = 4, grid_nz_ = 4;
   double time_scaling_ = 1.0;
   double volume0_ = 0.0;  // πR²H of the packing cylinder

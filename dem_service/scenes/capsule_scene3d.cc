@@ -172,6 +172,9 @@ void CapsuleScene3D<Kernel>::write_state(dem::StateWriter& w) const {
 
 template <class Kernel>
 void CapsuleScene3D<Kernel>::read_state(const dem::StateFile& file) {
+  if (file.has("billet3d"))
+    throw std::invalid_argument("state file '" + file.path() +
+                                "' is a 3D billet's (with liquid cells), not a capsule's");
   CavityLiquid liquid = liquid_;
   liquid.read(file);
   engine_.read_state(file);  // leaves the engine as it was when it throws

@@ -112,6 +112,11 @@ void StateWriter::put_vec2s(const std::vector<Vec2>& v) {
     put_f64(p.y);
   }
 }
+void StateWriter::put_ints(const std::vector<int>& v) {
+  static_assert(sizeof(int) == 4);
+  put_u64(v.size());
+  raw(v.data(), v.size() * sizeof(int));
+}
 
 std::string StateWriter::bytes() const {
   if (open_ != std::string::npos) throw std::logic_error("state file: a section is still open");
@@ -234,6 +239,12 @@ std::vector<Vec2> StateReader::get_vec2s(const char* what, std::optional<std::si
     p.x = get_f64(what);
     p.y = get_f64(what);
   }
+  return v;
+}
+std::vector<int> StateReader::get_ints(const char* what, std::optional<std::size_t> expected) {
+  std::vector<int> v(get_count(what, sizeof(int)));
+  check_length(*this, what, v.size(), expected);
+  raw(v.data(), v.size() * sizeof(int), what);
   return v;
 }
 

@@ -44,6 +44,7 @@ class StateWriter {
   void put_string(std::string_view s);
   void put_doubles(const std::vector<double>& v);
   void put_vec2s(const std::vector<Vec2>& v);
+  void put_ints(const std::vector<int>& v);  // 32-bit each
   void put_parameters(const StateParameters& p);
 
   // The whole file, as bytes.
@@ -68,6 +69,7 @@ class StateReader {
   // `expected`: the length the caller needs (else any that fits the section).
   std::vector<double> get_doubles(const char* what, std::optional<std::size_t> expected = {});
   std::vector<Vec2> get_vec2s(const char* what, std::optional<std::size_t> expected = {});
+  std::vector<int> get_ints(const char* what, std::optional<std::size_t> expected = {});
   // A length field checked against the bytes left (each element at least `element_bytes`).
   std::size_t get_count(const char* what, std::size_t element_bytes);
   // Reads a put_parameters list and throws (fail) unless it is `expected`, naming the first key

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -347,20 +348,136 @@ TEST(StateFile, ARestoredClockMustKeepTheStepBelowTheCriticalOne) {
   EXPECT_NE(energy.find("dissipated = inf"), std::string::npos) << energy;
 }
 
-TEST(StateFile, LiquidCellsAreNotCoveredYet) {
-  EngineParams p = run_params(12);
+// A 2D billet of discs with liquid cells (the kept triangulation, flips, pressure history).
+EngineParams billet_params(LiquidKind liquid) {
+  EngineParams p = run_params(60);
+  p.scene = SceneKind::kBillet;
   p.shape = GrainShape::kDisc;
   p.aspect_ratio = 1.0;
-  p.liquid = LiquidKind::kCells;
-  Engine e(p);
-  e.pack(box(2e-3, 2e-3));
-  try {
-    e.save_file(scratch("cells.state").string());
-    FAIL() << "the liquid cells were silently left out of the file";
-  } catch (const std::invalid_argument& x) {
-    EXPECT_NE(std::string(x.what()).find("liquid cells"), std::string::npos) << x.what();
+  p.solid_fraction = 0.65;
+  p.liquid = liquid;
+  p.bulk_modulus = 1e9;
+  return p;
+}
+
+// What the next steps of a billet depend on and show: the grains, the cells and their
+// pressures, the loads, the counters.
+struct BilletRecord {
+  Particles grains;
+  liquid::CellMesh<Vec2, 3> cells;
+  std::vector<double> pressure_force;
+  std::uint64_t flips = 0, relocated = 0, updates = 0, rebuilds = 0;
+  double liquid_volume = 0.0, reference_volume = 0.0;
+  IncrementStats stats;
+};
+
+BilletRecord record(const Engine& e, const IncrementStats& s) {
+  const liquid::LiquidCells2D& c = *e.liquid_cells();
+  BilletRecord r{e.particles(),
+                 c.cells(),
+                 {},
+                 c.stats().flips_total,
+                 c.stats().relocated_total,
+                 c.stats().updates,
+                 c.stats().rebuilds,
+                 c.totals().liquid_volume,
+                 c.totals().reference_volume,
+                 s};
+  for (const Vec2 f : c.loads().pressure_force)
+    r.pressure_force.insert(r.pressure_force.end(), {f.x, f.y});
+  return r;
+}
+
+void expect_same(const BilletRecord& a, const BilletRecord& b) {
+  expect_same_particles(a.grains, b.grains);
+  expect_same_stats(a.stats, b.stats);
+  EXPECT_EQ(a.cells.vertices, b.cells.vertices);  // the same cells in the same order
+  EXPECT_EQ(a.cells.neighbours, b.cells.neighbours);
+  EXPECT_EQ(a.cells.previous, b.cells.previous);
+  EXPECT_EQ(a.cells.pressure, b.cells.pressure);
+  EXPECT_EQ(a.cells.volume_strain, b.cells.volume_strain);
+  EXPECT_EQ(a.pressure_force, b.pressure_force);
+  EXPECT_EQ(a.flips, b.flips);
+  EXPECT_EQ(a.relocated, b.relocated);
+  EXPECT_EQ(a.updates, b.updates);
+  EXPECT_EQ(a.rebuilds, b.rebuilds);
+  EXPECT_EQ(a.liquid_volume, b.liquid_volume);
+  EXPECT_EQ(a.reference_volume, b.reference_volume);
+}
+
+// Advanced k increments, saved (in memory and to a file), advanced n more; then the saved state
+// (restored in place, and into a fresh engine) advanced the same n: identical bytes. The
+// continuation flips cells, so the restored triangulation had to keep CGAL's storage order.
+void expect_billet_resumes(LiquidKind liquid) {
+  const EngineParams p = billet_params(liquid);
+  Engine original(p);
+  original.pack(box(2e-3, 2e-3));
+  const double lo = original.dies().lower(), hi = original.dies().upper(), gap = hi - lo;
+  int k = 0;
+  const auto next = [&](Engine& e, int i) {
+    return e.advance_dies(lo, hi - 0.02 * (i + 1) * gap, 2e-3);
+  };
+  for (; k < 2; ++k) next(original, k);
+  const fs::path path = scratch("billet_cells.state");
+  original.save_file(path.string());
+  const Engine::State saved = original.save();
+  const std::uint64_t flips_at_save = original.liquid_cells()->stats().flips_total;
+  std::vector<BilletRecord> uninterrupted;
+  for (int i = k; i < k + 3; ++i) {
+    const IncrementStats s = next(original, i);
+    uninterrupted.push_back(record(original, s));
   }
-  expect_refused(e, first_increment_file(), "liquid cells");
+  EXPECT_GT(original.liquid_cells()->stats().flips_total, flips_at_save) << "nothing flipped";
+  EXPECT_GT(std::abs(uninterrupted.back().cells.pressure[0]) +
+                *std::max_element(uninterrupted.back().cells.pressure.begin(),
+                                  uninterrupted.back().cells.pressure.end()),
+            0.0);
+
+  Engine from_file(p);
+  from_file.restore_file(path.string());
+  for (int i = k; i < k + 3; ++i) {
+    const IncrementStats s = next(from_file, i);
+    SCOPED_TRACE("from the file, increment " + std::to_string(i));
+    expect_same(uninterrupted[static_cast<std::size_t>(i - k)], record(from_file, s));
+  }
+  original.restore(saved);
+  for (int i = k; i < k + 3; ++i) {
+    const IncrementStats s = next(original, i);
+    SCOPED_TRACE("from memory, increment " + std::to_string(i));
+    expect_same(uninterrupted[static_cast<std::size_t>(i - k)], record(original, s));
+  }
+}
+
+TEST(StateFile, ABilletWithLiquidCellsResumesBitIdentically) {
+  expect_billet_resumes(LiquidKind::kCells);
+}
+
+TEST(StateFile, ABilletWithVolumeConstancyCellsResumesBitIdentically) {
+  expect_billet_resumes(LiquidKind::kCellsVolume);
+}
+
+// A state file of one liquid model is refused by a run of another, naming the key.
+TEST(StateFile, LiquidCellsAndOtherLiquidModelsDoNotMix) {
+  Engine cells(billet_params(LiquidKind::kCells));
+  cells.pack(box(2e-3, 2e-3));
+  const fs::path path = scratch("cells.state");
+  cells.save_file(path.string());
+  Engine volume(billet_params(LiquidKind::kCellsVolume)), drag(billet_params(LiquidKind::kDrag));
+  volume.pack(box(2e-3, 2e-3));
+  drag.pack(box(2e-3, 2e-3));
+  expect_refused(volume, path,
+                 "written with liquid.model = cells, but this engine has "
+                 "liquid.model = cells-volume");
+  expect_refused(drag, path, "liquid.model = cells");
+  const fs::path drag_path = scratch("drag.state");
+  drag.save_file(drag_path.string());
+  expect_refused(cells, drag_path, "liquid.model = drag");
+  // Another cell parameter: named too.
+  EngineParams steeper = billet_params(LiquidKind::kCells);
+  steeper.min_angle = 12.0;
+  Engine other(steeper);
+  other.pack(box(2e-3, 2e-3));
+  expect_refused(other, path, "liquid.min_angle");
 }
 
 }  // namespace

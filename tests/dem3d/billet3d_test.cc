@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
+#include <string>
 
 #include "dem_service/liquid/cells/flow_laws.h"
+#include "dem_service/state/state_file.h"
 
 namespace mushy::dem3d {
 namespace {
@@ -277,6 +280,117 @@ TEST(Billet3D, HalvingTheStepKeepsThePressuresPerTimeNotPerStep) {
       per_time, per_step, kStepTolerance);
   EXPECT_LT(per_time, kStepTolerance);
   EXPECT_GT(per_step, kStepTolerance) << "the per-step reading no longer depends on the step?";
+}
+
+// Issue 17: a billet saved between increments (in memory, and as a state file read by a fresh
+// billet that never packed) continues bit for bit: the grains, the liquid cells in their order,
+// their pressures and the loads, the counters. The continuation relocates or flips cells, so
+// the restored tetrahedralisation had to keep CGAL's storage order.
+struct Snapshot3D {
+  std::vector<std::vector<double>> grains;
+  lq::CellMesh<lq::Vec3, 4> cells;
+  std::vector<double> pressure_force;
+  std::uint64_t updates = 0, rebuilds = 0, flips = 0, relocated = 0;
+  double liquid_volume = 0.0, reference_volume = 0.0;
+};
+
+Snapshot3D snapshot(Billet3D& b) {
+  Snapshot3D s;
+  for (const auto* f : b.engine().particles().fields()) s.grains.push_back(*f);
+  const lq::LiquidCells3D& c = b.cells();
+  s.cells = c.cells();
+  for (const auto& f : c.loads().pressure_force)
+    s.pressure_force.insert(s.pressure_force.end(), {f.x, f.y, f.z});
+  s.updates = c.stats().updates;
+  s.rebuilds = c.stats().rebuilds;
+  s.flips = c.stats().flips_total;
+  s.relocated = c.motion_stats().relocated_total;
+  s.liquid_volume = c.totals().liquid_volume;
+  s.reference_volume = c.totals().reference_volume;
+  return s;
+}
+
+void expect_same(const Snapshot3D& a, const Snapshot3D& b) {
+  EXPECT_EQ(a.grains, b.grains);
+  EXPECT_EQ(a.cells.vertices, b.cells.vertices);
+  EXPECT_EQ(a.cells.neighbours, b.cells.neighbours);
+  EXPECT_EQ(a.cells.previous, b.cells.previous);
+  EXPECT_EQ(a.cells.pressure, b.cells.pressure);
+  EXPECT_EQ(a.cells.volume_strain, b.cells.volume_strain);
+  EXPECT_EQ(a.pressure_force, b.pressure_force);
+  EXPECT_EQ(a.updates, b.updates);
+  EXPECT_EQ(a.rebuilds, b.rebuilds);
+  EXPECT_EQ(a.flips, b.flips);
+  EXPECT_EQ(a.relocated, b.relocated);
+  EXPECT_EQ(a.liquid_volume, b.liquid_volume);
+  EXPECT_EQ(a.reference_volume, b.reference_volume);
+}
+
+void expect_resumes(lq::PressureModel model) {
+  Billet3DParams p = small_billet(model);
+  p.update_interval = 2;  // a save between two updates holds the schedule and the held force
+  Billet3D a(p);
+  a.pack();
+  a.advance_to(0.03);
+  a.advance_to(0.06);
+  const std::string saved = a.save();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "mushy_billet3d_state_test.state").string();
+  {
+    dem::StateWriter w;
+    a.write_state(w);
+    w.write_file(path);
+  }
+  const std::uint64_t changes =
+      a.cells().stats().flips_total + a.cells().motion_stats().relocated_total;
+  std::vector<Snapshot3D> uninterrupted;
+  for (const double r : {0.09, 0.12, 0.15}) {
+    a.advance_to(r);
+    uninterrupted.push_back(snapshot(a));
+  }
+  EXPECT_GT(a.cells().stats().flips_total + a.cells().motion_stats().relocated_total, changes)
+      << "the cells never changed after the save";
+
+  Billet3D b(p);
+  b.read_state(dem::StateFile::read(path));
+  std::size_t k = 0;
+  for (const double r : {0.09, 0.12, 0.15}) {
+    b.advance_to(r);
+    SCOPED_TRACE("from the file, reduction " + std::to_string(r));
+    expect_same(uninterrupted[k++], snapshot(b));
+  }
+  a.restore(saved);
+  k = 0;
+  for (const double r : {0.09, 0.12, 0.15}) {
+    a.advance_to(r);
+    SCOPED_TRACE("from memory, reduction " + std::to_string(r));
+    expect_same(uninterrupted[k++], snapshot(a));
+  }
+}
+
+TEST(Billet3D, SavedBilletWithThesisCellsResumesBitIdentically) {
+  expect_resumes(lq::PressureModel::kThesis);
+}
+
+TEST(Billet3D, SavedBilletWithVolumeConstancyResumesBitIdentically) {
+  expect_resumes(lq::PressureModel::kVolumeConstancy);
+}
+
+// A state file of another liquid model is refused, naming the key.
+TEST(Billet3D, AStateFileOfAnotherLiquidModelIsRefused) {
+  Billet3D a(small_billet(lq::PressureModel::kThesis));
+  a.pack();
+  const std::string bytes = a.save();
+  Billet3D b(small_billet(lq::PressureModel::kVolumeConstancy));
+  try {
+    b.restore(bytes);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "liquid.model = cells, but this engine has liquid.model = cells-volume"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

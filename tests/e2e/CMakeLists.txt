@@ -1,6 +1,6 @@
 # End-to-end and service-harness tests: real service processes speaking the real contract.
 add_executable(e2e_test orchestrator_test.cc service_harness_test.cc coupling_test.cc
-                        axisymmetric_test.cc pressure_time_step_test.cc)
+                        axisymmetric_test.cc pressure_time_step_test.cc billet_resume_test.cc)
 target_link_libraries(e2e_test PRIVATE mushy_wire ${HDF5_LIBRARIES} GTest::gtest_main)
 target_include_directories(e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"

@@ -10,4 +10,4 @@ add_library(mushy_liquid_cells STATIC
   liquid_parameters.cc
   pressure_exchange.cc
 )
-target_link_libraries(mushy_liquid_cells PRIVATE CGAL::CGAL)
+target_link_libraries(mushy_liquid_cells PUBLIC mushy_dem_state_file PRIVATE CGAL::CGAL)

@@ -6,6 +6,7 @@
 
 #include "dem_service/liquid/cells/flow_laws.h"
 #include "dem_service/liquid/cells/pressure_exchange.h"
+#include "dem_service/state/state_file.h"
 
 namespace mushy::dem::liquid {
 namespace {
@@ -393,6 +394,47 @@ void CellPressureModel<Vec, N>::reset() {
   grain_flow_n_.clear();
   grain_strain_n_.clear();
   liquid0_ = -1.0;
+}
+
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::write(StateWriter& w) const {
+  std::vector<int> keys;
+  keys.reserve(prev_key_.size() * N);
+  for (const Key& k : prev_key_) keys.insert(keys.end(), k.begin(), k.end());
+  w.put_ints(keys);
+  w.put_doubles(prev_flow_);
+  w.put_doubles(prev_ref_);
+  w.put_doubles(grain_flow_);
+  w.put_doubles(grain_strain_);
+  w.put_ints(grain_flow_n_);
+  w.put_ints(grain_strain_n_);
+  w.put_f64(liquid0_);
+}
+
+template <class Vec, int N>
+void CellPressureModel<Vec, N>::read(StateReader& r) {
+  const std::vector<int> keys = r.get_ints("cells.previous_keys");
+  if (keys.size() % N != 0) r.fail("cells.previous_keys: not a whole number of cells");
+  const std::size_t cells = keys.size() / N;
+  std::vector<double> flow = r.get_doubles("cells.previous_flow", cells),
+                      ref = r.get_doubles("cells.previous_reference", cells),
+                      grain_flow = r.get_doubles("cells.grain_flow"),
+                      grain_strain = r.get_doubles("cells.grain_strain", grain_flow.size());
+  std::vector<int> flow_n = r.get_ints("cells.grain_flow_count", grain_flow.size()),
+                   strain_n = r.get_ints("cells.grain_strain_count", grain_flow.size());
+  const double liquid0 = r.get_f64("cells.liquid_volume0");
+  prev_key_.resize(cells);
+  for (std::size_t c = 0; c < cells; ++c)
+    std::copy_n(keys.begin() + static_cast<std::ptrdiff_t>(c * N), N, prev_key_[c].begin());
+  prev_flow_ = std::move(flow);
+  prev_ref_ = std::move(ref);
+  grain_flow_ = std::move(grain_flow);
+  grain_strain_ = std::move(grain_strain);
+  grain_flow_n_ = std::move(flow_n);
+  grain_strain_n_ = std::move(strain_n);
+  prev_index_.clear();
+  index_built_ = false;
+  liquid0_ = liquid0;
 }
 
 template class CellPressureModel<Vec2, 3>;

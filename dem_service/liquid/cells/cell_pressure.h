@@ -41,6 +41,11 @@
 #include "dem_service/liquid/cells/cell_geometry.h"
 #include "dem_service/liquid/cells/liquid_parameters.h"
 
+namespace mushy::dem {
+class StateWriter;
+class StateReader;
+}  // namespace mushy::dem
+
 namespace mushy::dem::liquid {
 
 enum class CellStatus : unsigned char {
@@ -121,6 +126,12 @@ class CellPressureModel {
                     GrainLoads<Vec>& out, std::uint64_t* guard_hits);
 
   void reset();
+
+  // The history the next advance() continues from, for a checkpoint (the scratch is not kept:
+  // advance() rewrites it). read() checks every length and leaves the model as it was when it
+  // throws.
+  void write(StateWriter& w) const;
+  void read(StateReader& r);
 
  private:
   struct KeyHash {

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem_service/liquid/cells/compact_layout.h"
 #include "dem_service/liquid/cells/liquid_cells_base.h"
 
 namespace mushy::dem::liquid {
@@ -446,6 +447,133 @@ struct LiquidCells2D::Impl : LiquidCellsBase<LiquidCells2D::Impl, Vec2, 3> {
     flat = true;
   }
 
+  // The checkpoint. The kept triangulation is written slot by slot with CGAL's free lists, and
+  // read back into the same storage order (compact_layout.h): the next update then flips,
+  // removes and inserts exactly as the run that wrote it, and numbers the cells the same.
+  void write_state(StateWriter& w) const {
+    const auto& tds = dt.tds();
+    const CompactLayout vl = CompactLayout::of(tds.vertices()), fl = CompactLayout::of(tds.faces());
+    vl.write(w);
+    fl.write(w);
+    std::vector<double> xy(2 * vl.capacity);
+    std::vector<int> vinfo(3 * vl.capacity, -1), fv(3 * fl.capacity, -1), fn(3 * fl.capacity, -1),
+        findex(fl.capacity, -1);
+    for (auto v = tds.vertices().begin(); v != tds.vertices().end(); ++v) {
+      const int i = vl.slot(&*v);
+      xy[2 * i] = v->point().x();
+      xy[2 * i + 1] = v->point().y();
+      vinfo[3 * i] = v->info().grain;
+      vinfo[3 * i + 1] = v->info().slot;
+      vinfo[3 * i + 2] = v->face() == FaceHandle() ? -1 : fl.slot(&*v->face());
+    }
+    for (auto f = tds.faces().begin(); f != tds.faces().end(); ++f) {
+      const int i = fl.slot(&*f);
+      for (int j = 0; j < 3; ++j) {
+        if (f->vertex(j) != VertexHandle()) fv[3 * i + j] = vl.slot(&*f->vertex(j));
+        if (f->neighbor(j) != FaceHandle()) fn[3 * i + j] = fl.slot(&*f->neighbor(j));
+      }
+      findex[i] = f->info().index;
+    }
+    w.put_doubles(xy);
+    w.put_ints(vinfo);
+    w.put_ints(fv);
+    w.put_ints(fn);
+    w.put_ints(findex);
+    w.put_u64(static_cast<std::uint64_t>(tds.dimension() + 2));
+    w.put_u64(vl.slot(&*dt.infinite_vertex()));
+    const auto slots_of = [&](const auto& handles, const CompactLayout& l) {
+      std::vector<int> out;
+      out.reserve(handles.size());
+      for (const auto& h : handles) out.push_back(l.slot(&*h));
+      return out;
+    };
+    w.put_ints(slots_of(handle, vl));
+    w.put_bool(flat);
+    w.put_ints(flat ? slots_of(vertex_at, vl) : std::vector<int>());
+    w.put_ints(flat ? grain_at : std::vector<int>());
+    w.put_ints(flat ? slots_of(face_at, fl) : std::vector<int>());
+    std::vector<int> row_ints;
+    if (flat)
+      for (const Row& r : rows) {
+        row_ints.insert(row_ints.end(), r.v.begin(), r.v.end());
+        row_ints.insert(row_ints.end(), r.across.begin(), r.across.end());
+      }
+    w.put_ints(row_ints);
+    write_common(w);
+  }
+
+  // Into a fresh Impl (the caller swaps it in when this returns).
+  void read_state(StateReader& r) {
+    auto& tds = dt.tds();
+    const CompactLayout vl = CompactLayout::read(r, "cells.vertex_slots"),
+                        fl = CompactLayout::read(r, "cells.face_slots");
+    const std::vector<double> xy = r.get_doubles("cells.vertex_points", 2 * vl.capacity);
+    const std::vector<int> vinfo = r.get_ints("cells.vertex_info", 3 * vl.capacity),
+                           fv = r.get_ints("cells.face_vertices", 3 * fl.capacity),
+                           fn = r.get_ints("cells.face_neighbours", 3 * fl.capacity),
+                           findex = r.get_ints("cells.face_index", fl.capacity);
+    const int dimension = static_cast<int>(r.get_u64("cells.dimension")) - 2;
+    const std::size_t infinite = r.get_u64("cells.infinite_vertex");
+    const auto check = [&](int slot, const CompactLayout& l, const char* what) {
+      if (slot < -1 || slot >= static_cast<int>(l.capacity) || (slot >= 0 && l.is_free(slot)))
+        r.fail(std::string(what) + ": a slot that holds no element");
+    };
+    for (std::size_t i = 0; i < vl.capacity; ++i)
+      if (!vl.is_free(static_cast<int>(i))) check(vinfo[3 * i + 2], fl, "cells.vertex_info");
+    for (std::size_t i = 0; i < fl.capacity; ++i)
+      if (!fl.is_free(static_cast<int>(i)))
+        for (int j = 0; j < 3; ++j) {
+          check(fv[3 * i + j], vl, "cells.face_vertices");
+          check(fn[3 * i + j], fl, "cells.face_neighbours");
+        }
+    if (infinite >= vl.capacity || vl.is_free(static_cast<int>(infinite)))
+      r.fail("cells.infinite_vertex: a slot that holds no vertex");
+    const auto vat = vl.rebuild(tds.vertices());
+    const auto fat = fl.rebuild(tds.faces());
+    const auto vh = [&](int slot) { return slot < 0 ? VertexHandle() : vat[slot]; };
+    const auto fh = [&](int slot) { return slot < 0 ? FaceHandle() : fat[slot]; };
+    for (std::size_t i = 0; i < vl.capacity; ++i) {
+      if (vl.is_free(static_cast<int>(i))) continue;
+      vat[i]->set_point(Point(xy[2 * i], xy[2 * i + 1]));
+      vat[i]->info() = VertexInfo{vinfo[3 * i], vinfo[3 * i + 1]};
+      vat[i]->set_face(fh(vinfo[3 * i + 2]));
+    }
+    for (std::size_t i = 0; i < fl.capacity; ++i) {
+      if (fl.is_free(static_cast<int>(i))) continue;
+      for (int j = 0; j < 3; ++j) {
+        fat[i]->set_vertex(j, vh(fv[3 * i + j]));
+        fat[i]->set_neighbor(j, fh(fn[3 * i + j]));
+      }
+      fat[i]->info().index = findex[i];
+    }
+    tds.set_dimension(dimension);
+    dt.set_infinite_vertex(vat[infinite]);
+    const auto handles = [&](const std::vector<int>& slots, const auto& at, const CompactLayout& l,
+                             const char* what) {
+      std::vector<typename std::decay_t<decltype(at)>::value_type> out;
+      out.reserve(slots.size());
+      for (const int k : slots) {
+        if (k < 0) r.fail(std::string(what) + ": a slot that holds no element");
+        check(k, l, what);
+        out.push_back(at[k]);
+      }
+      return out;
+    };
+    handle = handles(r.get_ints("cells.grain_vertices"), vat, vl, "cells.grain_vertices");
+    flat = r.get_bool("cells.flat");
+    vertex_at = handles(r.get_ints("cells.vertex_at"), vat, vl, "cells.vertex_at");
+    grain_at = r.get_ints("cells.grain_at", vertex_at.size());
+    face_at = handles(r.get_ints("cells.face_at"), fat, fl, "cells.face_at");
+    const std::vector<int> row_ints = r.get_ints("cells.rows", 6 * face_at.size());
+    rows.resize(face_at.size());
+    for (std::size_t c = 0; c < rows.size(); ++c)
+      for (int j = 0; j < 3; ++j) {
+        rows[c].v[j] = row_ints[6 * c + j];
+        rows[c].across[j] = row_ints[6 * c + 3 + j];
+      }
+    read_common(r);
+  }
+
   void cell_shapes(std::span<const Vec2> centres, std::span<const double> radii) {
     const std::size_t n = mesh.size();
     mesh.shape.resize(n);
@@ -486,6 +614,17 @@ const TopologyStats& LiquidCells2D::stats() const {
 }
 const LiquidParameters& LiquidCells2D::parameters() const {
   return impl_->p;
+}
+
+void LiquidCells2D::write_state(StateWriter& w) const {
+  impl_->write_state(w);
+}
+
+void LiquidCells2D::read_state(StateReader& r) {
+  auto fresh = std::make_unique<Impl>();
+  fresh->p = impl_->p;
+  fresh->read_state(r);
+  impl_ = std::move(fresh);
 }
 
 void LiquidCells2D::reset() {

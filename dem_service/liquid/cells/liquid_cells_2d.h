@@ -27,6 +27,7 @@
 #include "dem_service/liquid/cells/cell_pressure.h"
 #include "dem_service/liquid/cells/liquid_parameters.h"
 #include "dem_service/liquid/cells/topology_stats.h"
+#include "dem_service/state/state_file.h"
 #include "support/vec2.h"
 
 namespace mushy::dem::liquid {
@@ -50,6 +51,13 @@ class LiquidCells2D {
   const LiquidParameters& parameters() const;
 
   void reset();
+
+  // The checkpoint of everything the next update() depends on (the kept triangulation in CGAL's
+  // storage order, the cells, the pressure history, the loads, totals and counters), written
+  // into / read from the open section of a state file. A run continued from it is bit-identical
+  // to the one that wrote it. read_state() leaves this as it was when it throws.
+  void write_state(StateWriter& w) const;
+  void read_state(StateReader& r);
 
  private:
   struct Impl;

@@ -7,6 +7,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -15,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem_service/liquid/cells/compact_layout.h"
 #include "dem_service/liquid/cells/delaunay_margins_3d.h"
 #include "dem_service/liquid/cells/flow_laws.h"
 #include "dem_service/liquid/cells/liquid_cells_base.h"
@@ -29,11 +31,27 @@ struct CellInfo {
   int index = -1;  // the cell's index in the last read-out; -1 for a new cell
 };
 
+// Time-stamped vertices and cells: CGAL then orders and hashes handles by their creation
+// (its maps and sets in a vertex's removal, its flips) instead of by their addresses, so the
+// tetrahedralisation's changes do not depend on the heap, and a checkpoint (which cannot
+// give the elements their old addresses) restores them exactly, time stamps included.
+template <class Base>
+struct Stamped : Base {
+  using Has_timestamp = CGAL::Tag_true;
+  template <class Tds2>
+  struct Rebind_TDS {
+    using Other = Stamped<typename Base::template Rebind_TDS<Tds2>::Other>;
+  };
+  using Base::Base;
+  std::size_t time_stamp() const { return stamp; }
+  void set_time_stamp(const std::size_t& ts) { stamp = ts; }
+  std::size_t stamp = std::size_t(-1);
+};
+
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;
-using Cb =
-    CGAL::Triangulation_cell_base_with_info_3<CellInfo, Kernel,
-                                              CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Vb = Stamped<CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>>;
+using Cb = Stamped<CGAL::Triangulation_cell_base_with_info_3<
+    CellInfo, Kernel, CGAL::Delaunay_triangulation_cell_base_3<Kernel>>>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 using Point = Delaunay::Point;
@@ -45,6 +63,33 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // over the box's half-size.
 constexpr int kBounding = -2;
 constexpr double kBoundingFactor = 1000.0;
+
+// The time-stamp counter of a Compact_container is private; a checkpoint must read and set it
+// (the next element made takes it). The explicit instantiation below names the member, which
+// the language allows for a private one.
+using VertexContainer = Tds::Vertex_range;
+using CellContainer = Tds::Cell_range;
+struct VertexCounter {
+  using type = std::atomic<std::size_t> VertexContainer::*;
+  friend type counter_member(VertexCounter);
+};
+struct CellCounter {
+  using type = std::atomic<std::size_t> CellContainer::*;
+  friend type counter_member(CellCounter);
+};
+template <class Tag, typename Tag::type Member>
+struct ExposeCounter {
+  friend typename Tag::type counter_member(Tag) { return Member; }
+};
+template struct ExposeCounter<VertexCounter, &VertexContainer::time_stamp>;
+template struct ExposeCounter<CellCounter, &CellContainer::time_stamp>;
+
+std::atomic<std::size_t>& stamp_counter(VertexContainer& cc) {
+  return cc.*counter_member(VertexCounter());
+}
+std::atomic<std::size_t>& stamp_counter(CellContainer& cc) {
+  return cc.*counter_member(CellCounter());
+}
 
 Vec3 vec(const Point& p) {
   return {p.x(), p.y(), p.z()};
@@ -576,6 +621,162 @@ struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
     CellPressureModel<Vec3, 4>::classify(mesh, p, p.alpha_radius_factor * mean_radius, totals);
   }
 
+  // The checkpoint, as LiquidCells2D's: the tetrahedralisation slot by slot with CGAL's free
+  // lists (compact_layout.h), then what the next move() reads (references, margins, the bounding
+  // box) and the counters.
+  void write_state(StateWriter& w) const {
+    const auto& tds = dt.tds();
+    const CompactLayout vl = CompactLayout::of(tds.vertices()), cl = CompactLayout::of(tds.cells());
+    vl.write(w);
+    cl.write(w);
+    std::vector<double> xyz(3 * vl.capacity);
+    std::vector<int> vinfo(2 * vl.capacity, -1), cv(4 * cl.capacity, -1), cn(4 * cl.capacity, -1),
+        cindex(cl.capacity, -1);
+    for (auto v = tds.vertices().begin(); v != tds.vertices().end(); ++v) {
+      const int i = vl.slot(&*v);
+      xyz[3 * i] = v->point().x();
+      xyz[3 * i + 1] = v->point().y();
+      xyz[3 * i + 2] = v->point().z();
+      vinfo[2 * i] = v->info().grain;
+      vinfo[2 * i + 1] = v->cell() == CellHandle() ? -1 : cl.slot(&*v->cell());
+    }
+    for (auto c = tds.cells().begin(); c != tds.cells().end(); ++c) {
+      const int i = cl.slot(&*c);
+      for (int j = 0; j < 4; ++j) {
+        if (c->vertex(j) != VertexHandle()) cv[4 * i + j] = vl.slot(&*c->vertex(j));
+        if (c->neighbor(j) != CellHandle()) cn[4 * i + j] = cl.slot(&*c->neighbor(j));
+      }
+      cindex[i] = c->info().index;
+    }
+    w.put_doubles(xyz);
+    w.put_ints(vinfo);
+    w.put_ints(cv);
+    w.put_ints(cn);
+    w.put_ints(cindex);
+    std::vector<double> stamps(vl.capacity + cl.capacity, -1.0);  // exact below 2^53
+    for (auto v = tds.vertices().begin(); v != tds.vertices().end(); ++v)
+      stamps[vl.slot(&*v)] = static_cast<double>(v->time_stamp());
+    for (auto c = tds.cells().begin(); c != tds.cells().end(); ++c)
+      stamps[vl.capacity + cl.slot(&*c)] = static_cast<double>(c->time_stamp());
+    w.put_doubles(stamps);
+    w.put_u64(stamp_counter(const_cast<Tds&>(tds).vertices()).load());
+    w.put_u64(stamp_counter(const_cast<Tds&>(tds).cells()).load());
+    w.put_u64(static_cast<std::uint64_t>(tds.dimension() + 2));
+    w.put_u64(vl.slot(&*dt.infinite_vertex()));
+    std::vector<int> handles;
+    for (const VertexHandle h : handle) handles.push_back(vl.slot(&*h));
+    w.put_ints(handles);
+    std::vector<double> ref;
+    for (const Vec3& x : reference) ref.insert(ref.end(), {x.x, x.y, x.z});
+    w.put_doubles(ref);
+    w.put_doubles(margin);
+    for (const std::uint64_t k :
+         {motion.past_margin, motion.relocated, motion.new_cells, motion.verify_passes,
+          motion.failed_predicates, motion.past_margin_total, motion.relocated_total, flips})
+      w.put_u64(k);
+    w.put_f64(motion.min_margin);
+    w.put_f64(motion.loads_seconds);
+    w.put_bool(bounded);
+    w.put_doubles({box_centre.x, box_centre.y, box_centre.z, box_half});
+    write_common(w);
+  }
+
+  // Into a fresh Impl (the caller swaps it in when this returns).
+  void read_state(StateReader& r) {
+    auto& tds = dt.tds();
+    const CompactLayout vl = CompactLayout::read(r, "cells.vertex_slots"),
+                        cl = CompactLayout::read(r, "cells.cell_slots");
+    const std::vector<double> xyz = r.get_doubles("cells.vertex_points", 3 * vl.capacity);
+    const std::vector<int> vinfo = r.get_ints("cells.vertex_info", 2 * vl.capacity),
+                           cv = r.get_ints("cells.cell_vertices", 4 * cl.capacity),
+                           cn = r.get_ints("cells.cell_neighbours", 4 * cl.capacity),
+                           cindex = r.get_ints("cells.cell_index", cl.capacity);
+    const std::vector<double> stamps =
+        r.get_doubles("cells.time_stamps", vl.capacity + cl.capacity);
+    const std::uint64_t vertex_counter = r.get_u64("cells.vertex_stamp_counter"),
+                        cell_counter = r.get_u64("cells.cell_stamp_counter");
+    for (std::size_t i = 0; i < stamps.size(); ++i) {
+      const bool used = i < vl.capacity ? !vl.is_free(static_cast<int>(i))
+                                        : !cl.is_free(static_cast<int>(i - vl.capacity));
+      const double limit = static_cast<double>(i < vl.capacity ? vertex_counter : cell_counter);
+      if (used && !(stamps[i] >= 0.0 && stamps[i] < limit))
+        r.fail("cells.time_stamps: a stamp outside [0, its counter)");
+    }
+    const int dimension = static_cast<int>(r.get_u64("cells.dimension")) - 2;
+    const std::size_t infinite = r.get_u64("cells.infinite_vertex");
+    const auto check = [&](int slot, const CompactLayout& l, const char* what) {
+      if (slot < -1 || slot >= static_cast<int>(l.capacity) || (slot >= 0 && l.is_free(slot)))
+        r.fail(std::string(what) + ": a slot that holds no element");
+    };
+    for (std::size_t i = 0; i < vl.capacity; ++i)
+      if (!vl.is_free(static_cast<int>(i))) check(vinfo[2 * i + 1], cl, "cells.vertex_info");
+    for (std::size_t i = 0; i < cl.capacity; ++i)
+      if (!cl.is_free(static_cast<int>(i)))
+        for (int j = 0; j < 4; ++j) {
+          check(cv[4 * i + j], vl, "cells.cell_vertices");
+          check(cn[4 * i + j], cl, "cells.cell_neighbours");
+        }
+    if (infinite >= vl.capacity || vl.is_free(static_cast<int>(infinite)))
+      r.fail("cells.infinite_vertex: a slot that holds no vertex");
+    const std::vector<int> handles = r.get_ints("cells.grain_vertices");
+    for (const int k : handles)
+      if (k < 0) r.fail("cells.grain_vertices: a slot that holds no vertex");
+    for (const int k : handles) check(k, vl, "cells.grain_vertices");
+    const std::vector<double> ref = r.get_doubles("cells.references", 3 * handles.size());
+    std::vector<double> margins = r.get_doubles("cells.margins", handles.size());
+    MotionStats3D m;
+    std::uint64_t flip_count = 0;
+    for (std::uint64_t* k :
+         {&m.past_margin, &m.relocated, &m.new_cells, &m.verify_passes, &m.failed_predicates,
+          &m.past_margin_total, &m.relocated_total, &flip_count})
+      *k = r.get_u64("cells.motion");
+    m.min_margin = r.get_f64("cells.motion");
+    m.loads_seconds = r.get_f64("cells.motion");
+    const bool is_bounded = r.get_bool("cells.bounded");
+    const std::vector<double> box = r.get_doubles("cells.box", 4);
+
+    const auto vat = vl.rebuild(tds.vertices());
+    const auto cat = cl.rebuild(tds.cells());
+    const auto vh = [&](int slot) { return slot < 0 ? VertexHandle() : vat[slot]; };
+    const auto ch = [&](int slot) { return slot < 0 ? CellHandle() : cat[slot]; };
+    for (std::size_t i = 0; i < vl.capacity; ++i) {
+      if (vl.is_free(static_cast<int>(i))) continue;
+      vat[i]->set_point(Point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
+      vat[i]->info() = VertexInfo{vinfo[2 * i]};
+      vat[i]->set_cell(ch(vinfo[2 * i + 1]));
+    }
+    for (std::size_t i = 0; i < cl.capacity; ++i) {
+      if (cl.is_free(static_cast<int>(i))) continue;
+      for (int j = 0; j < 4; ++j) {
+        cat[i]->set_vertex(j, vh(cv[4 * i + j]));
+        cat[i]->set_neighbor(j, ch(cn[4 * i + j]));
+      }
+      cat[i]->info().index = cindex[i];
+    }
+    for (std::size_t i = 0; i < vl.capacity; ++i)
+      if (!vl.is_free(static_cast<int>(i)))
+        vat[i]->set_time_stamp(static_cast<std::size_t>(stamps[i]));
+    for (std::size_t i = 0; i < cl.capacity; ++i)
+      if (!cl.is_free(static_cast<int>(i)))
+        cat[i]->set_time_stamp(static_cast<std::size_t>(stamps[vl.capacity + i]));
+    stamp_counter(tds.vertices()) = vertex_counter;
+    stamp_counter(tds.cells()) = cell_counter;
+    tds.set_dimension(dimension);
+    dt.set_infinite_vertex(vat[infinite]);
+    handle.clear();
+    for (const int k : handles) handle.push_back(vat[k]);
+    reference.resize(handles.size());
+    for (std::size_t g = 0; g < handles.size(); ++g)
+      reference[g] = {ref[3 * g], ref[3 * g + 1], ref[3 * g + 2]};
+    margin = std::move(margins);
+    motion = m;
+    flips = flip_count;
+    bounded = is_bounded;
+    box_centre = {box[0], box[1], box[2]};
+    box_half = box[3];
+    read_common(r);
+  }
+
   double smallest_margin() const {
     double m = kInf;
     for (double x : margin) m = std::min(m, x);
@@ -658,6 +859,18 @@ LiquidFrame3D LiquidCells3D::frame(bool active_only) const {
     f.status.push_back(static_cast<std::uint32_t>(mesh.status[c]));
   }
   return f;
+}
+
+void LiquidCells3D::write_state(StateWriter& w) const {
+  impl_->write_state(w);
+}
+
+void LiquidCells3D::read_state(StateReader& r) {
+  auto fresh = std::make_unique<Impl>();
+  fresh->p = impl_->p;
+  fresh->o = impl_->o;
+  fresh->read_state(r);
+  impl_ = std::move(fresh);
 }
 
 void LiquidCells3D::reset() {

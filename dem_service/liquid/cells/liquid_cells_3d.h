@@ -48,6 +48,7 @@
 #include "dem_service/liquid/cells/liquid_parameters.h"
 #include "dem_service/liquid/cells/topology_stats.h"
 #include "dem_service/liquid/cells/vec3.h"
+#include "dem_service/state/state_file.h"
 
 namespace mushy::dem::liquid {
 
@@ -148,6 +149,14 @@ class LiquidCells3D {
   LiquidFrame3D frame(bool active_only = false) const;
 
   void reset();
+
+  // The checkpoint of everything the next update() depends on (the kept tetrahedralisation in
+  // CGAL's storage order, the grains' references and margins, the cells, the pressure history,
+  // the loads, totals and counters), written into / read from the open section of a state file.
+  // A run continued from it is bit-identical to the one that wrote it. read_state() leaves
+  // this as it was when it throws.
+  void write_state(StateWriter& w) const;
+  void read_state(StateReader& r);
 
  private:
   struct Impl;
