@@ -433,6 +433,16 @@ void expect_billet_resumes(LiquidKind liquid) {
                                   uninterrupted.back().cells.pressure.end()),
             0.0);
 
+  // Saving did not change the run: one that never saved is the same.
+  Engine unsaved(p);
+  unsaved.pack(box(2e-3, 2e-3));
+  for (int i = 0; i < k + 3; ++i) {
+    const IncrementStats s = next(unsaved, i);
+    if (i < k) continue;
+    SCOPED_TRACE("never saved, increment " + std::to_string(i));
+    expect_same(uninterrupted[static_cast<std::size_t>(i - k)], record(unsaved, s));
+  }
+
   Engine from_file(p);
   from_file.restore_file(path.string());
   for (int i = k; i < k + 3; ++i) {

@@ -351,6 +351,18 @@ void expect_resumes(lq::PressureModel model) {
   EXPECT_GT(a.cells().stats().flips_total + a.cells().motion_stats().relocated_total, changes)
       << "the cells never changed after the save";
 
+  // Saving did not change the run: one that never saved is the same.
+  Billet3D unsaved(p);
+  unsaved.pack();
+  unsaved.advance_to(0.03);
+  unsaved.advance_to(0.06);
+  std::size_t u = 0;
+  for (const double r : {0.09, 0.12, 0.15}) {
+    unsaved.advance_to(r);
+    SCOPED_TRACE("never saved, reduction " + std::to_string(r));
+    expect_same(uninterrupted[u++], snapshot(unsaved));
+  }
+
   Billet3D b(p);
   b.read_state(dem::StateFile::read(path));
   std::size_t k = 0;

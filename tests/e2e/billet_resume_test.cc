@@ -46,13 +46,19 @@ void expect_resumes_bit_identically(const std::string& name, const std::string& 
   H5File a((whole / name / "results.h5").string());
   H5File b((broken / name / "results.h5").string());
   EXPECT_EQ(string_attr(b.id(), "/", "status"), "completed");
-  for (const char* series :
-       {"/metrics/alignment", "/metrics/kinetic_energy", "/metrics/liquid_volume",
-        "/metrics/liquid_mean_pressure", "/metrics/liquid_max_pressure",
-        "/metrics/liquid_active_cells", "/metrics/liquid_rebuilds", "/frames/frame_0001/position",
-        "/frames/frame_0001/angle", "/frames/frame_0001/liquid/cells",
-        "/frames/frame_0001/liquid/pressure", "/frames/frame_0001/liquid/solid_fraction"})
-    EXPECT_TRUE(same_values(read_all(a.id(), series), read_all(b.id(), series))) << series;
+  std::vector<std::string> series = {"/metrics/alignment",
+                                     "/metrics/kinetic_energy",
+                                     "/metrics/liquid_volume",
+                                     "/metrics/liquid_mean_pressure",
+                                     "/metrics/liquid_max_pressure",
+                                     "/metrics/liquid_active_cells",
+                                     "/metrics/liquid_rebuilds",
+                                     "/frames/frame_0001/liquid/cells",
+                                     "/frames/frame_0001/liquid/pressure",
+                                     "/frames/frame_0001/liquid/solid_fraction"};
+  series.insert(series.end(), frame_series.begin(), frame_series.end());
+  for (const std::string& s : series)
+    EXPECT_TRUE(same_values(read_all(a.id(), s), read_all(b.id(), s))) << s;
 }
 
 const std::vector<std::string> kDiscs = {"/frames/frame_0001/position", "/frames/frame_0001/angle"};
