@@ -512,7 +512,9 @@ struct LiquidCells2D::Impl : LiquidCellsBase<LiquidCells2D::Impl, Vec2, 3> {
                            fv = r.get_ints("cells.face_vertices", 3 * fl.capacity),
                            fn = r.get_ints("cells.face_neighbours", 3 * fl.capacity),
                            findex = r.get_ints("cells.face_index", fl.capacity);
-    const int dimension = static_cast<int>(r.get_u64("cells.dimension")) - 2;
+    const std::uint64_t dimension_code = r.get_u64("cells.dimension");
+    if (dimension_code > 4) r.fail("cells.dimension: not a dimension of a triangulation");
+    const int dimension = static_cast<int>(dimension_code) - 2;
     const std::size_t infinite = r.get_u64("cells.infinite_vertex");
     const auto check = [&](int slot, const CompactLayout& l, const char* what) {
       if (slot < -1 || slot >= static_cast<int>(l.capacity) || (slot >= 0 && l.is_free(slot)))

@@ -702,7 +702,9 @@ struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
       if (used && !(stamps[i] >= 0.0 && stamps[i] < limit))
         r.fail("cells.time_stamps: a stamp outside [0, its counter)");
     }
-    const int dimension = static_cast<int>(r.get_u64("cells.dimension")) - 2;
+    const std::uint64_t dimension_code = r.get_u64("cells.dimension");
+    if (dimension_code > 5) r.fail("cells.dimension: not a dimension of a triangulation");
+    const int dimension = static_cast<int>(dimension_code) - 2;
     const std::size_t infinite = r.get_u64("cells.infinite_vertex");
     const auto check = [&](int slot, const CompactLayout& l, const char* what) {
       if (slot < -1 || slot >= static_cast<int>(l.capacity) || (slot >= 0 && l.is_free(slot)))
