@@ -29,7 +29,12 @@ namespace {
 struct Service : ServiceProcess {
   Service(const std::string& exe, const std::string& name,
           const std::filesystem::path& state_dir = {})
-      : ServiceProcess(exe, name, "harness_" + exe, state_dir) {}
+      : ServiceProcess(exe, name, "harness_" + exe + "_" + test_name(), state_dir) {}
+  // ctest runs these tests at once, each in its own process: one scratch log folder per test.
+  static std::string test_name() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return info ? info->name() : "none";
+  }
 };
 
 v1::FemSetup fem_setup(double barrelling = 0.0) {
@@ -773,7 +778,9 @@ namespace {
 // service logs each refusal and serves its run on, bit for bit as if nobody had knocked.
 TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
   const auto states = scratch("dem_foreign_states");
-  Service dem("dem_service", "dem_service", states);
+  // A log folder of its own: ctest runs the other harness tests at the same time, and each
+  // starts by emptying its scratch folder.
+  ServiceProcess dem("dem_service", "dem_service", "harness_foreign_client", states);
   dem.client.hello(v1::ROLE_DEM);
   v1::Envelope setup;
   *setup.mutable_dem_setup() = dem_setup();
@@ -848,7 +855,7 @@ namespace {
 // than 20 s for absurd inputs). Now Shutdown interrupts: it is acknowledged at once, the busy
 // request's client gets an Error saying why, and the process exits.
 TEST(DemServiceHarness, ShutdownInterruptsALongRequest) {
-  Service dem("dem_service", "dem_service");
+  ServiceProcess dem("dem_service", "dem_service", "harness_long_request");
   dem.client.hello(v1::ROLE_DEM);
   v1::Envelope setup;
   *setup.mutable_dem_setup() = dem_setup();

@@ -204,7 +204,7 @@ std::string mutated(const std::string& valid, Chaos& c) {
 
 // What a run sends, from a real case (cases/tests/small_capsule.toml): the seeds of the
 // mutations, so that many mutants are nearly valid and reach the services' own checks.
-std::vector<std::string> corpus() {
+std::vector<std::string> corpus(const std::string& exe) {
   const Case c = Case::load(kSource / "cases/tests/small_capsule.toml", {});
   std::vector<v1::Envelope> e(7);
   for (auto& x : e) {
@@ -217,7 +217,7 @@ std::vector<std::string> corpus() {
   *e[2].mutable_fem_setup() = orchestrator::make_fem_setup(c);
   {
     // The DEM's initial interface is what the FEM answers its setup with, as in a run.
-    ServiceProcess fem("fem_kinematic", "fem_service", "fuzz_corpus");
+    ServiceProcess fem("fem_kinematic", "fem_service", "fuzz_corpus_" + exe);
     fem.client.hello(v1::ROLE_FEM);
     *e[1].mutable_dem_setup()->mutable_initial_interface() =
         fem.ask(e[2]).setup_reply().interface();
@@ -248,7 +248,7 @@ struct Campaign {
 Campaign fuzz(const std::string& exe, std::uint64_t messages, std::uint64_t seed) {
   Campaign out;
   Chaos c(seed);
-  const std::vector<std::string> seeds = corpus();
+  const std::vector<std::string> seeds = corpus(exe);
   int batch = 0;
   constexpr auto kBound = std::chrono::seconds(10);  // an answer (any envelope) within this
   while (out.sent < messages && out.failure.empty()) {
