@@ -418,7 +418,9 @@ void expect_billet_resumes(LiquidKind liquid) {
     return e.advance_dies(lo, hi - 0.02 * (i + 1) * gap, 2e-3);
   };
   for (; k < 2; ++k) next(original, k);
-  const fs::path path = scratch("billet_cells.state");
+  // One file per test: ctest runs the two liquid models' tests at once.
+  const fs::path path = scratch(
+      std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".state");
   original.save_file(path.string());
   const Engine::State saved = original.save();
   const std::uint64_t flips_at_save = original.liquid_cells()->stats().flips_total;

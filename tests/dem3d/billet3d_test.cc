@@ -335,7 +335,10 @@ void expect_resumes(lq::PressureModel model) {
   a.advance_to(0.06);
   const std::string saved = a.save();
   const std::string path =
-      (std::filesystem::temp_directory_path() / "mushy_billet3d_state_test.state").string();
+      (std::filesystem::temp_directory_path() /
+       ("mushy_billet3d_state_test_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".state"))
+          .string();  // one file per test: ctest runs the liquid models' tests at once
   {
     dem::StateWriter w;
     a.write_state(w);
