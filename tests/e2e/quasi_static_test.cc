@@ -2,6 +2,7 @@
 // small capsule: the limits are set from the inertial numbers the same case measured without a
 // limit (the runs are deterministic), below them to trip the watch, far above to pass it.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +55,9 @@ std::string read_text(const std::filesystem::path& p) {
 class QuasiStatic : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const auto dir = scratch("quasi_reference");
+    // One folder per process: ctest runs each test of the suite in a process of its own, at
+    // the same time, and each sets the suite up.
+    const auto dir = scratch("quasi_reference_" + std::to_string(::getpid()));
     reference_ = new Outcome(run(small_run(dir, " --set output.progress=true")));
     H5File h5((dir / "small_capsule/results.h5").string());
     inertial_ = read_all(h5.id(), "/metrics/inertial_number");
