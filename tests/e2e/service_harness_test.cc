@@ -812,7 +812,9 @@ TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
     wire::ClientOptions o;
     o.liveness = std::chrono::milliseconds(700);
     o.retries = 0;
-    o.keys = keys;
+    // emplace, not assignment: GCC 12 under ASan warns (falsely) of an uninitialised string in
+    // optional's copy-assignment here.
+    if (keys) o.keys.emplace(*keys);
     for (const v1::Envelope& r : requests) {
       wire::Client foreign("dem_service", dem.child.endpoint(), o);
       EXPECT_THROW(foreign.request(r, wire::Idempotent::kYes), wire::PeerLost)
