@@ -776,6 +776,10 @@ namespace {
 // keys: a foreign client (no keys; its own keys; this run's client key but the wrong service
 // key) gets no answer to hello, save, restore, advance or shutdown, nothing is written, the
 // service logs each refusal and serves its run on, bit for bit as if nobody had knocked.
+// GCC 12 with the sanitizers warns, falsely, of an uninitialised string when an optional of
+// keys is assigned in the loop below (-Wmaybe-uninitialized, a -Werror stop).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
   const auto states = scratch("dem_foreign_states");
   // A log folder of its own: ctest runs the other harness tests at the same time, and each
@@ -812,9 +816,7 @@ TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
     wire::ClientOptions o;
     o.liveness = std::chrono::milliseconds(700);
     o.retries = 0;
-    // emplace, not assignment: GCC 12 under ASan warns (falsely) of an uninitialised string in
-    // optional's copy-assignment here.
-    if (keys) o.keys.emplace(*keys);
+    o.keys = keys;
     for (const v1::Envelope& r : requests) {
       wire::Client foreign("dem_service", dem.child.endpoint(), o);
       EXPECT_THROW(foreign.request(r, wire::Idempotent::kYes), wire::PeerLost)
@@ -846,6 +848,7 @@ TEST(DemServiceHarness, AForeignClientCanNeitherSaveRestoreAdvanceNorShutDown) {
   EXPECT_NE(log.find("its client key is not this run's"), std::string::npos) << log;
   EXPECT_NE(log.find("the security handshake failed"), std::string::npos) << log;
 }
+#pragma GCC diagnostic pop
 
 }  // namespace
 }  // namespace mushy::e2e
