@@ -30,6 +30,10 @@ struct CompactLayout {
   std::unordered_map<const void*, int> slots;  // element address → slot (of() only)
 
   bool is_free(int i) const { return free[static_cast<std::size_t>(i)] != 0; }
+  // Whether `slot` names a used element (any int: a state file's number is checked here).
+  bool holds(int slot) const {
+    return slot >= 0 && static_cast<std::size_t>(slot) < capacity && !is_free(slot);
+  }
   int slot(const void* element) const {
     const auto it = slots.find(element);
     if (it == slots.end()) throw std::logic_error("CompactLayout: not an element of the container");
@@ -81,6 +85,22 @@ struct CompactLayout {
       l.free[static_cast<std::size_t>(k)] = 1;
     }
     return l;
+  }
+
+  // For every used slot i of this layout, refs[stride * i + first .. + count) must each name a
+  // used slot of `target` or be -1 (none); r.fail("<what>: a slot that holds no element")
+  // otherwise. The one check of a state file's cross references, 2D and 3D alike.
+  void check_references(StateReader& r, const std::vector<int>& refs, std::size_t stride,
+                        std::size_t first, std::size_t count, const CompactLayout& target,
+                        const char* what) const {
+    for (std::size_t i = 0; i < capacity; ++i) {
+      if (is_free(static_cast<int>(i))) continue;
+      for (std::size_t j = first; j < first + count; ++j) {
+        const int slot = refs[stride * i + j];
+        if (slot != -1 && !target.holds(slot))
+          r.fail(std::string(what) + ": a slot that holds no element");
+      }
+    }
   }
 
   // Empties cc and gives it this layout; the used slots hold default elements, returned by slot.

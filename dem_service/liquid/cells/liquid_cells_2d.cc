@@ -516,18 +516,9 @@ struct LiquidCells2D::Impl : LiquidCellsBase<LiquidCells2D::Impl, Vec2, 3> {
     if (dimension_code > 4) r.fail("cells.dimension: not a dimension of a triangulation");
     const int dimension = static_cast<int>(dimension_code) - 2;
     const std::size_t infinite = r.get_u64("cells.infinite_vertex");
-    const auto check = [&](int slot, const CompactLayout& l, const char* what) {
-      if (slot < -1 || slot >= static_cast<int>(l.capacity) || (slot >= 0 && l.is_free(slot)))
-        r.fail(std::string(what) + ": a slot that holds no element");
-    };
-    for (std::size_t i = 0; i < vl.capacity; ++i)
-      if (!vl.is_free(static_cast<int>(i))) check(vinfo[3 * i + 2], fl, "cells.vertex_info");
-    for (std::size_t i = 0; i < fl.capacity; ++i)
-      if (!fl.is_free(static_cast<int>(i)))
-        for (int j = 0; j < 3; ++j) {
-          check(fv[3 * i + j], vl, "cells.face_vertices");
-          check(fn[3 * i + j], fl, "cells.face_neighbours");
-        }
+    vl.check_references(r, vinfo, 3, 2, 1, fl, "cells.vertex_info");
+    fl.check_references(r, fv, 3, 0, 3, vl, "cells.face_vertices");
+    fl.check_references(r, fn, 3, 0, 3, fl, "cells.face_neighbours");
     if (infinite >= vl.capacity || vl.is_free(static_cast<int>(infinite)))
       r.fail("cells.infinite_vertex: a slot that holds no vertex");
     const auto vat = vl.rebuild(tds.vertices());
@@ -555,8 +546,7 @@ struct LiquidCells2D::Impl : LiquidCellsBase<LiquidCells2D::Impl, Vec2, 3> {
       std::vector<typename std::decay_t<decltype(at)>::value_type> out;
       out.reserve(slots.size());
       for (const int k : slots) {
-        if (k < 0) r.fail(std::string(what) + ": a slot that holds no element");
-        check(k, l, what);
+        if (!l.holds(k)) r.fail(std::string(what) + ": a slot that holds no element");
         out.push_back(at[k]);
       }
       return out;

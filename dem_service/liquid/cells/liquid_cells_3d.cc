@@ -706,24 +706,16 @@ struct LiquidCells3D::Impl : LiquidCellsBase<LiquidCells3D::Impl, Vec3, 4> {
     if (dimension_code > 5) r.fail("cells.dimension: not a dimension of a triangulation");
     const int dimension = static_cast<int>(dimension_code) - 2;
     const std::size_t infinite = r.get_u64("cells.infinite_vertex");
-    const auto check = [&](int slot, const CompactLayout& l, const char* what) {
-      if (slot < -1 || slot >= static_cast<int>(l.capacity) || (slot >= 0 && l.is_free(slot)))
-        r.fail(std::string(what) + ": a slot that holds no element");
-    };
-    for (std::size_t i = 0; i < vl.capacity; ++i)
-      if (!vl.is_free(static_cast<int>(i))) check(vinfo[2 * i + 1], cl, "cells.vertex_info");
-    for (std::size_t i = 0; i < cl.capacity; ++i)
-      if (!cl.is_free(static_cast<int>(i)))
-        for (int j = 0; j < 4; ++j) {
-          check(cv[4 * i + j], vl, "cells.cell_vertices");
-          check(cn[4 * i + j], cl, "cells.cell_neighbours");
-        }
+    vl.check_references(r, vinfo, 2, 1, 1, cl, "cells.vertex_info");
+    cl.check_references(r, cv, 4, 0, 4, vl, "cells.cell_vertices");
+    cl.check_references(r, cn, 4, 0, 4, cl, "cells.cell_neighbours");
     if (infinite >= vl.capacity || vl.is_free(static_cast<int>(infinite)))
       r.fail("cells.infinite_vertex: a slot that holds no vertex");
     const std::vector<int> handles = r.get_ints("cells.grain_vertices");
     for (const int k : handles)
       if (k < 0) r.fail("cells.grain_vertices: a slot that holds no vertex");
-    for (const int k : handles) check(k, vl, "cells.grain_vertices");
+    for (const int k : handles)
+      if (!vl.holds(k)) r.fail("cells.grain_vertices: a slot that holds no element");
     const std::vector<double> ref = r.get_doubles("cells.references", 3 * handles.size());
     std::vector<double> margins = r.get_doubles("cells.margins", handles.size());
     MotionStats3D m;
