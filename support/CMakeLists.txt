@@ -5,6 +5,7 @@ add_library(mushy_support STATIC
   units.cc
   case_schema.cc
   schema/key_builders.cc
+  schema/knob_keys.cc
   schema/run_keys.cc
   schema/fem_keys.cc
   schema/dem_keys.cc

@@ -29,6 +29,7 @@ std::vector<KeySpec> build_schema() {
   schema::declare_output_keys(k);
   schema::declare_coupling_keys(k);
   schema::declare_transport_keys(k);
+  schema::mark_approximation_knobs(k);
   return k;
 }
 
@@ -120,6 +121,25 @@ KeySpec KeySpec::for_orchestrator() && {
   return std::move(*this);
 }
 
+KeySpec KeySpec::approximation(Knob direction) && {
+  knob = direction;
+  return std::move(*this);
+}
+
+std::string knob_text(Knob k) {
+  switch (k) {
+    case Knob::kNone:
+      return "";
+    case Knob::kSmallerIsAccurate:
+      return "smaller is more accurate";
+    case Knob::kLargerIsAccurate:
+      return "larger is more accurate";
+    case Knob::kListed:
+      return "no natural order: a study takes the last level listed as its reference";
+  }
+  return "";
+}
+
 const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = internal::build_schema();
   return schema;
@@ -178,6 +198,8 @@ std::string schema_help() {
       if (k.kind == KeyKind::kPercentList || k.kind == KeyKind::kIntegerList) out << " each";
     }
     out << "\n      " << k.help << "\n";
+    if (k.knob != Knob::kNone)
+      out << "      approximation knob (mushy study --vary): " << knob_text(k.knob) << "\n";
   }
   return out.str();
 }

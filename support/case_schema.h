@@ -47,6 +47,11 @@ struct Range {
   bool bounded() const { return lo || hi; }
 };
 
+// Whether a key is an approximation knob (a setting that trades accuracy for speed, which
+// `mushy study` varies), and which way it is more accurate: the end of its levels a study takes
+// as the reference. kListed: no natural order (an enumeration); the last level listed is.
+enum class Knob { kNone, kSmallerIsAccurate, kLargerIsAccurate, kListed };
+
 // Which setup message of the contract a key is sent in.
 enum class WireSetup { kFem, kDem };
 
@@ -83,16 +88,21 @@ struct KeySpec {
   // Where the value is sent; empty for keys the orchestrator alone reads (`orchestrator_only`).
   std::vector<WireTarget> wire;
   bool orchestrator_only = false;
+  Knob knob = Knob::kNone;
 
   // Declaration helpers: quantity(...).to_dem("liquid.density").to_fem("...").
   KeySpec to_dem(std::string field, int element = -1) &&;
   KeySpec to_fem(std::string field) &&;
   KeySpec to_dem_by_hook(std::string field) &&;
   KeySpec for_orchestrator() &&;
+  KeySpec approximation(Knob direction) &&;
 
   std::string full_name() const { return section + "." + name; }
   std::string kind_name() const;  // "density", "percent", "integer", "one of ...", ...
 };
+
+// "smaller is more accurate", ... ; "" for kNone.
+std::string knob_text(Knob k);
 
 // Every key, in declaration order (grouped by section).
 const std::vector<KeySpec>& case_schema();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -44,11 +45,28 @@ struct StudyKnob {
   std::vector<ObservableStats> reference_values;  // curve_mean / end_mean of the reference
 };
 
+// One run of the study: a level at one seed, as the pool ran it.
+struct StudyRun {
+  std::string knob, level;  // as its StudyLevel
+  std::size_t level_index = 0;
+  uint64_t seed = 0;
+  std::string folder;  // the run's folder, relative to the study's
+  std::string status;  // "completed", or "failed: <why>"
+  double cpu_time = 0, wall_time = 0, dem_steps = 0;  // s (this process and its services), s, -
+  bool resumed = false;  // continued from a checkpoint: cpu_time counts the last process only
+  // This run's values (curve_mean / end_mean hold the run's own) and errors against the
+  // knob's reference; spreads unused (0).
+  std::vector<ObservableStats> observables;
+};
+
 struct StudyData {
   std::string case_name;
+  std::string case_file;
+  std::vector<std::string> sets;  // the --set overrides every run took
   std::vector<double> reductions;  // the curve points: every 5 % of reduction, from 0
   std::vector<StudyLevel> levels;
   std::vector<StudyKnob> knobs;
+  std::vector<StudyRun> runs;
 };
 
 }  // namespace mushy::results

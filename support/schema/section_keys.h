@@ -22,5 +22,7 @@ void declare_metrics_keys(std::vector<KeySpec>& k);
 void declare_output_keys(std::vector<KeySpec>& k);
 void declare_coupling_keys(std::vector<KeySpec>& k);
 void declare_transport_keys(std::vector<KeySpec>& k);
+// Marks the approximation knobs (knob_keys.cc), after every key is declared.
+void mark_approximation_knobs(std::vector<KeySpec>& k);
 
 }  // namespace mushy::schema
