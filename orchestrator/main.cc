@@ -6,6 +6,7 @@
 //   mushy plot RESULTS_DIR [--movie]              redo the XDMF, plots and summary of a run
 //   mushy view RESULTS_DIR [--png FILE]           write view.py, the run's ParaView view
 //   mushy keys                                    every case key with its default and help
+//   mushy study CASE --vary KEY=v1,v2 [--seeds N]  what each approximation knob costs in accuracy
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <iostream>
 #include <optional>
 
+#include "orchestrator/batch/study_command.h"
 #include "orchestrator/results/results.h"
 #include "orchestrator/results/resume_point.h"
 #include "orchestrator/setup/case_setup.h"
@@ -300,7 +302,41 @@ int main(int argc, char** argv) {
   resume->add_option("--set", sets,
                      "Override an output.* or transport.* key (they do not change the result)");
 
+  batch::StudyCommand study_command;
+  std::vector<std::string> varies;
+  std::string study_out;
+  auto* study = app.add_subcommand(
+      "study", "Run a case over the levels of approximation knobs (and seeds) in parallel: "
+               "the error of each against its cost, in <out>/study.h5, study.txt and plots");
+  study->add_option("case", case_path, "Case file (TOML)")->required();
+  study->add_option("--vary", varies,
+                    "KEY=v1,v2,...: a knob and its levels (repeatable; one knob varied at a "
+                    "time; `mushy keys` marks the approximation knobs)")
+      ->required();
+  study->add_option("--seeds", study_command.study.seeds,
+                    "Runs per level, seeds 1..N (the seed spread tells noise from bias)")
+      ->capture_default_str();
+  study->add_option("--jobs", study_command.jobs, "Runs at once (default: every core)");
+  study->add_option("--set", sets, "Override a case key in every run: section.key=value");
+  study->add_option("--out", study_out,
+                    "The study's folder (default <run.output_dir>/<run.name>_study); started "
+                    "again there, it reruns only what did not finish");
+  study->add_flag("--dry-run", study_command.dry_run, "List the runs, start none");
+
   CLI11_PARSE(app, argc, argv);
+
+  if (study->parsed()) {
+    try {
+      for (const auto& v : varies) study_command.study.vary.push_back(batch::parse_vary(v));
+    } catch (const std::exception& e) {
+      std::cerr << "mushy study: " << e.what() << "\n";
+      return 2;
+    }
+    study_command.study.case_file = case_path;
+    study_command.study.sets = sets;
+    study_command.study.out = study_out;
+    return batch::run_study(study_command, std::cout, std::cerr);
+  }
 
   if (keys->parsed()) {
     std::cout << schema_help();

@@ -8,6 +8,8 @@ add_library(mushy_results STATIC
   movie.cc
   plots.cc
   summary.cc
+  run_observables.cc
+  study_file.cc
   colormap.cc
   impl/h5.cc
   impl/results_file.cc

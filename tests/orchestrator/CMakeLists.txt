@@ -9,3 +9,9 @@ gtest_discover_tests(coupling_scheme_test)
 add_executable(quasi_static_watch_test quasi_static_watch_test.cc)
 target_link_libraries(quasi_static_watch_test PRIVATE mushy_orchestrator GTest::gtest_main)
 gtest_discover_tests(quasi_static_watch_test)
+
+# The numbers of `mushy study` (its end-to-end runs are in tests/e2e/study_test.cc).
+add_executable(study_test study_test.cc)
+target_link_libraries(study_test PRIVATE mushy_batch GTest::gtest_main)
+target_compile_definitions(study_test PRIVATE MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(study_test)

@@ -1,0 +1,120 @@
+#include "orchestrator/batch/study_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "orchestrator/batch/study_analysis.h"
+#include "orchestrator/results/run_observables.h"
+#include "orchestrator/results/study_file.h"
+#include "support/case.h"
+
+namespace mushy::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+// What fixes the runs' results besides their knob level and seed: the case and the --set.
+std::string identity(const StudyOptions& o) {
+  std::ostringstream s;
+  s << "case " << fs::absolute(o.case_file).lexically_normal().string() << "\n";
+  for (const auto& set : o.sets) s << "set " << set << "\n";
+  return s.str();
+}
+
+}  // namespace
+
+int run_study(const StudyCommand& command, std::ostream& out, std::ostream& err) {
+  StudyPlan plan;
+  try {
+    plan = make_study_plan(command.study);
+  } catch (const CaseError& e) {
+    err << "mushy study: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "mushy study: " << e.what() << "\n";
+    return 2;
+  }
+  if (command.dry_run) {
+    out << "would run " << plan.jobs.size() << " runs into " << plan.out.string() << "/:\n";
+    for (const auto& j : plan.jobs) out << "  " << j.label << "  -> " << j.folder.string() << "\n";
+    return 0;
+  }
+  const fs::path id_file = plan.out / "study.identity";
+  const std::string id = identity(command.study);
+  try {
+    fs::create_directories(plan.out);
+    if (fs::exists(id_file)) {
+      std::ifstream in(id_file);
+      const std::string before((std::istreambuf_iterator<char>(in)), {});
+      if (before != id) {
+        err << "mushy study: " << plan.out.string()
+            << " holds a study of another case or other --set (study.identity); it was made "
+               "with\n"
+            << before << "and this one is\n"
+            << id << "its runs would not be comparable: give another --out or remove it\n";
+        return 2;
+      }
+    } else {
+      std::ofstream(id_file) << id;
+    }
+  } catch (const std::exception& e) {
+    err << "mushy study: " << plan.out.string() << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  PoolOptions pool;
+  pool.jobs = command.jobs;
+  pool.say = [&out](const std::string& line) { out << line << "\n" << std::flush; };
+  out << "mushy study: " << plan.jobs.size() << " runs of " << plan.data.case_name << " into "
+      << plan.out.string() << "/\n";
+  std::vector<PoolResult> done;
+  try {
+    done = run_pool(plan.jobs, pool);
+  } catch (const std::exception& e) {
+    err << "mushy study: " << e.what() << "\n";
+    return 1;
+  }
+
+  std::vector<std::optional<results::RunObservables>> observed(plan.jobs.size());
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < plan.jobs.size(); ++i) {
+    auto& run = plan.data.runs[i];
+    run.status = done[i].status;
+    run.cpu_time = done[i].cpu_time;
+    run.wall_time = done[i].wall_time;
+    run.resumed = done[i].resumed;
+    if (run.status != "completed") {
+      ++failed;
+      continue;
+    }
+    try {
+      observed[i] = results::read_run_observables(plan.jobs[i].folder / "results.h5",
+                                                  plan.data.reductions);
+    } catch (const std::exception& e) {
+      run.status = std::string("failed: its results cannot be read: ") + e.what();
+      ++failed;
+    }
+  }
+  try {
+    analyse_study(plan.data, observed);
+    results::write_study_h5(plan.data, plan.out / "study.h5");
+    results::write_study_text(plan.data, plan.out / "study.txt");
+  } catch (const std::exception& e) {
+    err << "mushy study: writing the study: " << e.what() << "\n";
+    return 1;
+  }
+  std::ifstream table(plan.out / "study.txt");
+  out << table.rdbuf();
+  out << "wrote " << (plan.out / "study.h5").string() << ", " << (plan.out / "study.txt").string()
+      << "\n";
+  if (failed > 0) {
+    err << "mushy study: " << failed << " of " << plan.jobs.size()
+        << " runs did not complete (study.txt lists them; the study is over the others)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace mushy::batch
