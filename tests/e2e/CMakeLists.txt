@@ -13,6 +13,15 @@ if(TARGET fem_dealii)
 endif()
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# `mushy study` end to end (issue 14): real runs through the pool.
+add_executable(study_e2e_test study_test.cc)
+target_link_libraries(study_e2e_test PRIVATE ${HDF5_LIBRARIES} GTest::gtest_main)
+target_include_directories(study_e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(study_e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                  MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(study_e2e_test mushy dem_service fem_kinematic)
+gtest_discover_tests(study_e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # Every key a service takes, echoed by that service (SetupReply.parameters) with its value.
 add_executable(keys_echo_test keys_echo_test.cc)
 target_link_libraries(keys_echo_test PRIVATE mushy_orchestrator GTest::gtest_main)

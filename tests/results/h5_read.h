@@ -101,6 +101,10 @@ inline std::vector<std::string> strings(hid_t file, const std::string& path) {
   hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, H5T_VARIABLE);
+  // HDF5 converts no string between character sets: read in the one it was written in.
+  const hid_t stored = H5Dget_type(ds);
+  H5Tset_cset(t, H5Tget_cset(stored));
+  H5Tclose(stored);
   if (n > 0) H5Dread(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data());
   std::vector<std::string> out;
   for (char* p : ptrs) {
