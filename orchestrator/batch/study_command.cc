@@ -1,5 +1,6 @@
 #include "orchestrator/batch/study_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,7 +38,11 @@ int run_study(const StudyCommand& command, std::ostream& out, std::ostream& err)
     return 2;
   }
   if (command.dry_run) {
-    out << "would run " << plan.jobs.size() << " runs into " << plan.out.string() << "/:\n";
+    out << "would run " << plan.jobs.size() << " runs into " << plan.out.string() << "/";
+    if (plan.jobs.size() < plan.data.runs.size())
+      out << " (" << plan.data.runs.size() - plan.jobs.size()
+          << " settings are the same case as another knob's level and share its runs)";
+    out << ":\n";
     for (const auto& j : plan.jobs) out << "  " << j.label << "  -> " << j.folder.string() << "\n";
     return 0;
   }
@@ -77,26 +82,25 @@ int run_study(const StudyCommand& command, std::ostream& out, std::ostream& err)
     return 1;
   }
 
-  std::vector<std::optional<results::RunObservables>> observed(plan.jobs.size());
-  std::size_t failed = 0;
-  for (std::size_t i = 0; i < plan.jobs.size(); ++i) {
+  std::vector<std::optional<results::RunObservables>> observed(plan.data.runs.size());
+  std::vector<bool> failed_job(plan.jobs.size(), false);
+  for (std::size_t i = 0; i < plan.data.runs.size(); ++i) {
     auto& run = plan.data.runs[i];
-    run.status = done[i].status;
-    run.cpu_time = done[i].cpu_time;
-    run.wall_time = done[i].wall_time;
-    run.resumed = done[i].resumed;
-    if (run.status != "completed") {
-      ++failed;
-      continue;
-    }
-    try {
-      observed[i] = results::read_run_observables(plan.jobs[i].folder / "results.h5",
-                                                  plan.data.reductions);
-    } catch (const std::exception& e) {
-      run.status = std::string("failed: its results cannot be read: ") + e.what();
-      ++failed;
-    }
+    const std::size_t j = plan.run_job[i];
+    run.status = done[j].status;
+    run.cpu_time = done[j].cpu_time;
+    run.wall_time = done[j].wall_time;
+    run.resumed = done[j].resumed;
+    if (run.status == "completed") try {
+        observed[i] = results::read_run_observables(plan.jobs[j].folder / "results.h5",
+                                                    plan.data.reductions);
+      } catch (const std::exception& e) {
+        run.status = std::string("failed: its results cannot be read: ") + e.what();
+      }
+    if (run.status != "completed") failed_job[j] = true;
   }
+  const auto failed =
+      static_cast<std::size_t>(std::count(failed_job.begin(), failed_job.end(), true));
   try {
     analyse_study(plan.data, observed);
     results::write_study_h5(plan.data, plan.out / "study.h5");

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "support/case.h"
@@ -42,6 +44,19 @@ std::string folder_part(const std::string& s) {
     out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '+')
                ? ch
                : '_';
+  return out;
+}
+
+// The resolved case without its comments (source, overrides, where each value came from): two
+// levels whose runs take the same values are the same setting.
+std::string values_only(const std::string& toml) {
+  std::istringstream in(toml);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0) continue;
+    const auto note = line.find("  # ");
+    out += line.substr(0, note) + "\n";
+  }
   return out;
 }
 
@@ -90,6 +105,7 @@ StudyPlan make_study_plan(const StudyOptions& options) {
     plan.data.reductions.push_back(std::round(r * 100) / 100);
 
   std::set<std::string> keys;
+  std::vector<std::string> resolved;  // per level: the case as its runs take it
   std::vector<std::string> names;
   for (const auto& s : case_schema()) names.push_back(s.full_name());
   for (const auto& v : options.vary) {
@@ -119,6 +135,7 @@ StudyPlan make_study_plan(const StudyOptions& options) {
       l.value = level_value(c, *spec);
       order.push_back(plan.data.levels.size());
       plan.data.levels.push_back(l);
+      resolved.push_back(values_only(c.resolved_toml()));
     }
     // Least to most accurate, as the knob's direction says (as listed when it has none).
     const bool numeric = std::all_of(order.begin(), order.end(), [&](std::size_t i) {
@@ -136,14 +153,24 @@ StudyPlan make_study_plan(const StudyOptions& options) {
     plan.data.knobs.push_back(knob);
   }
 
+  std::map<std::string, std::size_t> first_level;  // resolved case -> the level that runs it
   for (std::size_t li = 0; li < plan.data.levels.size(); ++li) {
     const auto& l = plan.data.levels[li];
+    const auto [same, fresh] = first_level.emplace(resolved[li], li);
     for (uint64_t seed = 1; seed <= options.seeds; ++seed) {
       results::StudyRun run;
       run.knob = l.knob;
       run.level = l.level;
       run.level_index = li;
       run.seed = seed;
+      if (!fresh) {
+        // The same case as an earlier level's: its runs are these.
+        const std::size_t job = plan.run_job[same->second * options.seeds + (seed - 1)];
+        run.folder = plan.data.runs[same->second * options.seeds + (seed - 1)].folder;
+        plan.data.runs.push_back(run);
+        plan.run_job.push_back(job);
+        continue;
+      }
       run.folder = "runs/" + folder_part(l.knob + "=" + l.level) + "_seed" + std::to_string(seed);
       PoolJob job;
       job.label = l.knob + "=" + l.level + ", seed " + std::to_string(seed);
@@ -153,6 +180,7 @@ StudyPlan make_study_plan(const StudyOptions& options) {
       job.sets.push_back(l.knob + "=" + l.level);
       job.sets.push_back("run.seed=" + std::to_string(seed));
       plan.data.runs.push_back(run);
+      plan.run_job.push_back(plan.jobs.size());
       plan.jobs.push_back(job);
     }
   }

@@ -34,7 +34,10 @@ struct StudyOptions {
 struct StudyPlan {
   std::filesystem::path out;
   results::StudyData data;  // case, levels (no observables yet), knobs (levels ordered), runs
-  std::vector<PoolJob> jobs;  // one per data.runs entry, in the same order
+  // One per distinct setting: levels of several knobs that leave the case the same (each at
+  // the case's own value, say) share their runs. run_job[i] is data.runs[i]'s job.
+  std::vector<PoolJob> jobs;
+  std::vector<std::size_t> run_job;
 };
 
 // Throws std::invalid_argument (options) or mushy::CaseError (a level the case refuses).

@@ -81,6 +81,23 @@ TEST(StudyPlan, OrdersLevelsLeastToMostAccurateAndNamesAFolderPerRun) {
   EXPECT_EQ(p.data.reductions.size(), 5u);  // 0 to 20 % every 5 %
 }
 
+TEST(StudyPlan, LevelsThatLeaveTheCaseAsItIsShareTheirRuns) {
+  // small_capsule.toml sets time.safety = 0.3 and grains.count = 40: those two levels are one
+  // setting, run once per seed.
+  StudyOptions o;
+  o.case_file = kCase;
+  o.vary = {parse_vary("time.safety=0.3,0.1"), parse_vary("grains.count=40,60")};
+  o.seeds = 2;
+  const StudyPlan p = make_study_plan(o);
+  EXPECT_EQ(p.data.runs.size(), 8u);
+  EXPECT_EQ(p.jobs.size(), 6u);
+  ASSERT_EQ(p.run_job.size(), 8u);
+  EXPECT_EQ(p.run_job[4], p.run_job[0]);  // grains.count=40 seed 1 is time.safety=0.3 seed 1
+  EXPECT_EQ(p.run_job[5], p.run_job[1]);
+  EXPECT_EQ(p.data.runs[4].folder, p.data.runs[0].folder);
+  EXPECT_NE(p.run_job[6], p.run_job[0]);
+}
+
 TEST(StudyPlan, RefusesBadKeysAndLevelsBeforeAnythingRuns) {
   StudyOptions o;
   o.case_file = kCase;
