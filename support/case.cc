@@ -151,6 +151,8 @@ const char* origin_tag(Case::Origin o) {
       return "file";
     case Case::Origin::kOverride:
       return "override";
+    case Case::Origin::kPreset:
+      return "run.fidelity preset";
   }
   return "";
 }
@@ -221,6 +223,7 @@ std::string Case::describe() const {
     }
     if (e.origin == Origin::kDefault) line += "   [default]";
     if (e.origin == Origin::kOverride) line += "   [override]";
+    if (e.origin == Origin::kPreset) line += "   [run.fidelity preset]";
     out << line << "\n";
   }
   return out.str();

@@ -31,7 +31,7 @@ class CaseError : public std::runtime_error {
 
 class Case {
  public:
-  enum class Origin { kDefault, kFile, kOverride };
+  enum class Origin { kDefault, kFile, kOverride, kPreset };
 
   // Reads and validates `path`; `overrides` are "section.key=value" strings applied on top.
   // Throws CaseError with all problems found.

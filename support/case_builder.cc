@@ -530,9 +530,28 @@ std::optional<CaseBuilder::Entry> CaseBuilder::validate(const KeySpec& spec, con
 }
 
 void CaseBuilder::resolve_all() {
+  // run.fidelity first: its preset replaces the file's values (not the overrides') of its knobs.
+  const std::vector<PresetValue>* preset = nullptr;
+  if (const auto it = raw.find("run.fidelity"); it != raw.end())
+    if (const auto* s = it->second.node->as_string()) preset = fidelity_preset(s->get());
   for (const auto& spec : case_schema()) {
     const std::string key = spec.full_name();
-    if (auto it = raw.find(key); it != raw.end()) {
+    const auto it = raw.find(key);
+    const bool overridden = it != raw.end() && it->second.origin == Case::Origin::kOverride;
+    const PresetValue* from_preset = nullptr;
+    if (preset && !overridden)
+      for (const auto& p : *preset)
+        if (p.key == key) from_preset = &p;
+    if (from_preset) {
+      const toml::table t = toml::parse("v = " + from_preset->toml);
+      std::vector<std::string> problems;
+      auto e = validate(spec, *t.get("v"), problems);
+      if (!e) throw std::logic_error("run.fidelity preset: bad value: " + join(problems, "; "));
+      e->origin = Case::Origin::kPreset;
+      entries[key] = std::move(*e);
+      continue;
+    }
+    if (it != raw.end()) {
       std::vector<std::string> problems;
       if (auto e = validate(spec, *it->second.node, problems)) {
         e->origin = it->second.origin;

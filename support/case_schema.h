@@ -101,6 +101,14 @@ struct KeySpec {
   std::string kind_name() const;  // "density", "percent", "integer", "one of ...", ...
 };
 
+// The knob values of a run.fidelity preset ("fast", "default", "accurate") as TOML text by
+// key, or nullptr for "case" (no preset) and unknown names.
+struct PresetValue {
+  std::string key;
+  std::string toml;
+};
+const std::vector<PresetValue>* fidelity_preset(std::string_view name);
+
 // "smaller is more accurate", ... ; "" for kNone.
 std::string knob_text(Knob k);
 

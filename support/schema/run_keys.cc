@@ -35,6 +35,13 @@ void declare_run_keys(std::vector<KeySpec>& k) {
           "fem-only: the capsule FEM alone (no grains), e.g. to design a capsule. replay: the DEM "
           "follows the interfaces recorded in run.replay_from (no FEM is started).")
           .to_dem_by_hook("scene"));
+  k.push_back(enumeration(
+                  "run", "fidelity", {"case", "fast", "default", "accurate"},
+                  "Sets the approximation knobs together (docs/accuracy.md gives each preset's "
+                  "measured error and cost). case: as the case file and the defaults say; fast, "
+                  "default, accurate: the preset's values replace the file's for the knobs it "
+                  "sets (mushy validate shows them), and --set still changes any one of them.")
+                  .for_orchestrator());
   k.push_back(boolean("run", "pipeline", true,
                       "one-way: solve FEM increment k+1 while the DEM follows increment k (both "
                       "processes busy on two cores); the DEM's results are those of false.")

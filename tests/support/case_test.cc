@@ -652,3 +652,57 @@ TEST(CaseText, KeepsTheFileAsGiven) {
 
 }  // namespace
 }  // namespace mushy
+
+namespace mushy {
+namespace {
+
+TEST(FidelityPreset, ReplacesTheFilesKnobsAndYieldsToSet) {
+  const std::string file = "[time]\nmass_scaling = 1e8\nsafety = 0.3\n";
+  const Case as_written = Case::from_string(file, "p.toml", {"run.fidelity=case"});
+  EXPECT_DOUBLE_EQ(as_written.number("time.mass_scaling"), 1e8);
+  EXPECT_EQ(as_written.origin("time.mass_scaling"), Case::Origin::kFile);
+  for (const char* name : {"fast", "default", "accurate"}) {
+    SCOPED_TRACE(name);
+    const auto* preset = fidelity_preset(name);
+    ASSERT_NE(preset, nullptr);
+    const Case c = Case::from_string(file, "p.toml", {std::string("run.fidelity=") + name});
+    for (const auto& p : *preset) {
+      const KeySpec* spec = find_key_spec(p.key);
+      ASSERT_NE(spec, nullptr) << p.key;
+      EXPECT_NE(spec->knob, Knob::kNone) << p.key << ": a preset sets approximation knobs only";
+      EXPECT_EQ(c.origin(p.key), Case::Origin::kPreset) << p.key;
+      const Case by_hand = Case::from_string("", "p.toml", {p.key + "=" + p.toml});
+      EXPECT_EQ(c.number(p.key), by_hand.number(p.key)) << p.key;
+    }
+    // --set still changes one knob.
+    const Case set = Case::from_string(
+        file, "p.toml", {std::string("run.fidelity=") + name, "time.mass_scaling=12345"});
+    EXPECT_DOUBLE_EQ(set.number("time.mass_scaling"), 12345);
+    EXPECT_EQ(set.origin("time.mass_scaling"), Case::Origin::kOverride);
+  }
+  // The presets are ordered: each one is at least as accurate as the one before in every knob.
+  const auto* fast = fidelity_preset("fast");
+  const auto* accurate = fidelity_preset("accurate");
+  for (const auto& f : *fast) {
+    for (const auto& a : *accurate) {
+      if (f.key == a.key && find_key_spec(f.key)->knob == Knob::kSmallerIsAccurate) {
+        EXPECT_LE(std::stod(a.toml), std::stod(f.toml)) << f.key;
+      }
+    }
+  }
+  EXPECT_EQ(fidelity_preset("case"), nullptr);
+}
+
+TEST(FidelityPreset, AnUnknownPresetIsRefusedNamingTheAllowedOnes) {
+  try {
+    (void)Case::from_string("[run]\nfidelity = \"best\"\n", "p.toml");
+    FAIL();
+  } catch (const CaseError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("run.fidelity"), std::string::npos) << what;
+    EXPECT_NE(what.find("accurate"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace mushy

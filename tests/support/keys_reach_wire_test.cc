@@ -45,6 +45,19 @@ TEST(KeysReachWire, EveryKeyChangesTheFieldItDeclares) {
       valid = true;
       const v1::FemSetup fem = make_fem_setup(*c);
       const v1::DemSetup dem = make_dem_setup(*c);
+      if (key == "run.fidelity") {
+        // A preset reaches the wire through the knobs it sets: exactly as the knobs set by hand.
+        const std::string name = value.front() == '"' ? value.substr(1, value.size() - 2) : value;
+        const auto* preset = fidelity_preset(name);
+        ASSERT_NE(preset, nullptr) << value;
+        std::vector<std::string> sets;
+        for (const auto& p : *preset) sets.push_back(p.key + "=" + p.toml);
+        const Case by_hand = Case::from_string("", "t.toml", sets);
+        EXPECT_TRUE(pb::util::MessageDifferencer::Equals(fem, make_fem_setup(by_hand))) << value;
+        EXPECT_TRUE(pb::util::MessageDifferencer::Equals(dem, make_dem_setup(by_hand))) << value;
+        reached = true;
+        break;
+      }
       if (k.orchestrator_only) {
         EXPECT_TRUE(pb::util::MessageDifferencer::Equals(fem, fem0)) << key << " = " << value;
         EXPECT_TRUE(pb::util::MessageDifferencer::Equals(dem, dem0)) << key << " = " << value;
