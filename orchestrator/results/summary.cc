@@ -260,6 +260,21 @@ void quasi_static_section(const internal::ResultsFile& f, const Line& line) {
   line("");
 }
 
+// What the springs cost: the overlaps over the stroke (contact.stiffness_scaling softens them).
+void overlap_section(const internal::ResultsFile& f, const Line& line) {
+  const auto increment = f.metric("increment");
+  const auto max_overlap = f.metric("max_overlap");
+  const auto mean_overlap = f.metric("mean_overlap");
+  if (max_overlap.size() < 2) return;
+  std::vector<double> stroke(max_overlap.begin() + 1, max_overlap.end());
+  const auto i = extreme(stroke, false);
+  line("Contact overlap over the stroke (fraction of the minor semi-axis)");
+  line("  largest                    " +
+       (i ? format("%.4g at increment %.0f", stroke[*i], increment.at(*i + 1)) : std::string("-")));
+  line("  mean at the end            " + value("%.4g", mean_overlap.back(), 0));
+  line("");
+}
+
 // The liquid cells every `every` of reduction, when the run has them.
 void liquid_section(const internal::ResultsFile& f, const Line& line, double every) {
   const auto active = f.metric("liquid_active_cells");
@@ -414,6 +429,7 @@ void write_summary(const std::filesystem::path& h5, const std::filesystem::path&
     packing_section(f, line);
     alignment_section(f, line, every);
     quasi_static_section(f, line);
+    overlap_section(f, line);
   } else {
     line("Grains: none (run.mode = fem-only: the capsule FEM alone)");
     line("");

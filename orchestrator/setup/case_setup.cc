@@ -158,6 +158,12 @@ v1::DemSetup make_dem_setup(const Case& c) {
   // Without a capsule the grains are a billet between flat dies.
   s.set_scene(to_coupling_mode(c.string("run.mode")) == CouplingMode::kNone ? v1::SCENE_BILLET
                                                                             : v1::SCENE_CAPSULE);
+  // An approximation knob: the springs softened together, so K_t/K_n stays the material's.
+  if (const double f = c.number("contact.stiffness_scaling"); f != 1.0) {
+    auto* contact = s.mutable_contact();
+    contact->set_normal_stiffness(contact->normal_stiffness() * f);
+    contact->set_tangential_stiffness(contact->tangential_stiffness() * f);
+  }
   // auto: unset, the scene decides (on for the billet, off in a capsule).
   if (const std::string m = c.string("liquid.viscous_moment"); m != "auto")
     s.mutable_liquid()->set_drag_moment_coefficient(m == "on" ? 8.0 * std::numbers::pi

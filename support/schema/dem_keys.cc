@@ -80,6 +80,12 @@ void declare_contact_keys(std::vector<KeySpec>& k) {
                        "Tangential contact stiffness K_t, written in MN/mm. Thesis: 15 MN/mm. In "
                        "plane strain per mm of thickness, as contact.normal_stiffness.")
                   .to_dem("contact.tangential_stiffness"));
+  k.push_back(number("contact", "stiffness_scaling", "1", "(0, 1]",
+                     "Factor on K_n and K_t: softer springs allow a longer time step (the "
+                     "critical one grows as 1/sqrt(factor)) and cost overlap, which the summary "
+                     "and results.h5 report (max_overlap, mean_overlap). 1: the springs as given.")
+                  .to_dem_by_hook("contact.normal_stiffness")
+                  .to_dem_by_hook("contact.tangential_stiffness"));
   k.push_back(number("contact", "friction", "0.1", "[0, 10]",
                      "Coulomb friction coefficient mu between grains. Thesis: 0.1.")
                   .to_dem("contact.friction"));

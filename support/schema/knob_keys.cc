@@ -26,6 +26,7 @@ void mark_approximation_knobs(std::vector<KeySpec>& k) {
       {"fem.velocity_tolerance", kSmallerIsAccurate},
       {"fem.force_tolerance", kSmallerIsAccurate},
       {"fem.max_reduction_step", kSmallerIsAccurate},
+      {"contact.stiffness_scaling", kLargerIsAccurate},
       {"contact.method", kListed},
       {"contact.tolerance", kSmallerIsAccurate},
       {"contact.max_iterations", kLargerIsAccurate},

@@ -93,6 +93,17 @@ TEST(DemSetup, ThesisValuesInSi) {
   EXPECT_FALSE(s.has_initial_interface());
 }
 
+TEST(DemSetup, StiffnessScalingSoftensBothSpringsTogether) {
+  const Case base = Case::from_string("", "t.toml");
+  const Case soft = Case::from_string("", "t.toml", {"contact.stiffness_scaling=0.25"});
+  const auto b = make_dem_setup(base).contact();
+  const auto s = make_dem_setup(soft).contact();
+  EXPECT_DOUBLE_EQ(s.normal_stiffness(), 0.25 * b.normal_stiffness());
+  EXPECT_DOUBLE_EQ(s.tangential_stiffness(), 0.25 * b.tangential_stiffness());
+  EXPECT_THROW(Case::from_string("", "t.toml", {"contact.stiffness_scaling=0"}), CaseError);
+  EXPECT_THROW(Case::from_string("", "t.toml", {"contact.stiffness_scaling=2"}), CaseError);
+}
+
 TEST(DemSetup, EnumsAndOptionalsFollowTheCase) {
   const Case c = Case::from_string(
       "[run]\nseed = 12345678901\n[grains]\nshape = \"disc\"\naspect_ratio = 1\n"
