@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace mushy::results::internal {
 namespace {
@@ -22,6 +23,78 @@ double tick_step(double lo, double hi, int target) {
   return 10.0 * mag;
 }
 
+// The ticks of one axis: labelled ones and short unlabelled ones between them.
+struct AxisTicks {
+  std::vector<double> at;
+  std::vector<std::string> labels;
+  std::vector<double> minor;
+};
+
+AxisTicks linear_ticks(double lo, double hi, int target) {
+  AxisTicks t;
+  t.at = nice_ticks(lo, hi, target);
+  const double step = t.at.size() > 1 ? t.at[1] - t.at[0] : 1.0;
+  for (double v : t.at) t.labels.push_back(tick_label(v, step));
+  return t;
+}
+
+// Ticks of a log10 axis over [lo, hi] (log10 units): labelled at the powers of ten (every
+// second or more over a wide range) when three or more lie inside, else at 1, 2, 5 × 10^k
+// (1..9 × 10^k if fewer than three of those); minor ticks at the other m × 10^k.
+AxisTicks log_ticks(double lo, double hi) {
+  AxisTicks t;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return t;
+  const int k0 = static_cast<int>(std::floor(lo)), k1 = static_cast<int>(std::ceil(hi));
+  const double eps = 1e-9;
+  auto inside = [&](int m, int k) {
+    const double v = std::log10(static_cast<double>(m)) + k;
+    return v >= lo - eps && v <= hi + eps;
+  };
+  int decades = 0;
+  for (int k = k0; k <= k1; ++k) decades += inside(1, k) ? 1 : 0;
+  std::vector<std::pair<int, int>> major, minor;  // (mantissa, exponent)
+  if (decades >= 3) {
+    const int every = std::max(1, (decades + 7) / 8);
+    for (int k = k0; k <= k1; ++k) {
+      for (int m = 1; m <= 9; ++m) {
+        if (!inside(m, k)) continue;
+        if (m == 1 && ((k % every) + every) % every == 0) {
+          major.emplace_back(m, k);
+        } else if (m == 1 || every == 1) {
+          minor.emplace_back(m, k);
+        }
+      }
+    }
+  } else {
+    int in_125 = 0;
+    for (int k = k0; k <= k1; ++k) {
+      for (int m : {1, 2, 5}) in_125 += inside(m, k) ? 1 : 0;
+    }
+    for (int k = k0; k <= k1; ++k) {
+      for (int m = 1; m <= 9; ++m) {
+        if (!inside(m, k)) continue;
+        const bool labelled = in_125 < 3 || m == 1 || m == 2 || m == 5;
+        (labelled ? major : minor).emplace_back(m, k);
+      }
+    }
+  }
+  // Plain numbers when every label lies in 0.01..1000, else all as "2e-3".
+  bool plain = true;
+  for (const auto& [m, k] : major) plain = plain && k >= -2 && k <= 3;
+  for (const auto& [m, k] : major) {
+    char buf[32];
+    if (plain) {
+      std::snprintf(buf, sizeof buf, "%.*f", std::max(0, -k), m * std::pow(10.0, k));
+    } else {
+      std::snprintf(buf, sizeof buf, "%de%d", m, k);
+    }
+    t.at.push_back(std::log10(static_cast<double>(m)) + k);
+    t.labels.push_back(buf);
+  }
+  for (const auto& [m, k] : minor) t.minor.push_back(std::log10(static_cast<double>(m)) + k);
+  return t;
+}
+
 }  // namespace
 
 void set_colour(cairo_t* cr, Rgb c, double alpha) {
@@ -31,6 +104,30 @@ void set_colour(cairo_t* cr, Rgb c, double alpha) {
 void set_dashed(cairo_t* cr, bool dashed) {
   const double dash[] = {8.0, 5.0};
   cairo_set_dash(cr, dash, dashed ? 2 : 0, 0.0);
+}
+
+void hollow_circle(cairo_t* cr, double x, double y, double radius, Rgb colour) {
+  cairo_save(cr);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, x, y, radius, 0, 2 * std::numbers::pi);
+  set_colour(cr, {1, 1, 1});
+  cairo_fill_preserve(cr);
+  set_colour(cr, colour);
+  set_dashed(cr, false);
+  cairo_set_line_width(cr, 1.5);
+  cairo_stroke(cr);
+  cairo_restore(cr);
+}
+
+void fill_triangle(cairo_t* cr, double x, double base_y, Rgb colour) {
+  cairo_save(cr);
+  set_colour(cr, colour);
+  cairo_move_to(cr, x - 6, base_y);
+  cairo_line_to(cr, x + 6, base_y);
+  cairo_line_to(cr, x, base_y - 11);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+  cairo_restore(cr);
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
@@ -121,7 +218,9 @@ PlotCanvas::PlotCanvas(PlotCanvas&& o) noexcept
       surface_(o.surface_),
       cr_(o.cr_),
       x_(o.x_),
-      y_(o.y_) {
+      y_(o.y_),
+      log_x_(o.log_x_),
+      log_y_(o.log_y_) {
   o.surface_ = nullptr;
   o.cr_ = nullptr;
 }
@@ -133,6 +232,11 @@ void PlotCanvas::set_margins(Margins margins) {
 void PlotCanvas::set_range(Range x, Range y) {
   x_ = x;
   y_ = y;
+}
+
+void PlotCanvas::set_log_axes(bool x, bool y) {
+  log_x_ = x;
+  log_y_ = y;
 }
 
 void PlotCanvas::set_range_equal_aspect(Range x, Range y) {
@@ -165,20 +269,30 @@ void PlotCanvas::text(double x, double y, const std::string& s, double size, Ali
   cairo_show_text(cr_, s.c_str());
 }
 
+double PlotCanvas::text_width(const std::string& s, double size) const {
+  cairo_save(cr_);
+  cairo_select_font_face(cr_, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr_, size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr_, s.c_str(), &ext);
+  cairo_restore(cr_);
+  return ext.x_advance;
+}
+
 void PlotCanvas::draw_axes(const std::string& title, const std::string& x_label,
                            const std::string& y_label, bool grid) {
   cairo_save(cr_);
   set_dashed(cr_, false);
-  const auto xt = nice_ticks(x_.lo, x_.hi, 8);
-  const auto yt = nice_ticks(y_.lo, y_.hi, 7);
+  const AxisTicks xt = log_x_ ? log_ticks(x_.lo, x_.hi) : linear_ticks(x_.lo, x_.hi, 8);
+  const AxisTicks yt = log_y_ ? log_ticks(y_.lo, y_.hi) : linear_ticks(y_.lo, y_.hi, 7);
   if (grid) {
     cairo_set_line_width(cr_, 1.0);
     set_colour(cr_, kGrid);
-    for (double t : xt) {
+    for (double t : xt.at) {
       cairo_move_to(cr_, px(t), top());
       cairo_line_to(cr_, px(t), bottom());
     }
-    for (double t : yt) {
+    for (double t : yt.at) {
       cairo_move_to(cr_, left(), py(t));
       cairo_line_to(cr_, right(), py(t));
     }
@@ -190,19 +304,28 @@ void PlotCanvas::draw_axes(const std::string& title, const std::string& x_label,
   cairo_rectangle(cr_, left(), top(), right() - left(), bottom() - top());
   cairo_stroke(cr_);
   cairo_set_line_width(cr_, 1.0);
-  const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
-  const double ys = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
-  for (double t : xt) {
-    cairo_move_to(cr_, px(t), bottom());
-    cairo_line_to(cr_, px(t), bottom() + 6);
+  for (size_t i = 0; i < xt.at.size(); ++i) {
+    cairo_move_to(cr_, px(xt.at[i]), bottom());
+    cairo_line_to(cr_, px(xt.at[i]), bottom() + 6);
     cairo_stroke(cr_);
-    text(px(t), bottom() + 22, tick_label(t, xs), 13, Align::kCenter);
+    text(px(xt.at[i]), bottom() + 22, xt.labels[i], 13, Align::kCenter);
   }
-  for (double t : yt) {
-    cairo_move_to(cr_, left() - 6, py(t));
-    cairo_line_to(cr_, left(), py(t));
+  for (size_t i = 0; i < yt.at.size(); ++i) {
+    cairo_move_to(cr_, left() - 6, py(yt.at[i]));
+    cairo_line_to(cr_, left(), py(yt.at[i]));
     cairo_stroke(cr_);
-    text(left() - 10, py(t) + 4.5, tick_label(t, ys), 13, Align::kRight);
+    text(left() - 10, py(yt.at[i]) + 4.5, yt.labels[i], 13, Align::kRight);
+  }
+  if (!xt.minor.empty() || !yt.minor.empty()) {
+    for (double t : xt.minor) {
+      cairo_move_to(cr_, px(t), bottom());
+      cairo_line_to(cr_, px(t), bottom() + 3);
+    }
+    for (double t : yt.minor) {
+      cairo_move_to(cr_, left() - 3, py(t));
+      cairo_line_to(cr_, left(), py(t));
+    }
+    cairo_stroke(cr_);
   }
   text(0.5 * (left() + right()), bottom() + 52, x_label, 15, Align::kCenter);
   cairo_save(cr_);

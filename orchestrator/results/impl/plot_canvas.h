@@ -45,6 +45,9 @@ class PlotCanvas {
   void set_range(Range x, Range y);
   // Widens the narrower range so one data unit has the same length on both axes.
   void set_range_equal_aspect(Range x, Range y);
+  // Log axes: the ranges and the data given are log10 of the values; draw_axes then ticks and
+  // labels the values (at the powers of ten, "1e-3", or at 1, 2, 5 × 10^k over a short range).
+  void set_log_axes(bool x, bool y);
   Range x_range() const { return x_; }
   Range y_range() const { return y_; }
 
@@ -80,6 +83,8 @@ class PlotCanvas {
 
   enum class Align { kLeft, kCenter, kRight };
   void text(double x, double y, const std::string& s, double size, Align align, bool bold = false);
+  // The advance of `s` in the plots' font at `size` (pixels).
+  double text_width(const std::string& s, double size) const;
   void write_png(const std::filesystem::path& path) const;
 
  private:
@@ -88,10 +93,15 @@ class PlotCanvas {
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
   Range x_, y_;
+  bool log_x_ = false, log_y_ = false;
 };
 
 void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0);
 void set_dashed(cairo_t* cr, bool dashed);
+// A circle filled white with a coloured rim (a marker that reads apart from a filled one).
+void hollow_circle(cairo_t* cr, double x, double y, double radius, Rgb colour);
+// An upward triangle 12 px wide and 11 px high standing on base_y (pixels).
+void fill_triangle(cairo_t* cr, double x, double base_y, Rgb colour);
 // Tick label with as many decimals as the tick step needs.
 std::string tick_label(double value, double step);
 // A vertical bar of `map` (over t in [0, 1]) right of the axes, labelled lo..hi (displayed
