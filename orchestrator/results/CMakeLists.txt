@@ -12,6 +12,7 @@ add_library(mushy_results STATIC
   impl/h5.cc
   impl/results_file.cc
   impl/plot_canvas.cc
+  impl/table_legend.cc
   impl/snapshot.cc
   impl/fem_mesh.cc
   impl/fem_plot.cc
