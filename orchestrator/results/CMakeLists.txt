@@ -7,6 +7,7 @@ add_library(mushy_results STATIC
   view.cc
   movie.cc
   plots.cc
+  study_plots.cc
   summary.cc
   colormap.cc
   impl/h5.cc

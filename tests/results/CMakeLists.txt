@@ -6,6 +6,7 @@ add_executable(results_test
   results_writer_test.cc
   xdmf_test.cc
   plots_test.cc
+  study_plots_test.cc
   summary_test.cc
   resume_test.cc
   frame3d_test.cc
