@@ -7,6 +7,7 @@ add_library(mushy_results STATIC
   view.cc
   movie.cc
   plots.cc
+  study_plots.cc
   summary.cc
   run_observables.cc
   study_file.cc
@@ -14,6 +15,7 @@ add_library(mushy_results STATIC
   impl/h5.cc
   impl/results_file.cc
   impl/plot_canvas.cc
+  impl/table_legend.cc
   impl/snapshot.cc
   impl/fem_mesh.cc
   impl/fem_plot.cc
