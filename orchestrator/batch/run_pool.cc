@@ -92,8 +92,8 @@ void write_record(const fs::path& folder, const PoolResult& r) {
   {
     std::ofstream out(tmp);
     out.precision(17);
-    out << "exit " << r.exit_code << "\ncpu_time " << r.cpu_time << "\nwall_time "
-        << r.wall_time << "\nresumed " << (r.resumed ? 1 : 0) << "\nstatus " << r.status << "\n";
+    out << "exit " << r.exit_code << "\ncpu_time " << r.cpu_time << "\nwall_time " << r.wall_time
+        << "\nresumed " << (r.resumed ? 1 : 0) << "\nstatus " << r.status << "\n";
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
   fs::rename(tmp, folder / kRecord);  // whole or absent, whenever the pool is killed
@@ -118,10 +118,14 @@ bool read_pool_record(const fs::path& folder, PoolResult& out) {
   std::string key;
   bool have_status = false;
   while (in >> key) {
-    if (key == "exit") in >> r.exit_code;
-    else if (key == "cpu_time") in >> r.cpu_time;
-    else if (key == "wall_time") in >> r.wall_time;
-    else if (key == "resumed") in >> r.resumed;
+    if (key == "exit")
+      in >> r.exit_code;
+    else if (key == "cpu_time")
+      in >> r.cpu_time;
+    else if (key == "wall_time")
+      in >> r.wall_time;
+    else if (key == "resumed")
+      in >> r.resumed;
     else if (key == "status") {
       in >> std::ws;
       std::getline(in, r.status);

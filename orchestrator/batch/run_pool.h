@@ -14,15 +14,15 @@
 namespace mushy::batch {
 
 struct PoolJob {
-  std::string label;                  // for the progress lines: "time.safety=0.1, seed 2"
-  std::filesystem::path folder;       // the run's folder: <run.output_dir>/<run.name>
+  std::string label;             // for the progress lines: "time.safety=0.1, seed 2"
+  std::filesystem::path folder;  // the run's folder: <run.output_dir>/<run.name>
   std::filesystem::path case_file;
-  std::vector<std::string> sets;      // overrides; run.output_dir and run.name are added
+  std::vector<std::string> sets;  // overrides; run.output_dir and run.name are added
 };
 
 struct PoolResult {
-  std::string status;  // "completed" or "failed: <the run's last error line>"
-  int exit_code = -1;  // of the last process (128 + signal when killed)
+  std::string status;    // "completed" or "failed: <the run's last error line>"
+  int exit_code = -1;    // of the last process (128 + signal when killed)
   double cpu_time = 0;   // s, user + system of the run and its services
   double wall_time = 0;  // s
   bool resumed = false;  // continued from a checkpoint: the times are the last process's
@@ -30,8 +30,8 @@ struct PoolResult {
 };
 
 struct PoolOptions {
-  std::size_t jobs = 0;           // 0: every core
-  std::filesystem::path mushy;    // the mushy executable; empty: the one beside this process
+  std::size_t jobs = 0;         // 0: every core
+  std::filesystem::path mushy;  // the mushy executable; empty: the one beside this process
   std::function<void(const std::string&)> say;  // progress lines; empty: quiet
 };
 

@@ -26,8 +26,10 @@ void mean_and_spread(const std::vector<const std::vector<double>*>& samples,
     double sum = 0;
     bool finite = true;
     for (const auto* s : samples) {
-      if (k >= s->size() || !std::isfinite((*s)[k])) finite = false;
-      else sum += (*s)[k];
+      if (k >= s->size() || !std::isfinite((*s)[k]))
+        finite = false;
+      else
+        sum += (*s)[k];
     }
     if (!finite) continue;
     const double m = sum / static_cast<double>(samples.size());
@@ -168,14 +170,12 @@ void analyse_study(results::StudyData& d,
       const auto* a2 = find(l2.observables, "alignment");
       const auto* a3 = find(l3.observables, "alignment");
       std::optional<Extrapolation> ex;
-      if (a1 && a2 && a3 && !a1->end_mean.empty() && !a2->end_mean.empty() &&
-          !a3->end_mean.empty())
+      if (a1 && a2 && a3 && !a1->end_mean.empty() && !a2->end_mean.empty() && !a3->end_mean.empty())
         ex = richardson(a1->end_mean[0], a2->end_mean[0], a3->end_mean[0], *ratio);
       // Differences inside the seed noise say nothing of an order.
-      const double noise = std::max({a1 ? a1->end_spread : 0.0, a2 ? a2->end_spread : 0.0,
-                                     a3 ? a3->end_spread : 0.0});
-      if (ex && std::isfinite(noise) &&
-          std::abs(a3->end_mean[0] - a2->end_mean[0]) <= noise)
+      const double noise = std::max(
+          {a1 ? a1->end_spread : 0.0, a2 ? a2->end_spread : 0.0, a3 ? a3->end_spread : 0.0});
+      if (ex && std::isfinite(noise) && std::abs(a3->end_mean[0] - a2->end_mean[0]) <= noise)
         ex.reset();
       const std::string from = level_list(d, {usable[n - 3], usable[n - 2], usable[n - 1]});
       if (ex) {

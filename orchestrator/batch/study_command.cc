@@ -9,6 +9,7 @@
 #include "orchestrator/batch/study_analysis.h"
 #include "orchestrator/results/run_observables.h"
 #include "orchestrator/results/study_file.h"
+#include "orchestrator/results/study_plots.h"
 #include "support/case.h"
 
 namespace mushy::batch {
@@ -92,8 +93,8 @@ int run_study(const StudyCommand& command, std::ostream& out, std::ostream& err)
     run.wall_time = done[j].wall_time;
     run.resumed = done[j].resumed;
     if (run.status == "completed") try {
-        observed[i] = results::read_run_observables(plan.jobs[j].folder / "results.h5",
-                                                    plan.data.reductions);
+        observed[i] =
+            results::read_run_observables(plan.jobs[j].folder / "results.h5", plan.data.reductions);
       } catch (const std::exception& e) {
         run.status = std::string("failed: its results cannot be read: ") + e.what();
       }
@@ -111,8 +112,16 @@ int run_study(const StudyCommand& command, std::ostream& out, std::ostream& err)
   }
   std::ifstream table(plan.out / "study.txt");
   out << table.rdbuf();
-  out << "wrote " << (plan.out / "study.h5").string() << ", " << (plan.out / "study.txt").string()
-      << "\n";
+  out << "wrote " << (plan.out / "study.h5").string() << ", " << (plan.out / "study.txt").string();
+  // The plots come last: without them the numbers are all there.
+  try {
+    for (const auto& png : results::write_study_plots(plan.data, plan.out))
+      out << ", " << png.string();
+    out << "\n";
+  } catch (const std::exception& e) {
+    out << "\n";
+    err << "mushy study: no plots: " << e.what() << "\n";
+  }
   if (failed > 0) {
     err << "mushy study: " << failed << " of " << plan.jobs.size()
         << " runs did not complete (study.txt lists them; the study is over the others)\n";

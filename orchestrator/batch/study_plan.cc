@@ -74,8 +74,10 @@ Vary parse_vary(const std::string& spec) {
     const auto comma = rest.find(',', start);
     const std::string level = trim(rest.substr(start, comma - start));
     if (level.empty())
-      throw std::invalid_argument("--vary " + spec + ": an empty level (levels are separated by "
-                                  "commas, e.g. " + v.key + "=1e8,1e7)");
+      throw std::invalid_argument("--vary " + spec +
+                                  ": an empty level (levels are separated by "
+                                  "commas, e.g. " +
+                                  v.key + "=1e8,1e7)");
     if (std::find(v.levels.begin(), v.levels.end(), level) != v.levels.end())
       throw std::invalid_argument("--vary " + spec + ": level " + level + " is given twice");
     v.levels.push_back(level);
@@ -87,20 +89,19 @@ Vary parse_vary(const std::string& spec) {
 
 StudyPlan make_study_plan(const StudyOptions& options) {
   if (options.vary.empty())
-    throw std::invalid_argument("give at least one --vary KEY=v1,v2,... (mushy keys marks the "
-                                "approximation knobs)");
+    throw std::invalid_argument(
+        "give at least one --vary KEY=v1,v2,... (mushy keys marks the "
+        "approximation knobs)");
   if (options.seeds == 0 || options.seeds > 1000)
-    throw std::invalid_argument("--seeds " + std::to_string(options.seeds) +
-                                ": allowed 1 to 1000");
+    throw std::invalid_argument("--seeds " + std::to_string(options.seeds) + ": allowed 1 to 1000");
   const Case base = Case::load(options.case_file.string(), options.sets);
   StudyPlan plan;
   plan.data.case_name = base.string("run.name");
   plan.data.case_file = options.case_file.string();
   plan.data.sets = options.sets;
-  plan.out = options.out.empty()
-                 ? std::filesystem::path(base.string("run.output_dir")) /
-                       (plan.data.case_name + "_study")
-                 : options.out;
+  plan.out = options.out.empty() ? std::filesystem::path(base.string("run.output_dir")) /
+                                       (plan.data.case_name + "_study")
+                                 : options.out;
   for (double r = 0; r <= base.quantity("stroke.final_reduction") + 1e-9; r += 0.05)
     plan.data.reductions.push_back(std::round(r * 100) / 100);
 

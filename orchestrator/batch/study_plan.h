@@ -27,8 +27,8 @@ struct StudyOptions {
   std::filesystem::path case_file;
   std::vector<std::string> sets;  // --set, for every run
   std::vector<Vary> vary;
-  std::size_t seeds = 3;          // seeds 1..seeds (run.seed)
-  std::filesystem::path out;      // empty: <run.output_dir>/<run.name>_study
+  std::size_t seeds = 3;      // seeds 1..seeds (run.seed)
+  std::filesystem::path out;  // empty: <run.output_dir>/<run.name>_study
 };
 
 struct StudyPlan {

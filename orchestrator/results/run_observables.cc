@@ -18,14 +18,10 @@ struct Series {
   const char* unit;
 };
 constexpr Series kSeries[] = {
-    {"alignment", ""},
-    {"alignment_cropped", ""},
-    {"crop_loss", ""},
-    {"mean_interface_pressure", "Pa"},
-    {"magnet_pressure", "Pa"},
-    {"die_load", "N"},
-    {"liquid_volume", "m^3"},
-    {"liquid_mean_pressure", "Pa"},
+    {"alignment", ""},         {"alignment_cropped", ""},
+    {"crop_loss", ""},         {"mean_interface_pressure", "Pa"},
+    {"magnet_pressure", "Pa"}, {"die_load", "N"},
+    {"liquid_volume", "m^3"},  {"liquid_mean_pressure", "Pa"},
 };
 
 // The row of a [N, ny, nx] /distribution dataset that belongs to the last complete increment
@@ -94,8 +90,10 @@ RunObservables read_run_observables(const std::filesystem::path& h5,
   // The distribution has a row per frame-or-increment; its last row is the run's end.
   r.observables.push_back(
       {"alignment_grid", "", {}, last_grid(file.get(), "distribution/alignment", r.increments)});
-  r.observables.push_back(
-      {"solid_fraction_grid", "", {}, last_grid(file.get(), "distribution/solid_fraction", r.increments)});
+  r.observables.push_back({"solid_fraction_grid",
+                           "",
+                           {},
+                           last_grid(file.get(), "distribution/solid_fraction", r.increments)});
   return r;
 }
 

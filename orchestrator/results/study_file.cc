@@ -37,8 +37,8 @@ void write_observables(hid_t group, const std::vector<Item>& items, std::size_t 
         }
     internal::write_attribute(g.get(), "unit", unit);
     const std::size_t n = items.size();
-    std::vector<double> curve(n * points, kNaN), end(n * end_len, kNaN), ce(n, kNaN),
-        ee(n, kNaN), cs(n, kNaN), es(n, kNaN);
+    std::vector<double> curve(n * points, kNaN), end(n * end_len, kNaN), ce(n, kNaN), ee(n, kNaN),
+        cs(n, kNaN), es(n, kNaN);
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& o : items[i].observables)
         if (o.name == name) {
@@ -55,7 +55,8 @@ void write_observables(hid_t group, const std::vector<Item>& items, std::size_t 
     for (const auto& it : items)
       for (const auto& o : it.observables)
         if (o.name == name && !o.curve_mean.empty()) has_curve = true;
-    if (has_curve && points > 0) internal::write_doubles(g.get(), "curve", {hn, points}, curve.data());
+    if (has_curve && points > 0)
+      internal::write_doubles(g.get(), "curve", {hn, points}, curve.data());
     internal::write_doubles(g.get(), "end", {hn, end_len}, end.data());
     if (has_curve) internal::write_doubles(g.get(), "curve_error", {hn}, ce.data());
     internal::write_doubles(g.get(), "end_error", {hn}, ee.data());
@@ -201,8 +202,7 @@ void write_study_text(const StudyData& d, const std::filesystem::path& txt) {
   if (failed > 0) {
     out << "\n" << failed << " run(s) did not complete:\n";
     for (const auto& r : d.runs)
-      if (r.status != "completed")
-        out << "  " << r.folder << ": " << r.status << "\n";
+      if (r.status != "completed") out << "  " << r.folder << ": " << r.status << "\n";
   }
   out << "\nstudy.h5 holds every observable of every run and level (crop loss, cropped A, magnet "
          "pressure, die load, the grids of A and solid fraction, liquid volume and pressure).\n";

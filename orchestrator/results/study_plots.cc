@@ -59,6 +59,14 @@ const ObservableStats& level_alignment(const StudyData& d, std::size_t i) {
   return alignment_in(d.levels[i].observables, "level \"" + level_name(d.levels[i]) + "\"");
 }
 
+// The reference's first clause, short enough for a legend row: the whole sentence is in
+// study.txt.
+std::string legend_reference(const StudyKnob& k) {
+  std::string ref = k.reference.substr(0, k.reference.find(';'));
+  if (ref.size() > 60) ref = ref.substr(0, 57) + "...";
+  return ref;
+}
+
 const ObservableStats& reference_alignment(const StudyKnob& k) {
   return alignment_in(k.reference_values,
                       "the reference of knob \"" + k.key + "\" (StudyKnob::reference_values)");
@@ -246,7 +254,7 @@ std::vector<TableLegend::Row> error_legend_rows(const StudyData& d,
     line.width = 2.2;
     Item band{"seed spread", colour, Item::Sample::kBand};
     band.band_alpha = kBandAlpha;
-    const std::string& ref = d.knobs[k].reference;
+    const std::string ref = legend_reference(d.knobs[k]);
     rows.push_back({"", {line, band}, ref.empty() ? "" : "reference: " + ref});
     any_end = any_end || !errors[k].end_x.empty();
     any_reference = any_reference || !errors[k].reference_x.empty();
@@ -390,7 +398,7 @@ std::filesystem::path alignment_plot(const StudyData& d, const std::filesystem::
   for (std::size_t k = 0; k < d.knobs.size(); ++k) {
     const StudyKnob& knob = d.knobs[k];
     TableLegend::Row row{
-        knob.key + " =", {}, knob.reference.empty() ? "" : "reference: " + knob.reference};
+        knob.key + " =", {}, knob.reference.empty() ? "" : "reference: " + legend_reference(knob)};
     for (std::size_t j = 0; j < knob.levels.size(); ++j) {
       const auto& m = level_alignment(d, knob.levels[j]).curve_mean;
       curves.push_back(&m);

@@ -56,12 +56,12 @@ namespace mushy {
 // The presets of run.fidelity. Their measured error and cost on the shipped cases:
 // docs/accuracy.md (and `mushy validate`). Only knobs that mean the same in every scene are set.
 const std::vector<PresetValue>* fidelity_preset(std::string_view name) {
-  static const std::vector<PresetValue> fast = {
-      {"time.mass_scaling", "1e8"}, {"time.safety", "0.3"}};
-  static const std::vector<PresetValue> standard = {
-      {"time.mass_scaling", "1e7"}, {"time.safety", "0.3"}};
-  static const std::vector<PresetValue> accurate = {
-      {"time.mass_scaling", "1e6"}, {"time.safety", "0.1"}};
+  static const std::vector<PresetValue> fast = {{"time.mass_scaling", "1e8"},
+                                                {"time.safety", "0.3"}};
+  static const std::vector<PresetValue> standard = {{"time.mass_scaling", "1e7"},
+                                                    {"time.safety", "0.3"}};
+  static const std::vector<PresetValue> accurate = {{"time.mass_scaling", "1e6"},
+                                                    {"time.safety", "0.1"}};
   if (name == "fast") return &fast;
   if (name == "default") return &standard;
   if (name == "accurate") return &accurate;

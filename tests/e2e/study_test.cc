@@ -28,8 +28,8 @@ const std::string kCase = (kSource / "cases/tests/small_capsule.toml").string();
 const std::string kVary = " --vary time.safety=0.4,0.2 --seeds 2";
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("mushy_study_" + name + "_" + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("mushy_study_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -39,12 +39,12 @@ fs::path scratch(const std::string& name) {
 std::vector<std::vector<double>> study_values(const fs::path& h5) {
   H5File f(h5.string());
   std::vector<std::vector<double>> v;
-  for (const char* p : {"runs/seed", "runs/dem_steps", "runs/observables/alignment/curve",
-                        "runs/observables/alignment/end", "runs/observables/crop_loss/end",
-                        "runs/observables/mean_interface_pressure/end",
-                        "runs/observables/alignment_grid/end", "levels/observables/alignment/curve",
-                        "levels/observables/alignment/end_error",
-                        "levels/observables/alignment/end_spread", "levels/reference"})
+  for (const char* p :
+       {"runs/seed", "runs/dem_steps", "runs/observables/alignment/curve",
+        "runs/observables/alignment/end", "runs/observables/crop_loss/end",
+        "runs/observables/mean_interface_pressure/end", "runs/observables/alignment_grid/end",
+        "levels/observables/alignment/curve", "levels/observables/alignment/end_error",
+        "levels/observables/alignment/end_spread", "levels/reference"})
     v.push_back(read_all(f.id(), p));
   return v;
 }
@@ -71,6 +71,8 @@ TEST(Study, TwoWorkersGiveTheDataOfOneAndAStudyStartedAgainReusesEveryRun) {
     EXPECT_EQ(err[1], 0.0);
   }
   EXPECT_TRUE(fs::exists(d / "two/study.txt"));
+  EXPECT_GT(fs::file_size(d / "two/study_error.png"), 1000u);
+  EXPECT_GT(fs::file_size(d / "two/study_alignment.png"), 1000u);
   EXPECT_NE(two.output.find("time.safety: reference level 0.2"), std::string::npos) << two.output;
 
   const auto again = run("study " + kCase + kVary + " --out " + (d / "two").string());
@@ -82,8 +84,8 @@ TEST(Study, TwoWorkersGiveTheDataOfOneAndAStudyStartedAgainReusesEveryRun) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(same_values(a[i], c[i])) << i;
 
   // Another --set over the same folder would mix incomparable runs: refused, nothing lost.
-  const auto other = run("study " + kCase + kVary + " --set grains.count=30 --out " +
-                         (d / "two").string());
+  const auto other =
+      run("study " + kCase + kVary + " --set grains.count=30 --out " + (d / "two").string());
   EXPECT_EQ(other.status, 2) << other.output;
   EXPECT_NE(other.output.find("another case or other --set"), std::string::npos) << other.output;
   EXPECT_TRUE(same_values(a[2], study_values(d / "two/study.h5")[2]));
