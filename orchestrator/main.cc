@@ -8,6 +8,7 @@
 //   mushy keys                                    every case key with its default and help
 //   mushy study CASE --vary KEY=v1,v2 [--seeds N]  what each approximation knob costs in accuracy
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -60,6 +61,33 @@ std::string plan(const Case& c, const orchestrator::RunSettings& s) {
     p += "\n";
   }
   p += "  results: " + (s.output_dir / s.name).string() + "/\n";
+  return p;
+}
+
+// What each run.fidelity preset would set, and its DEM steps against this run's: the step is
+// safety x the critical one, which grows as sqrt(mass scaling) [2.9], so the steps go as
+// 1 / (safety sqrt(mass scaling)). Measured errors: docs/accuracy.md.
+std::string presets(const Case& c, const std::string& case_path, std::vector<std::string> sets) {
+  if (c.string("run.mode") == "fem-only") return "";
+  std::string p = "  run.fidelity presets (now " + c.string("run.fidelity") +
+                  "; DEM steps against this run's; measured error: docs/accuracy.md):\n";
+  auto cost = [](const Case& k) {
+    return 1.0 / (k.number("time.safety") * std::sqrt(k.number("time.mass_scaling")));
+  };
+  for (const char* name : {"fast", "default", "accurate"}) {
+    sets.push_back(std::string("run.fidelity=") + name);
+    const Case preset = Case::load(case_path, sets);
+    sets.pop_back();
+    std::string knobs;
+    for (const auto& v : *fidelity_preset(name))
+      knobs += (knobs.empty() ? "" : ", ") + v.key + " = " + v.toml;
+    char ratio[64];
+    std::snprintf(ratio, sizeof ratio, "%.3g x the steps", cost(preset) / cost(c));
+    p += "    " + std::string(name) + ": " + knobs + ": " +
+         (c.has("time.time_step") ? std::string("time.time_step is set, the steps follow it")
+                                  : std::string(ratio)) +
+         "\n";
+  }
   return p;
 }
 
@@ -366,7 +394,7 @@ int main(int argc, char** argv) {
 
   const Case& c = *loaded;
   if (validate->parsed()) {
-    std::cout << c.describe() << "\n" << plan(c, settings);
+    std::cout << c.describe() << "\n" << plan(c, settings) << presets(c, case_path, sets);
     return 0;
   }
   orchestrator::StrokeRun one_way(c, settings);
