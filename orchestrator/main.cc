@@ -7,6 +7,7 @@
 //   mushy view RESULTS_DIR [--png FILE]           write view.py, the run's ParaView view
 //   mushy keys                                    every case key with its default and help
 //   mushy study CASE --vary KEY=v1,v2 [--seeds N]  what each approximation knob costs in accuracy
+//   mushy sweep SWEEP.toml [--seeds N] [--jobs N]  working conditions, thesis ch. 3
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <optional>
 
 #include "orchestrator/batch/study_command.h"
+#include "orchestrator/batch/sweep_command.h"
 #include "orchestrator/results/results.h"
 #include "orchestrator/results/resume_point.h"
 #include "orchestrator/setup/case_setup.h"
@@ -334,15 +336,18 @@ int main(int argc, char** argv) {
   std::vector<std::string> varies;
   std::string study_out;
   auto* study = app.add_subcommand(
-      "study", "Run a case over the levels of approximation knobs (and seeds) in parallel: "
-               "the error of each against its cost, in <out>/study.h5, study.txt and plots");
+      "study",
+      "Run a case over the levels of approximation knobs (and seeds) in parallel: "
+      "the error of each against its cost, in <out>/study.h5, study.txt and plots");
   study->add_option("case", case_path, "Case file (TOML)")->required();
-  study->add_option("--vary", varies,
-                    "KEY=v1,v2,...: a knob and its levels (repeatable; one knob varied at a "
-                    "time; `mushy keys` marks the approximation knobs)")
+  study
+      ->add_option("--vary", varies,
+                   "KEY=v1,v2,...: a knob and its levels (repeatable; one knob varied at a "
+                   "time; `mushy keys` marks the approximation knobs)")
       ->required();
-  study->add_option("--seeds", study_command.study.seeds,
-                    "Runs per level, seeds 1..N (the seed spread tells noise from bias)")
+  study
+      ->add_option("--seeds", study_command.study.seeds,
+                   "Runs per level, seeds 1..N (the seed spread tells noise from bias)")
       ->capture_default_str();
   study->add_option("--jobs", study_command.jobs, "Runs at once (default: every core)");
   study->add_option("--set", sets, "Override a case key in every run: section.key=value");
@@ -351,8 +356,32 @@ int main(int argc, char** argv) {
                     "again there, it reruns only what did not finish");
   study->add_flag("--dry-run", study_command.dry_run, "List the runs, start none");
 
+  batch::SweepCommand sweep_command;
+  std::string sweep_file, sweep_out;
+  auto* sweep = app.add_subcommand(
+      "sweep",
+      "Thesis ch. 3: run a case over working conditions (one factor at a time, or "
+      "every combination) and choose the least crop loss C with cropped A >= a bound");
+  sweep
+      ->add_option("sweep", sweep_file,
+                   "Sweep file (TOML), e.g. cases/chapter3/thesis_study.sweep.toml")
+      ->required();
+  sweep->add_option("--set", sets, "Override a case key in every run: section.key=value");
+  sweep->add_option("--seeds", sweep_command.seeds, "Seeds per condition (default: the file's)");
+  sweep->add_option("--jobs", sweep_command.jobs, "Runs at once (default: every core)");
+  sweep->add_option("--out", sweep_out,
+                    "The sweep's folder (default <run.output_dir>/<sweep file stem>_sweep); "
+                    "started again there, it reruns only what did not finish");
+  sweep->add_flag("--dry-run", sweep_command.dry_run, "List the runs, start none");
+
   CLI11_PARSE(app, argc, argv);
 
+  if (sweep->parsed()) {
+    sweep_command.file = sweep_file;
+    sweep_command.sets = sets;
+    sweep_command.out = sweep_out;
+    return batch::run_sweep(sweep_command, std::cout, std::cerr);
+  }
   if (study->parsed()) {
     try {
       for (const auto& v : varies) study_command.study.vary.push_back(batch::parse_vary(v));

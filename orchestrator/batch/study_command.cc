@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "orchestrator/batch/batch_folder.h"
 #include "orchestrator/batch/study_analysis.h"
 #include "orchestrator/results/run_observables.h"
 #include "orchestrator/results/study_file.h"
@@ -47,24 +48,8 @@ int run_study(const StudyCommand& command, std::ostream& out, std::ostream& err)
     for (const auto& j : plan.jobs) out << "  " << j.label << "  -> " << j.folder.string() << "\n";
     return 0;
   }
-  const fs::path id_file = plan.out / "study.identity";
-  const std::string id = identity(command.study);
   try {
-    fs::create_directories(plan.out);
-    if (fs::exists(id_file)) {
-      std::ifstream in(id_file);
-      const std::string before((std::istreambuf_iterator<char>(in)), {});
-      if (before != id) {
-        err << "mushy study: " << plan.out.string()
-            << " holds a study of another case or other --set (study.identity); it was made "
-               "with\n"
-            << before << "and this one is\n"
-            << id << "its runs would not be comparable: give another --out or remove it\n";
-        return 2;
-      }
-    } else {
-      std::ofstream(id_file) << id;
-    }
+    if (!claim_folder(plan.out, "study.identity", identity(command.study), "study", err)) return 2;
   } catch (const std::exception& e) {
     err << "mushy study: " << plan.out.string() << ": " << e.what() << "\n";
     return 2;

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "orchestrator/batch/batch_folder.h"
 #include "support/case.h"
 #include "support/case_schema.h"
 
@@ -35,29 +36,6 @@ double level_value(const Case& c, const KeySpec& spec) {
     default:
       return std::numeric_limits<double>::quiet_NaN();
   }
-}
-
-// A folder name out of a level: letters, digits and . - + kept, the rest '_'.
-std::string folder_part(const std::string& s) {
-  std::string out;
-  for (char ch : s)
-    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '+')
-               ? ch
-               : '_';
-  return out;
-}
-
-// The resolved case without its comments (source, overrides, where each value came from): two
-// levels whose runs take the same values are the same setting.
-std::string values_only(const std::string& toml) {
-  std::istringstream in(toml);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    if (line.rfind('#', 0) == 0) continue;
-    const auto note = line.find("  # ");
-    out += line.substr(0, note) + "\n";
-  }
-  return out;
 }
 
 }  // namespace
@@ -136,7 +114,7 @@ StudyPlan make_study_plan(const StudyOptions& options) {
       l.value = level_value(c, *spec);
       order.push_back(plan.data.levels.size());
       plan.data.levels.push_back(l);
-      resolved.push_back(values_only(c.resolved_toml()));
+      resolved.push_back(case_identity(c));
     }
     // Least to most accurate, as the knob's direction says (as listed when it has none).
     const bool numeric = std::all_of(order.begin(), order.end(), [&](std::size_t i) {
@@ -172,7 +150,7 @@ StudyPlan make_study_plan(const StudyOptions& options) {
         plan.run_job.push_back(job);
         continue;
       }
-      run.folder = "runs/" + folder_part(l.knob + "=" + l.level) + "_seed" + std::to_string(seed);
+      run.folder = "runs/" + folder_name(l.knob + "=" + l.level) + "_seed" + std::to_string(seed);
       PoolJob job;
       job.label = l.knob + "=" + l.level + ", seed " + std::to_string(seed);
       job.folder = plan.out / run.folder;

@@ -11,6 +11,7 @@ add_library(mushy_results STATIC
   summary.cc
   run_observables.cc
   study_file.cc
+  sweep_file.cc
   colormap.cc
   impl/h5.cc
   impl/results_file.cc

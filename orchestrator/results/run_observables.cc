@@ -83,6 +83,10 @@ RunObservables read_run_observables(const std::filesystem::path& h5,
   const auto steps = metric("dem_steps");
   for (std::size_t i = 1; i < rows; ++i)
     if (std::isfinite(steps[i])) r.dem_steps += steps[i];
+  r.peak_die_load = kNaN;
+  for (const double load : metric("die_load"))
+    if (std::isfinite(load))
+      r.peak_die_load = std::isnan(r.peak_die_load) ? load : std::max(r.peak_die_load, load);
   for (const auto& s : kSeries) {
     const auto y = metric(s.name);
     r.observables.push_back({s.name, s.unit, sample_curve(reduction, y, reductions), {y.back()}});

@@ -22,6 +22,7 @@ struct RunObservables {
   uint64_t increments = 0;
   double final_reduction = 0;  // reached
   double dem_steps = 0;        // summed over the stroke's increments (the packing not counted)
+  double peak_die_load = 0;    // N, the largest die load over the increments (NaN when none)
   // In a fixed order: alignment, alignment_cropped, crop_loss, mean_interface_pressure,
   // magnet_pressure, die_load, liquid_volume, liquid_mean_pressure (curves and ends; NaN where
   // the run has none), alignment_grid and solid_fraction_grid (ends only, empty without

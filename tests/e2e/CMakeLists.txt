@@ -13,8 +13,8 @@ if(TARGET fem_dealii)
 endif()
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# `mushy study` end to end (issue 14): real runs through the pool.
-add_executable(study_e2e_test study_test.cc)
+# `mushy study` (issue 14) and `mushy sweep` (issue 16) end to end: real runs through the pool.
+add_executable(study_e2e_test study_test.cc sweep_test.cc)
 target_link_libraries(study_e2e_test PRIVATE ${HDF5_LIBRARIES} GTest::gtest_main)
 target_include_directories(study_e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(study_e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"

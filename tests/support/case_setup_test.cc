@@ -200,12 +200,14 @@ TEST(RunSettings, ServicesAndRounding) {
 namespace mushy::orchestrator {
 namespace {
 
-// Every shipped case (cases/ and its subfolders, not cases/bad) loads and translates into the
-// setups and run settings the services get, so no case rots when a key changes.
+// Every shipped case (cases/ and its subfolders, not cases/bad, not the *.sweep.toml) loads and
+// translates into the setups and run settings the services get, so no case rots when a key changes.
 TEST(ShippedCases, EveryOneTranslates) {
   int n = 0;
   for (const auto& f : std::filesystem::recursive_directory_iterator(MUSHY_CASES)) {
     if (f.path().extension() != ".toml" || f.path().parent_path().filename() == "bad") continue;
+    // Sweep files name a case; tests/orchestrator/sweep_test.cc reads them.
+    if (f.path().stem().extension() == ".sweep") continue;
     ++n;
     SCOPED_TRACE(f.path().string());
     const Case c = Case::load(f.path());

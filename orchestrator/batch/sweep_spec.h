@@ -1,0 +1,44 @@
+// A sweep file (`mushy sweep SWEEP.toml`): the base case, the working conditions to vary (any
+// case keys, each with its levels), the seeds, the strategy and the objective of thesis ch. 3:
+// the least crop loss C [3.1] whose cropped alignment A [3.3] reaches a bound.
+//
+//   case = "../plane_strain_capsule.toml"   # relative to the sweep file
+//   seeds = 5
+//   strategy = "one-factor"                 # or "grid"
+//   [objective]
+//   min_cropped_alignment = 0.9             # optional
+//   [set]                                   # overrides for every run
+//   "stroke.final_reduction" = "35 %"
+//   [[factors]]
+//   key = "fem.capsule_volume_rate"
+//   levels = ["20 %", "30 %", "40 %", "50 %", "60 %"]
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mushy::batch {
+
+struct SweepFactor {
+  std::string key;
+  std::vector<std::string> levels;  // as --set values
+};
+
+struct SweepSpec {
+  std::filesystem::path file;
+  std::filesystem::path case_file;  // resolved against the sweep file's folder
+  std::vector<std::string> sets;    // [set], then --set
+  std::size_t seeds = 3;
+  std::string strategy = "one-factor";
+  std::optional<double> min_cropped_alignment;
+  std::vector<SweepFactor> factors;
+};
+
+// Throws std::invalid_argument naming the file, the entry and what is allowed. Each level is
+// validated against the case (a bad one names the key and the level) before anything runs.
+SweepSpec read_sweep_spec(const std::filesystem::path& file);
+
+}  // namespace mushy::batch
