@@ -83,10 +83,7 @@ const ObservableStats* find(const std::vector<ObservableStats>& v, const std::st
 }  // namespace
 
 void write_study_h5(const StudyData& d, const std::filesystem::path& h5) {
-  const auto tmp = std::filesystem::path(h5.string() + ".tmp");
-  {
-    const Handle file = internal::create_file(tmp);
-    const hid_t f = file.get();
+  internal::write_file_atomically(h5, [&](hid_t f) {
     internal::write_attribute(f, "format", std::string("mushy-study"));
     internal::write_attribute(f, "layout_version", uint32_t{1});
     internal::write_attribute(f, "case_name", d.case_name);
@@ -160,8 +157,7 @@ void write_study_h5(const StudyData& d, const std::filesystem::path& h5) {
       };
       write_observables(g.get(), std::vector<One>{{k.reference_values}}, points, false);
     }
-  }
-  std::filesystem::rename(tmp, h5);
+  });
 }
 
 void write_study_text(const StudyData& d, const std::filesystem::path& txt) {

@@ -34,10 +34,7 @@ std::string num(double v, const char* fmt) {
 }  // namespace
 
 void write_sweep_h5(const SweepData& d, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    const Handle file = internal::create_file(tmp);
-    const hid_t f = file.get();
+  internal::write_file_atomically(path, [&](hid_t f) {
     internal::write_attribute(f, "format", std::string("mushy-sweep"));
     internal::write_attribute(f, "layout_version", uint32_t{1});
     internal::write_attribute(f, "sweep_file", d.sweep_file);
@@ -89,8 +86,7 @@ void write_sweep_h5(const SweepData& d, const std::string& path) {
     doubles(r.get(), "cropped_alignment", column(rs, [](auto& x) { return x.cropped_alignment; }));
     doubles(r.get(), "alignment", column(rs, [](auto& x) { return x.alignment; }));
     doubles(r.get(), "peak_die_load", column(rs, [](auto& x) { return x.peak_die_load; }));
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 void write_sweep_text(const SweepData& d, const std::string& path) {

@@ -27,12 +27,9 @@ const std::string kCase = (kSource / "cases/tests/small_capsule.toml").string();
 // Two levels of a knob, two seeds: four runs of a few seconds each.
 const std::string kVary = " --vary time.safety=0.4,0.2 --seeds 2";
 
-fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mushy_study_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+// A folder per test and process (ctest runs a binary's tests in parallel processes).
+fs::path folder(const std::string& name) {
+  return scratch("study_" + name + "_" + std::to_string(getpid()));
 }
 
 // What must agree between two studies of the same runs (the times need not).
@@ -50,7 +47,7 @@ std::vector<std::vector<double>> study_values(const fs::path& h5) {
 }
 
 TEST(Study, TwoWorkersGiveTheDataOfOneAndAStudyStartedAgainReusesEveryRun) {
-  const fs::path d = scratch("workers");
+  const fs::path d = folder("workers");
   const auto one = run("study " + kCase + kVary + " --jobs 1 --out " + (d / "one").string());
   ASSERT_EQ(one.status, 0) << one.output;
   const auto two = run("study " + kCase + kVary + " --jobs 2 --out " + (d / "two").string());
@@ -93,7 +90,7 @@ TEST(Study, TwoWorkersGiveTheDataOfOneAndAStudyStartedAgainReusesEveryRun) {
 }
 
 TEST(Study, KilledMidwayAndStartedAgainGivesTheDataOfAStudyLeftAlone) {
-  const fs::path d = scratch("killed");
+  const fs::path d = folder("killed");
   const auto alone = run("study " + kCase + kVary + " --jobs 1 --out " + (d / "alone").string());
   ASSERT_EQ(alone.status, 0) << alone.output;
 
@@ -130,7 +127,7 @@ TEST(Study, KilledMidwayAndStartedAgainGivesTheDataOfAStudyLeftAlone) {
 }
 
 TEST(Study, AFailedRunIsRecordedWithItsErrorAndTheOthersGoOn) {
-  const fs::path d = scratch("failed");
+  const fs::path d = folder("failed");
   // An inertial bound no run can keep, as an error: that level's runs stop at increment 1.
   const std::string args = "study " + kCase +
                            " --vary time.max_inertial_number=1e-12,1 --seeds 1 --set "

@@ -20,12 +20,9 @@ using results::testing::read_all;
 using results::testing::same_values;
 using results::testing::strings;
 
-fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mushy_sweep_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+// A folder per test and process (ctest runs a binary's tests in parallel processes).
+fs::path folder(const std::string& name) {
+  return scratch("sweep_" + name + "_" + std::to_string(getpid()));
 }
 
 fs::path sweep_file(const fs::path& dir, const std::string& strategy) {
@@ -50,7 +47,7 @@ std::vector<std::vector<double>> sweep_values(const fs::path& h5) {
 }
 
 TEST(Sweep, AGridGivesTheSameDataWithOneWorkerAndTwoAndAStartAgainReusesItsRuns) {
-  const fs::path d = scratch("grid");
+  const fs::path d = folder("grid");
   const fs::path file = sweep_file(d, "grid");
   const auto one = run("sweep " + file.string() + " --jobs 1 --out " + (d / "one").string());
   ASSERT_EQ(one.status, 0) << one.output;
@@ -79,7 +76,7 @@ TEST(Sweep, AGridGivesTheSameDataWithOneWorkerAndTwoAndAStartAgainReusesItsRuns)
 }
 
 TEST(Sweep, OneFactorRunsEachNextFactorAtTheLevelChosenForTheEarlier) {
-  const fs::path d = scratch("onefactor");
+  const fs::path d = folder("onefactor");
   const fs::path file = sweep_file(d, "one-factor");
   const auto o = run("sweep " + file.string() + " --out " + (d / "out").string());
   ASSERT_EQ(o.status, 0) << o.output;

@@ -122,6 +122,16 @@ Handle create_file(const std::filesystem::path& path) {
                 "create " + path.string());
 }
 
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(hid_t file)>& fill) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    const Handle file = create_file(tmp);
+    fill(file.get());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 Handle open_file_readonly(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error("results file " + path.string() + " does not exist");

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ class Handle {
 void check(herr_t status, const std::string& what);
 
 Handle create_file(const std::filesystem::path& path);  // truncates
+// Writes a whole file through `fill` into path.tmp, then renames it to path: a reader sees the
+// old file or the new one, never half of one.
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(hid_t file)>& fill);
 Handle open_file_readonly(const std::filesystem::path& path);
 // Throws std::runtime_error naming the file when it is missing or not an HDF5 file.
 Handle open_file_readwrite(const std::filesystem::path& path);
