@@ -239,7 +239,10 @@ void Engine::step(const Model& model, double dt, StepTotals& t, bool check_overl
   particles_.clear_loads();
   t.timings.neighbour += seconds_since(t0);
   forces<Shape>(model, dt, t, check_overlap);
-  if (params_.liquid == LiquidKind::kDrag) drag<Shape>(t);
+  // A stiff drag on the packing's fictitious velocities would hold the grains at their terminal
+  // speed, where the net force vanishes and the packing looks balanced with deep overlaps (seen:
+  // 0.81 minor semi-axes at 1e6 Pa s, mass scaling 1): the packing balances the contacts alone.
+  if (params_.liquid == LiquidKind::kDrag && !(packing_ && stiff_drag_)) drag<Shape>(t);
   if (cells_) liquid_cells(dt, t);
 
   // Symplectic Euler: velocities from the loads at the start of the step, then positions.
@@ -257,6 +260,9 @@ void Engine::step(const Model& model, double dt, StepTotals& t, bool check_overl
 }
 
 void Engine::rebuild_neighbours() {
+  // A non-finite centre would size the cell grid from NaN (a length_error, an INTERNAL failure):
+  // name it as the numerical failure it is.
+  check_finite("at a neighbour-list rebuild");
   neighbours_.build(particles_, polygon_active_ ? &wall_ : nullptr, dies_,
                     params_.neighbour_skin * r_);
   wall_.mark();
@@ -340,9 +346,23 @@ void Engine::choose_time_step() {
          (2.0 * liquid::LiquidParameters{}.min_reference_fraction);
   const double zeta =
       std::max(params_.laws.normal_damping_ratio, params_.laws.tangential_damping_ratio);
-  dt_critical_ = dem::critical_time_step(particles_, k, zeta).dt;
-  dt_ = chosen_time_step(params_.time_step, params_.safety, dt_critical_, 2.0 * k,
-                         *std::min_element(particles_.mass.begin(), particles_.mass.end()));
+  const CriticalStep springs = dem::critical_time_step(particles_, k, zeta);
+  dt_critical_ = springs.dt;
+  const double lightest = *std::min_element(particles_.mass.begin(), particles_.mass.end());
+  // The drag [2.6] is a dashpot on each grain's own velocity: its ratio c_max / (2 m ω) for the
+  // lightest grain joins the contacts' (alone, the bound tends to 2 m / c_max). A drag too stiff
+  // for the step (a high liquid.viscosity with little mass scaling) so shortens the step instead
+  // of blowing the packing up. Below 1e-6 it would move the bound by less than a millionth (the
+  // shipped cases: about 1e-14) and is left out, so their steps stay bit for bit.
+  if (params_.liquid == LiquidKind::kDrag && springs.omega > 0.0) {
+    const double zeta_drag = drag_.max_coefficient() / (2.0 * lightest * springs.omega);
+    stiff_drag_ = zeta_drag > 1e-6;
+    if (stiff_drag_) {
+      const double z = zeta + zeta_drag;
+      dt_critical_ = 2.0 / springs.omega * (std::sqrt(1.0 + z * z) - z);
+    }
+  }
+  dt_ = chosen_time_step(params_.time_step, params_.safety, dt_critical_, 2.0 * k, lightest);
 }
 
 void Engine::place(const Particles& grains, const std::vector<Vec2>& cavity) {
@@ -442,6 +462,7 @@ PackingResult Engine::pack(const std::vector<Vec2>& cavity, const ProgressFn& pr
   PackingResult result;
   double residual = 0.0;
   result.steps = relax_packing(scale0, progress, residual);
+  check_packed_inside();
   end_packing();
   const Measures2D m = measure();
   neighbours_.clear_history();
@@ -501,6 +522,7 @@ std::uint64_t Engine::relax_packing(double scale0, const ProgressFn& progress, d
   // Packing passes through deep overlaps, where the thesis's iteration fails by design: relax
   // with the robust method, then hand the stroke the case's own.
   method_ = PairMethod::kPerramWertheim;
+  packing_ = true;
   const std::uint64_t budget = params_.packing_max_steps;
   with_kernels([&](auto kernel, const auto&) {
     using Shape = decltype(kernel);
@@ -516,7 +538,29 @@ std::uint64_t Engine::relax_packing(double scale0, const ProgressFn& progress, d
     }
   });
   method_ = params_.method;
+  packing_ = false;
   return steps;
+}
+
+// A relaxation that pushed grains through the cavity's wall leaves them outside, out of contact,
+// and so looks converged with little overlap; the stroke would then find them "3.7 minor
+// semi-axes into the wall" at its first step. Seen at grains.solid_fraction = 87 % with 300 and
+// 500 grains (issue 14): deep overlaps carry a grain's deepest point past the end of both edges
+// at a corner of the cavity, where neither edge pushes back. Refused here, naming the keys.
+void Engine::check_packed_inside() const {
+  const Particles& p = particles_;
+  std::size_t outside = 0, first = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!wall_.contains({p.x[i], p.y[i]}) && outside++ == 0) first = i;
+  if (outside == 0) return;
+  std::ostringstream m;
+  m << "packing: " << outside << " of " << p.size() << " grains ended outside the cavity (grain "
+    << first << " at x = " << p.x[first] * 1e3 << " mm, y = " << p.y[first] * 1e3
+    << " mm): the relaxation pushed them out through the wall at grains.solid_fraction = "
+    << params_.solid_fraction * 100 << " % with grains.aspect_ratio = " << params_.aspect_ratio
+    << " and grains.count = " << p.size()
+    << "; lower grains.solid_fraction (this packing is not a valid start)";
+  throw NumericalError(m.str());
 }
 
 // From the relaxed packing to the stroke's start: full-size grains at rest, the billet's dies

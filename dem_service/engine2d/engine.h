@@ -141,6 +141,8 @@ class Engine {
   Particles random_disposition(double scale0);
   std::uint64_t relax_packing(double scale0, const ProgressFn& progress, double& residual);
   void end_packing();
+  // Throws NumericalError when a packed grain's centre is outside the cavity (wall_).
+  void check_packed_inside() const;
   liquid::LiquidParameters liquid_parameters() const;
 
   void set_masses();
@@ -173,6 +175,9 @@ class Engine {
   std::vector<double> segment_force_;  // Σ over the increment's steps, sized once per increment
   double time_ = 0.0;
   double dt_ = 0.0, dt_critical_ = 0.0;
+  // The drag is stiff enough to set the critical step (choose_time_step); then the packing
+  // relaxes without it (packing_ while it runs).
+  bool stiff_drag_ = false, packing_ = false;
   double r_ = 0.0;  // minor semi-axis of the grains
 };
 

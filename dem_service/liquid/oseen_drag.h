@@ -27,6 +27,16 @@ struct OseenDrag {
   double reynolds_limit = 1.0;  // guard, must be below singular_reynolds()
   double thickness = 1.0;       // m: the per-length formula times the slice thickness
 
+  // The largest drag per unit speed, |F| / |v|, over every speed and direction (N s/m): the
+  // width across is at most the major diameter 2αr, and the denominator is smallest at the
+  // Reynolds limit, where the guard freezes it. What the explicit step must resolve: alone the
+  // drag is stable for Δt < 2 m / this.
+  double max_coefficient() const {
+    if (!(viscosity > 0.0)) return 0.0;
+    const double denominator = std::log(4.0 / reynolds_limit) - kEuler + 0.5;
+    return 4.0 * std::numbers::pi * viscosity / denominator * thickness;
+  }
+
   // Returns the force for velocity v; counts a guard hit in *hits when Re exceeds the limit.
   // major: αr; width: L3, the projected length perpendicular to v.
   Vec2 force(Vec2 v, double major, double width, std::uint64_t* hits) const {

@@ -57,6 +57,19 @@ TEST(OseenDrag, GuardKeepsTheForceFiniteOpposedAndContinuousAtHighSpeed) {
   EXPECT_NEAR(above / below, 1.0, 1e-6);
 }
 
+// The bound the critical step takes (engine2d/engine.cc): no speed or width gives more drag per
+// unit speed, and the widest grain past the Reynolds limit reaches it.
+TEST(OseenDrag, MaxCoefficientBoundsTheDragPerUnitSpeedAndIsReached) {
+  const double c = kDrag.max_coefficient();
+  ASSERT_GT(c, 0.0);
+  for (double v = 1e-9; v < 1e3; v *= 1.3)
+    for (const double width : {kWidth, kWidth / 3})
+      ASSERT_LE(norm(kDrag.force({v, 0}, kMajor, width, nullptr)) / v, c * (1 + 1e-12))
+          << "v = " << v;
+  EXPECT_NEAR(norm(kDrag.force({10.0, 0}, kMajor, kWidth, nullptr)) / 10.0, c, 1e-12 * c);
+  EXPECT_EQ((OseenDrag{0.0, 6900.0, 1.0, 1e-3}.max_coefficient()), 0.0);
+}
+
 TEST(OseenDrag, ZeroOrVanishingSpeedGivesNoForceAndNoNaN) {
   const Vec2 zero = kDrag.force({0, 0}, kMajor, kWidth, nullptr);
   EXPECT_EQ(zero.x, 0.0);
