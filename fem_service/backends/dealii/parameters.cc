@@ -64,9 +64,16 @@ void Parameters::validate() const {
   const double max_angle = 15.0 * std::numbers::pi / 180.0;
   require(std::abs(dies.angle) <= max_angle, "fem.die_angle (rad)", dies.angle,
           "must be within +-15 deg (the thesis studies -2 to 5 deg)");
-  require(mesh.element_size > 0.0 && mesh.element_size <= std::min(g.width / 2, g.height),
-          "fem.element_size", mesh.element_size,
-          "must be positive and at most the half-width and the height of the capsule");
+  if (!(mesh.element_size > 0.0 && mesh.element_size <= std::min(g.width / 2, g.height))) {
+    // In the key's unit, with the limit this case allows: the coarsest mesh is one element
+    // across the modelled half-width (or the height).
+    std::ostringstream s;
+    s << "fem.element_size = " << mesh.element_size * 1e3
+      << " mm is not allowed: must be positive and at most "
+      << std::min(g.width / 2, g.height) * 1e3 << " mm, the smaller of the capsule's half-width ("
+      << g.width / 2 * 1e3 << " mm) and height (" << g.height * 1e3 << " mm)";
+    throw std::invalid_argument(s.str());
+  }
   require(mesh.min_quality > 0.0 && mesh.min_quality < 1.0, "fem.min_mesh_quality",
           mesh.min_quality, "must be in (0, 1)");
   require(remesh.quality > mesh.min_quality && remesh.quality < 1.0, "fem.remesh_quality",
