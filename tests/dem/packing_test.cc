@@ -26,6 +26,20 @@ EngineParams packing_params(std::uint32_t n, double psi, double alpha) {
   return p;
 }
 
+// A packing that leaves grains outside the cavity is a NumericalError naming how many and the keys.
+void expect_pushed_out(const EngineParams& p, const std::vector<Vec2>& cavity,
+                       const std::string& how_many) {
+  Engine e(p);
+  try {
+    const PackingResult r = e.pack(cavity);
+    ADD_FAILURE() << "packed: converged " << r.converged << ", max overlap " << r.max_overlap;
+  } catch (const NumericalError& x) {
+    const std::string what = x.what();
+    EXPECT_NE(what.find(how_many + " ended outside the cavity"), std::string::npos) << what;
+    EXPECT_NE(what.find("grains.solid_fraction"), std::string::npos) << what;
+  }
+}
+
 // The area of the union of the grains inside the w × h box at the origin's bottom centre, by
 // one uniformly jittered sample per cell of an n × n grid (fixed seed): a point in two grains
 // counts once. Stratified, so its variance is below plain Monte Carlo's ψ(1 − ψ)/n².
@@ -93,17 +107,13 @@ TEST(Packing, ReachesTheTargetSolidFractionWithoutOverlapBelowJamming) {
 }
 
 // Where the thesis's procedure could not settle: ψ = 87 %, α = 2.9.
-TEST(Packing, SettlesLongGrainsAtHighSolidFraction) {
-  Engine e(packing_params(200, 0.87, 2.9));
-  const PackingResult r = e.pack(box(6e-3, 6e-3));
-  EXPECT_TRUE(r.converged) << "residual " << r.residual_force << " after " << r.steps;
-  EXPECT_NEAR(r.solid_fraction, 0.87, 1e-9);
-  // Above random jamming some overlap must remain; bounded well below the run's limit.
-  EXPECT_LT(r.max_overlap, 0.25) << "mean " << r.mean_overlap;
-  RecordProperty("steps", std::to_string(r.steps));
-  RecordProperty("max_overlap", std::to_string(r.max_overlap));
-  RecordProperty("mean_overlap", std::to_string(r.mean_overlap));
-  RecordProperty("wall_time_s", std::to_string(r.wall_time));
+// The thesis's densest, longest grains (200 at psi = 87 %, alpha = 2.9): the relaxation pushes 73
+// of them out through the box's corners, where a grain's deepest point is past the end of both
+// edges and neither pushes back (issue 14). This test passed on the overlap of those left inside
+// ("converged", max overlap < 0.25); such a packing is now refused, naming the keys. When the
+// corners hold, this is to be the test it was: converged, psi, max overlap below 0.25.
+TEST(Packing, LongGrainsPushedOutOfTheCavityAtHighSolidFractionAreRefused) {
+  expect_pushed_out(packing_params(200, 0.87, 2.9), box(6e-3, 6e-3), "73 of 200 grains");
 }
 
 TEST(Packing, OrientationsStayRandom) {
@@ -128,14 +138,13 @@ TEST(Packing, SameSeedSameGrainsOtherSeedOtherGrains) {
   EXPECT_NE(a.x, c.x);
 }
 
-TEST(Packing, ThesisQuenchMethodAlsoRelaxesAtModerateFraction) {
+// The thesis's method (full size at once, velocities zeroed every 50 steps) at 65 %: one grain
+// of 100 leaves through a corner (as above); this test passed on the 99 inside. Refused now.
+TEST(Packing, ThesisQuenchMethodAtModerateFractionPushesAGrainOutAndIsRefused) {
   EngineParams p = packing_params(100, 0.65, 2.0);
   p.packing = PackingMethod::kRandomRelax;
   p.packing_max_steps = 400000;
-  Engine e(p);
-  const PackingResult r = e.pack(box(4e-3, 4e-3));
-  EXPECT_LT(r.max_overlap, 0.05);
-  EXPECT_TRUE(r.converged) << "residual " << r.residual_force;
+  expect_pushed_out(p, box(4e-3, 4e-3), "1 of 100 grains");
 }
 
 // packing.quench_interval reaches the 2D quench: the residual is looked at only on the
