@@ -13,6 +13,23 @@ if(TARGET fem_dealii)
 endif()
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# Stability at the extremes (issue 14): the small capsule at each extreme, bounded, refused or
+# stopped with a named error (docs/accuracy.md). Its deal.II rows need fem_dealii.
+add_executable(extremes_test extremes_test.cc)
+target_link_libraries(extremes_test PRIVATE ${HDF5_LIBRARIES} GTest::gtest_main)
+target_include_directories(extremes_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(extremes_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                 MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(extremes_test mushy dem_service fem_kinematic)
+if(TARGET fem_dealii)
+  add_dependencies(extremes_test fem_dealii)
+endif()
+gtest_discover_tests(extremes_test TEST_FILTER "-ExtremesLong.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600)
+# The dense packing that used to push grains out of the cavity needs 300 grains (about 80 s).
+gtest_discover_tests(extremes_test TEST_FILTER "ExtremesLong.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 900 LABELS long)
+
 # Every key a service takes, echoed by that service (SetupReply.parameters) with its value.
 add_executable(keys_echo_test keys_echo_test.cc)
 target_link_libraries(keys_echo_test PRIVATE mushy_orchestrator GTest::gtest_main)
