@@ -553,13 +553,18 @@ void Engine::check_packed_inside() const {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!wall_.contains({p.x[i], p.y[i]}) && outside++ == 0) first = i;
   if (outside == 0) return;
+  // random-relax (full size at once) pushes grains out even at 50 % (16 grains); grow-relax only
+  // at high fractions with many grains.
+  const bool grow = params_.packing == PackingMethod::kGrowRelax;
   std::ostringstream m;
   m << "packing: " << outside << " of " << p.size() << " grains ended outside the cavity (grain "
     << first << " at x = " << p.x[first] * 1e3 << " mm, y = " << p.y[first] * 1e3
-    << " mm): the relaxation pushed them out through the wall at grains.solid_fraction = "
+    << " mm): packing.method = " << (grow ? "grow-relax" : "random-relax")
+    << " pushed them out through the wall at grains.solid_fraction = "
     << params_.solid_fraction * 100 << " % with grains.aspect_ratio = " << params_.aspect_ratio
-    << " and grains.count = " << p.size()
-    << "; lower grains.solid_fraction (this packing is not a valid start)";
+    << " and grains.count = " << p.size() << "; "
+    << (grow ? "lower grains.solid_fraction" : "use packing.method = grow-relax")
+    << " (this packing is not a valid start)";
   throw NumericalError(m.str());
 }
 

@@ -49,6 +49,11 @@ const Overrides kDealii = {"fem.backend=\"dealii\""};
 
 // The DEM keys the plane-strain capsule (the default scene) does not take, and the scene that
 // does: the 3D-only keys. Tested to be exactly the DEM keys the plane scene does not echo.
+// random-relax at the default 80 % pushes grains out through the cavity's corners, a packing now
+// refused (docs/accuracy.md, issue 14): packing.method is echoed from a sparser plane scene.
+const Overrides kPlaneSparse = {"grains.count=16", "fem.backend=\"kinematic\"",
+                                "grains.solid_fraction=\"60 %\""};
+
 const std::map<std::string, const Overrides*>& dem_elsewhere() {
   static const std::map<std::string, const Overrides*> m = {
       {"liquid.drag_coefficient", &kCapsule3D},    // 3D drag [4.25]
@@ -134,6 +139,7 @@ const google::protobuf::Message& setup_of(WireSetup which, const Answer& a) {
 // The scene (case overrides) a key of setup `which` is checked in.
 const Overrides& scene_of(const KeySpec& k, WireSetup which) {
   if (which == WireSetup::kDem) {
+    if (k.full_name() == "packing.method") return kPlaneSparse;  // echoed by kPlane too
     const auto it = dem_elsewhere().find(k.full_name());
     return it == dem_elsewhere().end() ? kPlane : *it->second;
   }
