@@ -545,8 +545,9 @@ std::uint64_t Engine::relax_packing(double scale0, const ProgressFn& progress, d
 // A relaxation that pushed grains through the cavity's wall leaves them outside, out of contact,
 // and so looks converged with little overlap; the stroke would then find them "3.7 minor
 // semi-axes into the wall" at its first step. Seen at grains.solid_fraction = 87 % with 300 and
-// 500 grains (issue 14): deep overlaps carry a grain's deepest point past the end of both edges
-// at a corner of the cavity, where neither edge pushes back. Refused here, naming the keys.
+// 500 grains (issue 14). One path out is a corner of the cavity, where a deep overlap carries a
+// grain's deepest point past the end of both edges and neither pushes back; there is another,
+// not yet found (docs/accuracy.md). Refused here, naming the keys.
 void Engine::check_packed_inside() const {
   const Particles& p = particles_;
   std::size_t outside = 0, first = 0;

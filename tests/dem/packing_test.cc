@@ -108,10 +108,10 @@ TEST(Packing, ReachesTheTargetSolidFractionWithoutOverlapBelowJamming) {
 
 // Where the thesis's procedure could not settle: ψ = 87 %, α = 2.9.
 // The thesis's densest, longest grains (200 at psi = 87 %, alpha = 2.9): the relaxation pushes 73
-// of them out through the box's corners, where a grain's deepest point is past the end of both
-// edges and neither pushes back (issue 14). This test passed on the overlap of those left inside
-// ("converged", max overlap < 0.25); such a packing is now refused, naming the keys. When the
-// corners hold, this is to be the test it was: converged, psi, max overlap below 0.25.
+// of them out of the box (issue 14; not only through its corners: docs/accuracy.md). This test
+// passed on the overlap of those left inside ("converged", max overlap < 0.25); such a packing is
+// now refused, naming the keys. When the wall holds, this is to be the test it was: converged,
+// psi, max overlap below 0.25.
 TEST(Packing, LongGrainsPushedOutOfTheCavityAtHighSolidFractionAreRefused) {
   expect_pushed_out(packing_params(200, 0.87, 2.9), box(6e-3, 6e-3), "73 of 200 grains");
 }
@@ -139,7 +139,8 @@ TEST(Packing, SameSeedSameGrainsOtherSeedOtherGrains) {
 }
 
 // The thesis's method (full size at once, velocities zeroed every 50 steps) at 65 %: one grain
-// of 100 leaves through a corner (as above); this test passed on the 99 inside. Refused now.
+// of 100 leaves through a corner (edges extended past convex corners keep it in); this test passed
+// on the 99 inside. Refused now.
 TEST(Packing, ThesisQuenchMethodAtModerateFractionPushesAGrainOutAndIsRefused) {
   EngineParams p = packing_params(100, 0.65, 2.0);
   p.packing = PackingMethod::kRandomRelax;

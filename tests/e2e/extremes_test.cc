@@ -334,9 +334,9 @@ TEST(Extremes, ATighterCouplingToleranceThanTheDemResolvesIsANamedError) {
 
 // ---------------------------------------------------------------- label long
 
-// psi = 87 % with 300 grains (500 in the shipped case): the relaxation pushed 22 grains out of
-// the cavity through its corners, where a grain's deepest point is past the end of both edges and
-// neither pushes back; out of contact, the packing looked converged with almost no overlap, and
+// psi = 87 % with 300 grains (500 in cases/plane_strain_capsule_kinematic.toml): the relaxation
+// pushed 22 grains out of the cavity (docs/accuracy.md: the corners and another path); out of
+// contact, the packing looked converged with almost no overlap, and
 // the stroke stopped at its first step with a grain "3.7 minor semi-axes into the wall". The
 // packing is now checked: refused at set-up, naming the keys, before any increment.
 TEST(ExtremesLong, ADensePackingThatPushesGrainsOutIsRefusedNamingTheKeys) {

@@ -49,7 +49,7 @@ const Overrides kDealii = {"fem.backend=\"dealii\""};
 
 // The DEM keys the plane-strain capsule (the default scene) does not take, and the scene that
 // does: the 3D-only keys. Tested to be exactly the DEM keys the plane scene does not echo.
-// random-relax at the default 80 % pushes grains out through the cavity's corners, a packing now
+// random-relax at the default 80 % pushes grains out of the cavity, a packing now
 // refused (docs/accuracy.md, issue 14): packing.method is echoed from a sparser plane scene.
 const Overrides kPlaneSparse = {"grains.count=16", "fem.backend=\"kinematic\"",
                                 "grains.solid_fraction=\"60 %\""};
