@@ -73,6 +73,10 @@ const std::set<std::string> kDemPicksScene = {"geometry.dimension", "grains.shap
 // FEM keys no backend echoes: the deal.II backend turns them into the capsule's outer size
 // (fem.capsule_width / capsule_height, echoed), the value itself is not held.
 const std::set<std::string> kFemNotHeld = {"fem.wall_thickness", "fem.capsule_volume_rate"};
+// DEM keys the orchestrator folds into other fields: contact.stiffness_scaling multiplies the
+// stiffnesses sent (contact.normal_stiffness / tangential_stiffness, echoed as scaled;
+// tests/support/case_setup_test.cc checks the product).
+const std::set<std::string> kDemNotHeld = {"contact.stiffness_scaling"};
 
 struct Service : e2e::ServiceProcess {
   explicit Service(const std::string& exe) : ServiceProcess(exe, exe, "keys_echo") {}
@@ -199,7 +203,8 @@ TEST(KeysEcho, EveryKeyIsEchoedWithItsValueByTheServiceThatUsesIt) {
         ++checked;
         continue;
       }
-      if (which == WireSetup::kFem && kFemNotHeld.contains(key)) {
+      if ((which == WireSetup::kFem && kFemNotHeld.contains(key)) ||
+          (which == WireSetup::kDem && kDemNotHeld.contains(key))) {
         EXPECT_FALSE(echoed(*a0.echo, key)) << "listed as not held, but echoed";
         continue;
       }
@@ -238,7 +243,8 @@ TEST(KeysEcho, TheExceptionsAreExactlyTheKeysNotEchoed) {
   const Answer dealii = ask(WireSetup::kFem, Case::from_string("", "t.toml", kDealii));
   ASSERT_TRUE(dem.echo && kinematic.echo && dealii.echo)
       << dem.error << kinematic.error << dealii.error;
-  std::set<std::string> dem_missing, dem_expected, fem_missing, fem_expected = kFemNotHeld;
+  std::set<std::string> dem_missing, dem_expected = kDemNotHeld, fem_missing,
+                                     fem_expected = kFemNotHeld;
   for (const auto& [key, scene] : dem_elsewhere()) dem_expected.insert(key);
   for (const KeySpec& k : case_schema()) {
     const std::string key = k.full_name();
