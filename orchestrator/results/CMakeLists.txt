@@ -8,6 +8,7 @@ add_library(mushy_results STATIC
   movie.cc
   plots.cc
   study_plots.cc
+  sweep_plots.cc
   summary.cc
   run_observables.cc
   study_file.cc

@@ -7,6 +7,7 @@ add_executable(results_test
   xdmf_test.cc
   plots_test.cc
   study_plots_test.cc
+  sweep_plots_test.cc
   summary_test.cc
   resume_test.cc
   frame3d_test.cc

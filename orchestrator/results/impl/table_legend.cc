@@ -112,6 +112,27 @@ void TableLegend::draw_sample(PlotCanvas& c, const Item& it, double x, double yc
     case Item::Sample::kTriangle:
       fill_triangle(cr, x + 0.5 * kSampleW, yc + 6, it.colour);
       break;
+    case Item::Sample::kRing:
+      set_colour(cr, it.colour);
+      cairo_set_line_width(cr, it.width);
+      cairo_new_path(cr);
+      cairo_arc(cr, x + 0.5 * kSampleW, yc, 7, 0, 2 * std::numbers::pi);
+      cairo_stroke(cr);
+      break;
+    case Item::Sample::kErrorBar:
+      set_colour(cr, it.colour);
+      cairo_set_line_width(cr, 1.4);
+      cairo_move_to(cr, x + 0.5 * kSampleW, yc - 8);
+      cairo_line_to(cr, x + 0.5 * kSampleW, yc + 8);
+      for (double e : {yc - 8, yc + 8}) {
+        cairo_move_to(cr, x + 0.5 * kSampleW - 4, e);
+        cairo_line_to(cr, x + 0.5 * kSampleW + 4, e);
+      }
+      cairo_stroke(cr);
+      cairo_new_path(cr);
+      cairo_arc(cr, x + 0.5 * kSampleW, yc, 4, 0, 2 * std::numbers::pi);
+      cairo_fill(cr);
+      break;
     case Item::Sample::kLine:
       set_colour(cr, it.colour);
       set_dashed(cr, it.dashed);

@@ -24,7 +24,8 @@ void add_path_points(PixelPoints& out, const PlotCanvas& c, const std::vector<do
 class TableLegend {
  public:
   struct Item {
-    enum class Sample { kLine, kBand, kTriangle };
+    // kRing: an open circle (a mark around a point); kErrorBar: a point with a capped bar.
+    enum class Sample { kLine, kBand, kTriangle, kRing, kErrorBar };
     std::string label;
     Rgb colour;
     Sample sample = Sample::kLine;
