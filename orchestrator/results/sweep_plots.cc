@@ -293,21 +293,45 @@ void panel_axes(PlotCanvas& c, const Column& col, bool x_labels, bool y_labels) 
              PlotCanvas::Align::kRight);
     }
   }
-  // Labels left to right, each only if clear of the last one drawn.
   std::vector<std::size_t> order(col.positions.size());
   for (std::size_t j = 0; j < order.size(); ++j) order[j] = j;
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return col.positions[a] < col.positions[b]; });
-  double last_end = -INFINITY;
   for (std::size_t j : order) {
-    const double x = c.px(col.positions[j]);
-    cairo_move_to(cr, x, c.bottom());
-    cairo_line_to(cr, x, c.bottom() + 6);
+    cairo_move_to(cr, c.px(col.positions[j]), c.bottom());
+    cairo_line_to(cr, c.px(col.positions[j]), c.bottom() + 6);
     cairo_stroke(cr);
-    const double w = c.text_width(col.levels[j], 13);
-    if (x_labels && x - 0.5 * w > last_end + 6) {
-      c.text(x, c.bottom() + 22, col.levels[j], 13, PlotCanvas::Align::kCenter);
-      last_end = x + 0.5 * w;
+  }
+  if (!x_labels) {
+    cairo_restore(cr);
+    return;
+  }
+  // One line of labels at 13 px, else at 11 px, else every second one a line lower; within a
+  // line a label that would touch the last one drawn is left out.
+  auto fits = [&](double size, std::size_t lines) {
+    for (std::size_t i = lines; i < order.size(); ++i) {
+      const double gap = c.px(col.positions[order[i]]) - c.px(col.positions[order[i - lines]]);
+      const double need = 0.5 * (c.text_width(col.levels[order[i]], size) +
+                                 c.text_width(col.levels[order[i - lines]], size)) +
+                          6;
+      if (gap < need) return false;
+    }
+    return true;
+  };
+  double size = 13;
+  std::size_t lines = 1;
+  if (!fits(13, 1)) {
+    size = 11;
+    if (!fits(11, 1)) lines = 2;
+  }
+  std::vector<double> last_end(lines, -INFINITY);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::size_t j = order[i], line = i % lines;
+    const double x = c.px(col.positions[j]), w = c.text_width(col.levels[j], size);
+    if (x - 0.5 * w > last_end[line] + 6) {
+      c.text(x, c.bottom() + 21 + 15 * static_cast<double>(line), col.levels[j], size,
+             PlotCanvas::Align::kCenter);
+      last_end[line] = x + 0.5 * w;
     }
   }
   cairo_restore(cr);
@@ -454,7 +478,10 @@ std::filesystem::path factors_plot(const SweepData& d, const std::filesystem::pa
   // The legend in a strip under the panels, where it hides nothing.
   c.set_margins({kLeft, kRight, kTop, kBottom});
   std::vector<Item> items;
-  items.push_back({"mean \u00b1 std over the seeds", kGrey, Item::Sample::kErrorBar});
+  // A grid level's bar is its conditions' typical (rms) seed spread, not the spread between them.
+  items.push_back(
+      {is_grid(d) ? "level mean \u00b1 rms of the seed std" : "mean \u00b1 std over the seeds",
+       kGrey, Item::Sample::kErrorBar});
   if (is_grid(d)) {
     Item each{"each condition", kEachCondition};
     each.marker = true;

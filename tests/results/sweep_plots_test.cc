@@ -277,6 +277,61 @@ TEST(SweepPlots, GridDrawsMarginalMeansOverEachCondition) {
   EXPECT_EQ(pareto.width(), internal::kPlotWidth);
 }
 
+// The thesis's three stages (5, 8 and 3 levels): the columns side by side inside the image, each
+// level's mean in its stage's colour, and every panel's level ticks labelled.
+TEST(SweepPlots, ThreeFactorsOfUpToEightLevelsSideBySide) {
+  SweepData d;
+  d.sweep_file = "thesis_study.sweep.toml";
+  d.strategy = "one-factor";
+  d.factors = {"fem.capsule_volume_rate", "fem.die_angle", "geometry.magnet_height"};
+  d.min_cropped_alignment = 0.9;
+  const std::vector<std::vector<std::string>> levels{
+      {"20 %", "30 %", "40 %", "50 %", "60 %"},
+      {"-2 deg", "-1 deg", "0 deg", "1 deg", "2 deg", "3 deg", "4 deg", "5 deg"},
+      {"2 mm", "4 mm", "6 mm"}};
+  const std::vector<std::string> chosen{"40 %", "2 deg", ""};
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t j = 0; j < levels[k].size(); ++j) {
+      std::vector<std::string> l(3);
+      for (std::size_t i = 0; i < k; ++i) l[i] = chosen[i];
+      l[k] = levels[k][j];
+      const double t = static_cast<double>(j) / static_cast<double>(levels[k].size() - 1);
+      d.conditions.push_back(condition(l, k, 0.09 - 0.01 * k + 0.02 * (t - 0.5) * (t - 0.5),
+                                       0.87 + 0.02 * k + 0.05 * t));
+    }
+  }
+  d.best = 13 + 1;  // 40 %, 2 deg, 4 mm
+  mark_pareto(d);
+  const auto dir = scratch_dir("sweep_plots_three");
+  const auto written = write_sweep_plots(d, dir);
+  const auto size = internal::sweep_factors_size(3);
+  const Png png(written[0]);
+  ASSERT_EQ(png.width(), size.width);
+  const auto axes = internal::sweep_factor_axes(d);
+  ASSERT_EQ(axes.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    const auto& c = axes[k].crop_loss;
+    EXPECT_GT(c.left, k == 0 ? 80.0 : axes[k - 1].crop_loss.right + 20);
+    EXPECT_LT(c.right, size.width - 20);
+    EXPECT_GT(c.right - c.left, 300) << "room for 8 level labels";
+    EXPECT_EQ(axes[k].levels, levels[k]);
+    const auto& a = axes[k].alignment;
+    for (std::size_t j = 0; j < levels[k].size(); ++j) {
+      const auto& r = d.conditions[(k == 0 ? 0 : k == 1 ? 5 : 13) + j];
+      EXPECT_GT(png.near(internal::sweep_factor_colour(k), 20, c.px(axes[k].positions[j]),
+                         c.py(100 * r.crop_loss), 2),
+                15)
+          << j;
+      // A label under every tick: dark text pixels below the A panel.
+      EXPECT_GT(png.count({0, 0, 0}, 80, a.px(axes[k].positions[j]) - 12, a.bottom + 8,
+                          a.px(axes[k].positions[j]) + 13, a.bottom + 40),
+                10)
+          << j;
+    }
+  }
+}
+
 TEST(SweepPlots, MissingDataIsNamed) {
   const auto dir = scratch_dir("sweep_plots_missing");
   auto expect_error = [&](const SweepData& d, const std::string& needle) {
