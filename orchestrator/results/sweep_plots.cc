@@ -337,8 +337,7 @@ void panel_axes(PlotCanvas& c, const Column& col, bool x_labels, bool y_labels) 
   cairo_restore(cr);
 }
 
-// A capped bar from v − sd to v + sd at x (pixels from data through `to_px`), vertical or
-// horizontal.
+// A capped bar from lo to hi (pixels) through (x, y), vertical or horizontal.
 void error_bar(cairo_t* cr, double x, double y, double lo, double hi, bool vertical, Rgb colour,
                double alpha) {
   cairo_save(cr);
