@@ -11,6 +11,7 @@
 #include "orchestrator/batch/sweep_analysis.h"
 #include "orchestrator/results/run_observables.h"
 #include "orchestrator/results/sweep_data.h"
+#include "orchestrator/results/sweep_plots.h"
 #include "support/case.h"
 
 namespace mushy::batch {
@@ -286,7 +287,15 @@ int run_sweep(const SweepCommand& command, std::ostream& out, std::ostream& err)
     results::write_sweep_text(d, (dir / "sweep.txt").string());
     std::ifstream table(dir / "sweep.txt");
     out << table.rdbuf();
-    out << "wrote " << (dir / "sweep.h5").string() << ", " << (dir / "sweep.txt").string() << "\n";
+    out << "wrote " << (dir / "sweep.h5").string() << ", " << (dir / "sweep.txt").string();
+    // The plots come last: without them the numbers are all there.
+    try {
+      for (const auto& png : results::write_sweep_plots(d, dir)) out << ", " << png.string();
+      out << "\n";
+    } catch (const std::exception& e) {
+      out << "\n";
+      err << "mushy sweep: no plots: " << e.what() << "\n";
+    }
   } catch (const CaseError& e) {
     err << "mushy sweep: " << e.what() << "\n";
     return 2;

@@ -66,6 +66,8 @@ TEST(Sweep, AGridGivesTheSameDataWithOneWorkerAndTwoAndAStartAgainReusesItsRuns)
     const auto best = static_cast<std::size_t>(number_attr(f.id(), "/", "best"));
     EXPECT_EQ(read_all(f.id(), "conditions/pareto").at(best), 1.0);
   }
+  EXPECT_GT(fs::file_size(d / "two/sweep_factors.png"), 1000u);
+  EXPECT_GT(fs::file_size(d / "two/sweep_pareto.png"), 1000u);
   const auto again = run("sweep " + file.string() + " --out " + (d / "two").string());
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("4 of 4 runs finished before: reused"), std::string::npos)
