@@ -12,48 +12,11 @@
 #include <string>
 
 #include "orchestrator/results/impl/plot_canvas.h"
+#include "tests/results/png_read.h"
 #include "tests/results/synthetic_run.h"
 
 namespace mushy::results::testing {
 namespace {
-
-class Png {
- public:
-  explicit Png(const std::filesystem::path& p)
-      : s_(cairo_image_surface_create_from_png(p.c_str())) {
-    EXPECT_EQ(cairo_surface_status(s_), CAIRO_STATUS_SUCCESS) << p;
-    cairo_surface_flush(s_);
-  }
-  ~Png() { cairo_surface_destroy(s_); }
-  Png(const Png&) = delete;
-  Png& operator=(const Png&) = delete;
-  int width() const { return cairo_image_surface_get_width(s_); }
-  int height() const { return cairo_image_surface_get_height(s_); }
-  // Pixels within tol (0..255 per channel) of c inside the box [x0, x1) × [y0, y1).
-  int count(Rgb c, double tol, double x0, double y0, double x1, double y1) const {
-    int n = 0;
-    for (int y = static_cast<int>(y0); y < static_cast<int>(y1); ++y) {
-      const auto* row = reinterpret_cast<const uint32_t*>(cairo_image_surface_get_data(s_) +
-                                                          y * cairo_image_surface_get_stride(s_));
-      for (int x = static_cast<int>(x0); x < static_cast<int>(x1); ++x) {
-        const uint32_t argb = row[x];  // opaque, so no premultiplication to undo
-        const int r = (argb >> 16) & 0xff, g = (argb >> 8) & 0xff, b = argb & 0xff;
-        if (std::abs(r - 255 * c.r) <= tol && std::abs(g - 255 * c.g) <= tol &&
-            std::abs(b - 255 * c.b) <= tol) {
-          ++n;
-        }
-      }
-    }
-    return n;
-  }
-  // Pixels of colour c within `half` px of (x, y).
-  int near(Rgb c, double tol, double x, double y, double half) const {
-    return count(c, tol, x - half, y - half, x + half + 1, y + half + 1);
-  }
-
- private:
-  cairo_surface_t* s_;
-};
 
 constexpr double kNan = NAN;
 
