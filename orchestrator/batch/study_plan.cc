@@ -4,9 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "orchestrator/batch/batch_folder.h"
