@@ -8,6 +8,7 @@
 
 #include "orchestrator/batch/batch_folder.h"
 #include "orchestrator/batch/run_pool.h"
+#include "orchestrator/batch/surface_optimiser.h"
 #include "orchestrator/batch/sweep_analysis.h"
 #include "orchestrator/results/run_observables.h"
 #include "orchestrator/results/sweep_data.h"
@@ -179,6 +180,16 @@ class Sweep {
     return d;
   }
 
+  // A condition's completed seeds' C and cropped A.
+  std::pair<std::vector<double>, std::vector<double>> objective_values(std::size_t condition) {
+    std::vector<double> c, a;
+    for (const auto& v : values(condition)) {
+      c.push_back(v.crop_loss);
+      a.push_back(v.cropped_alignment);
+    }
+    return {c, a};
+  }
+
   std::size_t failed_jobs() const {
     std::size_t n = 0;
     for (std::size_t j = 0; j < jobs_.size(); ++j)
@@ -203,6 +214,78 @@ class Sweep {
   std::map<std::size_t, std::optional<SeedValues>> read_;
 };
 
+// optimise: a coded point (each factor's range at [-1, 1]) as the condition's settings.
+Settings settings_at(const SweepSpec& spec, const std::vector<double>& coded) {
+  Settings s;
+  for (std::size_t k = 0; k < spec.factors.size(); ++k) {
+    const auto& f = spec.factors[k];
+    const auto [lo, hi] = *f.range;
+    s.emplace_back(f.key, f.level_at(lo + 0.5 * (coded[k] + 1) * (hi - lo)));
+  }
+  return s;
+}
+
+OptimiserSettings optimiser_settings(const SweepSpec& spec) {
+  OptimiserSettings o;
+  o.dimension = spec.factors.size();
+  o.budget = spec.budget;
+  o.min_cropped_alignment = spec.min_cropped_alignment;
+  return o;
+}
+
+// The search of strategy "optimise": the design, a condition per round, the confirmation; the
+// final surfaces' optimum in physical units.
+std::optional<results::SweepOptimum> optimise(const SweepSpec& spec, Sweep& sweep,
+                                              std::ostream& out) {
+  SurfaceOptimiser opt(optimiser_settings(spec));
+  std::optional<std::size_t> confirmation;
+  std::map<std::vector<double>, std::size_t> condition_at;  // a point asked again is not rerun
+  for (std::size_t round = 0;; ++round) {
+    const auto points = opt.ask();
+    if (points.empty()) break;
+    std::vector<std::size_t> index;
+    for (const auto& x : points) {
+      const auto it = condition_at.find(x);
+      index.push_back(it != condition_at.end() ? it->second
+                                               : sweep.add(settings_at(spec, x), round));
+      condition_at.emplace(x, index.back());
+    }
+    sweep.run_pending();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const auto [c, a] = sweep.objective_values(index[k]);
+      opt.tell(points[k], c, a);
+    }
+    if (opt.confirming()) confirmation = index.front();
+    out << (round == 0 ? "design: " + std::to_string(points.size()) + " conditions run"
+                       : std::string(opt.confirming() ? "confirmation" : "round ") +
+                             (opt.confirming() ? "" : std::to_string(round)) + ": " +
+                             describe(sweep.condition(index.front())))
+        << "\n";
+  }
+  const auto o = opt.optimum();
+  if (!o) return std::nullopt;
+  results::SweepOptimum r;
+  for (std::size_t k = 0; k < spec.factors.size(); ++k) {
+    const auto [lo, hi] = *spec.factors[k].range;
+    r.values.push_back(lo + 0.5 * (o->coded[k] + 1) * (hi - lo));
+    r.spreads.push_back(0.5 * o->coded_spread[k] * (hi - lo));
+    r.units.push_back(spec.factors[k].unit);
+  }
+  r.crop_loss = o->crop_loss;
+  r.crop_loss_se = o->crop_loss_se;
+  r.cropped_alignment = o->cropped_alignment;
+  r.cropped_alignment_se = o->cropped_alignment_se;
+  r.meets_bound = o->meets_bound;
+  r.crop_loss_residual_std = o->crop_loss_residual_std;
+  r.crop_loss_pure_error_std = o->crop_loss_pure_error_std;
+  r.cropped_alignment_residual_std = o->cropped_alignment_residual_std;
+  r.cropped_alignment_pure_error_std = o->cropped_alignment_pure_error_std;
+  r.points = o->points;
+  r.observations = o->observations;
+  r.confirmation = confirmation;
+  return r;
+}
+
 std::string identity(const SweepSpec& s) {
   std::string id = "case " + fs::absolute(s.case_file).lexically_normal().string() + "\n";
   for (const auto& set : s.sets) id += "set " + set + "\n";
@@ -220,8 +303,9 @@ int run_sweep(const SweepCommand& command, std::ostream& out, std::ostream& err)
     if (command.seeds > 0) spec.seeds = command.seeds;
     // Every level against the case before anything starts.
     const Case base = Case::load(spec.case_file.string(), spec.sets);
+    if (spec.strategy == "optimise") (void)SurfaceOptimiser(optimiser_settings(spec));
     for (const auto& f : spec.factors)
-      for (const auto& l : f.levels) {
+      for (const auto& l : f.checked_levels()) {
         std::vector<std::string> sets = spec.sets;
         sets.push_back(f.key + "=" + l);
         (void)Case::load(spec.case_file.string(), sets);
@@ -240,6 +324,9 @@ int run_sweep(const SweepCommand& command, std::ostream& out, std::ostream& err)
     if (command.dry_run) {
       if (spec.strategy == "grid") {
         for (const auto& s : grid_conditions(spec.factors)) sweep.add(s, 0);
+      } else if (spec.strategy == "optimise") {
+        SurfaceOptimiser opt(optimiser_settings(spec));
+        for (const auto& x : opt.ask()) sweep.add(settings_at(spec, x), 0);
       } else {
         for (const auto& l : spec.factors.front().levels) sweep.add({{spec.factors[0].key, l}}, 0);
       }
@@ -247,6 +334,14 @@ int run_sweep(const SweepCommand& command, std::ostream& out, std::ostream& err)
       if (spec.strategy == "one-factor" && spec.factors.size() > 1)
         out << " for the first factor; then each next factor's levels at the earlier ones' "
                "chosen levels (known when they have run)";
+      if (spec.strategy == "optimise") {
+        const std::size_t design = SurfaceOptimiser::design_size(spec.factors.size());
+        out << " for the design; then up to "
+            << SurfaceOptimiser(optimiser_settings(spec)).budget() - design
+            << " more conditions, each chosen from the fits of those before (the last at their "
+               "optimum), "
+            << spec.seeds << " runs each";
+      }
       out << ":\n";
       for (const auto& j : sweep.jobs())
         out << "  " << j.label << "  -> " << j.folder.string() << "\n";
@@ -255,9 +350,15 @@ int run_sweep(const SweepCommand& command, std::ostream& out, std::ostream& err)
     if (!claim_folder(dir, "sweep.identity", identity(spec), "sweep", err)) return 2;
     out << "mushy sweep: " << spec.strategy << " over " << spec.factors.size() << " factor(s), "
         << spec.seeds << " seed(s) each, into " << dir.string() << "/\n";
+    std::optional<results::SweepOptimum> optimum;
     if (spec.strategy == "grid") {
       for (const auto& s : grid_conditions(spec.factors)) sweep.add(s, 0);
       sweep.run_pending();
+    } else if (spec.strategy == "optimise") {
+      optimum = optimise(spec, sweep, out);
+      if (!optimum)
+        err << "mushy sweep: too few conditions completed to fit the response surfaces: no "
+               "optimum\n";
     } else {
       Settings chosen;
       for (std::size_t k = 0; k < spec.factors.size(); ++k) {
@@ -282,7 +383,8 @@ int run_sweep(const SweepCommand& command, std::ostream& out, std::ostream& err)
             << "\n";
       }
     }
-    const auto d = sweep.data();
+    auto d = sweep.data();
+    d.optimum = optimum;
     results::write_sweep_h5(d, (dir / "sweep.h5").string());
     results::write_sweep_text(d, (dir / "sweep.txt").string());
     std::ifstream table(dir / "sweep.txt");

@@ -2,6 +2,9 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 
@@ -17,10 +20,32 @@ std::string as_set_text(const toml::node& n, const std::string& where) {
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* d = n.as_floating_point()) return format_double(d->get());
   if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
-  throw std::invalid_argument(where + ": a level is a string (\"50 %\"), a number or a boolean");
+  if (const auto* a = n.as_array()) {  // as --set takes a list: [10 %,20 %]
+    std::string text = "[";
+    for (const auto& e : *a) {
+      if (e.is_array()) break;
+      text += (text.size() > 1 ? "," : "") + as_set_text(e, where);
+    }
+    if (std::all_of(a->begin(), a->end(), [](const toml::node& e) { return !e.is_array(); }))
+      return text + "]";
+  }
+  throw std::invalid_argument(where +
+                              ": a value is a string (\"50 %\"), a number, a boolean or a list "
+                              "of them");
 }
 
 }  // namespace
+
+std::string SweepFactor::level_at(double value) const {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return unit.empty() ? std::string(text) : std::string(text) + " " + unit;
+}
+
+std::vector<std::string> SweepFactor::checked_levels() const {
+  if (!range || !levels.empty()) return levels;
+  return {level_at(range->first), level_at(range->second)};
+}
 
 SweepSpec read_sweep_spec(const std::filesystem::path& file) {
   const std::string f = file.string();
@@ -31,13 +56,13 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
     throw std::invalid_argument(f + ":" + std::to_string(e.source().begin.line) + ": " +
                                 std::string(e.description()));
   }
-  static const std::set<std::string> known = {"case",      "seeds", "strategy",
-                                              "objective", "set",   "factors"};
+  static const std::set<std::string> known = {"case", "seeds",    "strategy", "objective",
+                                              "set",  "optimise", "factors"};
   for (const auto& [k, v] : t)
     if (!known.count(std::string(k.str())))
       throw std::invalid_argument(f + ": unknown entry '" + std::string(k.str()) +
                                   "' (allowed: case, seeds, strategy, [objective], [set], "
-                                  "[[factors]])");
+                                  "[optimise], [[factors]])");
   SweepSpec s;
   s.file = file;
   const auto case_name = t["case"].value<std::string>();
@@ -56,12 +81,32 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
   }
   if (const auto* n = t.get("strategy")) {
     const auto v = n->value<std::string>();
-    if (!v || (*v != "one-factor" && *v != "grid"))
+    if (!v || (*v != "one-factor" && *v != "grid" && *v != "optimise"))
       throw std::invalid_argument(f +
                                   ": strategy must be \"one-factor\" (the thesis's: each "
-                                  "factor's best level before the next) or \"grid\" (full "
-                                  "factorial)");
+                                  "factor's best level before the next), \"grid\" (full "
+                                  "factorial) or \"optimise\" (a response-surface search over "
+                                  "factor ranges)");
     s.strategy = *v;
+  }
+  const bool optimise = s.strategy == "optimise";
+  if (const auto* o = t.get("optimise")) {
+    const auto* ot = o->as_table();
+    if (!ot || !optimise)
+      throw std::invalid_argument(f +
+                                  ": [optimise] is for strategy = \"optimise\" (a table with "
+                                  "budget = <conditions>)");
+    for (const auto& [k, v] : *ot) {
+      if (k.str() != "budget")
+        throw std::invalid_argument(f + ": [optimise] " + std::string(k.str()) +
+                                    ": unknown (allowed: budget)");
+      const auto b = v.value<int64_t>();
+      if (!b || *b < 2 || *b > 10000)
+        throw std::invalid_argument(f +
+                                    ": [optimise] budget (conditions, each run at every "
+                                    "seed) must be an integer in [2, 10000]");
+      s.budget = static_cast<std::size_t>(*b);
+    }
   }
   if (const auto* o = t.get_as<toml::table>("objective")) {
     for (const auto& [k, v] : *o) {
@@ -88,18 +133,59 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
     const auto* ft = node.as_table();
     const auto key = ft ? (*ft)["key"].value<std::string>() : std::nullopt;
     const auto* levels = ft ? ft->get_as<toml::array>("levels") : nullptr;
-    if (!key || !levels || levels->empty())
+    const auto* range = ft ? ft->get_as<toml::array>("range") : nullptr;
+    if (!key || (!levels && !range) || (levels && range) || (levels && levels->empty()))
       throw std::invalid_argument(f +
-                                  ": each [[factors]] needs key = \"<case key>\" and "
-                                  "levels = [...] (at least one)");
+                                  ": each [[factors]] needs key = \"<case key>\" and either "
+                                  "levels = [...] (at least one) or range = [lo, hi] with unit");
+    for (const auto& [k, v] : *ft)
+      if (k.str() != "key" && k.str() != "levels" && k.str() != "range" && k.str() != "unit" &&
+          k.str() != "count")
+        throw std::invalid_argument(f + ": factor " + *key + ": unknown entry '" +
+                                    std::string(k.str()) +
+                                    "' (allowed: key, levels, range, unit, count)");
     if (!find_key_spec(*key))
       throw std::invalid_argument(f + ": factor " + *key + " is not a case key (mushy keys)");
     if (*key == "run.seed" || *key == "run.name" || *key == "run.output_dir")
       throw std::invalid_argument(f + ": factor " + *key + ": the sweep sets it itself");
     if (!keys.insert(*key).second)
       throw std::invalid_argument(f + ": factor " + *key + " is given twice");
-    SweepFactor factor{*key, {}};
-    for (const auto& l : *levels) factor.levels.push_back(as_set_text(l, f + ": " + *key));
+    SweepFactor factor{*key, {}, std::nullopt, {}};
+    const std::string where = f + ": factor " + *key;
+    if (levels) {
+      if (optimise)
+        throw std::invalid_argument(where +
+                                    ": optimise searches a range = [lo, hi] (with unit), "
+                                    "not levels");
+      if (ft->get("count") || ft->get("unit"))
+        throw std::invalid_argument(where + ": count and unit go with range, not levels");
+      for (const auto& l : *levels) factor.levels.push_back(as_set_text(l, where));
+    } else {
+      const auto lo = range->size() == 2 ? (*range)[0].value<double>() : std::nullopt;
+      const auto hi = range->size() == 2 ? (*range)[1].value<double>() : std::nullopt;
+      if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || !(*lo < *hi))
+        throw std::invalid_argument(where + ": range must be two numbers [lo, hi] with lo < hi");
+      factor.range = std::pair{*lo, *hi};
+      if (const auto* u = ft->get("unit")) {
+        const auto text = u->value<std::string>();
+        if (!text) throw std::invalid_argument(where + ": unit must be a string (\"%\", \"deg\")");
+        factor.unit = *text;
+      }
+      const auto* count = ft->get("count");
+      if (optimise && count)
+        throw std::invalid_argument(where +
+                                    ": optimise chooses its own points; count is for "
+                                    "one-factor and grid");
+      if (!optimise) {
+        const auto n = count ? count->value<int64_t>() : std::nullopt;
+        if (!n || *n < 2 || *n > 1000)
+          throw std::invalid_argument(where + ": a range in a " + s.strategy +
+                                      " sweep needs count = <levels> (an integer in [2, 1000])");
+        for (int64_t i = 0; i < *n; ++i)
+          factor.levels.push_back(factor.level_at(*lo + (*hi - *lo) * static_cast<double>(i) /
+                                                            static_cast<double>(*n - 1)));
+      }
+    }
     s.factors.push_back(factor);
   }
   return s;

@@ -4,7 +4,7 @@
 //
 //   case = "../plane_strain_capsule.toml"   # relative to the sweep file
 //   seeds = 5
-//   strategy = "one-factor"                 # or "grid"
+//   strategy = "one-factor"                 # or "grid", or "optimise"
 //   [objective]
 //   min_cropped_alignment = 0.9             # optional
 //   [set]                                   # overrides for every run
@@ -12,19 +12,29 @@
 //   [[factors]]
 //   key = "fem.capsule_volume_rate"
 //   levels = ["20 %", "30 %", "40 %", "50 %", "60 %"]
+//   # or range = [20, 60] with unit = "%": `count` equal steps (one-factor, grid), or the
+//   # continuous interval the optimiser searches (optimise, with [optimise] budget = N)
 #pragma once
 
 #include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mushy::batch {
 
 struct SweepFactor {
   std::string key;
-  std::vector<std::string> levels;  // as --set values
+  std::vector<std::string> levels;  // as --set values; empty for optimise's ranges
+  // range = [lo, hi] in `unit`: optimise searches it; one-factor and grid take `count` levels.
+  std::optional<std::pair<double, double>> range;
+  std::string unit;
+  // A value in the range as a --set value ("35 %").
+  std::string level_at(double value) const;
+  // The levels to validate against the case before anything runs (a range's ends).
+  std::vector<std::string> checked_levels() const;
 };
 
 struct SweepSpec {
@@ -34,6 +44,7 @@ struct SweepSpec {
   std::size_t seeds = 3;
   std::string strategy = "one-factor";
   std::optional<double> min_cropped_alignment;
+  std::size_t budget = 0;  // optimise: conditions in all (0: the design's and 5 more)
   std::vector<SweepFactor> factors;
 };
 

@@ -13,7 +13,8 @@ namespace mushy::results {
 
 struct SweepConditionRecord {
   std::vector<std::string> levels;  // per factor (SweepData::factors); "" = the case's own
-  std::size_t stage = 0;            // one-factor: the factor varied (0-based); grid: 0
+  // one-factor: the factor varied (0-based); grid: 0; optimise: 0 the design, then the round
+  std::size_t stage = 0;
   std::size_t runs = 0, completed = 0;
   double crop_loss = 0, crop_loss_spread = 0;
   double cropped_alignment = 0, cropped_alignment_spread = 0;
@@ -30,6 +31,20 @@ struct SweepRunRecord {
   double crop_loss = 0, cropped_alignment = 0, alignment = 0, peak_die_load = 0;
 };
 
+// optimise: the optimum of the final response surfaces (orchestrator/batch/surface_optimiser.h).
+struct SweepOptimum {
+  std::vector<double> values, spreads;  // per factor, in its unit; spread: over coefficient draws
+  std::vector<std::string> units;
+  double crop_loss = 0, crop_loss_se = 0;  // the surfaces' prediction and its standard error
+  double cropped_alignment = 0, cropped_alignment_se = 0;
+  bool meets_bound = true;
+  // The fits: residual and pure-error (seed) standard deviations, points and observations.
+  double crop_loss_residual_std = 0, crop_loss_pure_error_std = 0;
+  double cropped_alignment_residual_std = 0, cropped_alignment_pure_error_std = 0;
+  std::size_t points = 0, observations = 0;
+  std::optional<std::size_t> confirmation;  // the condition run at the optimum predicted before
+};
+
 struct SweepData {
   std::string sweep_file, case_file, strategy;
   std::vector<std::string> sets;
@@ -39,6 +54,7 @@ struct SweepData {
   std::vector<SweepRunRecord> runs;
   std::optional<std::size_t> best;
   bool best_meets_bound = true;
+  std::optional<SweepOptimum> optimum;
 };
 
 void write_sweep_h5(const SweepData& d, const std::string& path);

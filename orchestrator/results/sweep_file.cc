@@ -86,6 +86,29 @@ void write_sweep_h5(const SweepData& d, const std::string& path) {
     doubles(r.get(), "cropped_alignment", column(rs, [](auto& x) { return x.cropped_alignment; }));
     doubles(r.get(), "alignment", column(rs, [](auto& x) { return x.alignment; }));
     doubles(r.get(), "peak_die_load", column(rs, [](auto& x) { return x.peak_die_load; }));
+
+    if (const auto& o = d.optimum) {
+      const Handle g = internal::create_group(f, "optimum");
+      doubles(g.get(), "values", o->values);
+      doubles(g.get(), "spreads", o->spreads);
+      internal::write_strings(g.get(), "units", o->units);
+      internal::write_attribute(g.get(), "crop_loss", o->crop_loss);
+      internal::write_attribute(g.get(), "crop_loss_se", o->crop_loss_se);
+      internal::write_attribute(g.get(), "cropped_alignment", o->cropped_alignment);
+      internal::write_attribute(g.get(), "cropped_alignment_se", o->cropped_alignment_se);
+      internal::write_attribute(g.get(), "meets_bound", o->meets_bound);
+      internal::write_attribute(g.get(), "crop_loss_residual_std", o->crop_loss_residual_std);
+      internal::write_attribute(g.get(), "crop_loss_pure_error_std", o->crop_loss_pure_error_std);
+      internal::write_attribute(g.get(), "cropped_alignment_residual_std",
+                                o->cropped_alignment_residual_std);
+      internal::write_attribute(g.get(), "cropped_alignment_pure_error_std",
+                                o->cropped_alignment_pure_error_std);
+      internal::write_attribute(g.get(), "points", static_cast<double>(o->points));
+      internal::write_attribute(g.get(), "observations", static_cast<double>(o->observations));
+      internal::write_attribute(
+          g.get(), "confirmation",
+          o->confirmation ? static_cast<double>(*o->confirmation) : std::nan(""));
+    }
   });
 }
 
@@ -133,6 +156,27 @@ void write_sweep_text(const SweepData& d, const std::string& path) {
   else if (!d.best_meets_bound)
     out << "chosen: condition " << *d.best + 1
         << ": no condition reaches the cropped-A bound; this one comes closest\n";
+  if (const auto& o = d.optimum) {
+    out << "optimum of the response surfaces (" << o->points << " conditions, " << o->observations
+        << " runs):";
+    for (std::size_t k = 0; k < o->values.size() && k < d.factors.size(); ++k)
+      out << (k ? "," : "") << " " << d.factors[k] << " = " << num(o->values[k], "%.4g") << " +- "
+          << num(o->spreads[k], "%.2g") << (o->units[k].empty() ? "" : " ") << o->units[k];
+    out << "\n  predicted C = " << num(o->crop_loss, "%.4f") << " +- "
+        << num(o->crop_loss_se, "%.4f") << ", cropped A = " << num(o->cropped_alignment, "%.4f")
+        << " +- " << num(o->cropped_alignment_se, "%.4f")
+        << " (standard errors of the fits; the location's spread over draws of their "
+           "coefficients)\n";
+    if (!o->meets_bound) out << "  no point of the range reaches the cropped-A bound\n";
+    out << "  fit residual std: C " << num(o->crop_loss_residual_std, "%.3g") << " (seeds alone "
+        << num(o->crop_loss_pure_error_std, "%.3g") << "), cropped A "
+        << num(o->cropped_alignment_residual_std, "%.3g") << " (seeds alone "
+        << num(o->cropped_alignment_pure_error_std, "%.3g")
+        << "); a residual well above the seeds' is the quadratic's lack of fit\n";
+    if (o->confirmation)
+      out << "  confirmation: condition " << *o->confirmation + 1
+          << " was run at the optimum the fit before it predicted\n";
+  }
   std::size_t failed = 0;
   for (const auto& r : d.runs)
     if (r.status != "completed") ++failed;

@@ -37,8 +37,9 @@ constexpr Rgb kBound = internal::kSweepBoundColour;
 constexpr double kLeft = 90, kRight = 30, kTop = 100, kBottom = 100, kColGap = 30, kRowGap = 40;
 constexpr int kFactorsHeight = 780;
 
+// Grid and optimise conditions set every factor: each column shows them all.
 bool is_grid(const SweepData& d) {
-  return d.strategy == "grid";
+  return d.strategy != "one-factor";
 }
 
 // Everything the plots read, before a file is written.
@@ -465,9 +466,12 @@ std::filesystem::path factors_plot(const SweepData& d, const std::filesystem::pa
          17, PlotCanvas::Align::kCenter, true);
   internal::set_colour(cr, kGrey);
   c.text(0.5 * size.width, 52,
-         is_grid(d) ? "grid: at each level the mean over every condition with it (line), each "
-                      "condition's mean in grey"
-                    : "one factor at a time: each stage at the levels the earlier stages chose",
+         d.strategy == "optimise"
+             ? "optimise: every condition the search ran (grey) and the mean at each level "
+               "(line); the optimum of the fits in sweep.txt"
+         : is_grid(d) ? "grid: at each level the mean over every condition with it (line), each "
+                        "condition's mean in grey"
+                      : "one factor at a time: each stage at the levels the earlier stages chose",
          13, PlotCanvas::Align::kCenter);
   if (!any) {
     c.text(0.5 * size.width, 0.5 * size.height, "no condition has a completed run", 16,

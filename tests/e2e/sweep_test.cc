@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "run_command.h"
 #include "tests/results/h5_read.h"
@@ -100,6 +102,64 @@ TEST(Sweep, OneFactorRunsEachNextFactorAtTheLevelChosenForTheEarlier) {
   std::size_t runs = 0;
   for (const auto& e : fs::directory_iterator(d / "out/runs")) runs += e.is_directory();
   EXPECT_EQ(runs, 3u);
+  fs::remove_all(d);
+}
+
+// The deal.II capsule, so that C varies with the die angle; a short stroke.
+TEST(Sweep, OptimiseFitsTheConditionsItRanAndReportsTheOptimumOfThatFit) {
+  const fs::path d = folder("optimise");
+  const fs::path file = d / "sweep.toml";
+  std::ofstream(file) << "case = \"" << (kSource / "cases/plane_strain_capsule.toml").string()
+                      << "\"\nseeds = 1\nstrategy = \"optimise\"\n[optimise]\nbudget = 6\n"
+                         "[set]\n\"grains.count\" = 40\n\"stroke.final_reduction\" = \"8 %\"\n"
+                         "\"stroke.increments\" = 2\n\"output.frames_at\" = [\"8 %\"]\n"
+                         "[[factors]]\nkey = \"fem.die_angle\"\nrange = [-2, 5]\nunit = \"deg\"\n";
+  const auto r = run("sweep " + file.string() + " --jobs 2 --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  H5File f((d / "out/sweep.h5").string());
+  // The design's five levels, then the confirmation at the optimum of their fit (a design point
+  // again is not rerun).
+  const auto levels = strings(f.id(), "conditions/level_0");
+  ASSERT_GE(levels.size(), 5u);
+  ASSERT_LE(levels.size(), 6u);
+  EXPECT_EQ(std::vector<std::string>(levels.begin(), levels.begin() + 5),
+            (std::vector<std::string>{"-2 deg", "-0.25 deg", "1.5 deg", "3.25 deg", "5 deg"}));
+  const auto confirmation = number_attr(f.id(), "optimum", "confirmation");
+  ASSERT_LT(confirmation, static_cast<double>(levels.size()));
+  EXPECT_EQ(number_attr(f.id(), "optimum", "points"), static_cast<double>(levels.size()));
+  // An independent fit of the conditions' (theta_d, C): the optimum is its parabola's least point
+  // in the range (to the candidates' step, 0.035 deg here).
+  const auto c = read_all(f.id(), "conditions/crop_loss");
+  double m[3][4] = {};
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const double x = std::stod(levels[i]), row[3] = {1, x, x * x};
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) m[a][b] += row[a] * row[b];
+      m[a][3] += row[a] * c[i];
+    }
+  }
+  for (int a = 0; a < 3; ++a)  // Gauss–Jordan on the normal equations
+    for (int b = 0; b < 3; ++b)
+      if (b != a) {
+        const double k = m[b][a] / m[a][a];
+        for (int j = 0; j < 4; ++j) m[b][j] -= k * m[a][j];
+      }
+  const auto fit = [&](double x) {
+    return m[0][3] / m[0][0] + m[1][3] / m[1][1] * x + m[2][3] / m[2][2] * x * x;
+  };
+  double best = -2;
+  for (double x = -2; x <= 5 + 1e-9; x += 1e-3)
+    if (fit(x) < fit(best)) best = x;
+  const auto value = read_all(f.id(), "optimum/values");
+  ASSERT_EQ(value.size(), 1u);
+  EXPECT_NEAR(value[0], best, 0.036);
+  EXPECT_NEAR(number_attr(f.id(), "optimum", "crop_loss"), fit(value[0]), 1e-9);
+  std::ifstream text(d / "out/sweep.txt");
+  const std::string t((std::istreambuf_iterator<char>(text)), {});
+  EXPECT_NE(t.find("optimum of the response surfaces (" + std::to_string(levels.size()) +
+                   " conditions, " + std::to_string(levels.size()) + " runs): fem.die_angle = "),
+            std::string::npos)
+      << t;
   fs::remove_all(d);
 }
 

@@ -16,7 +16,7 @@ target_link_libraries(study_test PRIVATE mushy_batch GTest::gtest_main)
 target_compile_definitions(study_test PRIVATE MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(study_test)
 
-add_executable(sweep_test sweep_test.cc)
+add_executable(sweep_test sweep_test.cc surface_optimiser_test.cc)
 target_link_libraries(sweep_test PRIVATE mushy_batch GTest::gtest_main)
 target_compile_definitions(sweep_test PRIVATE MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sweep_test)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "orchestrator/batch/surface_optimiser.h"
 #include "orchestrator/batch/sweep_analysis.h"
 #include "orchestrator/batch/sweep_spec.h"
 #include "support/case.h"
@@ -52,7 +53,7 @@ TEST(SweepObjective, ParetoFrontIsTheUndominatedConditionsInOrderOfLoss) {
 }
 
 TEST(SweepGrid, EveryCombinationFirstFactorSlowest) {
-  const auto g = grid_conditions({{"a", {"1", "2"}}, {"b", {"x", "y", "z"}}});
+  const auto g = grid_conditions({{"a", {"1", "2"}, {}, {}}, {"b", {"x", "y", "z"}, {}, {}}});
   ASSERT_EQ(g.size(), 6u);
   EXPECT_EQ(describe(g[0]), "a=1, b=x");
   EXPECT_EQ(describe(g[5]), "a=2, b=z");
@@ -100,6 +101,20 @@ TEST(SweepSpecFile, BadEntriesNameWhatIsWrongAndWhatIsAllowed) {
       {head + "[objective]\nmin_alignment = 0.9\n" + factor, "allowed: min_cropped_alignment"},
       {head + "colour = 1\n" + factor, "unknown entry 'colour'"},
       {head + factor + factor, "given twice"},
+      {head + "strategy = \"optimise\"\n" + factor, "optimise searches a range"},
+      {head + "[[factors]]\nkey = \"fem.die_angle\"\nrange = [0, 5]\nunit = \"deg\"\n",
+       "needs count = <levels>"},
+      {head + "strategy = \"optimise\"\n[[factors]]\nkey = \"fem.die_angle\"\nrange = [5, 0]\n",
+       "lo < hi"},
+      {head + "strategy = \"optimise\"\n[[factors]]\nkey = \"fem.die_angle\"\nrange = [0, 5]\n"
+              "count = 3\n",
+       "optimise chooses its own points"},
+      {head + "[optimise]\nbudget = 20\n" + factor, "[optimise] is for strategy"},
+      {head + "strategy = \"optimise\"\n[optimise]\nbudget = 1\n[[factors]]\nkey = "
+              "\"fem.die_angle\"\nrange = [0, 5]\n",
+       "budget (conditions"},
+      {head + "[[factors]]\nkey = \"grains.count\"\nlevels = [30]\nsteps = 3\n",
+       "allowed: key, levels, range, unit, count"},
   };
   for (const auto& [text, expected] : bad) {
     const auto p = write("sweep_bad", text);
@@ -114,6 +129,28 @@ TEST(SweepSpecFile, BadEntriesNameWhatIsWrongAndWhatIsAllowed) {
   }
 }
 
+TEST(SweepSpecFile, ARangeGivesEqualStepsOrTheIntervalTheOptimiserSearches) {
+  const auto p = write("sweep_range", "case = \"" + kCase +
+                                          "\"\n[set]\n\"output.frames_at\" = [\"10 %\", \"20 "
+                                          "%\"]\n[[factors]]\nkey = \"fem.capsule_volume_rate\"\n"
+                                          "range = [20, 60]\nunit = \"%\"\ncount = 5\n");
+  const SweepSpec s = read_sweep_spec(p);
+  EXPECT_EQ(s.sets, (std::vector<std::string>{"output.frames_at=[10 %,20 %]"}));
+  EXPECT_EQ(s.factors[0].levels,
+            (std::vector<std::string>{"20 %", "30 %", "40 %", "50 %", "60 %"}));
+  const auto q = write("sweep_optimise",
+                       "case = \"" + kCase +
+                           "\"\nstrategy = \"optimise\"\n[optimise]\nbudget = 12\n[[factors]]\n"
+                           "key = \"fem.die_angle\"\nrange = [-2, 5]\nunit = \"deg\"\n");
+  const SweepSpec o = read_sweep_spec(q);
+  EXPECT_EQ(o.budget, 12u);
+  EXPECT_TRUE(o.factors[0].levels.empty());
+  EXPECT_EQ(o.factors[0].checked_levels(), (std::vector<std::string>{"-2 deg", "5 deg"}));
+  EXPECT_EQ(o.factors[0].level_at(1.5), "1.5 deg");
+  std::filesystem::remove(p);
+  std::filesystem::remove(q);
+}
+
 // Every shipped sweep file reads, and each of its levels is a valid case.
 TEST(SweepSpecFile, EveryShippedSweepReadsAndItsLevelsValidate) {
   int n = 0;
@@ -123,8 +160,14 @@ TEST(SweepSpecFile, EveryShippedSweepReadsAndItsLevelsValidate) {
     ++n;
     SCOPED_TRACE(f.path().string());
     const SweepSpec s = read_sweep_spec(f.path());
+    if (s.strategy == "optimise") {
+      OptimiserSettings o;
+      o.dimension = s.factors.size();
+      o.budget = s.budget;
+      EXPECT_NO_THROW(SurfaceOptimiser{o});
+    }
     for (const auto& factor : s.factors)
-      for (const auto& level : factor.levels) {
+      for (const auto& level : factor.checked_levels()) {
         auto sets = s.sets;
         sets.push_back(factor.key + "=" + level);
         EXPECT_NO_THROW(Case::load(s.case_file.string(), sets)) << factor.key << "=" << level;
