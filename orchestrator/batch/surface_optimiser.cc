@@ -269,4 +269,23 @@ std::optional<Optimum> SurfaceOptimiser::optimum() const {
   return o;
 }
 
+std::optional<SurfaceOptimiser::Profile> SurfaceOptimiser::profile(const std::vector<double>& at,
+                                                                   std::size_t factor,
+                                                                   std::size_t points) const {
+  const auto f = fit();
+  if (!f || at.size() != s_.dimension || factor >= s_.dimension || points < 2) return std::nullopt;
+  Profile p;
+  std::vector<double> x = at;
+  for (std::size_t k = 0; k < points; ++k) {
+    x[factor] = -1 + 2 * static_cast<double>(k) / static_cast<double>(points - 1);
+    const auto c = f->c.predict(x), a = f->a.predict(x);
+    p.coded.push_back(x[factor]);
+    p.crop_loss.push_back(c.mean);
+    p.crop_loss_se.push_back(c.se);
+    p.cropped_alignment.push_back(a.mean);
+    p.cropped_alignment_se.push_back(a.se);
+  }
+  return p;
+}
+
 }  // namespace mushy::batch

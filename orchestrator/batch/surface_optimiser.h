@@ -62,6 +62,14 @@ class SurfaceOptimiser {
   // The final fit's optimum; empty while the completed points cannot determine a quadratic.
   std::optional<Optimum> optimum() const;
 
+  // The final fits along one factor (coded, `points` from -1 to 1), the others at `at`: their
+  // means and standard errors, for the plot of the surfaces through the optimum.
+  struct Profile {
+    std::vector<double> coded, crop_loss, crop_loss_se, cropped_alignment, cropped_alignment_se;
+  };
+  std::optional<Profile> profile(const std::vector<double>& at, std::size_t factor,
+                                 std::size_t points = 101) const;
+
  private:
   struct Fits {
     QuadraticSurface c, a;

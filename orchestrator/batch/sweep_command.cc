@@ -283,6 +283,19 @@ std::optional<results::SweepOptimum> optimise(const SweepSpec& spec, Sweep& swee
   r.points = o->points;
   r.observations = o->observations;
   r.confirmation = confirmation;
+  for (std::size_t k = 0; k < spec.factors.size(); ++k) {
+    const auto [lo, hi] = *spec.factors[k].range;
+    r.ranges.emplace_back(lo, hi);
+    const auto p = opt.profile(o->coded, k);
+    if (!p) continue;
+    results::SweepProfile q;
+    for (double c : p->coded) q.value.push_back(lo + 0.5 * (c + 1) * (hi - lo));
+    q.crop_loss = p->crop_loss;
+    q.crop_loss_se = p->crop_loss_se;
+    q.cropped_alignment = p->cropped_alignment;
+    q.cropped_alignment_se = p->cropped_alignment_se;
+    r.profiles.push_back(std::move(q));
+  }
   return r;
 }
 

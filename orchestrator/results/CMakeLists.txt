@@ -9,6 +9,7 @@ add_library(mushy_results STATIC
   plots.cc
   study_plots.cc
   sweep_plots.cc
+  sweep_surface_plot.cc
   summary.cc
   run_observables.cc
   study_file.cc

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mushy::results {
@@ -31,6 +32,12 @@ struct SweepRunRecord {
   double crop_loss = 0, cropped_alignment = 0, alignment = 0, peak_die_load = 0;
 };
 
+// optimise: the final fits along one factor, the others at the optimum.
+struct SweepProfile {
+  std::vector<double> value;  // in the factor's unit
+  std::vector<double> crop_loss, crop_loss_se, cropped_alignment, cropped_alignment_se;
+};
+
 // optimise: the optimum of the final response surfaces (orchestrator/batch/surface_optimiser.h).
 struct SweepOptimum {
   std::vector<double> values, spreads;  // per factor, in its unit; spread: over coefficient draws
@@ -43,6 +50,8 @@ struct SweepOptimum {
   double cropped_alignment_residual_std = 0, cropped_alignment_pure_error_std = 0;
   std::size_t points = 0, observations = 0;
   std::optional<std::size_t> confirmation;  // the condition run at the optimum predicted before
+  std::vector<SweepProfile> profiles;       // per factor
+  std::vector<std::pair<double, double>> ranges;  // per factor, the range searched
 };
 
 struct SweepData {

@@ -108,6 +108,17 @@ void write_sweep_h5(const SweepData& d, const std::string& path) {
       internal::write_attribute(
           g.get(), "confirmation",
           o->confirmation ? static_cast<double>(*o->confirmation) : std::nan(""));
+      // Per factor: value, C, its se, cropped A, its se along the factor through the optimum.
+      for (std::size_t k = 0; k < o->profiles.size(); ++k) {
+        const auto& p = o->profiles[k];
+        std::vector<double> rows;
+        for (std::size_t i = 0; i < p.value.size(); ++i)
+          for (double v : {p.value[i], p.crop_loss[i], p.crop_loss_se[i], p.cropped_alignment[i],
+                           p.cropped_alignment_se[i]})
+            rows.push_back(v);
+        internal::write_doubles(g.get(), "profile_" + std::to_string(k), {p.value.size(), 5},
+                                rows.data());
+      }
     }
   });
 }

@@ -12,6 +12,7 @@
 #include "orchestrator/results/impl/plot_canvas.h"
 #include "orchestrator/results/impl/table_legend.h"
 #include "orchestrator/results/study_plots.h"
+#include "orchestrator/results/sweep_surface_plot.h"
 
 namespace mushy::results {
 
@@ -750,7 +751,9 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepData& d,
                                                      const std::filesystem::path& out_dir) {
   check_sweep(d);
   std::filesystem::create_directories(out_dir);
-  return {factors_plot(d, out_dir), pareto_plot(d, out_dir)};
+  std::vector<std::filesystem::path> out = {factors_plot(d, out_dir), pareto_plot(d, out_dir)};
+  if (const auto surface = write_sweep_surface_plot(d, out_dir)) out.push_back(*surface);
+  return out;
 }
 
 }  // namespace mushy::results

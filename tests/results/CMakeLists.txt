@@ -8,6 +8,7 @@ add_executable(results_test
   plots_test.cc
   study_plots_test.cc
   sweep_plots_test.cc
+  sweep_surface_plot_test.cc
   summary_test.cc
   resume_test.cc
   frame3d_test.cc
