@@ -1,13 +1,18 @@
 // `mushy sweep` end to end: real runs through the pool. A grid sweep gives the same sweep.h5
-// with one worker and with two, a sweep started again reuses every run, and the one-factor
-// strategy runs each next factor at the level it chose for the earlier one.
+// with one worker and with two, a sweep started again reuses every run, the one-factor strategy
+// runs each next factor at the level it chose for the earlier one, a sweep killed mid-way and
+// started again gives the data of one left alone, and optimise reports the optimum of its fit.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "run_command.h"
 #include "tests/results/h5_read.h"
@@ -102,6 +107,56 @@ TEST(Sweep, OneFactorRunsEachNextFactorAtTheLevelChosenForTheEarlier) {
   std::size_t runs = 0;
   for (const auto& e : fs::directory_iterator(d / "out/runs")) runs += e.is_directory();
   EXPECT_EQ(runs, 3u);
+  fs::remove_all(d);
+}
+
+// Killed in its second stage and started again, a one-factor sweep plans the same stages from
+// the runs it kept and gives the data of a sweep left alone.
+TEST(Sweep, KilledInItsSecondStageAndStartedAgainGivesTheDataOfASweepLeftAlone) {
+  const fs::path d = folder("killed");
+  const fs::path file = sweep_file(d, "one-factor");
+  const auto alone = run("sweep " + file.string() + " --jobs 1 --out " + (d / "alone").string());
+  ASSERT_EQ(alone.status, 0) << alone.output;
+
+  const fs::path out = d / "killed";
+  const std::string cmd = (kBin / "mushy").string() + " sweep " + file.string() +
+                          " --jobs 1 --out " + out.string() + " > " + (d / "log").string() +
+                          " 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  int pid = 0;
+  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  // Stage 2's one new run (its other level is stage 1's choice): kill the sweep once it started.
+  const auto stage2 = [&]() -> std::optional<fs::path> {
+    if (!fs::exists(out / "runs")) return std::nullopt;
+    for (const auto& e : fs::directory_iterator(out / "runs"))
+      if (e.path().filename().string().find("solid_fraction_65pct") != std::string::npos)
+        return e.path();
+    return std::nullopt;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!stage2() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(stage2());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_FALSE(fs::exists(out / "sweep.h5"));
+  EXPECT_FALSE(fs::exists(*stage2() / "pool.record"))
+      << "stage 2's run finished before the kill: lengthen the runs";
+
+  const auto restarted = run("sweep " + file.string() + " --jobs 1 --out " + out.string());
+  ASSERT_EQ(restarted.status, 0) << restarted.output;
+  EXPECT_NE(restarted.output.find("2 of 2 runs finished before: reused"), std::string::npos)
+      << restarted.output;
+  const auto a = sweep_values(d / "alone/sweep.h5");
+  const auto b = sweep_values(out / "sweep.h5");
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(same_values(a[i], b[i])) << i;
+  {
+    H5File f((out / "sweep.h5").string());
+    for (const auto& s : strings(f.id(), "runs/status")) EXPECT_EQ(s, "completed");
+  }
   fs::remove_all(d);
 }
 
