@@ -1,7 +1,7 @@
 # End-to-end and service-harness tests: real service processes speaking the real contract.
 add_executable(e2e_test orchestrator_test.cc service_harness_test.cc coupling_test.cc
                         axisymmetric_test.cc pressure_time_step_test.cc quasi_static_test.cc
-                        billet_resume_test.cc)
+                        billet_resume_test.cc crop_test.cc)
 target_link_libraries(e2e_test PRIVATE mushy_wire ${HDF5_LIBRARIES} GTest::gtest_main)
 target_include_directories(e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
@@ -20,6 +20,10 @@ target_include_directories(study_e2e_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(study_e2e_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                   MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(study_e2e_test mushy dem_service fem_kinematic)
+if(TARGET fem_dealii)
+  # Sweep.Optimise* runs the deal.II capsule (its crop loss varies with the die angle).
+  add_dependencies(study_e2e_test fem_dealii)
+endif()
 gtest_discover_tests(study_e2e_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Stability at the extremes (issue 14): the small capsule at each extreme, bounded, refused or
