@@ -14,7 +14,8 @@ add_library(mushy_support STATIC
   schema/coupling_keys.cc
   case.cc
   case_builder.cc
-  case_text.cc)
+  case_text.cc
+  magnet_size.cc)
 target_link_libraries(mushy_support PRIVATE PkgConfig::TOMLPP)
 # Enumerated keys take their allowed values from the contract's enums (proto/enum_names.h).
 target_link_libraries(mushy_support PRIVATE mushy_enum_names)

@@ -47,6 +47,7 @@ Case Case::from_string(std::string_view text, std::string_view source_name,
   b.collect_overrides(overrides);
   b.resolve_all();
   b.cross_checks();
+  b.derive_magnet_size();
   if (!b.located_errors.empty()) throw CaseError(b.source, b.sorted_errors());
   Case c;
   c.source_ = b.source;
@@ -189,6 +190,7 @@ std::string Case::resolved_toml() const {
     }
     if (!spec.unit_note.empty()) notes.push_back(spec.unit_note);
     if (e.origin != Origin::kFile) notes.push_back(origin_tag(e.origin));
+    if (!e.changed_by.empty()) notes.push_back("text as stated, value set by " + e.changed_by);
     if (!notes.empty()) out << "  # " << join(notes, "; ");
     out << "\n";
   }
@@ -224,6 +226,7 @@ std::string Case::describe() const {
     if (e.origin == Origin::kDefault) line += "   [default]";
     if (e.origin == Origin::kOverride) line += "   [override]";
     if (e.origin == Origin::kPreset) line += "   [run.fidelity preset]";
+    if (!e.changed_by.empty()) line += "   [text as stated, value set by " + e.changed_by + "]";
     out << line << "\n";
   }
   return out.str();

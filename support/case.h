@@ -71,6 +71,9 @@ class Case {
     Value value;
     std::string toml;  // the value as TOML text (quantities keep the text as written)
     Origin origin = Origin::kDefault;
+    // The key whose value changed `value` after reading (`toml` keeps the text as stated, so
+    // that resolved_toml() loads back to the same value); empty: as read.
+    std::string changed_by;
   };
   friend struct CaseBuilder;
 

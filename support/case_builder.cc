@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "support/case_text.h"
+#include "support/magnet_size.h"
 #include "support/units.h"
 
 namespace mushy {
@@ -590,7 +591,7 @@ void CaseBuilder::resolve_all() {
             break;
           }
         }
-        entries[key] = Entry{stem, toml_quote(stem), Case::Origin::kDefault};
+        entries[key] = Entry{stem, toml_quote(stem), Case::Origin::kDefault, {}};
         break;
       }
     }
@@ -663,6 +664,23 @@ void CaseBuilder::cross_checks() {
                                " are both set; set one: an endpoint to connect to a running "
                                "service, or an executable to start");
     }
+  }
+}
+
+void CaseBuilder::derive_magnet_size() {
+  constexpr const char* kKey = "geometry.magnet_aspect_ratio";
+  if (!ok({kKey, "geometry.magnet_width", "geometry.magnet_height", "geometry.dimension"}) ||
+      std::holds_alternative<std::monostate>(value(kKey)))
+    return;
+  const MagnetSize m = magnet_at_aspect_ratio(
+      std::get<double>(value("geometry.magnet_width")),
+      std::get<double>(value("geometry.magnet_height")), std::get<double>(value(kKey)),
+      std::get<std::string>(value("geometry.dimension")) == "axisymmetric");
+  for (const auto& [key, v] : {std::pair{"geometry.magnet_width", m.width},
+                               std::pair{"geometry.magnet_height", m.height}}) {
+    Entry& e = entries.find(key)->second;
+    e.value = v;
+    e.changed_by = kKey;
   }
 }
 

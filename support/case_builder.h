@@ -113,6 +113,10 @@ struct CaseBuilder {
   std::string shown(std::string_view key) const;
 
   void cross_checks();
+
+  // ------------------------------------------------------------------ derived values
+  // geometry.magnet_aspect_ratio: the magnet resized (support/magnet_size.h), after the checks.
+  void derive_magnet_size();
 };
 
 }  // namespace mushy

@@ -116,6 +116,11 @@ KeySpec KeySpec::to_dem_by_hook(std::string field) && {
   return std::move(*this);
 }
 
+KeySpec KeySpec::to_fem_by_hook(std::string field) && {
+  wire.push_back({WireSetup::kFem, std::move(field), -1, true});
+  return std::move(*this);
+}
+
 KeySpec KeySpec::for_orchestrator() && {
   orchestrator_only = true;
   return std::move(*this);

@@ -59,7 +59,8 @@ enum class WireSetup { kFem, kDem };
 // names ("liquid.density" of DemSetup). orchestrator/setup/case_setup.cc copies the value there
 // by reflection (units SI, enumerations as the contract's enum by proto/enum_names.h);
 // `hook`: a computed translation in case_setup.cc fills the field instead (e.g. run.mode ->
-// scene), the target naming what it feeds.
+// scene), the target naming what it feeds; geometry.magnet_aspect_ratio's targets are filled by
+// the case reader, which resizes geometry.magnet_width and magnet_height (support/magnet_size.h).
 struct WireTarget {
   WireSetup setup = WireSetup::kDem;
   std::string field;
@@ -94,6 +95,7 @@ struct KeySpec {
   KeySpec to_dem(std::string field, int element = -1) &&;
   KeySpec to_fem(std::string field) &&;
   KeySpec to_dem_by_hook(std::string field) &&;
+  KeySpec to_fem_by_hook(std::string field) &&;
   KeySpec for_orchestrator() &&;
   KeySpec approximation(Knob direction) &&;
 

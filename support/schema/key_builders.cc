@@ -164,6 +164,15 @@ KeySpec number(std::string section, std::string name, std::string dflt, std::str
   return k;
 }
 
+KeySpec optional_number(std::string section, std::string name, std::string example,
+                        std::string_view range, std::string help) {
+  KeySpec k =
+      number(std::move(section), std::move(name), std::move(example), range, std::move(help));
+  k.default_kind = DefaultKind::kUnset;
+  k.default_text.clear();
+  return k;
+}
+
 KeySpec integer(std::string section, std::string name, std::string dflt, std::string_view range,
                 std::string help, std::string unit_note) {
   KeySpec k = number(std::move(section), std::move(name), std::move(dflt), range, std::move(help));

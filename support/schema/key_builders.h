@@ -29,6 +29,9 @@ KeySpec percent(std::string section, std::string name, std::string dflt, std::st
                 std::string help);
 KeySpec number(std::string section, std::string name, std::string dflt, std::string_view range,
                std::string help);
+// A number left unset when the case does not set it; `example` is for messages.
+KeySpec optional_number(std::string section, std::string name, std::string example,
+                        std::string_view range, std::string help);
 // `unit_note`: a non-quantity unit shown with the kind, e.g. "MiB".
 KeySpec integer(std::string section, std::string name, std::string dflt, std::string_view range,
                 std::string help, std::string unit_note = "");

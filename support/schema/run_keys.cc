@@ -35,13 +35,13 @@ void declare_run_keys(std::vector<KeySpec>& k) {
           "fem-only: the capsule FEM alone (no grains), e.g. to design a capsule. replay: the DEM "
           "follows the interfaces recorded in run.replay_from (no FEM is started).")
           .to_dem_by_hook("scene"));
-  k.push_back(enumeration(
-                  "run", "fidelity", {"case", "fast", "default", "accurate"},
+  k.push_back(
+      enumeration("run", "fidelity", {"case", "fast", "default", "accurate"},
                   "Sets the approximation knobs together (docs/accuracy.md gives each preset's "
                   "measured error and cost). case: as the case file and the defaults say; fast, "
                   "default, accurate: the preset's values replace the file's for the knobs it "
                   "sets (mushy validate shows them), and --set still changes any one of them.")
-                  .for_orchestrator());
+          .for_orchestrator());
   k.push_back(boolean("run", "pipeline", true,
                       "one-way: solve FEM increment k+1 while the DEM follows increment k (both "
                       "processes busy on two cores); the DEM's results are those of false.")
@@ -75,6 +75,16 @@ void declare_geometry_keys(std::vector<KeySpec>& k) {
   k.push_back(quantity("geometry", "magnet_height", kLength, "mm", "10 mm", "> 0",
                        "Initial height h of the magnet, written in mm.")
                   .to_fem("geometry.magnet_height"));
+  k.push_back(optional_number(
+                  "geometry", "magnet_aspect_ratio", "2", "[0.05, 20]",
+                  "Magnet aspect ratio xi = h/w [3.4]. Set: the magnet is resized to height/width "
+                  "= xi at the size magnet_width and magnet_height state, plane strain at their "
+                  "area w h, axisymmetric at their volume pi w^2 h / 4 (w the diameter); every "
+                  "consumer (FEM, DEM packing, billet, crop, summary) sees the resized width and "
+                  "height. Unset: the stated width and height as they are. Thesis ch. 3: 0.33 to "
+                  "3.0 at constant magnet size.")
+                  .to_fem_by_hook("geometry.magnet_width")
+                  .to_fem_by_hook("geometry.magnet_height"));
   k.push_back(
       quantity("geometry", "thickness", kLength, "mm", "1 mm", "> 0",
                "Out-of-plane thickness of the plane-strain slice, written in mm. The mass, drag, "

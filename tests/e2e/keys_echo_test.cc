@@ -71,8 +71,10 @@ const std::map<std::string, const Overrides*>& dem_elsewhere() {
 const std::set<std::string> kDemPicksScene = {"geometry.dimension", "grains.shape"};
 
 // FEM keys no backend echoes: the deal.II backend turns them into the capsule's outer size
-// (fem.capsule_width / capsule_height, echoed), the value itself is not held.
-const std::set<std::string> kFemNotHeld = {"fem.wall_thickness", "fem.capsule_volume_rate"};
+// (fem.capsule_width / capsule_height, echoed), the value itself is not held; the case reader
+// turns geometry.magnet_aspect_ratio into geometry.magnet_width / magnet_height (echoed).
+const std::set<std::string> kFemNotHeld = {"fem.wall_thickness", "fem.capsule_volume_rate",
+                                           "geometry.magnet_aspect_ratio"};
 // DEM keys the orchestrator folds into other fields: contact.stiffness_scaling multiplies the
 // stiffnesses sent (contact.normal_stiffness / tangential_stiffness, echoed as scaled;
 // tests/support/case_setup_test.cc checks the product).

@@ -49,6 +49,15 @@ TEST(FemSetup, CaseValuesConverted) {
   EXPECT_EQ(s.kinematic().nodes_per_side(), 9u);
 }
 
+// geometry.magnet_aspect_ratio [3.4] reaches the FEM as the resized width and height, at the
+// case's stated area (10 mm x 10 mm).
+TEST(FemSetup, MagnetAspectRatioSendsTheResizedMagnet) {
+  const v1::FemSetup s =
+      make_fem_setup(Case::from_string("", "f.toml", {"geometry.magnet_aspect_ratio=3"}));
+  expect_rel(s.geometry().magnet_height() / s.geometry().magnet_width(), 3.0);
+  expect_rel(s.geometry().magnet_height() * s.geometry().magnet_width(), 1e-4);
+}
+
 TEST(DemSetup, ThesisValuesInSi) {
   const v1::DemSetup s = make_dem_setup(Case::from_string("", "d.toml"));
   EXPECT_EQ(s.seed(), 1u);

@@ -587,6 +587,46 @@ void expect_same_values(const Case& a, const Case& b) {
   }
 }
 
+// ------------------------------------------------------------------ derived values
+
+// geometry.magnet_aspect_ratio [3.4] resizes the magnet at the size the case states: the area
+// w h in plane strain, the volume pi w^2 h / 4 axisymmetric (w the diameter); unset, the stated
+// width and height stay exactly as they are.
+TEST(CaseDerived, MagnetAspectRatioResizesAtTheStatedSize) {
+  const std::string file = "[geometry]\nmagnet_width = \"2 cm\"\nmagnet_height = \"15 mm\"\n";
+  const Case as_is = Case::from_string(file, "x.toml");
+  EXPECT_FALSE(as_is.has("geometry.magnet_aspect_ratio"));
+  EXPECT_EQ(as_is.quantity("geometry.magnet_width"), 0.02);
+  EXPECT_EQ(as_is.quantity("geometry.magnet_height"), 0.015);
+  for (const double xi : {0.33, 1.0, 3.0}) {
+    const std::string set = "geometry.magnet_aspect_ratio=" + format_double(xi);
+    const Case plane = Case::from_string(file, "x.toml", {set});
+    const double w = plane.quantity("geometry.magnet_width");
+    const double h = plane.quantity("geometry.magnet_height");
+    EXPECT_NEAR(h / w, xi, 1e-15 * xi);
+    EXPECT_NEAR(w * h, 0.02 * 0.015, 1e-14 * 0.02 * 0.015);
+    const Case axi =
+        Case::from_string(file, "x.toml", {set, "geometry.dimension=\"axisymmetric\""});
+    const double d = axi.quantity("geometry.magnet_width");
+    const double ha = axi.quantity("geometry.magnet_height");
+    EXPECT_NEAR(ha / d, xi, 1e-15 * xi);
+    EXPECT_NEAR(d * d * ha, 0.02 * 0.02 * 0.015, 1e-14 * 0.02 * 0.02 * 0.015);  // cbrt: ulps
+    // The resolved case keeps the stated text and the ratio, so it loads back bit for bit.
+    const std::string r = plane.resolved_toml();
+    EXPECT_CONTAINS(r, "magnet_width = \"2 cm\"  # " + format_short(w) +
+                           " m; text as stated, value set by geometry.magnet_aspect_ratio");
+    expect_same_values(plane, Case::from_string(r, "y.toml"));
+    EXPECT_CONTAINS(plane.describe(),
+                    "[text as stated, value set by geometry.magnet_aspect_ratio]");
+  }
+  EXPECT_CONTAINS(std::string(error_of("[geometry]\nmagnet_aspect_ratio = 0\n").what()),
+                  "geometry.magnet_aspect_ratio = 0: must be in [0.05, 20]");
+  EXPECT_CONTAINS(std::string(error_of("[geometry]\nmagnet_aspect_ratio = 100\n").what()),
+                  "geometry.magnet_aspect_ratio = 100: must be in [0.05, 20]");
+  EXPECT_CONTAINS(std::string(error_of("[geometry]\nmagnet_aspect_ratio = \"3\"\n").what()),
+                  "geometry.magnet_aspect_ratio = '3': wrong type");
+}
+
 TEST(CaseResolved, RoundTripsToTheSameEffectiveValues) {
   const std::string text =
       "[run]\nseed = 42\n[grains]\ndensity = \"7.86 mg/mm^3\"\naspect_ratio = 2.9\n"
