@@ -9,6 +9,11 @@ add_executable(fem_dealii_test capsule_validation_test.cc dealii_backend_test.cc
 target_link_libraries(fem_dealii_test PRIVATE mushy_fem_dealii GTest::gtest_main)
 gtest_discover_tests(fem_dealii_test DISCOVERY_TIMEOUT 60)
 
+# The thesis's working conditions (xi, zeta) from a case to the solver's initial mesh.
+add_executable(capsule_conditions_test capsule_conditions_test.cc)
+target_link_libraries(capsule_conditions_test PRIVATE mushy_fem_dealii mushy_setup GTest::gtest_main)
+gtest_discover_tests(capsule_conditions_test DISCOVERY_TIMEOUT 60)
+
 # The shipped case through the orchestrator (real processes), shortened.
 add_executable(fem_dealii_case_test dealii_case_test.cc)
 target_link_libraries(fem_dealii_case_test PRIVATE GTest::gtest_main ${HDF5_LIBRARIES})

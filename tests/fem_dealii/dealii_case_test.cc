@@ -123,6 +123,45 @@ TEST(DealiiCase, AxisymmetricCapsuleRunsTheFemAlone) {
   H5Fclose(f);
 }
 
+// The thesis's extremes of ch. 3 in the deal.II capsule, shortened (the small capsule: 40
+// grains, 4 increments to 20 %): the thinnest wall, zeta = 20 %, at the tallest and the flattest
+// magnet, xi = 3 and 0.33 (geometry.magnet_aspect_ratio, at the case's 2 mm x 2 mm area), with
+// concave and convex dies. Each runs, and the magnet keeps the stated area to round-off at every
+// increment: the resized magnet is what the FEM, the DEM and the results hold.
+TEST(DealiiCase, ThinnestWallsAtTheAspectRatioExtremesRunAndHoldTheMagnet) {
+  struct Extreme {
+    std::string name, sets;
+  };
+  for (const Extreme& e :
+       {Extreme{"xi3_plus5", " --set geometry.magnet_aspect_ratio=3 --set fem.die_angle=5deg"},
+        Extreme{"xi033_minus2",
+                " --set geometry.magnet_aspect_ratio=0.33 --set fem.die_angle=-2deg"}}) {
+    SCOPED_TRACE(e.name);
+    const auto dir = scratch("dealii_thin_" + e.name + "_" + std::to_string(::getpid()));
+    const Outcome o = run("run " + (kSource / "cases/tests/small_capsule.toml").string() +
+                          " --set run.output_dir=" + dir.string() +
+                          " --set fem.backend=dealii --set fem.capsule_volume_rate=20%" + e.sets);
+    ASSERT_EQ(o.status, 0) << o.output;
+    const auto h5 = dir / "small_capsule/results.h5";
+    const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_EQ(results::testing::string_attr(f, "/", "status"), "completed");
+    const auto magnet = results::testing::read_all(f, "/metrics/magnet_volume");
+    const auto load = results::testing::read_all(f, "/metrics/die_load");
+    ASSERT_EQ(magnet.size(), 5u);
+    const double v0 = 2e-3 * 2e-3 * 1e-3;  // the stated 2 mm x 2 mm, 1 mm thick
+    for (std::size_t k = 0; k < magnet.size(); ++k) {
+      EXPECT_NEAR(magnet[k] / v0, 1.0, 1e-9) << "increment " << k;
+      if (k > 0) {
+        EXPECT_GT(load[k], 0.0) << "increment " << k;
+      }
+    }
+    RecordProperty(e.name + "_magnet_volume_change", std::to_string(magnet.back() / v0 - 1));
+    H5Fclose(f);
+    std::filesystem::remove_all(dir);
+  }
+}
+
 // An axisymmetric scene with plane-strain grains is refused before anything starts, naming
 // what is allowed.
 TEST(DealiiCase, AxisymmetricWithEllipsesIsRefusedClearly) {

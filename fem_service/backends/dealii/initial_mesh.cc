@@ -11,20 +11,25 @@ InitialMesh make_initial_mesh(const Geometry& g, double element_size) {
   const bool cavity = a > 0.0;
   const bool through = cavity && g.through_hole;
   const double y0 = through ? 0.0 : (h - g.cavity_height) / 2, y1 = h - y0;
-  const auto lines = [&](std::vector<double> breaks) {
+  // `walls`: which spans between the breaks are the capsule's wall, which keeps at least
+  // kMinWallElements across however thin it is (a thin wall of one element bends stiffly).
+  const auto lines = [&](std::vector<double> breaks, std::vector<bool> walls) {
     std::vector<double> out{breaks.front()};
     for (std::size_t k = 0; k + 1 < breaks.size(); ++k) {
       const double len = breaks[k + 1] - breaks[k];
-      const int n = std::max(1, static_cast<int>(std::lround(len / element_size)));
+      const int least = walls[k] ? kMinWallElements : 1;
+      const int n = std::max(least, static_cast<int>(std::lround(len / element_size)));
       for (int i = 1; i < n; ++i) out.push_back(breaks[k] + len * i / n);
       out.push_back(breaks[k + 1]);  // exactly: the cavity's corners are found by value
     }
     return out;
   };
-  const std::vector<double> xs = !cavity   ? lines({0.0, w2})
-                                 : through ? lines({a, w2})
-                                           : lines({0.0, a, w2});
-  const std::vector<double> ys = (!cavity || through) ? lines({0.0, h}) : lines({0.0, y0, y1, h});
+  const std::vector<double> xs = !cavity   ? lines({0.0, w2}, {false})
+                                 : through ? lines({a, w2}, {true})
+                                           : lines({0.0, a, w2}, {false, true});
+  const std::vector<double> ys = !cavity   ? lines({0.0, h}, {false})
+                                 : through ? lines({0.0, h}, {false})
+                                           : lines({0.0, y0, y1, h}, {true, false, true});
   const auto nx = xs.size(), ny = ys.size();
   const auto inside = [&](double x, double y) {
     return cavity && !through && x < a && y > y0 && y < y1;

@@ -22,6 +22,11 @@ struct InitialMesh {
   std::vector<unsigned> chain;  // cavity wall, counter-clockwise (bottom, side, top); empty: none
 };
 
+// The fewest elements across the capsule's wall (side wall and lids) of the initial mesh;
+// elsewhere the cells are element_size. At zeta = 20 % the thesis's wall is ~0.5 mm, one
+// element of the default 0.5 mm without this floor.
+inline constexpr int kMinWallElements = 2;
+
 InitialMesh make_initial_mesh(const Geometry& g, double element_size);
 
 }  // namespace mushy::fem::capsule::internal
