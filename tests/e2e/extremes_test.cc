@@ -281,7 +281,9 @@ TEST(Extremes, DieFrictionFactorBracketsTheLoad) {
     EXPECT_TRUE(std::isfinite(l0[k]) && l0[k] > 0.0) << k;
     EXPECT_TRUE(std::isfinite(l1[k]) && l1[k] > 0.0) << k;
   }
-  EXPECT_GT(l1.back(), 1.05 * l0.back());  // measured 161.7 N against 137.9 N
+  // Measured 145.5 N against 143.0 N (+1.8 %) with the wall's 2 elements across, +3.2 % at
+  // 0.1 mm; one element through the 0.41 mm wall (before the initial mesh's floor) gave +17 %.
+  EXPECT_GT(l1.back(), 1.01 * l0.back());
 }
 
 // ---------------------------------------------------------------- coupling
