@@ -8,6 +8,7 @@
 //   mushy keys                                    every case key with its default and help
 //   mushy study CASE --vary KEY=v1,v2 [--seeds N]  what each approximation knob costs in accuracy
 //   mushy sweep SWEEP.toml [--seeds N] [--jobs N]  working conditions, thesis ch. 3
+// study and sweep under mpirun or srun spread their runs over the ranks (docs/cluster.md).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <optional>
 
+#include "orchestrator/batch/mpi_ranks.h"
 #include "orchestrator/batch/study_command.h"
 #include "orchestrator/batch/sweep_command.h"
 #include "orchestrator/results/results.h"
@@ -349,7 +351,10 @@ int main(int argc, char** argv) {
       ->add_option("--seeds", study_command.study.seeds,
                    "Runs per level, seeds 1..N (the seed spread tells noise from bias)")
       ->capture_default_str();
-  study->add_option("--jobs", study_command.jobs, "Runs at once (default: every core)");
+  study->add_option(
+      "--jobs", study_command.jobs,
+      "Runs at once (default: every core); under mpirun or srun, runs at once on each "
+      "rank (default: the cores it is bound to)");
   study->add_option("--set", sets, "Override a case key in every run: section.key=value");
   study->add_option("--out", study_out,
                     "The study's folder (default <run.output_dir>/<run.name>_study); started "
@@ -368,7 +373,10 @@ int main(int argc, char** argv) {
       ->required();
   sweep->add_option("--set", sets, "Override a case key in every run: section.key=value");
   sweep->add_option("--seeds", sweep_command.seeds, "Seeds per condition (default: the file's)");
-  sweep->add_option("--jobs", sweep_command.jobs, "Runs at once (default: every core)");
+  sweep->add_option(
+      "--jobs", sweep_command.jobs,
+      "Runs at once (default: every core); under mpirun or srun, runs at once on each "
+      "rank (default: the cores it is bound to)");
   sweep->add_option("--out", sweep_out,
                     "The sweep's folder (default <run.output_dir>/<sweep file stem>_sweep); "
                     "started again there, it reruns only what did not finish");
@@ -376,13 +384,13 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
 
-  if (sweep->parsed()) {
-    sweep_command.file = sweep_file;
-    sweep_command.sets = sets;
-    sweep_command.out = sweep_out;
-    return batch::run_sweep(sweep_command, std::cout, std::cerr);
-  }
-  if (study->parsed()) {
+  auto batch_command = [&]() -> int {
+    if (sweep->parsed()) {
+      sweep_command.file = sweep_file;
+      sweep_command.sets = sets;
+      sweep_command.out = sweep_out;
+      return batch::run_sweep(sweep_command, std::cout, std::cerr);
+    }
     try {
       for (const auto& v : varies) study_command.study.vary.push_back(batch::parse_vary(v));
     } catch (const std::exception& e) {
@@ -393,6 +401,29 @@ int main(int argc, char** argv) {
     study_command.study.sets = sets;
     study_command.study.out = study_out;
     return batch::run_study(study_command, std::cout, std::cerr);
+  };
+  if (sweep->parsed() || study->parsed()) {
+    if (!batch::mpi::launched()) return batch_command();
+    // Under mpirun or srun (docs/cluster.md): rank 0 runs the command and spreads its runs over
+    // the ranks; the others serve it until it is done.
+    try {
+      batch::mpi::init(argc, argv);
+    } catch (const std::exception& e) {
+      std::cerr << "mushy: " << e.what() << "\n";
+      return 2;
+    }
+    if (batch::mpi::rank() > 0) return batch::mpi::serve();
+    int code = 1;
+    try {
+      code = batch_command();
+    } catch (const std::exception& e) {
+      std::cerr << "mushy: " << e.what() << "\n";
+      batch::mpi::abort_all(1);
+    } catch (...) {
+      batch::mpi::abort_all(1);
+    }
+    batch::mpi::finish();
+    return code;
   }
 
   if (keys->parsed()) {

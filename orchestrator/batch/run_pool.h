@@ -3,6 +3,8 @@
 // over the same folders reuses every run that finished (pool.record), resumes one that stopped
 // at a checkpoint and reruns one that stopped before it had any. A failed run is recorded with
 // its error and does not stop the others. Used by `mushy study` (and the sweeps of chapter 3).
+// Under mpirun or srun (mpi_ranks.h) the runs go to every rank as its slots free up, `jobs`
+// being the runs at once on each rank; the results are the same.
 #pragma once
 
 #include <cstddef>
@@ -30,7 +32,7 @@ struct PoolResult {
 };
 
 struct PoolOptions {
-  std::size_t jobs = 0;         // 0: every core
+  std::size_t jobs = 0;         // 0: every core (under MPI: per rank, its cores)
   std::filesystem::path mushy;  // the mushy executable; empty: the one beside this process
   std::function<void(const std::string&)> say;  // progress lines; empty: quiet
 };

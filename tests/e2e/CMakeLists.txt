@@ -67,3 +67,15 @@ target_compile_definitions(kill_campaign_test PRIVATE MUSHY_BIN_DIR="${PROJECT_B
                                                       MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(kill_campaign_test mushy dem_service fem_kinematic)
 gtest_discover_tests(kill_campaign_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS long)
+
+# `mushy sweep` under `mpirun -n 2` (issue 16): the pool's data through two ranks, a worker
+# rank's failed run recorded, rank 0's error ending every rank (docs/cluster.md).
+find_package(MPI REQUIRED COMPONENTS C)
+add_executable(mpi_sweep_test mpi_sweep_test.cc)
+target_link_libraries(mpi_sweep_test PRIVATE ${HDF5_LIBRARIES} GTest::gtest_main)
+target_include_directories(mpi_sweep_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(mpi_sweep_test PRIVATE MUSHY_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                  MUSHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  MUSHY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(mpi_sweep_test mushy dem_service fem_kinematic)
+gtest_discover_tests(mpi_sweep_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
