@@ -31,12 +31,16 @@ fs::path folder(const std::string& name) {
 
 // `mpirun -n RANKS mushy ARGS`. As root Open MPI needs its two consent variables; a container
 // may forbid the shared-memory single copy (ptrace), which these few small messages do not need.
-// Under the sanitizers Open MPI's own allocations at exit are suppressed, ours still reported.
+// Under the sanitizers, leak checking is off in the ranks (and so in their runs): Open MPI keeps
+// allocations until exit in components it has unloaded by then, which no suppression can name.
+// The runs' own leaks are checked by the pool's tests (study_e2e_test); ASan's and UBSan's
+// other checks stay on here.
 Outcome mpirun(int ranks, const std::string& args) {
+  const char* asan = std::getenv("ASAN_OPTIONS");
   const std::string env =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-      "OMPI_MCA_btl_vader_single_copy_mechanism=none LSAN_OPTIONS=suppressions=" +
-      (kSource / "tests/e2e/mpi_lsan.supp").string() + " timeout 120 " + MUSHY_MPIEXEC +
+      "OMPI_MCA_btl_vader_single_copy_mechanism=none ASAN_OPTIONS='" +
+      std::string(asan ? asan : "") + ":detect_leaks=0' timeout 120 " + MUSHY_MPIEXEC +
       " --oversubscribe -n " + std::to_string(ranks) + " " + (kBin / "mushy").string() + " " +
       args + " 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
