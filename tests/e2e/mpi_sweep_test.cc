@@ -43,16 +43,7 @@ Outcome mpirun(int ranks, const std::string& args) {
       std::string(asan ? asan : "") + ":detect_leaks=0' timeout 120 " + MUSHY_MPIEXEC +
       " --oversubscribe -n " + std::to_string(ranks) + " " + (kBin / "mushy").string() + " " +
       args + " 2>&1";
-  const auto t0 = std::chrono::steady_clock::now();
-  Outcome o;
-  FILE* pipe = popen(env.c_str(), "r");
-  if (!pipe) return o;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) o.output += buf.data();
-  const int st = pclose(pipe);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return o;
+  return run_shell(env);
 }
 
 // The grid of Sweep.AGridGives... (tests/e2e/sweep_test.cc): four runs of about a second.

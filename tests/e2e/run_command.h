@@ -21,9 +21,8 @@ struct Outcome {
   double seconds = 0.0;  // wall time
 };
 
-// `env` is prefixed to the command line (e.g. "MUSHY_FAULT=dem_advance:3:kill").
-inline Outcome run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " timeout 300 " + (kBin / "mushy").string() + " " + args + " 2>&1";
+// A shell command line as it is, its stdout and stderr together.
+inline Outcome run_shell(const std::string& cmd) {
   const auto t0 = std::chrono::steady_clock::now();
   Outcome o;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -34,6 +33,24 @@ inline Outcome run(const std::string& args, const std::string& env = "") {
   o.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return o;
+}
+
+// `env` is prefixed to the command line (e.g. "MUSHY_FAULT=dem_advance:3:kill").
+inline Outcome run(const std::string& args, const std::string& env = "") {
+  return run_shell(env + " timeout 300 " + (kBin / "mushy").string() + " " + args + " 2>&1");
+}
+
+// `mushy ARGS` started in the background, its output into `log`; its pid (0 if it did not
+// start), for the tests that kill it.
+inline int start_in_background(const std::string& args, const std::filesystem::path& log) {
+  const std::string cmd =
+      (kBin / "mushy").string() + " " + args + " > " + log.string() + " 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return 0;
+  int pid = 0;
+  if (std::fscanf(p, "%d", &pid) != 1) pid = 0;
+  pclose(p);
+  return pid;
 }
 
 // A line of output and when it arrived, in s since the command started.

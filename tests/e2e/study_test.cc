@@ -95,14 +95,9 @@ TEST(Study, KilledMidwayAndStartedAgainGivesTheDataOfAStudyLeftAlone) {
   ASSERT_EQ(alone.status, 0) << alone.output;
 
   const fs::path out = d / "killed";
-  const std::string cmd = (kBin / "mushy").string() + " study " + kCase + kVary +
-                          " --jobs 1 --out " + out.string() + " > " + (d / "log").string() +
-                          " 2>&1 & echo $!";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  int pid = 0;
-  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
-  pclose(p);
+  const int pid =
+      start_in_background("study " + kCase + kVary + " --jobs 1 --out " + out.string(), d / "log");
+  ASSERT_GT(pid, 0);
   // Kill it once the first run has finished and the second is under way.
   const fs::path first = out / "runs/time.safety_0.4_seed1/pool.record";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);

@@ -119,14 +119,9 @@ TEST(Sweep, KilledInItsSecondStageAndStartedAgainGivesTheDataOfASweepLeftAlone) 
   ASSERT_EQ(alone.status, 0) << alone.output;
 
   const fs::path out = d / "killed";
-  const std::string cmd = (kBin / "mushy").string() + " sweep " + file.string() +
-                          " --jobs 1 --out " + out.string() + " > " + (d / "log").string() +
-                          " 2>&1 & echo $!";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  int pid = 0;
-  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
-  pclose(p);
+  const int pid =
+      start_in_background("sweep " + file.string() + " --jobs 1 --out " + out.string(), d / "log");
+  ASSERT_GT(pid, 0);
   // Stage 2's one new run (its other level is stage 1's choice): kill the sweep once it started.
   const auto stage2 = [&]() -> std::optional<fs::path> {
     if (!fs::exists(out / "runs")) return std::nullopt;
