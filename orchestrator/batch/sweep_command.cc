@@ -219,8 +219,7 @@ Settings settings_at(const SweepSpec& spec, const std::vector<double>& coded) {
   Settings s;
   for (std::size_t k = 0; k < spec.factors.size(); ++k) {
     const auto& f = spec.factors[k];
-    const auto [lo, hi] = *f.range;
-    s.emplace_back(f.key, f.level_at(lo + 0.5 * (coded[k] + 1) * (hi - lo)));
+    s.emplace_back(f.key, f.level_at(f.value_at(coded[k])));
   }
   return s;
 }
@@ -266,9 +265,9 @@ std::optional<results::SweepOptimum> optimise(const SweepSpec& spec, Sweep& swee
   if (!o) return std::nullopt;
   results::SweepOptimum r;
   for (std::size_t k = 0; k < spec.factors.size(); ++k) {
-    const auto [lo, hi] = *spec.factors[k].range;
-    r.values.push_back(lo + 0.5 * (o->coded[k] + 1) * (hi - lo));
-    r.spreads.push_back(0.5 * o->coded_spread[k] * (hi - lo));
+    const auto& f = spec.factors[k];
+    r.values.push_back(f.value_at(o->coded[k]));
+    r.spreads.push_back(f.spread_at(o->coded[k], o->coded_spread[k]));
     r.units.push_back(spec.factors[k].unit);
   }
   r.crop_loss = o->crop_loss;
@@ -289,7 +288,7 @@ std::optional<results::SweepOptimum> optimise(const SweepSpec& spec, Sweep& swee
     const auto p = opt.profile(o->coded, k);
     if (!p) continue;
     results::SweepProfile q;
-    for (double c : p->coded) q.value.push_back(lo + 0.5 * (c + 1) * (hi - lo));
+    for (double c : p->coded) q.value.push_back(spec.factors[k].value_at(c));
     q.crop_loss = p->crop_loss;
     q.crop_loss_se = p->crop_loss_se;
     q.cropped_alignment = p->cropped_alignment;

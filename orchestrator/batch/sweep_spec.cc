@@ -42,6 +42,16 @@ std::string SweepFactor::level_at(double value) const {
   return unit.empty() ? std::string(text) : std::string(text) + " " + unit;
 }
 
+double SweepFactor::value_at(double coded) const {
+  const auto [lo, hi] = *range;
+  const double t = 0.5 * (coded + 1);
+  return log_scale ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
+}
+
+double SweepFactor::spread_at(double coded, double spread) const {
+  return 0.5 * (value_at(coded + spread) - value_at(coded - spread));
+}
+
 std::vector<std::string> SweepFactor::checked_levels() const {
   if (!range || !levels.empty()) return levels;
   return {level_at(range->first), level_at(range->second)};
@@ -140,10 +150,10 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
                                   "levels = [...] (at least one) or range = [lo, hi] with unit");
     for (const auto& [k, v] : *ft)
       if (k.str() != "key" && k.str() != "levels" && k.str() != "range" && k.str() != "unit" &&
-          k.str() != "count")
+          k.str() != "count" && k.str() != "scale")
         throw std::invalid_argument(f + ": factor " + *key + ": unknown entry '" +
                                     std::string(k.str()) +
-                                    "' (allowed: key, levels, range, unit, count)");
+                                    "' (allowed: key, levels, range, unit, count, scale)");
     if (!find_key_spec(*key))
       throw std::invalid_argument(f + ": factor " + *key + " is not a case key (mushy keys)");
     if (*key == "run.seed" || *key == "run.name" || *key == "run.output_dir")
@@ -157,8 +167,8 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
         throw std::invalid_argument(where +
                                     ": optimise searches a range = [lo, hi] (with unit), "
                                     "not levels");
-      if (ft->get("count") || ft->get("unit"))
-        throw std::invalid_argument(where + ": count and unit go with range, not levels");
+      if (ft->get("count") || ft->get("unit") || ft->get("scale"))
+        throw std::invalid_argument(where + ": count, unit and scale go with range, not levels");
       for (const auto& l : *levels) factor.levels.push_back(as_set_text(l, where));
     } else {
       const auto lo = range->size() == 2 ? (*range)[0].value<double>() : std::nullopt;
@@ -171,6 +181,14 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
         if (!text) throw std::invalid_argument(where + ": unit must be a string (\"%\", \"deg\")");
         factor.unit = *text;
       }
+      if (const auto* sc = ft->get("scale")) {
+        const auto text = sc->value<std::string>();
+        if (!text || (*text != "linear" && *text != "log"))
+          throw std::invalid_argument(where + ": scale must be \"linear\" or \"log\"");
+        factor.log_scale = *text == "log";
+        if (factor.log_scale && !(*lo > 0))
+          throw std::invalid_argument(where + ": scale = \"log\" needs a range above 0");
+      }
       const auto* count = ft->get("count");
       if (optimise && count)
         throw std::invalid_argument(where +
@@ -182,8 +200,8 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
           throw std::invalid_argument(where + ": a range in a " + s.strategy +
                                       " sweep needs count = <levels> (an integer in [2, 1000])");
         for (int64_t i = 0; i < *n; ++i)
-          factor.levels.push_back(factor.level_at(*lo + (*hi - *lo) * static_cast<double>(i) /
-                                                            static_cast<double>(*n - 1)));
+          factor.levels.push_back(factor.level_at(
+              factor.value_at(-1 + 2 * static_cast<double>(i) / static_cast<double>(*n - 1))));
       }
     }
     s.factors.push_back(factor);

@@ -13,7 +13,8 @@
 //   key = "fem.capsule_volume_rate"
 //   levels = ["20 %", "30 %", "40 %", "50 %", "60 %"]
 //   # or range = [20, 60] with unit = "%": `count` equal steps (one-factor, grid), or the
-//   # continuous interval the optimiser searches (optimise, with [optimise] budget = N)
+//   # continuous interval the optimiser searches (optimise, with [optimise] budget = N);
+//   # scale = "log" for equal ratios (positive ranges)
 #pragma once
 
 #include <cstddef>
@@ -31,8 +32,13 @@ struct SweepFactor {
   // range = [lo, hi] in `unit`: optimise searches it; one-factor and grid take `count` levels.
   std::optional<std::pair<double, double>> range;
   std::string unit;
+  bool log_scale = false;  // scale = "log": equal ratios (an aspect ratio), not equal steps
   // A value in the range as a --set value ("35 %").
   std::string level_at(double value) const;
+  // The value at a coded position in [-1, 1] across the range (linear or logarithmic), and the
+  // half-width in the factor's unit of coded +- spread there.
+  double value_at(double coded) const;
+  double spread_at(double coded, double spread) const;
   // The levels to validate against the case before anything runs (a range's ends).
   std::vector<std::string> checked_levels() const;
 };

@@ -114,7 +114,10 @@ TEST(SweepSpecFile, BadEntriesNameWhatIsWrongAndWhatIsAllowed) {
               "\"fem.die_angle\"\nrange = [0, 5]\n",
        "budget (conditions"},
       {head + "[[factors]]\nkey = \"grains.count\"\nlevels = [30]\nsteps = 3\n",
-       "allowed: key, levels, range, unit, count"},
+       "allowed: key, levels, range, unit, count, scale"},
+      {head + "[[factors]]\nkey = \"fem.die_angle\"\nrange = [-2, 5]\nscale = \"log\"\n"
+              "count = 3\n",
+       "needs a range above 0"},
   };
   for (const auto& [text, expected] : bad) {
     const auto p = write("sweep_bad", text);
@@ -147,6 +150,16 @@ TEST(SweepSpecFile, ARangeGivesEqualStepsOrTheIntervalTheOptimiserSearches) {
   EXPECT_TRUE(o.factors[0].levels.empty());
   EXPECT_EQ(o.factors[0].checked_levels(), (std::vector<std::string>{"-2 deg", "5 deg"}));
   EXPECT_EQ(o.factors[0].level_at(1.5), "1.5 deg");
+  EXPECT_DOUBLE_EQ(o.factors[0].value_at(0), 1.5);
+  // A log scale: equal ratios, the centre at the geometric mean.
+  const auto r = write("sweep_log", "case = \"" + kCase +
+                                        "\"\n[[factors]]\nkey = \"geometry.magnet_aspect_ratio\"\n"
+                                        "range = [0.25, 4]\nscale = \"log\"\ncount = 5\n");
+  const SweepSpec l = read_sweep_spec(r);
+  EXPECT_EQ(l.factors[0].levels, (std::vector<std::string>{"0.25", "0.5", "1", "2", "4"}));
+  EXPECT_NEAR(l.factors[0].value_at(0), 1.0, 1e-15);
+  EXPECT_NEAR(l.factors[0].spread_at(0, 0.5), 0.5 * (2 - 0.5), 1e-15);
+  std::filesystem::remove(r);
   std::filesystem::remove(p);
   std::filesystem::remove(q);
 }
