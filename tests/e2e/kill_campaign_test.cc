@@ -166,6 +166,13 @@ TEST(KillCampaign, EveryKillEndsNamedWithoutOrphansAndResumesBitIdentical) {
         EXPECT_NE(output.find("killed by signal 9"), std::string::npos) << output;
       }
       const Outcome r = run("resume " + run_dir.string());
+      if (!std::filesystem::exists(run_dir)) {
+        // Killed before it made its folder (an early kill on a busy machine): nothing to resume,
+        // and resume says the folder is not there.
+        ++never_started;
+        EXPECT_NE(r.output.find("is not a folder"), std::string::npos) << r.output;
+        continue;
+      }
       if (!std::filesystem::exists(run_dir / "results.h5") ||
           r.output.find("never started") != std::string::npos) {
         ++never_started;  // killed before the run had anything to resume from
