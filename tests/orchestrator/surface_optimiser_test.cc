@@ -118,9 +118,24 @@ TEST(SurfaceOptimiser, FindsTheOptimumOfANoisyObjective) {
   // The fits see the seed noise: their residual is that of the seeds (0.01).
   EXPECT_NEAR(o.crop_loss_pure_error_std, 0.01, 0.004);
   EXPECT_NEAR(o.crop_loss_residual_std, 0.01, 0.004);
-  // The location's spread is stated and small against the range.
-  EXPECT_GT(o.coded_spread[0], 0);
+  // The location's spread is small against the range here...
   EXPECT_LT(o.coded_spread[0], 0.2);
+  EXPECT_LT(o.coded_spread[1], 0.2);
+}
+
+TEST(SurfaceOptimiser, AFlatObjectiveSaysItsOptimumIsNotResolved) {
+  // ...and large where C does not depend on the factor: the draws of the fit put its least
+  // point anywhere along it.
+  const auto c = [](const Point& x) { return 0.1 + 0.2 * x[0] * x[0]; };  // flat in x[1]
+  const auto a = [](const Point&) { return 0.95; };
+  OptimiserSettings s;
+  s.dimension = 2;
+  s.budget = 14;
+  const Optimum o = search(s, c, a, 0.01, 3);
+  EXPECT_NEAR(o.coded[0], 0.0, 0.15);
+  EXPECT_LT(o.coded_spread[0], 0.05);
+  EXPECT_GT(o.coded_spread[1], 0.15);
+  EXPECT_GT(o.coded_spread[1], 5 * o.coded_spread[0]);
 }
 
 TEST(SurfaceOptimiser, BeatsOneFactorAtATimeOnAnObjectiveWithInteraction) {
