@@ -23,13 +23,6 @@ std::vector<double> QuadraticSurface::basis(const std::vector<double>& x) {
   return f;
 }
 
-double QuadraticSurface::evaluate(const std::vector<double>& b, const std::vector<double>& x) {
-  const auto f = basis(x);
-  double y = 0;
-  for (std::size_t k = 0; k < f.size(); ++k) y += b[k] * f[k];
-  return y;
-}
-
 QuadraticSurface::QuadraticSurface(const std::vector<std::vector<double>>& x,
                                    const std::vector<double>& y) {
   if (x.empty() || x.size() != y.size())

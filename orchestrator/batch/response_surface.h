@@ -26,8 +26,6 @@ class QuadraticSurface {
     double mean, se;  // se is NaN without residual degrees of freedom
   };
   Prediction predict(const std::vector<double>& x) const;
-  // y at x for other coefficients (a draw from the coefficients' distribution).
-  static double evaluate(const std::vector<double>& coefficients, const std::vector<double>& x);
 
   std::size_t dimension() const { return d_; }
   const std::vector<double>& coefficients() const { return b_; }

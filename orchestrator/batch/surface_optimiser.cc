@@ -61,6 +61,28 @@ std::vector<double> draw(const std::vector<double>& mean, const Eigen::MatrixXd&
   return b;
 }
 
+// The objective on candidates 0..n-1: the least C(j) among those whose A(j) reaches the bound
+// (all, without one), earlier on ties; none reaches it: the largest A(j).
+template <class CropLoss, class Alignment>
+std::size_t constrained_argmin(std::size_t n, CropLoss c, Alignment a,
+                               std::optional<double> bound) {
+  std::size_t best = 0;
+  double best_c = 0, best_a = -std::numeric_limits<double>::infinity();
+  bool feasible = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double cj = c(j), aj = a(j);
+    if ((!bound || aj >= *bound) && (!feasible || cj < best_c)) {
+      feasible = true;
+      best = j;
+      best_c = cj;
+    } else if (!feasible && aj > best_a) {
+      best = j;
+      best_a = aj;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::size_t SurfaceOptimiser::design_size(std::size_t d) {
@@ -106,22 +128,9 @@ bool SurfaceOptimiser::feasible_mean(const Fits& f, const std::vector<double>& x
 }
 
 std::vector<double> SurfaceOptimiser::predicted_optimum(const Fits& f) const {
-  const auto* best = &lattice_.front();
-  double best_c = std::numeric_limits<double>::infinity(), best_a = -best_c;
-  bool any_feasible = false;
-  for (const auto& x : lattice_) {
-    const double c = f.c.predict(x).mean, a = f.a.predict(x).mean;
-    const bool ok = !s_.min_cropped_alignment || a >= *s_.min_cropped_alignment;
-    if (ok && (!any_feasible || c < best_c)) {
-      any_feasible = true;
-      best = &x;
-      best_c = c;
-    } else if (!any_feasible && a > best_a) {
-      best = &x;
-      best_a = a;
-    }
-  }
-  return *best;
+  return lattice_[constrained_argmin(
+      lattice_.size(), [&](std::size_t j) { return f.c.predict(lattice_[j]).mean; },
+      [&](std::size_t j) { return f.a.predict(lattice_[j]).mean; }, s_.min_cropped_alignment)];
 }
 
 std::vector<std::vector<double>> SurfaceOptimiser::ask() {
@@ -237,25 +246,12 @@ std::optional<Optimum> SurfaceOptimiser::optimum() const {
   };
   for (std::size_t k = 0; k < s_.draws; ++k) {
     const auto bc = draw(f->c.coefficients(), lc, g), ba = draw(f->a.coefficients(), la, g);
-    const std::vector<double>* best = nullptr;
-    double best_c = 0, best_a = 0;
-    bool feasible = false;
-    for (std::size_t j = 0; j < lattice_.size(); ++j) {
-      const auto& x = lattice_[j];
-      const double c = dot(bc, bases[j]), a = dot(ba, bases[j]);
-      const bool ok = !s_.min_cropped_alignment || a >= *s_.min_cropped_alignment;
-      if (ok && (!feasible || c < best_c)) {
-        feasible = true;
-        best = &x;
-        best_c = c;
-      } else if (!feasible && (!best || a > best_a)) {
-        best = &x;
-        best_a = a;
-      }
-    }
+    const auto& best = lattice_[constrained_argmin(
+        lattice_.size(), [&](std::size_t j) { return dot(bc, bases[j]); },
+        [&](std::size_t j) { return dot(ba, bases[j]); }, s_.min_cropped_alignment)];
     for (std::size_t i = 0; i < s_.dimension; ++i) {
-      sum[i] += (*best)[i];
-      sum2[i] += (*best)[i] * (*best)[i];
+      sum[i] += best[i];
+      sum2[i] += best[i] * best[i];
     }
   }
   const double n = static_cast<double>(s_.draws);
