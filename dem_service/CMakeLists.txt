@@ -14,6 +14,11 @@ add_library(mushy_liquid_flow STATIC liquid/cavity_flow.cc)
 # The checkpoint file format (binary sections, checksummed, atomic rename): every scene's state.
 add_library(mushy_dem_state_file STATIC state/state_file.cc)
 
+# The engines' worker threads (common/thread_pool.h): chunked loops whose results do not depend
+# on the thread count.
+add_library(mushy_dem_threads STATIC common/thread_pool.cc)
+target_link_libraries(mushy_dem_threads PUBLIC Threads::Threads)
+
 # The contact laws of both dimensions, registered by name (contact/law_registry.h).
 add_library(mushy_dem_contact STATIC contact/law_registry.cc)
 
@@ -29,7 +34,8 @@ add_library(mushy_dem_engine STATIC
   neighbours/neighbour_list2d.cc
   walls/wall_polygon.cc)
 target_link_libraries(mushy_dem_engine PUBLIC mushy_dem_contact mushy_shapes mushy_liquid_cells
-                                              mushy_liquid_flow mushy_dem_state_file)
+                                              mushy_liquid_flow mushy_dem_state_file
+                                              mushy_dem_threads)
 
 # The 3D engine (spheres and prolate spheroids, each a shape kernel) [4.1–4.25]; the spheroid
 # kernel calls the 3D contact geometry (mushy_shapes3d).

@@ -24,6 +24,7 @@ void echo_parameters(const Scene& scene, v1::SetupReply& out) {
     p->set_key(key);
     p->set_value(value);
   }
+  out.set_threads(scene.threads());
 }
 
 }  // namespace

@@ -62,7 +62,11 @@ Engine::Engine(const EngineParams& params)
     : params_(params),
       model_(make_contact_model<2>(params.normal_law, params.tangential_law, slice_laws(params))),
       packing_model_(make_packing_model<2>(params.normal_law, slice_laws(params))),
-      method_(params.method) {
+      method_(params.method),
+      pool_(std::make_unique<ThreadPool>(params.threads > 0 ? params.threads
+                                                            : ThreadPool::usable_cores())),
+      thread_geometry_(pool_->size()),
+      thread_drag_hits_(pool_->size()) {
   drag_ = OseenDrag{params_.liquid_viscosity, params_.liquid_density, params_.reynolds_limit,
                     params_.thickness};
 }
@@ -89,44 +93,42 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
   t.timings.contact += seconds_since(t0);
 }
 
+// Listed entries per thread below which a loop stays on one thread (a wake-up costs about as
+// much as this many ellipse pairs).
+constexpr std::size_t kPairsPerThread = 64;
+constexpr std::size_t kGrainsPerThread = 256;
+constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
+
+// The geometry and law of every listed pair and wall feature on the worker threads
+// (pair_loads_, wall_loads_), then summed into the grains in list order.
 template <class Shape, class Model>
 void Engine::pair_forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
+  auto& pairs = neighbours_.pairs();
+  pair_loads_.resize(pairs.size());
+  for (auto& g : thread_geometry_) g = {};
+  pool_->parallel_for(pairs.size(), kPairsPerThread, [&](std::size_t b, std::size_t e, unsigned k) {
+    for (std::size_t n = b; n < e; ++n)
+      pair_loads_[n] = pair_load<Shape>(model, dt, pairs[n], thread_geometry_[k]);
+  });
+  for (const auto& g : thread_geometry_) t.geometry += g;
+
   Particles& p = particles_;
-  for (PairEntry& e : neighbours_.pairs()) {
-    const std::size_t i = e.i, j = e.j;
-    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    const double reach = p.a[i] + p.a[j];
-    if (dx * dx + dy * dy >= reach * reach) {
-      e.touching = false;
-      e.gamma = 0.0;
-      e.warm = std::nan("");
-      continue;
-    }
-    const Contact2D c = Shape::pair(p, i, j, method_, params_.geometry, &e.warm, t.geometry);
-    if (!c.touching) {
-      e.touching = false;
-      e.gamma = 0.0;
-      continue;
-    }
-    e.touching = true;
-    const Vec2 ri = c.point - Vec2{p.x[i], p.y[i]}, rj = c.point - Vec2{p.x[j], p.y[j]};
-    const Vec2 vi = Vec2{p.vx[i], p.vy[i]} + perp(ri) * p.omega[i];
-    const Vec2 vj = Vec2{p.vx[j], p.vy[j]} + perp(rj) * p.omega[j];
-    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    const ContactLoad load = model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma);
-    p.fx[j] += load.force.x;
-    p.fy[j] += load.force.y;
-    p.fx[i] -= load.force.x;
-    p.fy[i] -= load.force.y;
-    p.torque[j] += cross(rj, load.force);  // [2.5]
-    p.torque[i] -= cross(ri, load.force);
+  for (std::size_t n = 0; n < pairs.size(); ++n) {
+    const PairLoad& l = pair_loads_[n];
+    if (!l.touching) continue;
+    const std::size_t i = pairs[n].i, j = pairs[n].j;
+    p.fx[j] += l.force.x;
+    p.fy[j] += l.force.y;
+    p.fx[i] -= l.force.x;
+    p.fy[i] -= l.force.y;
+    p.torque[j] += l.torque_j;  // [2.5]
+    p.torque[i] -= l.torque_i;
     ++t.contacts;
-    t.dissipation += load.dissipation;
-    const double ratio = c.overlap / std::min(p.b[i], p.b[j]);
-    t.max_overlap = std::max(t.max_overlap, ratio);
-    if (check_overlap && ratio > params_.max_overlap) {
+    t.dissipation += l.dissipation;
+    t.max_overlap = std::max(t.max_overlap, l.overlap_ratio);
+    if (check_overlap && l.overlap_ratio > params_.max_overlap) {
       std::ostringstream m;
-      m << "grains " << i << " and " << j << " overlap by " << ratio
+      m << "grains " << i << " and " << j << " overlap by " << l.overlap_ratio
         << " of their minor semi-axis at t = " << time_
         << " s (limit time.max_overlap = " << params_.max_overlap
         << "): the time step is too large for the stiffness, or the stroke too fast for the mass "
@@ -136,67 +138,74 @@ void Engine::pair_forces(const Model& model, double dt, StepTotals& t, bool chec
   }
 }
 
+// One listed pair: its contact history (e) is its own, so pairs run on any thread.
+template <class Shape, class Model>
+PairLoad Engine::pair_load(const Model& model, double dt, PairEntry& e,
+                           GeometryCounters& geometry) const {
+  const Particles& p = particles_;
+  const std::size_t i = e.i, j = e.j;
+  const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+  const double reach = p.a[i] + p.a[j];
+  if (dx * dx + dy * dy >= reach * reach) {
+    e.touching = false;
+    e.gamma = 0.0;
+    e.warm = std::nan("");
+    return {};
+  }
+  const Contact2D c = Shape::pair(p, i, j, method_, params_.geometry, &e.warm, geometry);
+  if (!c.touching) {
+    e.touching = false;
+    e.gamma = 0.0;
+    return {};
+  }
+  e.touching = true;
+  const Vec2 ri = c.point - Vec2{p.x[i], p.y[i]}, rj = c.point - Vec2{p.x[j], p.y[j]};
+  const Vec2 vi = Vec2{p.vx[i], p.vy[i]} + perp(ri) * p.omega[i];
+  const Vec2 vj = Vec2{p.vx[j], p.vy[j]} + perp(rj) * p.omega[j];
+  const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  const ContactLoad load = model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma);
+  return {load.force,
+          cross(ri, load.force),
+          cross(rj, load.force),
+          load.dissipation,
+          c.overlap / std::min(p.b[i], p.b[j]),
+          true};
+}
+
 template <class Shape, class Model>
 void Engine::wall_forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
+  auto& walls = neighbours_.walls();
+  wall_loads_.resize(walls.size());
+  pool_->parallel_for(walls.size(), kPairsPerThread, [&](std::size_t b, std::size_t e, unsigned) {
+    for (std::size_t n = b; n < e; ++n) wall_loads_[n] = wall_load<Shape>(model, dt, walls[n]);
+  });
+
   Particles& p = particles_;
-  for (WallEntry& w : neighbours_.walls()) {
+  for (std::size_t n = 0; n < walls.size(); ++n) {
+    const WallLoad& l = wall_loads_[n];
+    if (!l.touching) continue;
+    const WallEntry& w = walls[n];
     const std::size_t g = w.grain;
-    Contact2D c;
-    Vec2 vw;
-    switch (w.kind) {
-      case WallKind::kEdge:
-        c = Shape::segment(p, g, wall_.edge_start(w.feature), wall_.edge_end(w.feature),
-                           wall_.inward_normal(w.feature));
-        break;
-      case WallKind::kVertex:
-        c = Shape::vertex(p, g, wall_.node(w.feature));
-        break;
-      case WallKind::kPlane:
-        c = Shape::line(p, g, dies_.point(w.feature), dies_.inward_normal(w.feature));
-        break;
-    }
-    if (!c.touching) {
-      w.touching = false;
-      w.gamma = 0.0;
-      continue;
-    }
-    w.touching = true;
-    const Vec2 r = c.point - Vec2{p.x[g], p.y[g]};
-    const Vec2 vg = Vec2{p.vx[g], p.vy[g]} + perp(r) * p.omega[g];
-    switch (w.kind) {
-      case WallKind::kEdge:
-        vw = wall_.edge_velocity(w.feature, c.point);
-        break;
-      case WallKind::kVertex:
-        vw = wall_.node_velocity(w.feature);
-        break;
-      case WallKind::kPlane:
-        vw = dies_.velocity(w.feature);
-        break;
-    }
-    const ContactLoad load =
-        model.evaluate(c, {vg - vw, p.mass[g], params_.wall_friction, dt}, w.gamma);
-    p.fx[g] += load.force.x;
-    p.fy[g] += load.force.y;
-    p.torque[g] += cross(r, load.force);
+    p.fx[g] += l.force.x;
+    p.fy[g] += l.force.y;
+    p.torque[g] += l.torque;
     ++t.wall_contacts;
-    t.wall_force += load.normal_force;
+    t.wall_force += l.normal_force;
     if (double* f = t.segment_force) {
       if (w.kind == WallKind::kEdge) {
-        f[w.feature] += load.normal_force;
+        f[w.feature] += l.normal_force;
       } else if (w.kind == WallKind::kVertex) {
         // Corner s ends segment s − 1 and starts segment s: half to each.
-        const double half = 0.5 * load.normal_force;
+        const double half = 0.5 * l.normal_force;
         f[w.feature] += half;
         f[(w.feature + t.segments - 1) % t.segments] += half;
       }
     }
-    t.dissipation += load.dissipation;
-    const double ratio = c.overlap / p.b[g];
-    t.max_overlap = std::max(t.max_overlap, ratio);
-    if (check_overlap && ratio > params_.max_overlap) {
+    t.dissipation += l.dissipation;
+    t.max_overlap = std::max(t.max_overlap, l.overlap_ratio);
+    if (check_overlap && l.overlap_ratio > params_.max_overlap) {
       std::ostringstream m;
-      m << "grain " << g << " overlaps the interface by " << ratio
+      m << "grain " << g << " overlaps the interface by " << l.overlap_ratio
         << " of its minor semi-axis at t = " << time_
         << " s (limit time.max_overlap = " << params_.max_overlap
         << "): the time step or the stroke speed is too large";
@@ -205,24 +214,80 @@ void Engine::wall_forces(const Model& model, double dt, StepTotals& t, bool chec
   }
 }
 
+template <class Shape, class Model>
+WallLoad Engine::wall_load(const Model& model, double dt, WallEntry& w) const {
+  const Particles& p = particles_;
+  const std::size_t g = w.grain;
+  Contact2D c;
+  Vec2 vw;
+  switch (w.kind) {
+    case WallKind::kEdge:
+      c = Shape::segment(p, g, wall_.edge_start(w.feature), wall_.edge_end(w.feature),
+                         wall_.inward_normal(w.feature));
+      break;
+    case WallKind::kVertex:
+      c = Shape::vertex(p, g, wall_.node(w.feature));
+      break;
+    case WallKind::kPlane:
+      c = Shape::line(p, g, dies_.point(w.feature), dies_.inward_normal(w.feature));
+      break;
+  }
+  if (!c.touching) {
+    w.touching = false;
+    w.gamma = 0.0;
+    return {};
+  }
+  w.touching = true;
+  const Vec2 r = c.point - Vec2{p.x[g], p.y[g]};
+  const Vec2 vg = Vec2{p.vx[g], p.vy[g]} + perp(r) * p.omega[g];
+  switch (w.kind) {
+    case WallKind::kEdge:
+      vw = wall_.edge_velocity(w.feature, c.point);
+      break;
+    case WallKind::kVertex:
+      vw = wall_.node_velocity(w.feature);
+      break;
+    case WallKind::kPlane:
+      vw = dies_.velocity(w.feature);
+      break;
+  }
+  const ContactLoad load =
+      model.evaluate(c, {vg - vw, p.mass[g], params_.wall_friction, dt}, w.gamma);
+  return {load.force,       cross(r, load.force), load.normal_force,
+          load.dissipation, c.overlap / p.b[g],   true};
+}
+
 template <class Shape>
 void Engine::drag(StepTotals& t) {
   const auto t0 = Clock::now();
   Particles& p = particles_;
   const bool flow = params_.liquid_follows_cavity && polygon_active_ && wall_.moving();
+  drag_loads_.resize(p.size());
+  std::fill(thread_drag_hits_.begin(), thread_drag_hits_.end(), 0);
+  pool_->parallel_for(p.size(), kGrainsPerThread, [&](std::size_t b, std::size_t e, unsigned k) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Vec2 grain{p.vx[i], p.vy[i]};
+      // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
+      const Vec2 v = flow ? grain - liquid::mean_value_velocity(wall_.nodes(), wall_.velocities(),
+                                                                {p.x[i], p.y[i]})
+                          : grain;
+      const double speed = norm(v);
+      if (!(speed > 0.0)) {
+        drag_loads_[i] = {};
+        continue;
+      }
+      const double width = Shape::width_across(p, i, v / speed);
+      const Vec2 f = drag_.force(v, p.a[i], width, &thread_drag_hits_[k]);  // [2.6]
+      drag_loads_[i] = {f, dot(f, grain), true};
+    }
+  });
+  for (const auto h : thread_drag_hits_) t.drag_hits += h;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 grain{p.vx[i], p.vy[i]};
-    // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
-    const Vec2 v = flow ? grain - liquid::mean_value_velocity(wall_.nodes(), wall_.velocities(),
-                                                              {p.x[i], p.y[i]})
-                        : grain;
-    const double speed = norm(v);
-    if (!(speed > 0.0)) continue;
-    const double width = Shape::width_across(p, i, v / speed);
-    const Vec2 f = drag_.force(v, p.a[i], width, &t.drag_hits);  // [2.6]
-    p.fx[i] += f.x;
-    p.fy[i] += f.y;
-    t.dissipation -= dot(f, grain);  // the work drag takes from the grains
+    const DragLoad& l = drag_loads_[i];
+    if (!l.active) continue;
+    p.fx[i] += l.force.x;
+    p.fy[i] += l.force.y;
+    t.dissipation -= l.power;  // the work drag takes from the grains
   }
   t.timings.liquid += seconds_since(t0);
 }
@@ -248,14 +313,16 @@ void Engine::step(const Model& model, double dt, StepTotals& t, bool check_overl
   // Symplectic Euler: velocities from the loads at the start of the step, then positions.
   t0 = Clock::now();
   Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.vx[i] += p.fx[i] / p.mass[i] * dt;
-    p.vy[i] += p.fy[i] / p.mass[i] * dt;
-    p.omega[i] += p.torque[i] / p.inertia[i] * dt;
-    p.x[i] += p.vx[i] * dt;
-    p.y[i] += p.vy[i] * dt;
-    p.angle[i] += p.omega[i] * dt;
-  }
+  pool_->parallel_for(p.size(), kIntegratePerThread, [&](std::size_t b, std::size_t e, unsigned) {
+    for (std::size_t i = b; i < e; ++i) {
+      p.vx[i] += p.fx[i] / p.mass[i] * dt;
+      p.vy[i] += p.fy[i] / p.mass[i] * dt;
+      p.omega[i] += p.torque[i] / p.inertia[i] * dt;
+      p.x[i] += p.vx[i] * dt;
+      p.y[i] += p.vy[i] * dt;
+      p.angle[i] += p.omega[i] * dt;
+    }
+  });
   t.timings.integrate += seconds_since(t0);
 }
 

@@ -23,9 +23,11 @@
 #include "dem_service/common/measures.h"
 #include "dem_service/common/numerical_error.h"
 #include "dem_service/common/packing_result.h"
+#include "dem_service/common/thread_pool.h"
 #include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine2d/engine_params.h"
+#include "dem_service/engine2d/step_loads.h"
 #include "dem_service/liquid/cells/cell_liquid_velocity.h"
 #include "dem_service/liquid/cells/liquid_cells_2d.h"
 #include "dem_service/liquid/oseen_drag.h"
@@ -114,6 +116,7 @@ class Engine {
   double minor_semi_axis() const { return r_; }
   std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
   double total_energy() const;  // kinetic + elastic, J
+  unsigned threads() const { return pool_->size(); }
 
  private:
   struct StepTotals;
@@ -123,6 +126,10 @@ class Engine {
   void pair_forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
   template <class Shape, class Model>
   void wall_forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
+  template <class Shape, class Model>
+  PairLoad pair_load(const Model& model, double dt, PairEntry& e, GeometryCounters& geometry) const;
+  template <class Shape, class Model>
+  WallLoad wall_load(const Model& model, double dt, WallEntry& w) const;
   template <class Shape>
   void drag(StepTotals& totals);
   void liquid_cells(double dt, StepTotals& totals);
@@ -163,6 +170,13 @@ class Engine {
   PackingModel<2> packing_model_;
   PairMethod method_;  // of the pair geometry now (packing uses the robust one)
   OseenDrag drag_;
+  // The step's loops on run.threads threads; their per-entry results, summed in list order.
+  std::unique_ptr<ThreadPool> pool_;
+  std::vector<PairLoad> pair_loads_;
+  std::vector<WallLoad> wall_loads_;
+  std::vector<DragLoad> drag_loads_;
+  std::vector<GeometryCounters> thread_geometry_;
+  std::vector<std::uint64_t> thread_drag_hits_;
   Particles particles_;
   NeighbourList neighbours_;
   WallPolygon wall_;

@@ -80,6 +80,10 @@ struct EngineParams {
   std::uint32_t packing_stages = 10;
   std::uint32_t quench_interval = 50;  // packing.quench_interval: steps between velocity resets
 
+  // Threads of the step's loops (run.threads); 0: the cores this process may use
+  // (ThreadPool::usable_cores). Results do not depend on it.
+  std::uint32_t threads = 1;
+
   std::uint32_t grid_nx = 4, grid_ny = 4;
   std::uint32_t crop_samples = 400;
 };

@@ -22,6 +22,9 @@ namespace mushy::dem::liquid {
 // A point on a node or an edge gets the wall's velocity there. nodes.size() == velocity.size()
 // >= 3 is the caller's to ensure.
 Vec2 mean_value_velocity(const std::vector<Vec2>& nodes, const std::vector<Vec2>& velocity, Vec2 x);
+// The same as one plain loop over the nodes: the reference the fast one equals bit for bit.
+Vec2 mean_value_velocity_reference(const std::vector<Vec2>& nodes,
+                                   const std::vector<Vec2>& velocity, Vec2 x);
 
 // The same in a meridian half-plane (ρ, z) for an axisymmetric cavity: `nodes` is the profile
 // from the axis at the bottom to the axis at the top (its end nodes at ρ = 0), closed along the

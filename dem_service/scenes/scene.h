@@ -32,6 +32,8 @@ class Scene {
   // The case keys this scene took, read back from the parameters it built, in canonical text
   // (scene_parameters.h); the service echoes them in SetupReply.parameters.
   virtual ParamList parameters() const = 0;
+  // The threads the engine's step loops run on (run.threads resolved).
+  virtual unsigned threads() const { return 1; }
   // In-memory checkpoints under a tag (implicit coupling). The service checks that a tag was
   // saved before it asks for a restore.
   virtual void save(const std::string& tag) = 0;

@@ -1,16 +1,19 @@
 #include "orchestrator/batch/local_runs.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -52,25 +55,36 @@ Launch plan_launch(const PoolJob& job, const fs::path& mushy, bool fresh) {
 
 // This process's environment without an MPI launcher's variables: a run (and the deal.II FEM
 // service it starts, which initialises MPI) must not take itself for a rank of the launcher's
-// job.
-std::vector<std::string> run_environment() {
+// job. With the cores it may use (MUSHY_RUN_CORES, read by the DEM's run.threads = 0) when
+// several runs share them.
+std::vector<std::string> run_environment(std::size_t run_cores) {
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) {
     const std::string v = *e;
     if (v.starts_with("OMPI_") || v.starts_with("PMIX_") || v.starts_with("PMI_")) continue;
+    if (run_cores > 0 && v.starts_with("MUSHY_RUN_CORES=")) continue;
     env.push_back(v);
   }
+  if (run_cores > 0) env.push_back("MUSHY_RUN_CORES=" + std::to_string(run_cores));
   return env;
+}
+
+std::size_t bound_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return static_cast<std::size_t>(CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 // Starts argv with stdout and stderr appended to log; dies with this process. Everything the
 // child needs is made before fork: an MPI process has threads, so the child may not allocate.
-pid_t start_process(const std::vector<std::string>& argv, const fs::path& log) {
+pid_t start_process(const std::vector<std::string>& argv, const fs::path& log,
+                    std::size_t run_cores) {
   fs::create_directories(log.parent_path());
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const std::vector<std::string> env = run_environment();
+  const std::vector<std::string> env = run_environment(run_cores);
   std::vector<char*> envp;
   for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
@@ -151,7 +165,9 @@ bool read_pool_record(const fs::path& folder, PoolResult& out) {
   return true;
 }
 
-LocalRuns::LocalRuns(std::function<void(const std::string&)> say) : say_(std::move(say)) {}
+LocalRuns::LocalRuns(std::function<void(const std::string&)> say, std::size_t slots)
+    : say_(std::move(say)),
+      run_cores_(slots > 0 ? std::max<std::size_t>(1, bound_cores() / slots) : 0) {}
 
 LocalRuns::~LocalRuns() {
   // Left only when the pool stops early (an error): no record, so a pool started again resumes.
@@ -165,7 +181,7 @@ void LocalRuns::start(std::size_t id, const PoolJob& job, const fs::path& mushy)
 
 void LocalRuns::launch(std::size_t id, const PoolJob& job, const fs::path& mushy, bool fresh) {
   const Launch l = plan_launch(job, mushy, fresh);
-  const pid_t pid = start_process(l.argv, job.folder / "run.log");
+  const pid_t pid = start_process(l.argv, job.folder / "run.log", run_cores_);
   active_[pid] = {id, job, mushy, Clock::now(), l.resume, fresh};
 }
 

@@ -28,7 +28,9 @@ bool resumable(const std::filesystem::path& folder);
 
 class LocalRuns {
  public:
-  explicit LocalRuns(std::function<void(const std::string&)> say = {});
+  // slots: the runs this process starts at once; each is told its share of the cores
+  // (MUSHY_RUN_CORES, what the DEM's run.threads = 0 uses). 0: the runs are not told.
+  explicit LocalRuns(std::function<void(const std::string&)> say = {}, std::size_t slots = 0);
   LocalRuns(const LocalRuns&) = delete;
   LocalRuns& operator=(const LocalRuns&) = delete;
   ~LocalRuns();
@@ -52,6 +54,7 @@ class LocalRuns {
   void launch(std::size_t id, const PoolJob& job, const std::filesystem::path& mushy, bool fresh);
 
   std::function<void(const std::string&)> say_;
+  std::size_t run_cores_;
   std::map<pid_t, Active> active_;
 };
 

@@ -139,7 +139,7 @@ const std::vector<std::size_t>& default_slots() {
 int serve() {
   int code = 0;
   {
-    LocalRuns runs;
+    LocalRuns runs({}, slots.empty() ? 0 : slots[static_cast<std::size_t>(my_rank)]);
     const std::string where = "rank " + std::to_string(my_rank);
     try {
       for (;;) {

@@ -39,7 +39,7 @@ std::vector<PoolResult> run_pool(const std::vector<PoolJob>& jobs, const PoolOpt
     say(std::to_string(reused) + " of " + std::to_string(jobs.size()) +
         " runs finished before: reused");
 
-  LocalRuns local(options.say);
+  LocalRuns local(options.say, slots[0]);
   std::size_t next = 0, done = reused, running = 0;
   auto finished = [&](const LocalFinish& f, std::size_t on) {
     --busy[on];

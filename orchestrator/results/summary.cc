@@ -410,6 +410,17 @@ void wall_time_section(const internal::ResultsFile& f, const Line& line) {
   line(format("  total        %10.3f s", total));
   line("  transport share of the total: " +
        (total > 0 ? format("%.1f %%", 100.0 * transport / total) : std::string("-")));
+  // Grain-steps per second of the DEM's wall time, and per core of the threads it ran on.
+  const double grains = f.number_attribute("/setup", "grain_count");
+  const double steps = nansum(f.metric("dem_steps"));
+  if (grains > 0 && steps > 0 && dem > 0) {
+    const double threads = std::max(1.0, std::isnan(f.number_attribute("/setup", "dem_threads"))
+                                             ? 1.0
+                                             : f.number_attribute("/setup", "dem_threads"));
+    const double rate = grains * steps / dem;
+    line(format("  DEM speed    %.3g grain-steps/s on %.0f thread%s (run.threads): %.3g per core",
+                rate, threads, threads == 1 ? "" : "s", rate / threads));
+  }
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-add_executable(dem_engine_test collision_test.cc drag_test.cc law_registry_test.cc metrics_test.cc
+add_executable(dem_engine_test collision_test.cc drag_test.cc law_registry_test.cc metrics_test.cc threads_test.cc
                                neighbour_test.cc thickness_test.cc
                                packing_test.cc segment_pressure_test.cc
                                state_file_test.cc wall_test.cc)

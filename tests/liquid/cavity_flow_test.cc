@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -118,6 +119,50 @@ TEST(CavityFlow, AnAxisymmetricUpsettingIsReproducedInTheMeridianPlane) {
     EXPECT_NEAR(u.x, 0.5 * e * x.x, 1e-12) << x.x << " " << x.y;
     EXPECT_NEAR(u.y, -e * (x.y - z0), 1e-12) << x.x << " " << x.y;
   }
+}
+
+}  // namespace
+}  // namespace mushy::dem::liquid
+
+namespace mushy::dem::liquid {
+namespace {
+
+// The split loops (packed arithmetic) give the plain loop's result bit for bit: inside, near and
+// on the wall, on nodes and edges, in a convex and a non-convex cavity, either orientation.
+TEST(CavityFlow, TheFastLoopsEqualThePlainLoopBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::size_t points = 0;
+  for (std::vector<Vec2> poly : {barrel(), ell()}) {
+    for (int flip = 0; flip < 2; ++flip) {
+      if (flip) std::reverse(poly.begin(), poly.end());
+      std::vector<Vec2> v;
+      for (std::size_t k = 0; k < poly.size(); ++k) v.push_back({unit(rng), unit(rng)});
+      std::vector<Vec2> xs = poly;                   // on the nodes
+      for (std::size_t k = 0; k < poly.size(); ++k)  // on the edges' midpoints
+        xs.push_back((poly[k] + poly[(k + 1) % poly.size()]) * 0.5);
+      double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+      for (Vec2 p : poly) {
+        lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
+        lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+      }
+      for (int k = 0; k < 2000; ++k)
+        xs.push_back({lo_x + (hi_x - lo_x) * 0.5 * (1 + unit(rng)),
+                      lo_y + (hi_y - lo_y) * 0.5 * (1 + unit(rng))});
+      for (Vec2 x : xs) {
+        const Vec2 fast = mean_value_velocity(poly, v, x);
+        const Vec2 plain = mean_value_velocity_reference(poly, v, x);
+        if (std::isnan(plain.x)) {
+          EXPECT_TRUE(std::isnan(fast.x));
+          continue;
+        }
+        ASSERT_EQ(fast.x, plain.x) << "at (" << x.x << ", " << x.y << ")";
+        ASSERT_EQ(fast.y, plain.y) << "at (" << x.x << ", " << x.y << ")";
+        ++points;
+      }
+    }
+  }
+  EXPECT_GT(points, 8000u);
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ void write_setup_group(hid_t file, const mushy::v1::SetupReply& fem,
     write_parameters(parameters.get(), "dem", dem);
   }
   write_attribute(setup.get(), "grain_count", uint64_t{dem.frame().count()});
+  if (dem.threads() > 0) write_attribute(setup.get(), "dem_threads", uint32_t{dem.threads()});
   // Axisymmetric (3D) runs say so; absent means plane strain (2D files stay as they were).
   if (dem.frame().dimension() == 3) write_attribute(setup.get(), "dimension", uint32_t{3});
   Handle g = create_group(setup.get(), "packing");
