@@ -44,8 +44,10 @@ constexpr std::uint64_t kPackingMaxSteps = 20000;
 // Grain-steps per benchmark iteration, so that an iteration lasts some tens of milliseconds.
 constexpr std::uint64_t kGrainStepsPerIteration = 50000;
 
-EngineParams params(GrainShape shape, PairMethod method, std::uint32_t n) {
+EngineParams params(GrainShape shape, PairMethod method, std::uint32_t n,
+                    std::uint32_t threads = 1) {
   EngineParams p;
+  p.threads = threads;
   p.seed = 1;
   p.shape = shape;
   p.count = n;
@@ -101,12 +103,13 @@ const Packed& packed(GrainShape shape, std::uint32_t n) {
 
 // One engine per benchmark, kept across the calls Google Benchmark makes while it sizes the
 // iteration count, so that warm starts and contact histories are those of a running bed.
-Engine& engine(const std::string& name, GrainShape shape, PairMethod method, std::uint32_t n) {
+Engine& engine(const std::string& name, GrainShape shape, PairMethod method, std::uint32_t n,
+               std::uint32_t threads) {
   static std::map<std::string, std::unique_ptr<Engine>> cache;
   auto& e = cache[name];
   if (!e) {
     const Packed& p = packed(shape, n);
-    e = std::make_unique<Engine>(params(shape, method, n));
+    e = std::make_unique<Engine>(params(shape, method, n, threads));
     e->place(p.grains, p.cavity);
     e->run(5);  // the first steps fill the warm starts and the tangential springs
   }
@@ -114,8 +117,8 @@ Engine& engine(const std::string& name, GrainShape shape, PairMethod method, std
 }
 
 void run_engine(benchmark::State& state, std::string name, GrainShape shape, PairMethod method,
-                std::uint32_t n) {
-  Engine& e = engine(name, shape, method, n);
+                std::uint32_t n, std::uint32_t threads) {
+  Engine& e = engine(name, shape, method, n, threads);
   const std::uint64_t steps = std::max<std::uint64_t>(1, kGrainStepsPerIteration / n);
   Timings sum;
   double wall = 0.0;
@@ -162,18 +165,32 @@ void register_all() {
   for (std::uint32_t n : {500u, 2000u, 10000u}) {
     const std::string disc = "engine/disc/" + std::to_string(n);
     benchmark::RegisterBenchmark(disc.c_str(), run_engine, disc, GrainShape::kDisc,
-                                 PairMethod::kPerramWertheim, n)
+                                 PairMethod::kPerramWertheim, n, 1u)
         ->Unit(benchmark::kMillisecond);
     for (PairMethod m : {PairMethod::kCommonNormal, PairMethod::kPerramWertheim}) {
       const std::string name = "engine/ellipse_" + method_name(m) + "/" + std::to_string(n);
-      benchmark::RegisterBenchmark(name.c_str(), run_engine, name, GrainShape::kEllipse, m, n)
+      benchmark::RegisterBenchmark(name.c_str(), run_engine, name, GrainShape::kEllipse, m, n, 1u)
           ->Unit(benchmark::kMillisecond);
     }
   }
+  // run.threads: the same beds on 1 and 2 threads, timed by the wall clock (the CPU time of the
+  // calling thread alone would flatter the threaded runs).
+  for (std::uint32_t n : {500u, 10000u})
+    for (GrainShape shape : {GrainShape::kEllipse, GrainShape::kDisc})
+      for (std::uint32_t t : {1u, 2u}) {
+        const std::string name = std::string("threads/") +
+                                 (shape == GrainShape::kDisc ? "disc" : "ellipse") + "/" +
+                                 std::to_string(n) + "/t" + std::to_string(t);
+        benchmark::RegisterBenchmark(name.c_str(), run_engine, name, shape,
+                                     PairMethod::kCommonNormal, n, t)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
 }
 
-// engine/<shape>/<N> -> engine/disc/<N>
+// engine/<shape>/<N> -> engine/disc/<N>; threads/<shape>/<N>/t<k> -> threads/<shape>/<N>/t1
 std::string baseline(const std::string& name) {
+  if (name.starts_with("threads/")) return name.substr(0, name.rfind("/t")) + "/t1";
   const auto slash = name.rfind('/');
   return slash == std::string::npos ? "" : "engine/disc" + name.substr(slash);
 }

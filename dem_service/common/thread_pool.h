@@ -46,12 +46,27 @@ class ThreadPool {
         &fn);
   }
 
+  // fn(k) for every chunk k < use (≤ size()), chunk 0 on the caller: for loops that split
+  // several lists alike (chunk_begin).
+  template <class Fn>
+  void for_each_chunk(unsigned use, Fn&& fn) {
+    if (use <= 1) {
+      fn(0u);
+      return;
+    }
+    run(
+        use, use, [](void* f, std::size_t, std::size_t, unsigned t) { (*static_cast<Fn*>(f))(t); },
+        &fn);
+  }
+
+  // The chunks a loop of n indices takes at `grain` indices per thread or more: 1..size().
+  unsigned chunks(std::size_t n, std::size_t grain) const;
+
   // Chunk t of [0, n) in `use` chunks: [begin, end).
   static std::size_t chunk_begin(std::size_t n, unsigned use, unsigned t) { return n * t / use; }
 
  private:
   using Body = void (*)(void*, std::size_t, std::size_t, unsigned);
-  unsigned chunks(std::size_t n, std::size_t grain) const;
   void run(std::size_t n, unsigned use, Body body, void* context);
   void work(unsigned t);
   void do_chunk(unsigned t);

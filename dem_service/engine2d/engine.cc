@@ -85,33 +85,43 @@ void Engine::with_kernels(Fn&& fn) {
 
 // ---------------------------------------------------------------- forces
 
+// Listed entries per thread below which the loops stay on one thread: a wake-up costs a few
+// microseconds, about 64 ellipse pairs (Perram–Wertheim or common normal) or 1000 disc pairs.
+template <class Shape>
+constexpr std::size_t kPairsPerThread = 64;
+template <>
+constexpr std::size_t kPairsPerThread<DiscKernel> = 1024;
+constexpr std::size_t kGrainsPerThread = 256;      // drag with the mean-value sum over the wall
+constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
+
+// The geometry and law of every listed pair and wall feature, each thread on its share of both
+// lists (pair_loads_, wall_loads_), then summed into the grains in list order.
 template <class Shape, class Model>
 void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
   const auto t0 = Clock::now();
-  pair_forces<Shape>(model, dt, t, check_overlap);
-  wall_forces<Shape>(model, dt, t, check_overlap);
+  auto& pairs = neighbours_.pairs();
+  auto& walls = neighbours_.walls();
+  pair_loads_.resize(pairs.size());
+  wall_loads_.resize(walls.size());
+  for (auto& g : thread_geometry_) g = {};
+  const unsigned use = pool_->chunks(pairs.size() + walls.size(), kPairsPerThread<Shape>);
+  pool_->for_each_chunk(use, [&](unsigned k) {
+    const std::size_t pb = ThreadPool::chunk_begin(pairs.size(), use, k);
+    const std::size_t pe = ThreadPool::chunk_begin(pairs.size(), use, k + 1);
+    for (std::size_t n = pb; n < pe; ++n)
+      pair_loads_[n] = pair_load<Shape>(model, dt, pairs[n], thread_geometry_[k]);
+    const std::size_t wb = ThreadPool::chunk_begin(walls.size(), use, k);
+    const std::size_t we = ThreadPool::chunk_begin(walls.size(), use, k + 1);
+    for (std::size_t n = wb; n < we; ++n) wall_loads_[n] = wall_load<Shape>(model, dt, walls[n]);
+  });
+  for (const auto& g : thread_geometry_) t.geometry += g;
+  sum_pair_loads(t, check_overlap);
+  sum_wall_loads(t, check_overlap);
   t.timings.contact += seconds_since(t0);
 }
 
-// Listed entries per thread below which a loop stays on one thread (a wake-up costs about as
-// much as this many ellipse pairs).
-constexpr std::size_t kPairsPerThread = 64;
-constexpr std::size_t kGrainsPerThread = 256;
-constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
-
-// The geometry and law of every listed pair and wall feature on the worker threads
-// (pair_loads_, wall_loads_), then summed into the grains in list order.
-template <class Shape, class Model>
-void Engine::pair_forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
-  auto& pairs = neighbours_.pairs();
-  pair_loads_.resize(pairs.size());
-  for (auto& g : thread_geometry_) g = {};
-  pool_->parallel_for(pairs.size(), kPairsPerThread, [&](std::size_t b, std::size_t e, unsigned k) {
-    for (std::size_t n = b; n < e; ++n)
-      pair_loads_[n] = pair_load<Shape>(model, dt, pairs[n], thread_geometry_[k]);
-  });
-  for (const auto& g : thread_geometry_) t.geometry += g;
-
+void Engine::sum_pair_loads(StepTotals& t, bool check_overlap) {
+  const auto& pairs = neighbours_.pairs();
   Particles& p = particles_;
   for (std::size_t n = 0; n < pairs.size(); ++n) {
     const PairLoad& l = pair_loads_[n];
@@ -172,14 +182,8 @@ PairLoad Engine::pair_load(const Model& model, double dt, PairEntry& e,
           true};
 }
 
-template <class Shape, class Model>
-void Engine::wall_forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
-  auto& walls = neighbours_.walls();
-  wall_loads_.resize(walls.size());
-  pool_->parallel_for(walls.size(), kPairsPerThread, [&](std::size_t b, std::size_t e, unsigned) {
-    for (std::size_t n = b; n < e; ++n) wall_loads_[n] = wall_load<Shape>(model, dt, walls[n]);
-  });
-
+void Engine::sum_wall_loads(StepTotals& t, bool check_overlap) {
+  const auto& walls = neighbours_.walls();
   Particles& p = particles_;
   for (std::size_t n = 0; n < walls.size(); ++n) {
     const WallLoad& l = wall_loads_[n];
@@ -264,23 +268,25 @@ void Engine::drag(StepTotals& t) {
   const bool flow = params_.liquid_follows_cavity && polygon_active_ && wall_.moving();
   drag_loads_.resize(p.size());
   std::fill(thread_drag_hits_.begin(), thread_drag_hits_.end(), 0);
-  pool_->parallel_for(p.size(), kGrainsPerThread, [&](std::size_t b, std::size_t e, unsigned k) {
-    for (std::size_t i = b; i < e; ++i) {
-      const Vec2 grain{p.vx[i], p.vy[i]};
-      // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
-      const Vec2 v = flow ? grain - liquid::mean_value_velocity(wall_.nodes(), wall_.velocities(),
-                                                                {p.x[i], p.y[i]})
-                          : grain;
-      const double speed = norm(v);
-      if (!(speed > 0.0)) {
-        drag_loads_[i] = {};
-        continue;
-      }
-      const double width = Shape::width_across(p, i, v / speed);
-      const Vec2 f = drag_.force(v, p.a[i], width, &thread_drag_hits_[k]);  // [2.6]
-      drag_loads_[i] = {f, dot(f, grain), true};
-    }
-  });
+  pool_->parallel_for(
+      p.size(), flow ? kGrainsPerThread : kIntegratePerThread,
+      [&](std::size_t b, std::size_t e, unsigned k) {
+        for (std::size_t i = b; i < e; ++i) {
+          const Vec2 grain{p.vx[i], p.vy[i]};
+          // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
+          const Vec2 v = flow ? grain - liquid::mean_value_velocity(
+                                            wall_.nodes(), wall_.velocities(), {p.x[i], p.y[i]})
+                              : grain;
+          const double speed = norm(v);
+          if (!(speed > 0.0)) {
+            drag_loads_[i] = {};
+            continue;
+          }
+          const double width = Shape::width_across(p, i, v / speed);
+          const Vec2 f = drag_.force(v, p.a[i], width, &thread_drag_hits_[k]);  // [2.6]
+          drag_loads_[i] = {f, dot(f, grain), true};
+        }
+      });
   for (const auto h : thread_drag_hits_) t.drag_hits += h;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const DragLoad& l = drag_loads_[i];

@@ -122,10 +122,9 @@ class Engine {
   struct StepTotals;
   template <class Shape, class Model>
   void forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
-  template <class Shape, class Model>
-  void pair_forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
-  template <class Shape, class Model>
-  void wall_forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
+  // The listed contacts' loads (pair_loads_, wall_loads_) into the grains, in list order.
+  void sum_pair_loads(StepTotals& totals, bool check_overlap);
+  void sum_wall_loads(StepTotals& totals, bool check_overlap);
   template <class Shape, class Model>
   PairLoad pair_load(const Model& model, double dt, PairEntry& e, GeometryCounters& geometry) const;
   template <class Shape, class Model>

@@ -102,8 +102,9 @@ TEST(ThreadPool, UsableCoresFollowTheAffinityAndTheRunsShare) {
   unsetenv("MUSHY_RUN_CORES");
 }
 
-// 300 ellipses at ψ = 0.8 with drag relative to the cavity's liquid, packed and squeezed by two
-// increments: enough listed pairs (over 64 per thread) that every loop is split.
+// 300 ellipses (1200 discs) at ψ = 0.8 with drag relative to the cavity's liquid, packed and
+// squeezed by two increments: enough listed pairs (over 64 ellipse or 1024 disc pairs per
+// thread) and grains that every loop is split.
 struct ThreadedRun {
   Particles grains;
   std::vector<IncrementStats> stats;
@@ -115,7 +116,7 @@ ThreadedRun threaded_run(std::uint32_t threads, GrainShape shape) {
   EngineParams p = testing::thesis_params();
   p.shape = shape;
   if (shape == GrainShape::kDisc) p.aspect_ratio = 1.0;
-  p.count = 300;
+  p.count = shape == GrainShape::kDisc ? 1200 : 300;
   p.solid_fraction = 0.8;
   p.safety = 0.3;
   p.laws.normal_damping_ratio = p.laws.tangential_damping_ratio = 0.3;
@@ -126,8 +127,9 @@ ThreadedRun threaded_run(std::uint32_t threads, GrainShape shape) {
   Engine e(p);
   ThreadedRun r;
   r.threads = e.threads();
-  r.packing = e.pack(box(4e-3, 4e-3));
-  for (double h : {3.9e-3, 3.8e-3}) r.stats.push_back(e.advance(box(16e-6 / h, h), 5e-3));
+  const double side = shape == GrainShape::kDisc ? 8e-3 : 4e-3;
+  r.packing = e.pack(box(side, side));
+  for (double f : {0.975, 0.95}) r.stats.push_back(e.advance(box(side / f, side * f), 5e-3));
   r.grains = e.particles();
   return r;
 }
