@@ -2,11 +2,15 @@
 // with one worker and with two, a sweep started again reuses every run, the one-factor strategy
 // runs each next factor at the level it chose for the earlier one, a sweep killed mid-way and
 // started again gives the data of one left alone, and optimise reports the optimum of its fit.
+// The runs of two workers share the cores (MUSHY_RUN_CORES): each DEM takes half.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -26,6 +30,12 @@ using results::testing::number_attr;
 using results::testing::read_all;
 using results::testing::same_values;
 using results::testing::strings;
+
+double bound_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 1;
+}
 
 // A folder per test and process (ctest runs a binary's tests in parallel processes).
 fs::path folder(const std::string& name) {
@@ -75,6 +85,18 @@ TEST(Sweep, AGridGivesTheSameDataWithOneWorkerAndTwoAndAStartAgainReusesItsRuns)
   }
   EXPECT_GT(fs::file_size(d / "two/sweep_factors.png"), 1000u);
   EXPECT_GT(fs::file_size(d / "two/sweep_pareto.png"), 1000u);
+  // run.threads = 0: one worker's runs take every core, two workers' runs half each.
+  const double cores = bound_cores();
+  for (const auto& [out, share] :
+       {std::pair{"one", cores}, std::pair{"two", std::max(1.0, std::floor(cores / 2))}}) {
+    int seen = 0;
+    for (const auto& run_dir : fs::directory_iterator(d / out / "runs")) {
+      H5File f((run_dir.path() / "results.h5").string());
+      EXPECT_EQ(number_attr(f.id(), "/setup", "dem_threads"), share) << run_dir.path();
+      ++seen;
+    }
+    EXPECT_EQ(seen, 4) << out;
+  }
   const auto again = run("sweep " + file.string() + " --out " + (d / "two").string());
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("4 of 4 runs finished before: reused"), std::string::npos)
