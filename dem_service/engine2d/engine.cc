@@ -94,17 +94,26 @@ constexpr std::size_t kPairsPerThread<DiscKernel> = 1024;
 constexpr std::size_t kGrainsPerThread = 256;      // drag with the mean-value sum over the wall
 constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
 
-// The geometry and law of every listed pair and wall feature, each thread on its share of both
-// lists (pair_loads_, wall_loads_), then summed into the grains in list order.
+// The geometry and law of every listed pair and wall feature, added into the grains in list
+// order. On several threads each computes its share of both lists into pair_loads_ and
+// wall_loads_ first; on one the loads are added as they come (the same additions in the same
+// order, without the buffers' memory traffic).
 template <class Shape, class Model>
 void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
   const auto t0 = Clock::now();
   auto& pairs = neighbours_.pairs();
   auto& walls = neighbours_.walls();
+  const unsigned use = pool_->chunks(pairs.size() + walls.size(), kPairsPerThread<Shape>);
+  if (use == 1) {
+    for (PairEntry& e : pairs)
+      add_pair_load(e, pair_load<Shape>(model, dt, e, t.geometry), t, check_overlap);
+    for (WallEntry& w : walls) add_wall_load(w, wall_load<Shape>(model, dt, w), t, check_overlap);
+    t.timings.contact += seconds_since(t0);
+    return;
+  }
   pair_loads_.resize(pairs.size());
   wall_loads_.resize(walls.size());
   for (auto& g : thread_geometry_) g = {};
-  const unsigned use = pool_->chunks(pairs.size() + walls.size(), kPairsPerThread<Shape>);
   pool_->for_each_chunk(use, [&](unsigned k) {
     const std::size_t pb = ThreadPool::chunk_begin(pairs.size(), use, k);
     const std::size_t pe = ThreadPool::chunk_begin(pairs.size(), use, k + 1);
@@ -115,18 +124,19 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
     for (std::size_t n = wb; n < we; ++n) wall_loads_[n] = wall_load<Shape>(model, dt, walls[n]);
   });
   for (const auto& g : thread_geometry_) t.geometry += g;
-  sum_pair_loads(t, check_overlap);
-  sum_wall_loads(t, check_overlap);
+  for (std::size_t n = 0; n < pairs.size(); ++n)
+    add_pair_load(pairs[n], pair_loads_[n], t, check_overlap);
+  for (std::size_t n = 0; n < walls.size(); ++n)
+    add_wall_load(walls[n], wall_loads_[n], t, check_overlap);
   t.timings.contact += seconds_since(t0);
 }
 
-void Engine::sum_pair_loads(StepTotals& t, bool check_overlap) {
-  const auto& pairs = neighbours_.pairs();
+[[gnu::always_inline]] inline void Engine::add_pair_load(const PairEntry& e, const PairLoad& l,
+                                                         StepTotals& t, bool check_overlap) {
+  if (!l.touching) return;
   Particles& p = particles_;
-  for (std::size_t n = 0; n < pairs.size(); ++n) {
-    const PairLoad& l = pair_loads_[n];
-    if (!l.touching) continue;
-    const std::size_t i = pairs[n].i, j = pairs[n].j;
+  {
+    const std::size_t i = e.i, j = e.j;
     p.fx[j] += l.force.x;
     p.fy[j] += l.force.y;
     p.fx[i] -= l.force.x;
@@ -149,9 +159,11 @@ void Engine::sum_pair_loads(StepTotals& t, bool check_overlap) {
 }
 
 // One listed pair: its contact history (e) is its own, so pairs run on any thread.
+// Inlined into the loops: as a call, the step of 500 discs took 20 % longer (engine_bench).
 template <class Shape, class Model>
-PairLoad Engine::pair_load(const Model& model, double dt, PairEntry& e,
-                           GeometryCounters& geometry) const {
+[[gnu::always_inline]] inline PairLoad Engine::pair_load(const Model& model, double dt,
+                                                         PairEntry& e,
+                                                         GeometryCounters& geometry) const {
   const Particles& p = particles_;
   const std::size_t i = e.i, j = e.j;
   const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
@@ -182,13 +194,11 @@ PairLoad Engine::pair_load(const Model& model, double dt, PairEntry& e,
           true};
 }
 
-void Engine::sum_wall_loads(StepTotals& t, bool check_overlap) {
-  const auto& walls = neighbours_.walls();
+[[gnu::always_inline]] inline void Engine::add_wall_load(const WallEntry& w, const WallLoad& l,
+                                                         StepTotals& t, bool check_overlap) {
+  if (!l.touching) return;
   Particles& p = particles_;
-  for (std::size_t n = 0; n < walls.size(); ++n) {
-    const WallLoad& l = wall_loads_[n];
-    if (!l.touching) continue;
-    const WallEntry& w = walls[n];
+  {
     const std::size_t g = w.grain;
     p.fx[g] += l.force.x;
     p.fy[g] += l.force.y;
@@ -219,7 +229,8 @@ void Engine::sum_wall_loads(StepTotals& t, bool check_overlap) {
 }
 
 template <class Shape, class Model>
-WallLoad Engine::wall_load(const Model& model, double dt, WallEntry& w) const {
+[[gnu::always_inline]] inline WallLoad Engine::wall_load(const Model& model, double dt,
+                                                         WallEntry& w) const {
   const Particles& p = particles_;
   const std::size_t g = w.grain;
   Contact2D c;
@@ -266,34 +277,37 @@ void Engine::drag(StepTotals& t) {
   const auto t0 = Clock::now();
   Particles& p = particles_;
   const bool flow = params_.liquid_follows_cavity && polygon_active_ && wall_.moving();
-  drag_loads_.resize(p.size());
-  std::fill(thread_drag_hits_.begin(), thread_drag_hits_.end(), 0);
-  pool_->parallel_for(
-      p.size(), flow ? kGrainsPerThread : kIntegratePerThread,
-      [&](std::size_t b, std::size_t e, unsigned k) {
-        for (std::size_t i = b; i < e; ++i) {
-          const Vec2 grain{p.vx[i], p.vy[i]};
-          // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
-          const Vec2 v = flow ? grain - liquid::mean_value_velocity(
-                                            wall_.nodes(), wall_.velocities(), {p.x[i], p.y[i]})
-                              : grain;
-          const double speed = norm(v);
-          if (!(speed > 0.0)) {
-            drag_loads_[i] = {};
-            continue;
-          }
-          const double width = Shape::width_across(p, i, v / speed);
-          const Vec2 f = drag_.force(v, p.a[i], width, &thread_drag_hits_[k]);  // [2.6]
-          drag_loads_[i] = {f, dot(f, grain), true};
-        }
-      });
-  for (const auto h : thread_drag_hits_) t.drag_hits += h;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const DragLoad& l = drag_loads_[i];
-    if (!l.active) continue;
+  // [2.6] on the grain's velocity relative to the liquid, which moves with the cavity.
+  const auto load = [&](std::size_t i, std::uint64_t* hits) -> DragLoad {
+    const Vec2 grain{p.vx[i], p.vy[i]};
+    const Vec2 v = flow ? grain - liquid::mean_value_velocity(wall_.nodes(), wall_.velocities(),
+                                                              {p.x[i], p.y[i]})
+                        : grain;
+    const double speed = norm(v);
+    if (!(speed > 0.0)) return {};
+    const double width = Shape::width_across(p, i, v / speed);
+    const Vec2 f = drag_.force(v, p.a[i], width, hits);  // [2.6]
+    return {f, dot(f, grain), true};
+  };
+  const auto add = [&](std::size_t i, const DragLoad& l) {
+    if (!l.active) return;
     p.fx[i] += l.force.x;
     p.fy[i] += l.force.y;
     t.dissipation -= l.power;  // the work drag takes from the grains
+  };
+  const unsigned use = pool_->chunks(p.size(), flow ? kGrainsPerThread : kIntegratePerThread);
+  if (use == 1) {
+    for (std::size_t i = 0; i < p.size(); ++i) add(i, load(i, &t.drag_hits));
+  } else {
+    drag_loads_.resize(p.size());
+    std::fill(thread_drag_hits_.begin(), thread_drag_hits_.end(), 0);
+    pool_->for_each_chunk(use, [&](unsigned k) {
+      const std::size_t e = ThreadPool::chunk_begin(p.size(), use, k + 1);
+      for (std::size_t i = ThreadPool::chunk_begin(p.size(), use, k); i < e; ++i)
+        drag_loads_[i] = load(i, &thread_drag_hits_[k]);
+    });
+    for (const auto h : thread_drag_hits_) t.drag_hits += h;
+    for (std::size_t i = 0; i < p.size(); ++i) add(i, drag_loads_[i]);
   }
   t.timings.liquid += seconds_since(t0);
 }

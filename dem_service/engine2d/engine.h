@@ -122,9 +122,10 @@ class Engine {
   struct StepTotals;
   template <class Shape, class Model>
   void forces(const Model& model, double dt, StepTotals& totals, bool check_overlap);
-  // The listed contacts' loads (pair_loads_, wall_loads_) into the grains, in list order.
-  void sum_pair_loads(StepTotals& totals, bool check_overlap);
-  void sum_wall_loads(StepTotals& totals, bool check_overlap);
+  // A listed contact's load into its grains (and the step's totals; an overlap past
+  // time.max_overlap throws), called in list order.
+  void add_pair_load(const PairEntry& e, const PairLoad& l, StepTotals& totals, bool check_overlap);
+  void add_wall_load(const WallEntry& w, const WallLoad& l, StepTotals& totals, bool check_overlap);
   template <class Shape, class Model>
   PairLoad pair_load(const Model& model, double dt, PairEntry& e, GeometryCounters& geometry) const;
   template <class Shape, class Model>
