@@ -34,3 +34,8 @@ if(TARGET fem_kinematic AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling_bench.cc
   target_link_libraries(coupling_bench PRIVATE mushy_fem_kinematic mushy_wire benchmark::benchmark)
   add_dependencies(coupling_bench fem_kinematic)
 endif()
+# The mushy side of bench/peers.py (LAMMPS and LIGGGHTS on the same scene): a plain executable.
+if(TARGET mushy_dem_engine3d AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peers_mushy.cc)
+  add_executable(peers_mushy peers_mushy.cc)
+  target_link_libraries(peers_mushy PRIVATE mushy_dem_engine3d)
+endif()
