@@ -61,8 +61,8 @@ struct PeerWallPair {
   // Returns 0: the bench does not account the walls' dissipation (no grain reaches them).
   double apply(Particles3D& p, double dt) {
     if (shear.size() != p.size()) shear.assign(p.size(), Vec3{});
-    std::vector<double>* xs[3] = {&p.x, &p.y, &p.z};
-    const std::vector<double>& c = *xs[axis];
+    const GrainField* xs[3] = {&p.x, &p.y, &p.z};
+    const GrainField& c = *xs[axis];
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double r_i = p.b[i];
       const double del1 = c[i] - lo, del2 = hi - c[i];

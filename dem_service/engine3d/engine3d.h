@@ -197,7 +197,7 @@ class Engine3D {
   NeighbourList3D neighbours_;
   DiePlanes3D dies_;
   RevolvedProfile profile_;
-  std::vector<double> full_a_, full_b_;
+  GrainField full_a_, full_b_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   double dissipated_ = 0.0;

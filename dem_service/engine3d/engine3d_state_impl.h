@@ -52,9 +52,11 @@ void Engine3D<Kernel>::write_state(dem::StateWriter& w) const {
         "write_state: the engine has no grains yet (place() or pack_cylinder() first)");
   w.begin_section("engine3d");
   w.put_parameters(state_parameters_3d(params_, Kernel::name));
-  for (const auto* f : const_cast<Particles3D&>(particles_).fields()) w.put_doubles(*f);
-  w.put_doubles(full_a_);
-  w.put_doubles(full_b_);
+  // The state file takes std::vector<double>: a copy per field (not a hot path).
+  const auto put = [&w](const GrainField& f) { w.put_doubles({f.begin(), f.end()}); };
+  for (const auto* f : const_cast<Particles3D&>(particles_).fields()) put(*f);
+  put(full_a_);
+  put(full_b_);
   dies_.write(w);
   profile_.write(w);
   neighbours_.write(w);  // after the walls: its reader checks features against their sizes
@@ -78,7 +80,8 @@ void Engine3D<Kernel>::read_state(const dem::StateFile& file) {
     std::size_t k = 0;
     std::optional<std::size_t> n;
     for (auto* f : p.fields()) {
-      *f = r.get_doubles(internal::kParticleFields3D[k++], n);
+      const std::vector<double> v = r.get_doubles(internal::kParticleFields3D[k++], n);
+      f->assign(v.begin(), v.end());
       n = f->size();
     }
   }
@@ -89,7 +92,8 @@ void Engine3D<Kernel>::read_state(const dem::StateFile& file) {
           p.i_perp[i] > 0.0))
       r.fail("grain " + std::to_string(i) +
              " has a non-positive semi-axis, mass or inertia: the file is not a valid state");
-  std::vector<double> full_a = r.get_doubles("full_a", n), full_b = r.get_doubles("full_b", n);
+  const std::vector<double> a = r.get_doubles("full_a", n), b = r.get_doubles("full_b", n);
+  GrainField full_a(a.begin(), a.end()), full_b(b.begin(), b.end());
   DiePlanes3D dies;
   dies.read(r);
   RevolvedProfile profile;

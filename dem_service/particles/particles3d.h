@@ -5,25 +5,29 @@
 #include <vector>
 
 #include "dem_service/engine3d/math3d.h"
+#include "dem_service/particles/staggered_allocator.h"
 
 namespace mushy::dem3d {
+
+// One per-grain array; staggered_allocator.h says why not std::vector<double>'s allocator.
+using GrainField = std::vector<double, StaggeredAllocator<double>>;
 
 struct Particles3D {
   // Kinematics: centre, orientation (body → space; body z is the symmetry axis), velocity and
   // angular velocity (space frame).
-  std::vector<double> x, y, z;
-  std::vector<double> qw, qx, qy, qz;
-  std::vector<double> vx, vy, vz;
-  std::vector<double> wx, wy, wz;
+  GrainField x, y, z;
+  GrainField qw, qx, qy, qz;
+  GrainField vx, vy, vz;
+  GrainField wx, wy, wz;
   // Loads of the current step (space frame).
-  std::vector<double> fx, fy, fz;
-  std::vector<double> tx, ty, tz;
+  GrainField fx, fy, fz;
+  GrainField tx, ty, tz;
   // Shape: a = semi-axis along the symmetry axis (αr for a prolate spheroid), b = the two
   // equal semi-axes (r); spheres have a == b.
-  std::vector<double> a, b;
+  GrainField a, b;
   // Mass and principal inertia about the body z axis (i_axis) and across it (i_perp), already
   // multiplied by the mass-scaling factor.
-  std::vector<double> mass, i_axis, i_perp;
+  GrainField mass, i_axis, i_perp;
 
   std::size_t size() const { return x.size(); }
 
@@ -55,7 +59,7 @@ struct Particles3D {
   void add_force(std::size_t i, Vec3 f) { fx[i] += f.x, fy[i] += f.y, fz[i] += f.z; }
   void add_torque(std::size_t i, Vec3 t) { tx[i] += t.x, ty[i] += t.y, tz[i] += t.z; }
 
-  std::vector<std::vector<double>*> fields() {
+  std::vector<GrainField*> fields() {
     return {&x,  &y,  &z,  &qw, &qx, &qy, &qz, &vx, &vy, &vz,   &wx,     &wy,
             &wz, &fx, &fy, &fz, &tx, &ty, &tz, &a,  &b,  &mass, &i_axis, &i_perp};
   }

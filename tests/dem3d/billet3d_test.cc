@@ -296,7 +296,7 @@ struct Snapshot3D {
 
 Snapshot3D snapshot(Billet3D& b) {
   Snapshot3D s;
-  for (const auto* f : b.engine().particles().fields()) s.grains.push_back(*f);
+  for (const auto* f : b.engine().particles().fields()) s.grains.emplace_back(f->begin(), f->end());
   const lq::LiquidCells3D& c = b.cells();
   s.cells = c.cells();
   for (const auto& f : c.loads().pressure_force)

@@ -26,7 +26,8 @@ using testing::kR;
 using testing::thesis_params;
 constexpr double r = kR;
 
-bool same_bits(const std::vector<double>& x, const std::vector<double>& y) {
+template <class Alloc>  // std::vector<double> or a Particles3D field (GrainField)
+bool same_bits(const std::vector<double, Alloc>& x, const std::vector<double, Alloc>& y) {
   return x.size() == y.size() &&
          (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0);
 }
