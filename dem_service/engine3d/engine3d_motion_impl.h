@@ -3,6 +3,7 @@
 // the runs of steps an advance is made of.
 #include "dem_service/common/step_budget.h"
 #include "dem_service/engine3d/engine3d_setup_impl.h"
+#include "dem_service/engine3d/sphere_integrator.h"
 
 namespace mushy::dem3d {
 
@@ -10,6 +11,12 @@ template <class Kernel>
 void Engine3D<Kernel>::integrate(double dt, StepTotals& t) {
   const auto t0 = internal::Clock::now();
   Particles3D& p = particles_;
+  if constexpr (requires { Kernel::kIsotropic; }) {
+    // The same arithmetic in a loop the compiler vectorises (sphere_integrator.h).
+    integrate_spheres_fast(p, dt);
+    t.timings.integrate += internal::seconds_since(t0);
+    return;
+  }
   for (std::size_t i = 0; i < p.size(); ++i) {
     // Symplectic Euler: velocities from the step's loads, then positions with the new ones.
     const double inv_m = dt / p.mass[i];

@@ -26,6 +26,8 @@ namespace mushy::dem3d {
 
 struct SphereKernel {
   static constexpr std::string_view name = "sphere";
+  // Every grain's inertia is isotropic: the engine integrates with sphere_integrator.h.
+  static constexpr bool kIsotropic = true;
 
   static double volume(double, double b) { return spheroid_volume(b, b); }
   static Vec3 inertia(double mass, double, double b) { return spheroid_inertia(mass, b, b); }

@@ -4,6 +4,7 @@ add_executable(dem3d_engine_test
   neighbour3d_test.cc
   packing3d_test.cc
   rigid_body_test.cc
+  sphere_integrator_test.cc
   spheroid3d_test.cc
   walls3d_test.cc)
 target_link_libraries(dem3d_engine_test PRIVATE mushy_dem_scenes GTest::gtest_main)
