@@ -1,9 +1,23 @@
 #pragma once
 // Engine3D (template definitions, see engine3d_impl.h): the contact, liquid and body forces.
+#include <bit>
+#include <cstdint>
+
 #include "dem_service/engine3d/engine3d_setup_impl.h"
 #include "dem_service/liquid/cavity_flow.h"
 
 namespace mushy::dem3d {
+
+namespace internal {
+// True unless all three components are +0.0 (a −0.0 counts as set, so that skipping the write
+// of {} keeps every bit).
+inline bool nonzero_bits(const Vec3& v) {
+  return (std::bit_cast<std::uint64_t>(v.x) | std::bit_cast<std::uint64_t>(v.y) |
+          std::bit_cast<std::uint64_t>(v.z)) != 0;
+}
+// The bits of a cold warm start, std::nan("") (any other NaN is rewritten to it, as before).
+inline const std::uint64_t kColdBits = std::bit_cast<std::uint64_t>(std::nan(""));
+}  // namespace internal
 
 // ---------------------------------------------------------------- forces
 
@@ -71,9 +85,13 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
     const double reach = p.bounding_radius(i) + p.bounding_radius(j);
     if (dx * dx + dy * dy + dz * dz >= reach * reach) {
-      e.touching = false;
-      e.gamma = {};
-      e.warm = std::nan("");
+      // Most listed pairs stay apart step after step: write their entry only when it changes
+      // (the same values as writing it always, without dirtying the list's memory).
+      if (e.touching || internal::nonzero_bits(e.gamma)) {
+        e.touching = false;
+        e.gamma = {};
+      }
+      if (std::bit_cast<std::uint64_t>(e.warm) != internal::kColdBits) e.warm = std::nan("");
       continue;
     }
     const Contact3D c = kernel_.pair(p, i, j, &e.warm, t.geometry);
