@@ -80,6 +80,10 @@ template <class Model>
 void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
   Particles3D& p = particles_;
   const auto t0 = internal::Clock::now();
+  // The reduced mass and the dashpot coefficients (a division and two square roots) of the
+  // last touching pair's masses, kept while the masses repeat (all pairs of equal grains).
+  double memo_mi = std::nan(""), memo_mj = std::nan(""), m_eff = 0.0;
+  typename Model::Damping damping;
   for (PairEntry3D& e : neighbours_.pairs()) {
     const std::size_t i = e.i, j = e.j;
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
@@ -104,8 +108,14 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     const Vec3 ri = c.point - p.position(i), rj = c.point - p.position(j);
     const Vec3 vi = p.velocity(i) + cross(p.omega(i), ri);
     const Vec3 vj = p.velocity(j) + cross(p.omega(j), rj);
-    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    const ContactLoad3D load = model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma);
+    const double mi = p.mass[i], mj = p.mass[j];
+    if (!(mi == memo_mi && mj == memo_mj)) {  // else the same values as the previous pair's
+      memo_mi = mi, memo_mj = mj;
+      m_eff = mi * mj / (mi + mj);
+      damping = model.damping(m_eff);
+    }
+    const ContactLoad3D load =
+        model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma, damping);
     p.add_force(j, load.force);
     p.add_force(i, -load.force);
     p.add_torque(j, cross(rj, load.force));  // [4.21–4.23]
@@ -116,6 +126,7 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     t.max_overlap = std::max(t.max_overlap, ratio);
     if (check_overlap && ratio > params_.max_overlap) overlap_error(i, j, ratio, nullptr);
   }
+  memo_mi = std::nan("");  // now the grain's mass, the wall's reduced mass
   for (WallEntry3D& w : neighbours_.walls()) {
     const std::size_t g = w.grain;
     const Contact3D c = wall_geometry(w);
@@ -128,8 +139,12 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     w.touching = true;
     const Vec3 r = c.point - p.position(g);
     const Vec3 vg = p.velocity(g) + cross(p.omega(g), r);
+    if (!(p.mass[g] == memo_mi)) {
+      memo_mi = p.mass[g];
+      damping = model.damping(memo_mi);
+    }
     const ContactLoad3D load = model.evaluate(
-        c, {vg - wall_velocity(w, c), p.mass[g], params_.wall_friction, dt}, w.gamma);
+        c, {vg - wall_velocity(w, c), p.mass[g], params_.wall_friction, dt}, w.gamma, damping);
     p.add_force(g, load.force);
     p.add_torque(g, cross(r, load.force));
     ++t.wall_contacts;
