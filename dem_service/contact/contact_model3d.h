@@ -34,15 +34,6 @@ struct CoulombSpring3D {
 
   TangentialResult3D force(Vec3& gamma, Vec3 n, Vec3 slip, double dt, double normal_force,
                            double friction, double reduced_mass) const {
-    return force_damped(gamma, n, slip, dt, normal_force, friction,
-                        damping_coefficient(reduced_mass));
-  }
-  double damping_coefficient(double reduced_mass) const {
-    return 2.0 * damping_ratio * std::sqrt(reduced_mass * stiffness);
-  }
-  // The same with the dashpot coefficient c given.
-  TangentialResult3D force_damped(Vec3& gamma, Vec3 n, Vec3 slip, double dt, double normal_force,
-                                  double friction, double c) const {
     const double len = norm(gamma);
     if (len > 0.0) {
       gamma -= n * dot(n, gamma);
@@ -50,6 +41,7 @@ struct CoulombSpring3D {
       gamma = kept > 0.0 ? gamma * (len / kept) : Vec3{};
     }
     gamma += slip * dt;
+    const double c = 2.0 * damping_ratio * std::sqrt(reduced_mass * stiffness);
     Vec3 f = -(gamma * stiffness + slip * c);
     const double limit = friction * normal_force;
     TangentialResult3D r;
@@ -78,10 +70,6 @@ struct Frictionless3D {
   double stiffness = 0.0;
   double damping_ratio = 0.0;
   TangentialResult3D force(Vec3&, Vec3, Vec3, double, double, double, double) const { return {}; }
-  TangentialResult3D force_damped(Vec3&, Vec3, Vec3, double, double, double, double) const {
-    return {};
-  }
-  double damping_coefficient(double) const { return 0.0; }
   double energy(Vec3) const { return 0.0; }
 };
 
@@ -99,23 +87,11 @@ struct ContactModel3D {
   // [4.18]: F_n = K_n δ n + C_n Δv_n (never pulling); [4.19, 4.20] tangential; gamma is the
   // contact's history, updated in place.
   ContactLoad3D evaluate(const Contact3D& c, const ContactKinematics3D& k, Vec3& gamma) const {
-    return evaluate(c, k, gamma, damping(k.reduced_mass));
-  }
-  // The two dashpot coefficients of a reduced mass (a caller may keep them while the mass stays).
-  struct Damping {
-    double normal = 0.0, tangential = 0.0;
-  };
-  Damping damping(double reduced_mass) const {
-    return {normal.damping_coefficient(reduced_mass), tangential.damping_coefficient(reduced_mass)};
-  }
-  // The same with damping(k.reduced_mass) given: the same bits.
-  ContactLoad3D evaluate(const Contact3D& c, const ContactKinematics3D& k, Vec3& gamma,
-                         const Damping& d) const {
     const double vn = dot(k.relative_velocity, c.normal);  // > 0 while separating
-    const double fn = normal.force_damped(c.overlap, -vn, d.normal);
+    const double fn = normal.force(c.overlap, -vn, k.reduced_mass);
     const Vec3 slip = k.relative_velocity - c.normal * vn;
     const TangentialResult3D ft =
-        tangential.force_damped(gamma, c.normal, slip, k.dt, fn, k.friction, d.tangential);
+        tangential.force(gamma, c.normal, slip, k.dt, fn, k.friction, k.reduced_mass);
     ContactLoad3D load;
     load.force = c.normal * fn + ft.force;
     load.normal_force = fn;

@@ -18,10 +18,7 @@ struct SpringDashpot {
 
   // closing_speed > 0 while the bodies approach.
   double force(double overlap, double closing_speed, double reduced_mass) const {
-    return force_damped(overlap, closing_speed, damping_coefficient(reduced_mass));
-  }
-  // The same with the damping coefficient given (a caller that already has it for this mass).
-  double force_damped(double overlap, double closing_speed, double c) const {
+    const double c = damping_coefficient(reduced_mass);
     return std::max(0.0, stiffness * overlap + c * closing_speed);
   }
   double damping_coefficient(double reduced_mass) const {
@@ -34,7 +31,6 @@ struct SpringDashpot {
 struct ElasticNormal {
   double stiffness = 0.0;
   double force(double overlap, double, double) const { return stiffness * overlap; }
-  double force_damped(double overlap, double, double) const { return stiffness * overlap; }
   double damping_coefficient(double) const { return 0.0; }
   double energy(double overlap) const { return 0.5 * stiffness * overlap * overlap; }
 };

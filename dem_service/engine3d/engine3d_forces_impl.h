@@ -1,23 +1,9 @@
 #pragma once
 // Engine3D (template definitions, see engine3d_impl.h): the contact, liquid and body forces.
-#include <bit>
-#include <cstdint>
-
 #include "dem_service/engine3d/engine3d_setup_impl.h"
 #include "dem_service/liquid/cavity_flow.h"
 
 namespace mushy::dem3d {
-
-namespace internal {
-// True unless all three components are +0.0 (a −0.0 counts as set, so that skipping the write
-// of {} keeps every bit).
-inline bool nonzero_bits(const Vec3& v) {
-  return (std::bit_cast<std::uint64_t>(v.x) | std::bit_cast<std::uint64_t>(v.y) |
-          std::bit_cast<std::uint64_t>(v.z)) != 0;
-}
-// The bits of a cold warm start, std::nan("") (any other NaN is rewritten to it, as before).
-inline const std::uint64_t kColdBits = std::bit_cast<std::uint64_t>(std::nan(""));
-}  // namespace internal
 
 // ---------------------------------------------------------------- forces
 
@@ -80,22 +66,14 @@ template <class Model>
 void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool check_overlap) {
   Particles3D& p = particles_;
   const auto t0 = internal::Clock::now();
-  // The reduced mass and the dashpot coefficients (a division and two square roots) of the
-  // last touching pair's masses, kept while the masses repeat (all pairs of equal grains).
-  double memo_mi = std::nan(""), memo_mj = std::nan(""), m_eff = 0.0;
-  typename Model::Damping damping;
   for (PairEntry3D& e : neighbours_.pairs()) {
     const std::size_t i = e.i, j = e.j;
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
     const double reach = p.bounding_radius(i) + p.bounding_radius(j);
     if (dx * dx + dy * dy + dz * dz >= reach * reach) {
-      // Most listed pairs stay apart step after step: write their entry only when it changes
-      // (the same values as writing it always, without dirtying the list's memory).
-      if (e.touching || internal::nonzero_bits(e.gamma)) {
-        e.touching = false;
-        e.gamma = {};
-      }
-      if (std::bit_cast<std::uint64_t>(e.warm) != internal::kColdBits) e.warm = std::nan("");
+      e.touching = false;
+      e.gamma = {};
+      e.warm = std::nan("");
       continue;
     }
     const Contact3D c = kernel_.pair(p, i, j, &e.warm, t.geometry);
@@ -108,14 +86,8 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     const Vec3 ri = c.point - p.position(i), rj = c.point - p.position(j);
     const Vec3 vi = p.velocity(i) + cross(p.omega(i), ri);
     const Vec3 vj = p.velocity(j) + cross(p.omega(j), rj);
-    const double mi = p.mass[i], mj = p.mass[j];
-    if (!(mi == memo_mi && mj == memo_mj)) {  // else the same values as the previous pair's
-      memo_mi = mi, memo_mj = mj;
-      m_eff = mi * mj / (mi + mj);
-      damping = model.damping(m_eff);
-    }
-    const ContactLoad3D load =
-        model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma, damping);
+    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const ContactLoad3D load = model.evaluate(c, {vj - vi, m_eff, params_.friction, dt}, e.gamma);
     p.add_force(j, load.force);
     p.add_force(i, -load.force);
     p.add_torque(j, cross(rj, load.force));  // [4.21–4.23]
@@ -126,7 +98,6 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     t.max_overlap = std::max(t.max_overlap, ratio);
     if (check_overlap && ratio > params_.max_overlap) overlap_error(i, j, ratio, nullptr);
   }
-  memo_mi = std::nan("");  // now the grain's mass, the wall's reduced mass
   for (WallEntry3D& w : neighbours_.walls()) {
     const std::size_t g = w.grain;
     const Contact3D c = wall_geometry(w);
@@ -139,12 +110,8 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
     w.touching = true;
     const Vec3 r = c.point - p.position(g);
     const Vec3 vg = p.velocity(g) + cross(p.omega(g), r);
-    if (!(p.mass[g] == memo_mi)) {
-      memo_mi = p.mass[g];
-      damping = model.damping(memo_mi);
-    }
     const ContactLoad3D load = model.evaluate(
-        c, {vg - wall_velocity(w, c), p.mass[g], params_.wall_friction, dt}, w.gamma, damping);
+        c, {vg - wall_velocity(w, c), p.mass[g], params_.wall_friction, dt}, w.gamma);
     p.add_force(g, load.force);
     p.add_torque(g, cross(r, load.force));
     ++t.wall_contacts;
