@@ -43,8 +43,11 @@ inline std::size_t integrate_spheres_fast(Particles3D& p, double dt) {
   const double* __restrict i_perp = p.i_perp.data();
   const double* __restrict i_axis = p.i_axis.data();
   std::size_t left = 0;  // grains for the general routine
+  // Δt / m and Δt / I of the previous grain, kept while they repeat (grains of one size): two
+  // of the loop's seven divisions, the same values.
+  double last_m = std::nan(""), inv_m = 0.0, last_i = std::nan(""), k = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv_m = dt / mass[i];
+    if (!(mass[i] == last_m)) last_m = mass[i], inv_m = dt / last_m;
     vx[i] += fx[i] * inv_m;
     vy[i] += fy[i] * inv_m;
     vz[i] += fz[i] * inv_m;
@@ -52,7 +55,7 @@ inline std::size_t integrate_spheres_fast(Particles3D& p, double dt) {
     y[i] += vy[i] * dt;
     z[i] += vz[i] * dt;
     const bool iso = i_perp[i] == i_axis[i];
-    const double k = dt / i_perp[i];
+    if (!(i_perp[i] == last_i)) last_i = i_perp[i], k = dt / last_i;
     const double w0x = wx[i], w0y = wy[i], w0z = wz[i];
     const double ox = w0x + tx[i] * k, oy = w0y + ty[i] * k, oz = w0z + tz[i] * k;
     const double hx = ox * dt, hy = oy * dt, hz = oz * dt;

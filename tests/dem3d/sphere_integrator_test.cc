@@ -32,8 +32,9 @@ Particles3D random_grains(std::size_t n, std::uint64_t seed) {
                 normalized(Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)}) * w);
     p.fx[i] = rng.uniform(-1, 1), p.fy[i] = rng.uniform(-1, 1), p.fz[i] = rng.uniform(-1, 1);
     p.tx[i] = rng.uniform(-1, 1), p.ty[i] = rng.uniform(-1, 1), p.tz[i] = rng.uniform(-1, 1);
-    p.mass[i] = rng.uniform(0.5, 2.0);
-    p.i_perp[i] = p.i_axis[i] = rng.uniform(0.1, 1.0);
+    // Runs of equal grains (the integrator keeps Δt / m and Δt / I while they repeat).
+    p.mass[i] = i % 3 == 0 ? rng.uniform(0.5, 2.0) : p.mass[i - 1];
+    p.i_perp[i] = p.i_axis[i] = i % 3 == 0 ? rng.uniform(0.1, 1.0) : p.i_perp[i - 1];
     if (i % 11 == 3) p.i_axis[i] = 0.7 * p.i_perp[i];  // not isotropic
   }
   return p;
