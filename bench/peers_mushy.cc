@@ -24,7 +24,20 @@
 // turned onto the tangent plane keeping its length, LAMMPS projects it; the slip reset), the
 // scene cannot tell: all grains move together, no pair has a relative velocity and no grain
 // reaches a wall in 2000 steps. Pairs of the lattice are listed (3 per grain) and evaluated each
-// step, the lattice's round-off makes some of them touch by ~1e-19 m.
+// step, the lattice's round-off makes some of them touch (by ~1e-18 m).
+//
+// Measured 2026-12-25 14:37 on the shared 2-core machine (other sessions running), Debian's
+// LAMMPS 20220106 and LIGGGHTS 3.8.0: `bench/peers.py --repeat 5`, medians, M grain-steps per
+// CPU second, one core:
+//   spheres   LAMMPS  LIGGGHTS  mushy   mushy/LAMMPS
+//   7,600     19.5    15.7      17.3    0.89
+//   62,400    17.5    14.4      16.1    0.92
+//   (990,000  15.8    11.8      14.6    0.93   --sides 100 --steps 200 --repeat 1; 442 B/grain)
+// Before this branch's engine changes (same script, 13:56): mushy/LAMMPS 0.83 and 0.60. Largest
+// position difference from LAMMPS (and LIGGGHTS) after 2000 steps: 2.0e-15 m (7,600), 3.3e-15 m
+// (62,400), against 2.8e-9 m of motion. Split of mushy's step at 62,400 before → after: contact
+// 50.4 → 66.4 %, integration 43.5 → 24.4 %, neighbour list 1.8 → 2.5 %, walls 4.4 → 6.7 %
+// (whole run 11.82 → 7.54 CPU s). Details: bench/README.md, "Peers".
 #include <time.h>
 
 #include <cmath>
