@@ -4,6 +4,7 @@
 // vector carried in the contact's history, turned onto the current tangent plane every step.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "dem_service/contact/contact_kinematics.h"
@@ -43,9 +44,15 @@ struct CoulombSpring3D {
     const double c = 2.0 * damping_ratio * std::sqrt(reduced_mass * stiffness);
     Vec3 f = -(gamma * stiffness + slip * c);
     const double limit = friction * normal_force;
-    const double magnitude = norm(f);
     TangentialResult3D r;
-    if (magnitude > limit) {
+    // |f| ≤ limit for certain when |f|² is below limit² by more than rounding can reach (limit²
+    // a normal number: no underflow or overflow): no square root for a sticking contact. Near
+    // and past the limit the test is |f| > limit as always, so the outcome is the same bits.
+    const double f2 = norm2(f), l2 = limit * limit;
+    const bool sticks = l2 >= std::numeric_limits<double>::min() &&
+                        l2 <= std::numeric_limits<double>::max() && f2 <= l2 * (1.0 - 1e-12);
+    const double magnitude = sticks ? 0.0 : std::sqrt(f2);
+    if (!sticks && magnitude > limit) {
       f = magnitude > 0.0 ? f * (limit / magnitude) : Vec3{};
       gamma = stiffness > 0.0 ? f * (-1.0 / stiffness) : Vec3{};
       r.dissipation = -dot(f, slip);
