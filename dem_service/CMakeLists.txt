@@ -48,7 +48,7 @@ add_library(mushy_dem_engine3d STATIC
   neighbours/neighbour_list3d.cc
   walls/revolved_profile.cc)
 target_link_libraries(mushy_dem_engine3d PUBLIC mushy_dem_contact mushy_shapes3d mushy_liquid_flow
-                                                mushy_dem_state_file)
+                                                mushy_dem_state_file mushy_dem_threads)
 
 # The scenes behind the service (scenes/scene.h): the plane-strain capsule or billet, the
 # axisymmetric capsule of spheroids or spheres, the billet of spheres with liquid tetrahedra.

@@ -3,20 +3,31 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 
 namespace mushy::dem {
 namespace {
 
-// Spins before sleeping: a step's loops follow each other within microseconds, and a futex
-// wake-up costs about as much as a small loop.
-constexpr int kSpins = 2000;
+// Spins before sleeping: a step's loops follow each other within tens of microseconds, and
+// waking a sleeping thread costs about as much on a virtual machine (measured: the default
+// case ran 1.03x faster on 2 threads when the workers slept after 2000 spins, the contact loop
+// 1.09x).
+constexpr auto kSpin = std::chrono::microseconds(200);
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
 
 template <class T, class Pred>
 void spin_then_wait(const std::atomic<T>& a, Pred done) {
-  for (int s = 0; s < kSpins; ++s) {
-    const T v = a.load(std::memory_order_acquire);
-    if (done(v)) return;
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (int s = 0;; ++s) {
+    if (done(a.load(std::memory_order_acquire))) return;
+    cpu_relax();
+    if ((s & 63) == 63 && std::chrono::steady_clock::now() > until) break;
   }
   for (T v = a.load(std::memory_order_acquire); !done(v); v = a.load(std::memory_order_acquire))
     a.wait(v, std::memory_order_acquire);

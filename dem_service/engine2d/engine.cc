@@ -91,7 +91,7 @@ template <class Shape>
 constexpr std::size_t kPairsPerThread = 64;
 template <>
 constexpr std::size_t kPairsPerThread<DiscKernel> = 1024;
-constexpr std::size_t kGrainsPerThread = 256;      // drag with the mean-value sum over the wall
+constexpr std::size_t kGrainsPerThread = 64;       // drag with the mean-value sum over the wall
 constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
 
 // The geometry and law of every listed pair and wall feature, added into the grains in list

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -31,11 +32,13 @@
 #include "dem_service/common/measures.h"
 #include "dem_service/common/numerical_error.h"
 #include "dem_service/common/packing_result.h"
+#include "dem_service/common/thread_pool.h"
 #include "dem_service/common/timings.h"
 #include "dem_service/contact/law_registry.h"
 #include "dem_service/engine3d/engine3d_params.h"
 #include "dem_service/engine3d/sphere_kernel.h"
 #include "dem_service/engine3d/spheroid_kernel.h"
+#include "dem_service/engine3d/step_loads3d.h"
 #include "dem_service/liquid/stokes_drag.h"
 #include "dem_service/neighbours/neighbour_list3d.h"
 #include "dem_service/particles/particles3d.h"
@@ -155,6 +158,7 @@ class Engine3D {
   double total_energy() const;  // kinetic + elastic + potential, J
   double dissipated() const { return dissipated_; }
   std::size_t memory_bytes() const;  // heap bytes of the particle state and neighbour lists
+  unsigned threads() const { return pool_->size(); }
   // Rebuild the neighbour lists now (normally done on displacement).
   void rebuild_neighbours();
   // The external load (an empty function removes it); its time counts as Timings::liquid.
@@ -164,6 +168,15 @@ class Engine3D {
   struct StepTotals;
   template <class Model>
   void forces(const Model& model, double dt, StepTotals& t, bool check_overlap);
+  template <class Model>
+  PairLoad3D pair_load(const Model& model, double dt, PairEntry3D& e,
+                       GeometryCounters3D& geometry) const;
+  template <class Model>
+  WallLoad3D wall_load(const Model& model, double dt, WallEntry3D& w) const;
+  // A listed contact's load into its grains and the step's totals, called in list order (an
+  // overlap past time.max_overlap throws).
+  void add_pair_load(const PairEntry3D& e, const PairLoad3D& l, StepTotals& t, bool check_overlap);
+  void add_wall_load(const WallEntry3D& w, const WallLoad3D& l, StepTotals& t, bool check_overlap);
   void liquid_and_body_forces(StepTotals& t);
   void integrate(double dt, StepTotals& t);
   template <class Model>
@@ -193,6 +206,12 @@ class Engine3D {
   dem::ContactModelVariant<3> model_;
   dem::PackingModel<3> packing_model_;
   StokesDrag drag_;
+  // The step's loops on run.threads threads; their per-entry results, added in list order.
+  std::unique_ptr<dem::ThreadPool> pool_;
+  std::vector<PairLoad3D> pair_loads_;
+  std::vector<WallLoad3D> wall_loads_;
+  std::vector<BodyLoad3D> body_loads_;
+  std::vector<GeometryCounters3D> thread_geometry_;
   Particles3D particles_;
   NeighbourList3D neighbours_;
   DiePlanes3D dies_;

@@ -13,25 +13,29 @@ void Engine3D<Kernel>::integrate(double dt, StepTotals& t) {
   Particles3D& p = particles_;
   if constexpr (requires { Kernel::kIsotropic; }) {
     // The same arithmetic in a loop the compiler vectorises (sphere_integrator.h).
-    integrate_spheres_fast(p, dt);
+    pool_->parallel_for(
+        p.size(), kIntegratePerThread3D,
+        [&](std::size_t b, std::size_t e, unsigned) { integrate_spheres_fast(p, dt, b, e); });
     t.timings.integrate += internal::seconds_since(t0);
     return;
   }
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    // Symplectic Euler: velocities from the step's loads, then positions with the new ones.
-    const double inv_m = dt / p.mass[i];
-    p.vx[i] += p.fx[i] * inv_m;
-    p.vy[i] += p.fy[i] * inv_m;
-    p.vz[i] += p.fz[i] * inv_m;
-    p.x[i] += p.vx[i] * dt;
-    p.y[i] += p.vy[i] * dt;
-    p.z[i] += p.vz[i] * dt;
-    Quaternion q = p.orientation(i);
-    Vec3 w = p.omega(i);
-    rotate_rigid_body(q, w, p.torque(i), p.inertia(i), dt);
-    p.set_orientation(i, q);
-    p.set_omega(i, w);
-  }
+  pool_->parallel_for(p.size(), kIntegratePerThread3D, [&](std::size_t b, std::size_t e, unsigned) {
+    for (std::size_t i = b; i < e; ++i) {
+      // Symplectic Euler: velocities from the step's loads, then positions with the new ones.
+      const double inv_m = dt / p.mass[i];
+      p.vx[i] += p.fx[i] * inv_m;
+      p.vy[i] += p.fy[i] * inv_m;
+      p.vz[i] += p.fz[i] * inv_m;
+      p.x[i] += p.vx[i] * dt;
+      p.y[i] += p.vy[i] * dt;
+      p.z[i] += p.vz[i] * dt;
+      Quaternion q = p.orientation(i);
+      Vec3 w = p.omega(i);
+      rotate_rigid_body(q, w, p.torque(i), p.inertia(i), dt);
+      p.set_orientation(i, q);
+      p.set_omega(i, w);
+    }
+  });
   t.timings.integrate += internal::seconds_since(t0);
 }
 

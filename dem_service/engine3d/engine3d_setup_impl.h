@@ -32,6 +32,16 @@ Kernel make_kernel(const Engine3DParams& p) {
 }
 }  // namespace internal
 
+// Listed entries per thread below which the loops stay on one thread (a wake-up costs a few
+// microseconds: about 16 spheroid pairs, 256 sphere pairs).
+template <class Kernel>
+constexpr std::size_t kPairsPerThread3D = requires {
+  Kernel::kIsotropic;
+}
+? 256 : 16;
+constexpr std::size_t kBodyPerThread3D = 64;         // drag with the meridian mean-value sum
+constexpr std::size_t kIntegratePerThread3D = 2048;  // tens of ns per grain
+
 template <class Kernel>
 struct Engine3D<Kernel>::StepTotals {
   std::uint64_t contacts = 0, wall_contacts = 0;
@@ -52,7 +62,10 @@ Engine3D<Kernel>::Engine3D(const Engine3DParams& params)
     : params_(params),
       kernel_(internal::make_kernel<Kernel>(params)),
       model_(make_contact_model<3>(params.normal_law, params.tangential_law, params.laws)),
-      packing_model_(make_packing_model<3>(params.normal_law, params.laws)) {
+      packing_model_(make_packing_model<3>(params.normal_law, params.laws)),
+      pool_(std::make_unique<dem::ThreadPool>(
+          params.threads > 0 ? params.threads : dem::ThreadPool::usable_cores())),
+      thread_geometry_(pool_->size()) {
   validate(params_);
   drag_.viscosity = params_.liquid_viscosity;
   drag_.coefficient = params_.drag_coefficient;

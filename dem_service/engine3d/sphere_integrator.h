@@ -9,6 +9,7 @@
 // Grains the loop cannot take are left as they were and redone by the general routine
 // afterwards: those whose inertia is not isotropic (a placed or restored state), and the
 // rotation of those turning by θ² ≥ 1e-6 per step (the series' limit).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -17,9 +18,11 @@
 
 namespace mushy::dem3d {
 
-// Returns the number of grains left to the general routine.
-inline std::size_t integrate_spheres_fast(Particles3D& p, double dt) {
-  const std::size_t n = p.size();
+// Grains [begin, end) (each on its own: any split gives the same bits). Returns the number of
+// grains left to the general routine.
+inline std::size_t integrate_spheres_fast(Particles3D& p, double dt, std::size_t begin = 0,
+                                          std::size_t end = static_cast<std::size_t>(-1)) {
+  const std::size_t n = std::min(end, p.size());
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
   double* __restrict z = p.z.data();
@@ -46,7 +49,7 @@ inline std::size_t integrate_spheres_fast(Particles3D& p, double dt) {
   // Δt / m and Δt / I of the previous grain, kept while they repeat (grains of one size): two
   // of the loop's seven divisions, the same values.
   double last_m = std::nan(""), inv_m = 0.0, last_i = std::nan(""), k = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < n; ++i) {
     if (!(mass[i] == last_m)) last_m = mass[i], inv_m = dt / last_m;
     vx[i] += fx[i] * inv_m;
     vy[i] += fy[i] * inv_m;
@@ -80,7 +83,7 @@ inline std::size_t integrate_spheres_fast(Particles3D& p, double dt) {
     left += small ? 0 : 1;
   }
   if (left == 0) return 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < n; ++i) {
     if (i_perp[i] != i_axis[i]) {
       Quaternion q = p.orientation(i);
       Vec3 w = p.omega(i);

@@ -22,6 +22,7 @@ class BilletScene3D final : public Scene {
                         const ProgressFn& progress) override;
   v1::Frame frame() const override;
   ParamList parameters() const override;
+  unsigned threads() const override { return billet_ ? billet_->engine().threads() : 1; }
   // The whole state, the liquid cells included (Billet3D::write_state): in memory by tag, and
   // as a state file (sections "engine3d" and "billet3d"). Either continues bit-identically.
   void save(const std::string& tag) override;

@@ -26,6 +26,7 @@ class CapsuleScene3D final : public Scene {
                         const ProgressFn& progress) override;
   v1::Frame frame() const override;
   ParamList parameters() const override;
+  unsigned threads() const override { return engine_.threads(); }
   void save(const std::string& tag) override;
   void restore(const std::string& tag) override;
   void write_state(dem::StateWriter& w) const override;

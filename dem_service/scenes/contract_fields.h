@@ -49,6 +49,7 @@ inline LiquidFlow liquid_flow(const v1::LiquidParams& l, bool capsule, bool cell
 template <class Params>
 void common_params_from(const v1::DemSetup& s, Params& p) {
   p.seed = s.seed();
+  p.threads = s.threads();  // 0: the cores this service may use
   const auto& g = s.grains();
   p.count = g.count();
   p.solid_fraction = g.solid_fraction();

@@ -131,7 +131,6 @@ void fill_distribution(const Measures2D& m, v1::Distribution* d) {
 EngineParams PlaneScene::params_from(const v1::DemSetup& s) {
   EngineParams p;
   common_params_from(s, p);
-  p.threads = s.threads();  // 0: the cores this service may use
   p.scene = s.scene() == v1::SCENE_BILLET ? SceneKind::kBillet : SceneKind::kCapsule;
   const auto& g = s.grains();
   switch (g.shape()) {

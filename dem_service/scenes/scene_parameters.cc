@@ -58,7 +58,6 @@ ParamList plane_parameters(const EngineParams& p, const std::optional<double>& c
   add_engine_parameters(p, out);
   out.insert(out.end(),
              {
-                 {"run.threads", param_text(p.threads)},
                  {"run.mode", p.scene == SceneKind::kBillet ? "billet" : "capsule"},
                  {"geometry.dimension", "plane-strain"},
                  {"geometry.thickness", param_text(p.thickness)},

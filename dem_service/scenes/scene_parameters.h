@@ -19,6 +19,7 @@ template <class P>
 void add_engine_parameters(const P& p, ParamList& out) {
   out.insert(out.end(), {
                             {"run.seed", param_text(p.seed)},
+                            {"run.threads", param_text(p.threads)},
                             {"grains.count", param_text(p.count)},
                             {"grains.solid_fraction", param_text(p.solid_fraction)},
                             {"grains.aspect_ratio", param_text(p.aspect_ratio)},

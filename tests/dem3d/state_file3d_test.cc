@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -340,6 +341,65 @@ TEST(StateFile3D, AnInconsistentFileWithAValidChecksumIsRefusedAndTheEngineKept)
   EXPECT_EQ(e.step_count(), 20u);
   EXPECT_TRUE(e.profile().empty());
   EXPECT_FALSE(e.dies().empty());
+}
+
+// The step's loops on several threads (run.threads) give the run of one thread bit for bit:
+// spheres with drag relative to the moving cavity's liquid (enough of them that the contacts,
+// the drag and the integration are all split), and spheroids squeezed between dies.
+TEST(Threads3D, SpheresInAMovingProfileGiveTheSameBitsOnOneTwoOrThreeThreads) {
+  const double radius = 22 * r, height = 46 * r;
+  const auto run = [&](std::uint32_t threads) {
+    Engine3DParams p = sphere_params();
+    p.threads = threads;
+    p.liquid = LiquidKind3D::kDrag;
+    p.liquid_viscosity = 8e-3;
+    auto e = std::make_unique<SphereEngine>(p);
+    e->set_profile(can(radius, height, 0.9));
+    e->place(lattice_grains(2.05 * r, 2.05 * r, 0.88 * radius - 1.2 * r, 1.2 * r, height - 1.2 * r,
+                            0.0, 0.3, 5));
+    e->run(200);
+    std::vector<IncrementStats3D> s;
+    s.push_back(e->advance_profile(can(0.97 * radius, height, 0.88), 200 * e->time_step()));
+    s.push_back(e->run(100));
+    return std::pair{std::move(e), s};
+  };
+  const auto [one, s1] = run(1);
+  ASSERT_GT(one->particles().size(), 4096u);  // the integration is split on 2 threads
+  EXPECT_GT(one->neighbours().pairs().size(), 2 * 256u);
+  EXPECT_GT(s1[0].mean_wall_force, 0.0);
+  for (std::uint32_t t : {2u, 3u}) {
+    const auto [many, s2] = run(t);
+    ASSERT_EQ(many->threads(), t);
+    expect_same_state(*one, *many);
+    for (std::size_t k = 0; k < s1.size(); ++k) expect_same_stats(s1[k], s2[k]);
+  }
+}
+
+TEST(Threads3D, SpheroidsBetweenMovingDiesGiveTheSameBitsOnOneOrTwoThreads) {
+  const double radius = 6 * r, height = 12 * r;
+  const auto run = [&](std::uint32_t threads) {
+    Engine3DParams p = spheroid_params();
+    p.threads = threads;
+    p.pair_method = PairMethod3D::kPerramWertheim;
+    auto e = std::make_unique<SpheroidEngine>(p);
+    e->set_dies(0.0, height);
+    e->set_profile({{radius, 0.0}, {radius, height}});
+    e->place(lattice_grains(2.03 * r, 3.05 * r, radius - 1.6 * r, 1.6 * r, height - 1.6 * r,
+                            1.5 * r, 0.05, 11));
+    e->run(500);
+    const IncrementStats3D s = e->advance_dies(0.0, 0.9 * height, 800 * e->time_step());
+    return std::pair{std::move(e), s};
+  };
+  const auto [one, s1] = run(1);
+  const auto [two, s2] = run(2);
+  ASSERT_EQ(two->threads(), 2u);
+  EXPECT_GT(one->neighbours().pairs().size(), 2 * 16u);  // the contacts are split
+  EXPECT_GT(s1.geometry.evaluations, 0u);
+  expect_same_state(*one, *two);
+  expect_same_stats(s1, s2);
+  EXPECT_EQ(s1.geometry.evaluations, s2.geometry.evaluations);
+  EXPECT_EQ(s1.geometry.failures, s2.geometry.failures);
+  EXPECT_TRUE(same_bits(s1.mean_die_force, s2.mean_die_force));
 }
 
 }  // namespace
