@@ -7,12 +7,10 @@
 //
 // Workers sleep on a futex between loops (std::atomic::wait) after a short spin, so an idle pool
 // leaves the cores to the FEM in pipelined runs.
-#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <exception>
 #include <thread>
-#include <utility>
 #include <vector>
 
 namespace mushy::dem {
@@ -61,27 +59,6 @@ class ThreadPool {
         &fn);
   }
 
-  // fn(begin, end, thread) over blocks of `block` indices of [0, n) that `use` threads take in
-  // turn as they finish the last (work sharing: the cost per index may vary along the list,
-  // e.g. touching pairs against apart ones). Which thread runs a block varies from run to run,
-  // so fn must write per-index results only (and per-thread counters whose sum is exact).
-  template <class Fn>
-  void for_each_block(std::size_t n, std::size_t block, unsigned use, Fn&& fn) {
-    if (use <= 1) {
-      fn(std::size_t{0}, n, 0u);
-      return;
-    }
-    next_.store(0, std::memory_order_relaxed);
-    auto take = [&](unsigned t) {
-      for (;;) {
-        const std::size_t b = next_.fetch_add(block, std::memory_order_relaxed);
-        if (b >= n) return;
-        fn(b, std::min(n, b + block), t);
-      }
-    };
-    for_each_chunk(use, std::move(take));
-  }
-
   // The chunks a loop of n indices takes at `grain` indices per thread or more: 1..size().
   unsigned chunks(std::size_t n, std::size_t grain) const;
 
@@ -105,7 +82,6 @@ class ThreadPool {
   std::atomic<unsigned> generation_{0};
   std::atomic<unsigned> pending_{0};
   std::atomic<bool> stop_{false};
-  std::atomic<std::size_t> next_{0};  // for_each_block's next block
 };
 
 }  // namespace mushy::dem

@@ -91,8 +91,7 @@ template <class Shape>
 constexpr std::size_t kPairsPerThread = 64;
 template <>
 constexpr std::size_t kPairsPerThread<DiscKernel> = 1024;
-constexpr std::size_t kBlock = 32;            // entries a thread takes at a time (for_each_block)
-constexpr std::size_t kGrainsPerThread = 64;  // drag with the mean-value sum over the wall
+constexpr std::size_t kGrainsPerThread = 64;       // drag with the mean-value sum over the wall
 constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
 
 // The geometry and law of every listed pair and wall feature, added into the grains in list
@@ -115,16 +114,15 @@ void Engine::forces(const Model& model, double dt, StepTotals& t, bool check_ove
   pair_loads_.resize(pairs.size());
   wall_loads_.resize(walls.size());
   for (auto& g : thread_geometry_) g = {};
-  // Blocks of the pairs followed by the wall features, taken by the threads in turn.
-  const std::size_t np = pairs.size();
-  pool_->for_each_block(
-      np + walls.size(), kBlock, use, [&](std::size_t b, std::size_t e, unsigned k) {
-        for (std::size_t n = b; n < e; ++n)
-          if (n < np)
-            pair_loads_[n] = pair_load<Shape>(model, dt, pairs[n], thread_geometry_[k]);
-          else
-            wall_loads_[n - np] = wall_load<Shape>(model, dt, walls[n - np]);
-      });
+  pool_->for_each_chunk(use, [&](unsigned k) {
+    const std::size_t pb = ThreadPool::chunk_begin(pairs.size(), use, k);
+    const std::size_t pe = ThreadPool::chunk_begin(pairs.size(), use, k + 1);
+    for (std::size_t n = pb; n < pe; ++n)
+      pair_loads_[n] = pair_load<Shape>(model, dt, pairs[n], thread_geometry_[k]);
+    const std::size_t wb = ThreadPool::chunk_begin(walls.size(), use, k);
+    const std::size_t we = ThreadPool::chunk_begin(walls.size(), use, k + 1);
+    for (std::size_t n = wb; n < we; ++n) wall_loads_[n] = wall_load<Shape>(model, dt, walls[n]);
+  });
   for (const auto& g : thread_geometry_) t.geometry += g;
   for (std::size_t n = 0; n < pairs.size(); ++n)
     add_pair_load(pairs[n], pair_loads_[n], t, check_overlap);

@@ -195,16 +195,15 @@ void Engine3D<Kernel>::forces(const Model& model, double dt, StepTotals& t, bool
   pair_loads_.resize(pairs.size());
   wall_loads_.resize(walls.size());
   for (auto& g : thread_geometry_) g = {};
-  // Blocks of the pairs followed by the wall features, taken by the threads in turn.
-  const std::size_t np = pairs.size();
-  pool_->for_each_block(np + walls.size(), kBlock3D, use,
-                        [&](std::size_t b, std::size_t e, unsigned k) {
-                          for (std::size_t n = b; n < e; ++n)
-                            if (n < np)
-                              pair_loads_[n] = pair_load(model, dt, pairs[n], thread_geometry_[k]);
-                            else
-                              wall_loads_[n - np] = wall_load(model, dt, walls[n - np]);
-                        });
+  pool_->for_each_chunk(use, [&](unsigned k) {
+    using dem::ThreadPool;
+    const std::size_t pe = ThreadPool::chunk_begin(pairs.size(), use, k + 1);
+    for (std::size_t n = ThreadPool::chunk_begin(pairs.size(), use, k); n < pe; ++n)
+      pair_loads_[n] = pair_load(model, dt, pairs[n], thread_geometry_[k]);
+    const std::size_t we = ThreadPool::chunk_begin(walls.size(), use, k + 1);
+    for (std::size_t n = ThreadPool::chunk_begin(walls.size(), use, k); n < we; ++n)
+      wall_loads_[n] = wall_load(model, dt, walls[n]);
+  });
   for (const auto& g : thread_geometry_) t.geometry += g;
   for (std::size_t n = 0; n < pairs.size(); ++n)
     add_pair_load(pairs[n], pair_loads_[n], t, check_overlap);

@@ -39,8 +39,7 @@ constexpr std::size_t kPairsPerThread3D = requires {
   Kernel::kIsotropic;
 }
 ? 256 : 16;
-constexpr std::size_t kBlock3D = 32;          // entries a thread takes at a time (for_each_block)
-constexpr std::size_t kBodyPerThread3D = 64;  // drag with the meridian mean-value sum
+constexpr std::size_t kBodyPerThread3D = 64;         // drag with the meridian mean-value sum
 constexpr std::size_t kIntegratePerThread3D = 2048;  // tens of ns per grain
 
 template <class Kernel>

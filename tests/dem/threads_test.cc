@@ -40,21 +40,6 @@ TEST(ThreadPool, EveryIndexOnceInContiguousChunksOfItsThreads) {
   }
 }
 
-TEST(ThreadPool, BlocksTakenInTurnCoverEveryIndexOnce) {
-  ThreadPool pool(3);
-  for (std::size_t n : {0u, 1u, 31u, 32u, 33u, 1000u, 100003u})
-    for (unsigned use : {1u, 2u, 3u}) {
-      std::vector<std::atomic<int>> seen(n);
-      std::atomic<int> wrong_thread{0};
-      pool.for_each_block(n, 32, use, [&](std::size_t b, std::size_t e, unsigned t) {
-        if (t >= use) ++wrong_thread;
-        for (std::size_t i = b; i < e; ++i) ++seen[i];
-      });
-      EXPECT_EQ(wrong_thread.load(), 0);
-      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i].load(), 1) << i << " of " << n;
-    }
-}
-
 TEST(ThreadPool, BelowTheGrainTheCallerRunsTheLoopAlone) {
   ThreadPool pool(3);
   const auto caller = std::this_thread::get_id();
