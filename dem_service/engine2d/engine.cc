@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -86,11 +87,13 @@ void Engine::with_kernels(Fn&& fn) {
 // ---------------------------------------------------------------- forces
 
 // Listed entries per thread below which the loops stay on one thread: a wake-up costs a few
-// microseconds, about 64 ellipse pairs (Perram–Wertheim or common normal) or 1000 disc pairs.
+// microseconds, about 64 ellipse pairs. Disc pairs (about 10 ns each) measured slower on two
+// threads at every size tried (engine_bench threads/disc: 1.4x slower at 10,000), the adding
+// in list order being most of their step: they stay on one thread.
 template <class Shape>
 constexpr std::size_t kPairsPerThread = 64;
 template <>
-constexpr std::size_t kPairsPerThread<DiscKernel> = 1024;
+constexpr std::size_t kPairsPerThread<DiscKernel> = std::numeric_limits<std::size_t>::max() / 4;
 constexpr std::size_t kGrainsPerThread = 64;       // drag with the mean-value sum over the wall
 constexpr std::size_t kIntegratePerThread = 4096;  // a few ns per grain
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <type_traits>
@@ -33,12 +34,13 @@ Kernel make_kernel(const Engine3DParams& p) {
 }  // namespace internal
 
 // Listed entries per thread below which the loops stay on one thread (a wake-up costs a few
-// microseconds: about 16 spheroid pairs, 256 sphere pairs).
+// microseconds: about 16 spheroid pairs). Sphere pairs, cheap like discs, stay on one thread
+// (the 2D discs measured slower on two).
 template <class Kernel>
 constexpr std::size_t kPairsPerThread3D = requires {
   Kernel::kIsotropic;
 }
-? 256 : 16;
+? std::numeric_limits<std::size_t>::max() / 4 : 16;
 constexpr std::size_t kBodyPerThread3D = 64;         // drag with the meridian mean-value sum
 constexpr std::size_t kIntegratePerThread3D = 2048;  // tens of ns per grain
 

@@ -103,8 +103,8 @@ TEST(ThreadPool, UsableCoresFollowTheAffinityAndTheRunsShare) {
 }
 
 // 300 ellipses (1200 discs) at ψ = 0.8 with drag relative to the cavity's liquid, packed and
-// squeezed by two increments: enough listed pairs (over 64 ellipse or 1024 disc pairs per
-// thread) and grains that every loop is split.
+// squeezed by two increments: enough listed ellipse pairs (over 64 per thread) and grains (over
+// 64 per thread for the drag) that those loops are split (disc pairs stay on one thread).
 struct ThreadedRun {
   Particles grains;
   std::vector<IncrementStats> stats;

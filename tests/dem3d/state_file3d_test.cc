@@ -344,8 +344,9 @@ TEST(StateFile3D, AnInconsistentFileWithAValidChecksumIsRefusedAndTheEngineKept)
 }
 
 // The step's loops on several threads (run.threads) give the run of one thread bit for bit:
-// spheres with drag relative to the moving cavity's liquid (enough of them that the contacts,
-// the drag and the integration are all split), and spheroids squeezed between dies.
+// spheres with drag relative to the moving cavity's liquid (enough of them that the drag and
+// the integration are split; sphere pairs stay on one thread), and spheroids squeezed between
+// dies (their contacts split).
 TEST(Threads3D, SpheresInAMovingProfileGiveTheSameBitsOnOneTwoOrThreeThreads) {
   const double radius = 22 * r, height = 46 * r;
   const auto run = [&](std::uint32_t threads) {
@@ -365,7 +366,6 @@ TEST(Threads3D, SpheresInAMovingProfileGiveTheSameBitsOnOneTwoOrThreeThreads) {
   };
   const auto [one, s1] = run(1);
   ASSERT_GT(one->particles().size(), 4096u);  // the integration is split on 2 threads
-  EXPECT_GT(one->neighbours().pairs().size(), 2 * 256u);
   EXPECT_GT(s1[0].mean_wall_force, 0.0);
   for (std::uint32_t t : {2u, 3u}) {
     const auto [many, s2] = run(t);
