@@ -2,6 +2,7 @@
 """The default case on 1 and 2 DEM threads (run.threads), side by side on this machine (issue 15):
 
   bench/dem_threads.py [--repeat N] [--reduction 10%] [--case cases/plane_strain_capsule.toml]
+                       [--set KEY=VALUE ...]
 
 Each repetition runs the case shortened to --reduction once with run.threads = 1 and once with
 2, in alternating order, each into a fresh folder. Reported per thread count, as medians: the
@@ -36,12 +37,13 @@ def h5_sum(h5, dataset):
     return sum(v for v in map(float, NUMBER.findall(data)) if v == v)
 
 
-def run(case, reduction, threads, folder):
+def run(case, reduction, threads, folder, sets=()):
     shutil.rmtree(folder, ignore_errors=True)
     t0 = time.monotonic()
     p = subprocess.run([MUSHY, "run", case, "--set", "stroke.final_reduction=" + reduction,
                         "--set", "run.threads=%d" % threads, "--set", "run.output_dir=" + folder,
-                        "--set", "run.name=run"], capture_output=True, text=True)
+                        "--set", "run.name=run"] + [a for kv in sets for a in ("--set", kv)],
+                       capture_output=True, text=True)
     wall = time.monotonic() - t0
     if p.returncode != 0:
         sys.exit("run.threads=%d failed:\n%s" % (threads, p.stdout[-2000:] + p.stderr[-2000:]))
@@ -69,12 +71,14 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--reduction", default="10%")
     ap.add_argument("--case", default=os.path.join(ROOT, "cases/plane_strain_capsule.toml"))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a case override for every run (e.g. output.frames_at=[])")
     a = ap.parse_args()
     os.makedirs(OUT, exist_ok=True)
     results = {1: [], 2: []}
     for rep in range(a.repeat):
         for t in ((1, 2) if rep % 2 == 0 else (2, 1)):
-            r = run(a.case, a.reduction, t, os.path.join(OUT, "r%d_t%d" % (rep, t)))
+            r = run(a.case, a.reduction, t, os.path.join(OUT, "r%d_t%d" % (rep, t)), a.set)
             results[t].append(r)
             print("rep %d threads %d: wall %.1f s, DEM %.1f s" % (rep, t, r["wall"], r["dem"]),
                   flush=True)

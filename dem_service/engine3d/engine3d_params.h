@@ -29,8 +29,8 @@ enum class PairMethod3D { kCommonNormal, kPerramWertheim };
 
 struct Engine3DParams {
   std::uint64_t seed = 1;
-  // Threads of the step's loops (run.threads); 0: the cores this process may use
-  // (dem::ThreadPool::usable_cores). Results do not depend on it.
+  // Threads of the step's loops (run.threads); 0: one (measured faster on the shipped 3D
+  // cases). Results do not depend on it.
   std::uint32_t threads = 1;
 
   std::uint32_t count = 0;      // grains, for pack_cylinder()

@@ -65,8 +65,10 @@ Engine3D<Kernel>::Engine3D(const Engine3DParams& params)
       kernel_(internal::make_kernel<Kernel>(params)),
       model_(make_contact_model<3>(params.normal_law, params.tangential_law, params.laws)),
       packing_model_(make_packing_model<3>(params.normal_law, params.laws)),
-      pool_(std::make_unique<dem::ThreadPool>(
-          params.threads > 0 ? params.threads : dem::ThreadPool::usable_cores())),
+      // run.threads = 0 gives one thread here: the chapter-4 case (293 spheroids) measured 1.3x
+      // slower on two (bench/dem_threads.py), its serial integration slowed by the spinning
+      // worker; a set run.threads is taken as it is.
+      pool_(std::make_unique<dem::ThreadPool>(params.threads > 0 ? params.threads : 1)),
       thread_geometry_(pool_->size()) {
   validate(params_);
   drag_.viscosity = params_.liquid_viscosity;

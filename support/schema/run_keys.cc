@@ -23,13 +23,13 @@ void declare_run_keys(std::vector<KeySpec>& k) {
                       "Seed of the random grain packing; the same seed gives the same grains.")
                   .to_dem("seed"));
   k.push_back(
-      integer(
-          "run", "threads", "0", "[0, 256]",
-          "Threads of the DEM's step loops (contact geometry and laws, drag, integration; "
-          "the liquid cells and the neighbour lists stay on one). 0: every core the run may use "
-          "(mushy sweep and mushy study share the cores between the runs they start "
-          "at once). The results do not depend on it: the same seed gives the same "
-          "result on any number.")
+      integer("run", "threads", "0", "[0, 256]",
+              "Threads of the DEM's step loops (contact geometry and laws, drag, integration; "
+              "the liquid cells and the neighbour lists stay on one). 0: in plane strain every "
+              "core the run may use (mushy sweep and mushy study share the cores between the "
+              "runs they start at once), in 3D one (two measured slower on the chapter-4 case). "
+              "The results do not depend on it: the same seed gives the same result on any "
+              "number.")
           .to_dem("threads"));
   k.push_back(
       enumeration(
