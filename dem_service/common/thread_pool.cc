@@ -10,9 +10,8 @@ namespace mushy::dem {
 namespace {
 
 // Spins before sleeping: a step's loops follow each other within tens of microseconds, and
-// waking a sleeping thread costs about as much on a virtual machine (measured: the default
-// case ran 1.03x faster on 2 threads when the workers slept after 2000 spins, the contact loop
-// 1.09x).
+// waking a sleeping thread costs microseconds too. Measured on the default case to 3 % on 2
+// threads: 1.60x with 200 us, 1.55x with 5 us (bench/README.md, "Threads").
 constexpr auto kSpin = std::chrono::microseconds(200);
 
 inline void cpu_relax() {
